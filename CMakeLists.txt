@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.20)
+project(gesturecl VERSION 0.1.0 DESCRIPTION "Speech-driven gesture generation in OpenCL"
+        LANGUAGES CXX)
+
+option(GESTURECL_BUILD_TESTS "Build the GoogleTest suites and register them with ctest" ON)
+option(GESTURECL_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(EmbedKernels)
+
+find_package(OpenCL REQUIRED)
+find_package(OpenCLHeaders REQUIRED)
+find_package(OpenCLHeadersCpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+
+# Warnings for our own targets only (third-party headers are system headers).
+add_library(gesturecl_warnings INTERFACE)
+target_compile_options(gesturecl_warnings INTERFACE -Wall -Wextra)
+add_library(gesturecl::warnings ALIAS gesturecl_warnings)
+
+add_subdirectory(kernels)
+add_subdirectory(backend)
+add_subdirectory(app)
+
+if(GESTURECL_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(GESTURECL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,31 @@
+# Entry points of the README's Quick start. Every target first installs what is missing
+# (scripts/install-deps.sh), then configures and builds Release in $(BUILD).
+#   make demo    build, then run the main job
+#   make test    build, then run every test with ctest
+#   make bench   build, then run the benchmarks in short mode
+BUILD ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: deps configure build demo test bench clean
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/gesturecl devices
+	$(BUILD)/gesturecl smoke
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+bench: build
+	$(BUILD)/bench/backend_bench --benchmark_min_time=0.1
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,9 @@
+add_executable(gesturecl
+    devices_command.cpp
+    main.cpp
+    smoke_command.cpp)
+target_compile_features(gesturecl PRIVATE cxx_std_17)
+target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gesturecl PRIVATE gesturecl::backend CLI11::CLI11 gesturecl::warnings)
+# The binary lands at build/gesturecl, the path the README uses.
+set_target_properties(gesturecl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

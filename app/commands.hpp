@@ -1,0 +1,20 @@
+// The subcommands of the `gesturecl` command line, one function per subcommand, each returning
+// the process exit code. main.cpp only parses flags and dispatches.
+#pragma once
+
+#include <string>
+
+namespace gesturecl::app {
+
+// Options every subcommand sees.
+struct GlobalOptions {
+  std::string device;  // --device; empty means $GESTURECL_DEVICE, then the default device
+};
+
+// `gesturecl devices`: every platform and device, and which one is selected.
+int run_devices(const GlobalOptions& global);
+
+// `gesturecl smoke`: runs a tiny kernel on the selected device and checks it against the host.
+int run_smoke(const GlobalOptions& global, int count);
+
+}  // namespace gesturecl::app

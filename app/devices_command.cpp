@@ -1,0 +1,51 @@
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "backend/device.hpp"
+#include "backend/error.hpp"
+
+namespace gesturecl::app {
+
+namespace {
+std::string gib(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / (1024.0 * 1024 * 1024));
+  return text;
+}
+std::string kib(std::uint64_t bytes) { return std::to_string(bytes / 1024) + " KiB"; }
+}  // namespace
+
+int run_devices(const GlobalOptions& global) {
+  const std::vector<DeviceInfo> devices = list_devices();
+  if (devices.empty()) {
+    std::cerr << "gesturecl: no OpenCL platform with a device is installed; install a driver "
+                 "such as pocl-opencl-icd (scripts/install-deps.sh does)\n";
+    return 1;
+  }
+  const std::size_t default_index = default_device_index(devices);
+  int last_platform = -1;
+  for (const DeviceInfo& d : devices) {
+    if (d.platform_index != last_platform) {
+      std::cout << "platform " << d.platform_index << ": " << d.platform_name << " ("
+                << d.platform_version << ")\n";
+      last_platform = d.platform_index;
+    }
+    std::cout << "  [" << d.flat_index << "] " << d.platform_index << ":" << d.device_index << "  "
+              << d.device_name << (static_cast<std::size_t>(d.flat_index) == default_index ? "  (default)" : "")
+              << "\n"
+              << "      " << d.type << ", " << d.device_version << ", " << d.opencl_c_version
+              << ", driver " << d.driver_version << "\n"
+              << "      " << d.compute_units << " compute units, " << gib(d.global_mem_bytes)
+              << " global memory (max allocation " << gib(d.max_alloc_bytes) << "), "
+              << kib(d.local_mem_bytes) << " local memory, max work-group "
+              << d.max_work_group_size << ", fp64 " << (d.fp64 ? "yes" : "no") << "\n";
+  }
+  // Resolve the selection the other subcommands would use, so a bad --device or
+  // GESTURECL_DEVICE fails here too (with the listing in the message).
+  const DeviceInfo selected = select_device_from_env(global.device);
+  std::cout << "selected: " << selected.label() << "\n";
+  return 0;
+}
+
+}  // namespace gesturecl::app

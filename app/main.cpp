@@ -1,0 +1,46 @@
+// gesturecl: speech to co-speech gesture motion, trained and run with OpenCL kernels.
+// This file parses the command line and dispatches to app/*_command.cpp.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "backend/error.hpp"
+
+#ifndef GESTURECL_VERSION
+#define GESTURECL_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace gesturecl;
+  CLI::App cli{"gesturecl: speech-driven 3D gesture generation with multi-objective adversarial "
+               "training (Ferstl, Neff, McDonnell 2019), computed in OpenCL kernels"};
+  cli.set_version_flag("--version", "gesturecl " GESTURECL_VERSION);
+  cli.require_subcommand(1);
+
+  app::GlobalOptions global;
+  cli.add_option("--device", global.device,
+                 "OpenCL device: an index (1), platform:device (0:1) or part of a platform or "
+                 "device name (pocl, nvidia); default $GESTURECL_DEVICE, then the first GPU, "
+                 "then the first device")
+      ->envname("GESTURECL_DEVICE");
+
+  CLI::App* devices = cli.add_subcommand("devices", "List every OpenCL platform and device, and "
+                                                    "which one is selected");
+  CLI::App* smoke = cli.add_subcommand("smoke", "Run a tiny kernel on the selected device and "
+                                                "check its result against the host");
+  int smoke_count = 1025;
+  smoke->add_option("-n,--count", smoke_count, "number of floats")->check(CLI::Range(1, 1 << 26));
+
+  CLI11_PARSE(cli, argc, argv);
+  try {
+    if (*devices) return app::run_devices(global);
+    if (*smoke) return app::run_smoke(global, smoke_count);
+  } catch (const BackendError& e) {
+    std::cerr << "gesturecl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "gesturecl: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,83 @@
+// A typed device buffer of `count` elements of T, owned (RAII through cl::Buffer) and bound to
+// the Context whose queue moves data. Transfers are blocking, so a host vector may be reused as
+// soon as upload() returns and holds the data as soon as download() returns.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "backend/context.hpp"
+#include "backend/error.hpp"
+
+namespace gesturecl {
+
+template <typename T>
+class Buffer {
+  static_assert(std::is_trivially_copyable_v<T>, "device buffers hold plain values");
+
+ public:
+  Buffer() = default;
+  Buffer(Context& ctx, std::size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE)
+      : ctx_(&ctx), count_(count) {
+    if (count == 0) throw BackendError("a device buffer needs at least one element");
+    cl_int err = CL_SUCCESS;
+    buffer_ = cl::Buffer(ctx.cl_context(), flags, bytes(), nullptr, &err);
+    cl_check(err, "clCreateBuffer", std::to_string(bytes()) + " bytes");
+  }
+  Buffer(Context& ctx, const std::vector<T>& values) : Buffer(ctx, values.size()) {
+    upload(values);
+  }
+
+  std::size_t size() const { return count_; }
+  std::size_t bytes() const { return count_ * sizeof(T); }
+  bool empty() const { return count_ == 0; }
+  const cl::Buffer& cl() const { return buffer_; }
+  Context& context() const { return *ctx_; }
+
+  // Writes count values at element offset `offset`.
+  void upload(const T* values, std::size_t count, std::size_t offset = 0) {
+    check_range(count, offset, "upload");
+    cl_check(ctx_->queue().enqueueWriteBuffer(buffer_, CL_TRUE, offset * sizeof(T),
+                                              count * sizeof(T), values),
+             "clEnqueueWriteBuffer");
+  }
+  void upload(const std::vector<T>& values, std::size_t offset = 0) {
+    upload(values.data(), values.size(), offset);
+  }
+
+  void download(T* out, std::size_t count, std::size_t offset = 0) const {
+    check_range(count, offset, "download");
+    cl_check(ctx_->queue().enqueueReadBuffer(buffer_, CL_TRUE, offset * sizeof(T),
+                                             count * sizeof(T), out),
+             "clEnqueueReadBuffer");
+  }
+  std::vector<T> download() const {
+    std::vector<T> out(count_);
+    download(out.data(), count_);
+    return out;
+  }
+
+  // Sets every element to value (clEnqueueFillBuffer, OpenCL 1.2). Not blocking; the in-order
+  // queue orders it before later commands.
+  void fill(const T& value) {
+    cl_check(ctx_->queue().enqueueFillBuffer(buffer_, value, 0, bytes()), "clEnqueueFillBuffer");
+  }
+
+ private:
+  void check_range(std::size_t count, std::size_t offset, const char* what) const {
+    if (ctx_ == nullptr) throw BackendError(std::string(what) + " on an unallocated buffer");
+    if (offset + count > count_) {
+      throw BackendError(std::string(what) + " of " + std::to_string(count) +
+                         " elements at offset " + std::to_string(offset) +
+                         " overruns a buffer of " + std::to_string(count_));
+    }
+  }
+
+  Context* ctx_ = nullptr;
+  std::size_t count_ = 0;
+  cl::Buffer buffer_;
+};
+
+}  // namespace gesturecl

@@ -1,0 +1,68 @@
+#include "backend/context.hpp"
+
+#include "backend/error.hpp"
+#include "backend/kernel_source.hpp"
+
+namespace gesturecl {
+
+namespace {
+
+std::string join(const std::vector<std::string>& parts, const char* sep) {
+  std::string out;
+  for (size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+  return out;
+}
+
+}  // namespace
+
+Context::Context(DeviceInfo device) : device_(std::move(device)) {
+  cl_int err = CL_SUCCESS;
+  context_ = cl::Context(device_.device, nullptr, nullptr, nullptr, &err);
+  cl_check(err, "clCreateContext", device_.device_name);
+  queue_ = cl::CommandQueue(context_, device_.device, CL_QUEUE_PROFILING_ENABLE, &err);
+  cl_check(err, "clCreateCommandQueue", device_.device_name);
+
+  base_options_ = "-cl-std=CL1.2";
+  base_options_ += device_.fp64 ? " -DGESTURECL_HAS_FP64=1" : " -DGESTURECL_HAS_FP64=0";
+  if (device_.type == "CPU") base_options_ += " -DGESTURECL_DEVICE_CPU=1";
+  if (device_.type == "GPU") base_options_ += " -DGESTURECL_DEVICE_GPU=1";
+}
+
+cl::Program Context::build_source(const std::string& label, const std::string& source,
+                                  const std::string& extra_options) {
+  cl_int err = CL_SUCCESS;
+  cl::Program program(context_, source, false, &err);
+  cl_check(err, "clCreateProgramWithSource", label);
+  const std::string options = base_options_ + (extra_options.empty() ? "" : " " + extra_options);
+  const std::vector<cl::Device> devices{device_.device};
+  err = program.build(devices, options.c_str());
+  if (err == CL_BUILD_PROGRAM_FAILURE || err == CL_INVALID_BUILD_OPTIONS ||
+      err == CL_COMPILER_NOT_AVAILABLE) {
+    std::string log;
+    program.getBuildInfo(device_.device, CL_PROGRAM_BUILD_LOG, &log);
+    if (log.empty()) log = std::string("(the driver gave no log; clBuildProgram returned ") +
+                           cl_error_name(err) + ")";
+    throw BuildError(label, options, log);
+  }
+  cl_check(err, "clBuildProgram", label);
+  return program;
+}
+
+const cl::Program& Context::program(const std::vector<std::string>& files,
+                                    const std::string& extra_options) {
+  const std::string label = join(files, "+");
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto key = std::make_pair(label, extra_options);
+  auto it = programs_.find(key);
+  if (it != programs_.end()) return *it->second;
+  std::string source;
+  for (const std::string& file : files) {
+    source += "// ---- " + file + "\n" + kernel_source(file) + "\n";
+  }
+  auto program = std::make_unique<cl::Program>(build_source(label, source, extra_options));
+  return *programs_.emplace(std::move(key), std::move(program)).first->second;
+}
+
+void Context::finish() const { cl_check(queue_.finish(), "clFinish"); }
+
+}  // namespace gesturecl

@@ -1,0 +1,61 @@
+// One OpenCL device in use: its context, an in-order queue with profiling on, and the cache of
+// built programs.
+//
+// Program cache: key = (kernel files, extra options). A program is built once per Context, and
+// the application makes one Context per device and process, so each program is built once per
+// process and device. The cache is guarded by a mutex. PoCL keeps compiled binaries on disk
+// itself (POCL_CACHE_DIR), so we never read CL_PROGRAM_BINARIES (that forces a second compile).
+//
+// Every build gets the options of build_options(): OpenCL C 1.2, and -D flags from the device
+// (GESTURECL_HAS_FP64, GESTURECL_DEVICE_CPU / _GPU) so that kernels can choose variants without
+// assuming anything.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "backend/device.hpp"
+#include "backend/opencl.hpp"
+
+namespace gesturecl {
+
+class Context {
+ public:
+  explicit Context(DeviceInfo device);
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  const DeviceInfo& device() const { return device_; }
+  const cl::Context& cl_context() const { return context_; }
+  const cl::CommandQueue& queue() const { return queue_; }
+
+  // The device-derived options every program is built with.
+  const std::string& build_options() const { return base_options_; }
+
+  // The program made of the given kernel files (concatenated in order, so a file of shared
+  // helpers can come first), built with build_options() + " " + extra_options. Throws BuildError
+  // with the full log on failure.
+  const cl::Program& program(const std::vector<std::string>& files,
+                             const std::string& extra_options = "");
+
+  // Builds a program from source text that is not a kernel file (tests, probes). Not cached.
+  cl::Program build_source(const std::string& label, const std::string& source,
+                           const std::string& extra_options = "");
+
+  // Waits for everything enqueued so far.
+  void finish() const;
+
+ private:
+  DeviceInfo device_;
+  cl::Context context_;
+  cl::CommandQueue queue_;
+  std::string base_options_;
+  std::mutex mutex_;
+  std::map<std::pair<std::string, std::string>, std::unique_ptr<cl::Program>> programs_;
+};
+
+}  // namespace gesturecl

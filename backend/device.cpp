@@ -1,0 +1,182 @@
+#include "backend/device.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <sstream>
+
+#include "backend/error.hpp"
+
+namespace gesturecl {
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// Info strings from drivers often carry a trailing NUL or spaces.
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\0' || std::isspace(static_cast<unsigned char>(s.back())))) {
+    s.pop_back();
+  }
+  size_t start = 0;
+  while (start < s.size() && std::isspace(static_cast<unsigned char>(s[start]))) ++start;
+  return s.substr(start);
+}
+
+template <cl_platform_info Name>
+std::string platform_string(const cl::Platform& p) {
+  std::string value;
+  cl_check(p.getInfo(Name, &value), "clGetPlatformInfo");
+  return trim(value);
+}
+
+template <cl_device_info Name, typename T>
+T device_value(const cl::Device& d) {
+  T value{};
+  cl_check(d.getInfo(Name, &value), "clGetDeviceInfo");
+  return value;
+}
+
+template <cl_device_info Name>
+std::string device_string(const cl::Device& d) {
+  return trim(device_value<Name, std::string>(d));
+}
+
+std::string type_name(cl_device_type t) {
+  if (t & CL_DEVICE_TYPE_GPU) return "GPU";
+  if (t & CL_DEVICE_TYPE_CPU) return "CPU";
+  if (t & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+  if (t & CL_DEVICE_TYPE_DEFAULT) return "default";
+  return "other";
+}
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
+  DeviceInfo info;
+  info.platform = platform;
+  info.device = device;
+  info.platform_name = platform_string<CL_PLATFORM_NAME>(platform);
+  info.platform_version = platform_string<CL_PLATFORM_VERSION>(platform);
+  info.device_name = device_string<CL_DEVICE_NAME>(device);
+  info.device_version = device_string<CL_DEVICE_VERSION>(device);
+  info.driver_version = device_string<CL_DRIVER_VERSION>(device);
+  info.opencl_c_version = device_string<CL_DEVICE_OPENCL_C_VERSION>(device);
+  info.type = type_name(device_value<CL_DEVICE_TYPE, cl_device_type>(device));
+  info.compute_units = device_value<CL_DEVICE_MAX_COMPUTE_UNITS, cl_uint>(device);
+  info.global_mem_bytes = device_value<CL_DEVICE_GLOBAL_MEM_SIZE, cl_ulong>(device);
+  info.local_mem_bytes = device_value<CL_DEVICE_LOCAL_MEM_SIZE, cl_ulong>(device);
+  info.max_alloc_bytes = device_value<CL_DEVICE_MAX_MEM_ALLOC_SIZE, cl_ulong>(device);
+  info.max_work_group_size = device_value<CL_DEVICE_MAX_WORK_GROUP_SIZE, size_t>(device);
+  info.max_work_item_sizes = device_value<CL_DEVICE_MAX_WORK_ITEM_SIZES, std::vector<size_t>>(device);
+  // A device has fp64 when it reports a double FP config (OpenCL 1.2) or the extension.
+  const auto double_config = device_value<CL_DEVICE_DOUBLE_FP_CONFIG, cl_device_fp_config>(device);
+  const std::string extensions = device_string<CL_DEVICE_EXTENSIONS>(device);
+  info.fp64 = double_config != 0 || extensions.find("cl_khr_fp64") != std::string::npos;
+  return info;
+}
+
+}  // namespace
+
+std::string DeviceInfo::label() const {
+  std::ostringstream out;
+  out << "[" << flat_index << "] " << platform_index << ":" << device_index << " " << platform_name
+      << " / " << device_name << " (" << type << ")";
+  return out.str();
+}
+
+std::vector<DeviceInfo> list_devices() {
+  std::vector<cl::Platform> platforms;
+  const cl_int err = cl::Platform::get(&platforms);
+  // The ICD loader answers CL_PLATFORM_NOT_FOUND_KHR (-1001) when no driver is installed.
+  if (err == -1001 || (err == CL_SUCCESS && platforms.empty())) return {};
+  cl_check(err, "clGetPlatformIDs");
+
+  std::vector<DeviceInfo> result;
+  int platform_index = 0;
+  for (const cl::Platform& platform : platforms) {
+    std::vector<cl::Device> devices;
+    const cl_int derr = platform.getDevices(CL_DEVICE_TYPE_ALL, &devices);
+    if (derr == CL_DEVICE_NOT_FOUND || devices.empty()) continue;  // skip empty platforms
+    cl_check(derr, "clGetDeviceIDs");
+    int device_index = 0;
+    for (const cl::Device& device : devices) {
+      DeviceInfo info = describe(platform, device);
+      info.flat_index = static_cast<int>(result.size());
+      info.platform_index = platform_index;
+      info.device_index = device_index++;
+      result.push_back(std::move(info));
+    }
+    ++platform_index;
+  }
+  return result;
+}
+
+std::size_t default_device_index(const std::vector<DeviceInfo>& devices) {
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].type == "GPU") return i;
+  }
+  return 0;
+}
+
+std::string describe_devices(const std::vector<DeviceInfo>& devices) {
+  if (devices.empty()) return "  (none)\n";
+  std::string out;
+  for (const DeviceInfo& d : devices) out += "  " + d.label() + "\n";
+  return out;
+}
+
+DeviceInfo select_device(const std::string& selection) {
+  const std::vector<DeviceInfo> devices = list_devices();
+  if (devices.empty()) {
+    throw DeviceSelectionError(
+        "no OpenCL platform with a device is installed (the ICD loader found none); install a "
+        "driver such as pocl-opencl-icd (scripts/install-deps.sh does), or check OCL_ICD_VENDORS");
+  }
+  if (selection.empty()) return devices[default_device_index(devices)];
+
+  const auto fail = [&]() -> DeviceSelectionError {
+    return DeviceSelectionError("no OpenCL device matches the selection '" + selection +
+                                "' (an index, platform:device, or part of a platform or device "
+                                "name); available devices:\n" +
+                                describe_devices(devices));
+  };
+
+  if (all_digits(selection)) {
+    const unsigned long index = std::strtoul(selection.c_str(), nullptr, 10);
+    if (index >= devices.size()) throw fail();
+    return devices[index];
+  }
+  const size_t colon = selection.find(':');
+  if (colon != std::string::npos && all_digits(selection.substr(0, colon)) &&
+      all_digits(selection.substr(colon + 1))) {
+    const int p = std::atoi(selection.substr(0, colon).c_str());
+    const int d = std::atoi(selection.substr(colon + 1).c_str());
+    for (const DeviceInfo& info : devices) {
+      if (info.platform_index == p && info.device_index == d) return info;
+    }
+    throw fail();
+  }
+  const std::string needle = lower(selection);
+  for (const DeviceInfo& info : devices) {
+    if (lower(info.platform_name).find(needle) != std::string::npos ||
+        lower(info.device_name).find(needle) != std::string::npos) {
+      return info;
+    }
+  }
+  throw fail();
+}
+
+DeviceInfo select_device_from_env(const std::string& selection) {
+  if (!selection.empty()) return select_device(selection);
+  const char* env = std::getenv("GESTURECL_DEVICE");
+  return select_device(env ? std::string(env) : std::string());
+}
+
+}  // namespace gesturecl

@@ -1,0 +1,68 @@
+// OpenCL device discovery and selection.
+//
+// Discovery walks every platform the ICD loader knows and skips platforms that report no
+// devices. Devices are numbered the way `gesturecl devices` prints them: a flat index over all
+// listed devices, and (platform, device) indices where the platform index counts only platforms
+// that have devices.
+//
+// A selection string (from --device or GESTURECL_DEVICE) is one of
+//   "1"        the flat index,
+//   "0:1"      platform index : device index,
+//   "nvidia"   a case-insensitive substring of the platform or the device name (first match).
+// An empty selection picks the default: the first GPU if there is one, else the first device.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "backend/opencl.hpp"
+
+namespace gesturecl {
+
+struct DeviceInfo {
+  int flat_index = 0;
+  int platform_index = 0;
+  int device_index = 0;
+
+  std::string platform_name;
+  std::string platform_version;
+  std::string device_name;
+  std::string device_version;     // "OpenCL 1.2 pocl ..."
+  std::string driver_version;
+  std::string opencl_c_version;   // "OpenCL C 1.2 ..."
+  std::string type;               // "CPU", "GPU", "accelerator", "default" or "other"
+
+  std::uint32_t compute_units = 0;
+  std::uint64_t global_mem_bytes = 0;
+  std::uint64_t local_mem_bytes = 0;
+  std::uint64_t max_alloc_bytes = 0;
+  std::size_t max_work_group_size = 0;
+  std::vector<std::size_t> max_work_item_sizes;
+  bool fp64 = false;  // cl_khr_fp64 or a double FP config: kernels never assume it
+
+  cl::Platform platform;
+  cl::Device device;
+
+  std::string label() const;  // "[0] 0:0 Portable Computing Language / pthread-..."
+};
+
+// Every device of every platform that has devices. Empty when no OpenCL platform is installed.
+std::vector<DeviceInfo> list_devices();
+
+// The device a selection string names (see the top of this file). Throws DeviceSelectionError
+// naming the selection and listing the available devices when nothing matches, and saying that
+// no OpenCL platform is installed when there is none.
+DeviceInfo select_device(const std::string& selection);
+
+// select_device of the selection if it is not empty, else of $GESTURECL_DEVICE, else the default.
+DeviceInfo select_device_from_env(const std::string& selection = "");
+
+// Index into devices of the default choice (first GPU, else 0). devices must not be empty.
+std::size_t default_device_index(const std::vector<DeviceInfo>& devices);
+
+// A human-readable listing, one line per device, for error messages.
+std::string describe_devices(const std::vector<DeviceInfo>& devices);
+
+}  // namespace gesturecl

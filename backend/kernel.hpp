@@ -1,0 +1,76 @@
+// A kernel of a built program, with argument setting and a checked launch.
+//
+// launch() checks the local size against the kernel's CL_KERNEL_WORK_GROUP_SIZE and the device's
+// CL_DEVICE_MAX_WORK_ITEM_SIZES before enqueueing, rounds each global size up to a multiple of
+// the local size (so kernels guard their index against the true size), and returns the event,
+// which carries profiling times because the queue has profiling on.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "backend/buffer.hpp"
+#include "backend/context.hpp"
+#include "backend/error.hpp"
+
+namespace gesturecl {
+
+// Up to three dimensions; unused dimensions are 1. Local {0,0,0} lets the driver choose.
+struct Range {
+  std::array<std::size_t, 3> size{1, 1, 1};
+  std::size_t dims = 1;
+  Range() = default;
+  Range(std::size_t x) : size{x, 1, 1}, dims(1) {}  // NOLINT: implicit on purpose
+  Range(std::size_t x, std::size_t y) : size{x, y, 1}, dims(2) {}
+  Range(std::size_t x, std::size_t y, std::size_t z) : size{x, y, z}, dims(3) {}
+  std::size_t total() const { return size[0] * size[1] * size[2]; }
+};
+
+class Kernel {
+ public:
+  Kernel() = default;
+  // The kernel `name` of the program built from `files` with `extra_options` (cached by ctx).
+  Kernel(Context& ctx, const std::vector<std::string>& files, const std::string& name,
+         const std::string& extra_options = "");
+  // The kernel `name` of an already built program (see Context::build_source).
+  static Kernel from_program(Context& ctx, const cl::Program& program, const std::string& name);
+
+  const std::string& name() const { return name_; }
+  // CL_KERNEL_WORK_GROUP_SIZE: the largest local size this kernel may be launched with.
+  std::size_t max_work_group_size() const { return max_work_group_size_; }
+
+  // Sets arguments 0, 1, ... in order. Buffers pass their cl_mem; other values by value.
+  template <typename... Args>
+  Kernel& args(const Args&... values) {
+    cl_uint index = 0;
+    (set_arg(index++, values), ...);
+    return *this;
+  }
+
+  // Enqueues the kernel over `global` items in work-groups of `local` (rounded up, see above).
+  // A local of 0 in the first dimension lets the driver choose the work-group size.
+  cl::Event launch(const Range& global, const Range& local = Range(0));
+
+ private:
+  template <typename T>
+  void set_arg(cl_uint index, const Buffer<T>& buffer) {
+    cl_check(kernel_.setArg(index, buffer.cl()), "clSetKernelArg",
+             name_ + " argument " + std::to_string(index));
+  }
+  template <typename T>
+  void set_arg(cl_uint index, const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>, "kernel arguments are plain values");
+    cl_check(kernel_.setArg(index, sizeof(T), &value), "clSetKernelArg",
+             name_ + " argument " + std::to_string(index));
+  }
+
+  Context* ctx_ = nullptr;
+  cl::Kernel kernel_;
+  std::string name_;
+  std::size_t max_work_group_size_ = 0;
+};
+
+}  // namespace gesturecl

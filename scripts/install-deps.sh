@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages gesturecl needs to build, test, benchmark and run — the one
+# list, used by `make demo`, `make test` and CI. Installs only what is missing (nothing at all
+# when everything is present), never asks questions, and works without a terminal.
+#   scripts/install-deps.sh            install what is missing
+#   scripts/install-deps.sh --list     print the package list and exit
+set -euo pipefail
+
+packages=(
+  # build
+  cmake make g++ pkg-config
+  # OpenCL: the ICD loader, headers, the Khronos C++ bindings, PoCL (CPU driver), clinfo
+  ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd clinfo
+  # oclgrind: the OpenCL simulator the memory/race tests run on
+  oclgrind
+  # host libraries
+  libeigen3-dev libcli11-dev
+  # tests and benchmarks
+  googletest libgtest-dev libbenchmark-dev
+)
+
+if [ "${1:-}" = "--list" ]; then printf '%s\n' "${packages[@]}"; exit 0; fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages are present"
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    sudo="sudo"
+  else
+    echo "install-deps: missing packages (${missing[*]}); run as root or install sudo" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" </dev/null

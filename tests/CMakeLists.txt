@@ -1,0 +1,29 @@
+include(GoogleTest)
+
+# gesturecl_add_test(<name> SOURCES <files...> [LABELS <labels...>])
+# One GoogleTest binary; every TEST becomes its own ctest test carrying the labels.
+function(gesturecl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_features(${name} PRIVATE cxx_std_17)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE gesturecl::backend GTest::gtest GTest::gtest_main
+                                        gesturecl::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+gesturecl_add_test(backend_test
+    SOURCES backend_device_test.cpp backend_buffer_test.cpp backend_kernel_test.cpp
+            test_context.cpp
+    LABELS backend)
+
+# The same backend tests on the oclgrind simulator, which fails the run on any invalid access,
+# data race or uninitialised read that it logs (oclgrind itself exits 0 on those).
+find_program(OCLGRIND_EXECUTABLE oclgrind)
+if(OCLGRIND_EXECUTABLE)
+  add_test(NAME backend_oclgrind
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/oclgrind/run_oclgrind.sh" $<TARGET_FILE:backend_test>)
+  set_tests_properties(backend_oclgrind PROPERTIES LABELS "backend;oclgrind" TIMEOUT 600)
+else()
+  message(STATUS "oclgrind not found: the oclgrind tests are not registered")
+endif()

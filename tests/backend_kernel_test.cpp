@@ -1,0 +1,117 @@
+// Programs and kernels: a tiny kernel computes the right values, a broken kernel gives a
+// BuildError holding the compiler's message, programs are cached, launches are checked, and
+// GESTURECL_KERNEL_DIR replaces the embedded sources.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "backend/buffer.hpp"
+#include "backend/kernel.hpp"
+#include "backend/kernel_source.hpp"
+#include "tests/scoped_env.hpp"
+#include "tests/test_context.hpp"
+
+namespace gesturecl {
+namespace {
+
+using testing::ScopedEnv;
+using testing::test_context;
+
+class SmokeAxpy : public ::testing::TestWithParam<size_t> {};
+
+TEST_P(SmokeAxpy, ComputesAxPlusYOnTheDevice) {
+  const int n = static_cast<int>(GetParam());
+  std::vector<float> x(n), y(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = 0.5f * static_cast<float>(i) - 3.0f;
+    y[i] = static_cast<float>(i % 5);
+  }
+  Buffer<float> dx(test_context(), x), dy(test_context(), y);
+  Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+  // local 64: for n = 1, 7 and 1025 the global size is rounded up and the kernel's guard holds.
+  axpy.args(n, -2.0f, dx, dy).launch(n, 64);
+  const std::vector<float> got = dy.download();
+  for (int i = 0; i < n; ++i) ASSERT_EQ(got[i], -2.0f * x[i] + y[i]) << "i = " << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, SmokeAxpy, ::testing::Values(1, 7, 1025));
+
+TEST(Program, BrokenKernelThrowsWithTheCompilerMessage) {
+  const std::string source =
+      "__kernel void broken(__global float* y) { y[0] = undeclared_identifier_xyz; }\n";
+  try {
+    test_context().build_source("broken.cl", source);
+    FAIL() << "the build should fail";
+  } catch (const BuildError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("broken.cl"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("-cl-std=CL1.2"), std::string::npos) << msg;
+    // The compiler names the identifier it does not know.
+    EXPECT_NE(e.log().find("undeclared_identifier_xyz"), std::string::npos) << e.log();
+    EXPECT_NE(msg.find(e.log()), std::string::npos);
+  }
+}
+
+TEST(Program, BuiltOncePerContextAndOptions) {
+  Context& ctx = test_context();
+  const cl::Program& a = ctx.program({"smoke.cl"});
+  const cl::Program& b = ctx.program({"smoke.cl"});
+  const cl::Program& c = ctx.program({"smoke.cl"}, "-DUNUSED_OPTION=1");
+  EXPECT_EQ(&a, &b);
+  EXPECT_NE(&a, &c);
+}
+
+TEST(Kernel, UnknownKernelNameIsNamedInTheError) {
+  try {
+    Kernel k(test_context(), {"smoke.cl"}, "no_such_kernel");
+    FAIL() << "clCreateKernel should fail";
+  } catch (const ClError& e) {
+    EXPECT_NE(std::string(e.what()).find("CL_INVALID_KERNEL_NAME"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no_such_kernel"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Kernel, LocalSizeAboveTheKernelLimitIsRefusedBeforeEnqueue) {
+  Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+  ASSERT_GT(axpy.max_work_group_size(), 0u);
+  Buffer<float> x(test_context(), 4), y(test_context(), 4);
+  axpy.args(4, 1.0f, x, y);
+  const size_t too_big = axpy.max_work_group_size() * 2;
+  try {
+    axpy.launch(too_big, too_big);
+    FAIL() << "launch should refuse local size " << too_big;
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("CL_KERNEL_WORK_GROUP_SIZE"), std::string::npos);
+  }
+}
+
+TEST(KernelSource, EmbeddedByDefaultAndFromGesturecLKernelDirWhenSet) {
+  {
+    ScopedEnv no_dir("GESTURECL_KERNEL_DIR", nullptr);
+    EXPECT_NE(kernel_source("smoke.cl").find("smoke_axpy"), std::string::npos);
+    EXPECT_THROW(kernel_source("no_such_file.cl"), BackendError);
+  }
+  char dir_template[] = "/tmp/gesturecl_kernels_XXXXXX";
+  ASSERT_NE(mkdtemp(dir_template), nullptr);
+  const std::string dir = dir_template;
+  { std::ofstream(dir + "/smoke.cl") << "// replaced\n__kernel void other(){}\n"; }
+  {
+    ScopedEnv with_dir("GESTURECL_KERNEL_DIR", dir.c_str());
+    EXPECT_EQ(kernel_source("smoke.cl"), "// replaced\n__kernel void other(){}\n");
+    try {
+      kernel_source("missing.cl");
+      ADD_FAILURE() << "a missing file in GESTURECL_KERNEL_DIR should throw";
+    } catch (const BackendError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir + "/missing.cl"), std::string::npos) << e.what();
+    }
+  }
+  std::remove((dir + "/smoke.cl").c_str());
+  std::remove(dir.c_str());
+}
+
+}  // namespace
+}  // namespace gesturecl

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Runs a test binary on the oclgrind OpenCL simulator and fails when oclgrind logs any
+# invalid memory access, data race or uninitialised read (oclgrind itself exits 0 on those).
+#   tests/oclgrind/run_oclgrind.sh BINARY [ARGS...]
+# The ICD loader sees only oclgrind, through a private vendors folder, so nothing system-wide
+# changes and the selection GESTURECL_DEVICE=oclgrind must find it.
+set -euo pipefail
+[ $# -ge 1 ] || { echo "usage: $0 BINARY [ARGS...]" >&2; exit 2; }
+icd=/usr/lib/oclgrind/liboclgrind-rt-icd.so
+[ -e "$icd" ] || { echo "$0: $icd not found (install oclgrind)" >&2; exit 2; }
+
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+echo "$icd" > "$dir/oclgrind.icd"
+export OCL_ICD_VENDORS="$dir"
+export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED=1 OCLGRIND_LOG="$dir/oclgrind.log"
+export GESTURECL_DEVICE=oclgrind
+
+status=0
+"$@" || status=$?
+if [ -s "$dir/oclgrind.log" ]; then
+  echo "oclgrind reported errors:" >&2
+  head -c 20000 "$dir/oclgrind.log" >&2
+  exit 1
+fi
+exit "$status"
