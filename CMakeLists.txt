@@ -26,6 +26,7 @@ add_library(gesturecl::warnings ALIAS gesturecl_warnings)
 
 add_subdirectory(kernels)
 add_subdirectory(backend)
+add_subdirectory(nn)
 add_subdirectory(app)
 
 if(GESTURECL_BUILD_TESTS)

@@ -30,6 +30,23 @@ class Buffer {
     upload(values);
   }
 
+  // A view of `count` elements of parent starting at element `offset` (clCreateSubBuffer). The
+  // byte offset must be a multiple of the device's CL_DEVICE_MEM_BASE_ADDR_ALIGN.
+  static Buffer sub_buffer(const Buffer& parent, std::size_t offset, std::size_t count) {
+    parent.check_range(count, offset, "sub_buffer");
+    if (count == 0) throw BackendError("a sub-buffer needs at least one element");
+    const cl_buffer_region region{offset * sizeof(T), count * sizeof(T)};
+    cl_int err = CL_SUCCESS;
+    Buffer view;
+    view.ctx_ = parent.ctx_;
+    view.count_ = count;
+    cl::Buffer whole = parent.buffer_;  // a second reference: createSubBuffer is not const
+    view.buffer_ = whole.createSubBuffer(CL_MEM_READ_WRITE, CL_BUFFER_CREATE_TYPE_REGION, &region,
+                                         &err);
+    cl_check(err, "clCreateSubBuffer", std::to_string(region.origin) + " bytes in");
+    return view;
+  }
+
   std::size_t size() const { return count_; }
   std::size_t bytes() const { return count_ * sizeof(T); }
   bool empty() const { return count_ == 0; }

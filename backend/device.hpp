@@ -40,6 +40,7 @@ struct DeviceInfo {
   std::uint64_t max_alloc_bytes = 0;
   std::size_t max_work_group_size = 0;
   std::vector<std::size_t> max_work_item_sizes;
+  std::uint32_t mem_base_addr_align_bits = 0;  // sub-buffer origins must be multiples of this
   bool fp64 = false;  // cl_khr_fp64 or a double FP config: kernels never assume it
 
   cl::Platform platform;

@@ -60,9 +60,24 @@ class Kernel {
     cl_check(kernel_.setArg(index, buffer.cl()), "clSetKernelArg",
              name_ + " argument " + std::to_string(index));
   }
+  // A null __global pointer (OpenCL 1.2 allows it); kernels test such pointers for 0.
+  void set_arg(cl_uint index, std::nullptr_t) {
+    cl_check(kernel_.setArg(index, sizeof(cl_mem), nullptr), "clSetKernelArg",
+             name_ + " argument " + std::to_string(index) + " (null buffer)");
+  }
+  // A buffer that may be absent: null when the pointer is null.
+  template <typename T>
+  void set_arg(cl_uint index, const Buffer<T>* buffer) {
+    if (buffer) set_arg(index, *buffer); else set_arg(index, nullptr);
+  }
+  template <typename T>
+  void set_arg(cl_uint index, Buffer<T>* buffer) {
+    set_arg(index, static_cast<const Buffer<T>*>(buffer));
+  }
   template <typename T>
   void set_arg(cl_uint index, const T& value) {
     static_assert(std::is_trivially_copyable_v<T>, "kernel arguments are plain values");
+    static_assert(!std::is_pointer_v<T>, "host pointers cannot be kernel arguments");
     cl_check(kernel_.setArg(index, sizeof(T), &value), "clSetKernelArg",
              name_ + " argument " + std::to_string(index));
   }

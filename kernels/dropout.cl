@@ -1,0 +1,41 @@
+// dropout.cl: inverted dropout masks and their application. Built after philox.cl.
+//
+// A mask element is 0 with probability p and 1/(1-p) otherwise, so that the expectation of
+// x * mask is x (Keras and PyTorch semantics). Masks are drawn per (seed, step, tensor, index).
+
+// mask[i] for i < n.
+__kernel void dropout_mask(__global float* mask, const int n, const float p, const uint seed_lo,
+                           const uint seed_hi, const uint step, const uint tensor) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const float u = philox_uniform((uint)i, step, tensor, seed_lo, seed_hi);
+  mask[i] = u < p ? 0.0f : 1.0f / (1.0f - p);
+}
+
+// The raw uniforms of dropout_mask, for tests of the generator itself.
+__kernel void philox_uniforms(__global float* out, const int n, const uint seed_lo,
+                              const uint seed_hi, const uint step, const uint tensor) {
+  const int i = get_global_id(0);
+  if (i < n) out[i] = philox_uniform((uint)i, step, tensor, seed_lo, seed_hi);
+}
+
+// Raw Philox output words for the known-answer test: out[4i..4i+3] = philox(ctr[i], key).
+__kernel void philox_words(__global uint* out, __global const uint* counters, const int n,
+                           const uint key_lo, const uint key_hi) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  const uint4 c = vload4(i, counters);
+  vstore4(philox4x32_10(c, (uint2)(key_lo, key_hi)), i, out);
+}
+
+// y = x * mask over a sequence, x (T, B, F) and mask (B, F) the same for every time step
+// (Keras recurrent-layer dropout); y += x * mask when accumulate != 0. In place (y == x) is
+// allowed when accumulate == 0. With T = 1 it is plain element dropout and its backward.
+__kernel void dropout_apply_seq(__global float* y, __global const float* x,
+                                __global const float* mask, const int T, const int BF,
+                                const int accumulate) {
+  const int i = get_global_id(0);
+  if (i >= T * BF) return;
+  const float v = x[i] * mask[i % BF];
+  y[i] = accumulate ? y[i] + v : v;
+}

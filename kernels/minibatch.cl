@@ -1,0 +1,48 @@
+// minibatch.cl: minibatch discrimination (Salimans et al. 2016; paper eq. 2), the parts after
+// the projection M = x * W (a GEMM). M is (N, K*C): N samples, K kernels of C dimensions.
+//   forward:  o[i,k] = sum_{j != i} exp(-sum_c |M[i,k,c] - M[j,k,c]|)
+//   backward: dM[i,k,c] = -sum_{j != i} (g[i,k] + g[j,k]) exp(-d[i,j,k]) sign(M[i,k,c] - M[j,k,c])
+// where g = dL/do. The self term j == i is excluded (it would add the constant exp(0) = 1).
+// Sums over j run in index order: the same bits on every run.
+
+inline float mbd_distance(__global const float* M, const int i, const int j, const int k,
+                          const int C, const int KC) {
+  float d = 0.0f;
+  for (int c = 0; c < C; ++c) d += fabs(M[i * KC + k * C + c] - M[j * KC + k * C + c]);
+  return d;
+}
+
+// Work-item (k, i). Writes o[i,k] to out[i * ld_out + out_off + k].
+__kernel void minibatch_forward(__global float* out, const int out_off, const int ld_out,
+                                __global const float* M, const int N, const int K,
+                                const int C) {
+  const int k = get_global_id(0);
+  const int i = get_global_id(1);
+  if (k >= K || i >= N) return;
+  const int KC = K * C;
+  float o = 0.0f;
+  for (int j = 0; j < N; ++j) {
+    if (j != i) o += exp(-mbd_distance(M, i, j, k, C, KC));
+  }
+  out[i * ld_out + out_off + k] = o;
+}
+
+// Work-item (k*C + c, i). g[i,k] = dout[i * ld_dout + dout_off + k]. Overwrites dM.
+__kernel void minibatch_backward(__global float* dM, __global const float* M,
+                                 __global const float* dout, const int dout_off,
+                                 const int ld_dout, const int N, const int K, const int C) {
+  const int kc = get_global_id(0);
+  const int i = get_global_id(1);
+  const int KC = K * C;
+  if (kc >= KC || i >= N) return;
+  const int k = kc / C;
+  const float gi = dout[i * ld_dout + dout_off + k];
+  const float mi = M[i * KC + kc];
+  float acc = 0.0f;
+  for (int j = 0; j < N; ++j) {
+    if (j == i) continue;
+    const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
+    acc -= w * sign(mi - M[j * KC + kc]);
+  }
+  dM[i * KC + kc] = acc;
+}

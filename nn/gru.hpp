@@ -1,0 +1,32 @@
+// GRU layer over whole sequences in PyTorch's form (kernels/gru.cl + gemm.cl): gate order
+// r, z, n; n = tanh(W_in x + b_in + r * (W_hn h + b_hn)); h' = (1 - z) n + z h. One recurrent
+// GEMM per step. Keras dropout (nn/recurrent.hpp). Launches per forward: 2 transposes + 1 input
+// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout.
+#pragma once
+
+#include "nn/recurrent.hpp"
+
+namespace gesturecl::nn {
+
+class Gru : public Recurrent {
+ public:
+  Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
+      bool reverse = false);
+
+  // x (T, B, I) -> out (T, B, out.ld) columns [out.col, out.col + H); h0 (B, H) may be null.
+  void forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
+               bool train, RngKey key = {});
+
+  // dout (T, B, ld) columns [col, col + H) (null buffer: none); dh_n (B, H) may be null.
+  // Accumulates parameter gradients; writes (or adds) dx (T, B, I); writes dh0 if not null.
+  void backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
+                Buffer<float>* dh0 = nullptr);
+
+ private:
+  Kernel forward_pointwise_, backward_pointwise_;
+  Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
+  Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
+  Buffer<float> d_proj_, d_rec_, carry_, dhrec_;
+};
+
+}  // namespace gesturecl::nn

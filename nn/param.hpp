@@ -1,0 +1,40 @@
+// A trainable parameter: its PyTorch-style name, its shape, its value and its gradient, both on
+// the device. Layer conventions (every layer in nn/ follows them):
+//   - backward() ACCUMULATES parameter gradients (grad += ...), so gradients of several
+//     backward passes add up until the optimizer zeroes them;
+//   - backward() OVERWRITES activation gradients (dx = ...) unless its accumulate flag says +=;
+//   - shapes use one glossary: B batch, T time steps, I input features, H hidden units,
+//     G gates, C classes; sequences are time-major, (T, B, F) row-major.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "backend/buffer.hpp"
+
+namespace gesturecl::nn {
+
+struct Param {
+  Param(Context& ctx, std::string name_, std::vector<int> shape_)
+      : name(std::move(name_)), shape(std::move(shape_)), value(ctx, count()), grad(ctx, count()) {
+    value.fill(0.0f);
+    grad.fill(0.0f);
+  }
+  std::string name;            // "gru.weight_ih_l0"
+  std::vector<int> shape;      // PyTorch layout, e.g. (3H, I)
+  Buffer<float> value;
+  Buffer<float> grad;
+  std::size_t count() const {
+    std::size_t n = 1;
+    for (int d : shape) n *= static_cast<std::size_t>(d);
+    return n;
+  }
+};
+
+// Grows a workspace buffer to at least n elements (contents are not kept).
+inline void ensure_size(Context& ctx, Buffer<float>& buffer, std::size_t n) {
+  if (buffer.size() < n) buffer = Buffer<float>(ctx, n);
+}
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,25 @@
+#include "nn/tensor_ops.hpp"
+
+namespace gesturecl::nn {
+
+TensorOps::TensorOps(Context& ctx)
+    : transpose_(ctx, {"tensor.cl"}, "transpose"),
+      sum_rows_(ctx, {"tensor.cl"}, "sum_rows"),
+      copy_block_(ctx, {"tensor.cl"}, "copy_block") {}
+
+void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols) {
+  transpose_.args(out, in, rows, cols).launch(Range(cols, rows), Range(16, 4));
+}
+
+void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
+                         float beta) {
+  sum_rows_.args(out, in, rows, cols, beta).launch(cols, 64);
+}
+
+void TensorOps::copy_block(Buffer<float>& out, int out_off, int ld_out, const Buffer<float>& in,
+                           int in_off, int ld_in, int rows, int cols, bool accumulate) {
+  copy_block_.args(out, out_off, ld_out, in, in_off, ld_in, rows, cols, accumulate ? 1 : 0)
+      .launch(Range(cols, rows), Range(16, 4));
+}
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,23 @@
+// Layout and reduction helpers on the device (kernels/tensor.cl).
+#pragma once
+
+#include "backend/kernel.hpp"
+
+namespace gesturecl::nn {
+
+class TensorOps {
+ public:
+  explicit TensorOps(Context& ctx);
+  // out (cols, rows) = in (rows, cols)^T
+  void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols);
+  // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (rows added in order).
+  void sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, float beta);
+  // out[r * ld_out + out_off + c] (+)= in[r * ld_in + in_off + c] for a (rows, cols) block.
+  void copy_block(Buffer<float>& out, int out_off, int ld_out, const Buffer<float>& in,
+                  int in_off, int ld_in, int rows, int cols, bool accumulate = false);
+
+ private:
+  Kernel transpose_, sum_rows_, copy_block_;
+};
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,96 @@
+// GRU: the reference backward against finite differences of the reference forward, and the
+// device layer (nn/gru.hpp, kernels/gru.cl) against the reference, forward and backward, over
+// the shape sweep and the paper's sizes, with guard regions around every output.
+#include <gtest/gtest.h>
+
+#include "nn/gru.hpp"
+#include "tests/reference/gru.hpp"
+#include "tests/rnn_test_util.hpp"
+#include "tests/test_context.hpp"
+
+namespace gesturecl {
+namespace {
+
+using namespace testing;
+using reference::RnnShape;
+
+TEST(Gru, ReferenceBackwardMatchesFiniteDifferences) {
+  for (const bool reverse : {false, true}) {
+    for (const bool with_dropout : {false, true}) {
+      const RnnShape s{4, 2, 3, 5};
+      reference::RnnParams p = random_rnn_params(s, 3, 1);
+      std::vector<double> x = random_values(size_t(s.T) * s.B * s.I, 2);
+      std::vector<double> h0 = random_values(size_t(s.B) * s.H, 3);
+      reference::RnnMasks masks;
+      if (with_dropout) {
+        masks.x = random_mask(size_t(s.B) * s.I, 0.3, 5);
+        masks.h = random_mask(size_t(s.B) * s.H, 0.3, 6);
+      }
+      const auto r_out = random_values(size_t(s.T) * s.B * s.H, 7);
+      const auto r_h = random_values(size_t(s.B) * s.H, 8);
+      const auto loss = [&] {
+        const auto f = reference::gru_forward(s, p, x, h0, masks, reverse);
+        return dot(f.out, r_out) + dot(f.h_n, r_h);
+      };
+      const auto fwd = reference::gru_forward(s, p, x, h0, masks, reverse);
+      const auto g = reference::gru_backward(s, p, x, h0, masks, reverse, fwd, r_out, r_h);
+      const Tolerance fd{1e-7, 1e-5};  // central differences with h = 1e-6 in double
+      SCOPED_TRACE(std::string(reverse ? "reverse" : "forward") + (with_dropout ? ", dropout" : ""));
+      EXPECT_TRUE(all_close("dx", g.dx, finite_difference(x, loss), fd));
+      EXPECT_TRUE(all_close("dh0", g.dh0, finite_difference(h0, loss), fd));
+      EXPECT_TRUE(all_close("dw_ih", g.dw_ih, finite_difference(p.w_ih, loss), fd));
+      EXPECT_TRUE(all_close("dw_hh", g.dw_hh, finite_difference(p.w_hh, loss), fd));
+      EXPECT_TRUE(all_close("db_ih", g.db_ih, finite_difference(p.b_ih, loss), fd));
+      EXPECT_TRUE(all_close("db_hh", g.db_hh, finite_difference(p.b_hh, loss), fd));
+    }
+  }
+}
+
+void check_gru(const RnnCase& c, bool reverse, bool backward) {
+  Context& ctx = test_context();
+  const RnnShape& s = c.shape;
+  const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
+  const reference::RnnParams p = random_rnn_params(s, 3, 31);
+  const auto x = random_values(TBI, 32), h0 = random_values(BH, 33);
+  nn::Gru gru(ctx, "gru", s.I, s.H, reverse);
+  upload_params(gru, p);
+  gru.dropout = {c.p_input, c.p_recurrent};
+  const bool train = c.p_input > 0 || c.p_recurrent > 0;
+
+  GuardedBuffer x_dev(ctx, x), h0_dev(ctx, h0), out(ctx, TBH);
+  gru.forward(*x_dev, s.T, s.B, {out.get(), s.H, 0}, h0_dev.get(), train, {77, 5, 20});
+  EXPECT_TRUE(out.guards_intact("out"));
+  const reference::RnnMasks masks = device_masks(gru, s.B);
+  const auto ref = reference::gru_forward(s, p, x, h0, masks, reverse);
+  EXPECT_TRUE(all_close("out", out.download(), ref.out, kFloatTolerance));
+  std::vector<float> h_n = gru.h_n().download();
+  h_n.resize(BH);
+  EXPECT_TRUE(all_close("h_n", h_n, ref.h_n, kFloatTolerance));
+  if (!backward) return;
+
+  const auto dout = random_values(TBH, 34), dh_n = random_values(BH, 35);
+  GuardedBuffer dout_dev(ctx, dout), dh_n_dev(ctx, dh_n), dx(ctx, TBI), dh0(ctx, BH);
+  gru.backward({dout_dev.get(), s.H, 0}, dh_n_dev.get(), dx.get(), false, dh0.get());
+  EXPECT_TRUE(dx.guards_intact("dx"));
+  EXPECT_TRUE(dh0.guards_intact("dh0"));
+  const auto g = reference::gru_backward(s, p, x, h0, masks, reverse, ref, dout, dh_n);
+  const Tolerance tol = grad_tolerance(s);
+  EXPECT_TRUE(all_close("dx", dx.download(), g.dx, tol));
+  EXPECT_TRUE(all_close("dh0", dh0.download(), g.dh0, tol));
+  expect_param_grads(gru, g, tol);
+}
+
+class GruSweep : public ::testing::TestWithParam<RnnCase> {};
+
+TEST_P(GruSweep, ForwardMatchesReference) { check_gru(GetParam(), false, false); }
+TEST_P(GruSweep, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
+TEST_P(GruSweep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, true); }
+
+INSTANTIATE_TEST_SUITE_P(Shapes, GruSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
+
+class GruPaper : public ::testing::TestWithParam<RnnCase> {};
+TEST_P(GruPaper, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
+INSTANTIATE_TEST_SUITE_P(Sizes, GruPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
+
+}  // namespace
+}  // namespace gesturecl

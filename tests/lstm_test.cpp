@@ -1,0 +1,125 @@
+// LSTM: the reference backward against finite differences of the reference forward, and the
+// device layer (nn/lstm.hpp, kernels/lstm.cl) against the reference, forward and backward, over
+// the shape sweep and the paper's sizes, with guard regions around every output.
+#include <gtest/gtest.h>
+
+#include "nn/lstm.hpp"
+#include "tests/reference/lstm.hpp"
+#include "tests/rnn_test_util.hpp"
+#include "tests/test_context.hpp"
+
+namespace gesturecl {
+namespace {
+
+using namespace testing;
+using reference::RnnShape;
+
+TEST(Lstm, ReferenceBackwardMatchesFiniteDifferences) {
+  for (const bool reverse : {false, true}) {
+    for (const bool with_dropout : {false, true}) {
+      const RnnShape s{4, 2, 3, 5};
+      reference::RnnParams p = random_rnn_params(s, 4, 1);
+      std::vector<double> x = random_values(size_t(s.T) * s.B * s.I, 2);
+      std::vector<double> h0 = random_values(size_t(s.B) * s.H, 3);
+      std::vector<double> c0 = random_values(size_t(s.B) * s.H, 4);
+      reference::RnnMasks masks;
+      if (with_dropout) {
+        masks.x = random_mask(size_t(s.B) * s.I, 0.3, 5);
+        masks.h = random_mask(size_t(s.B) * s.H, 0.3, 6);
+      }
+      const auto r_out = random_values(size_t(s.T) * s.B * s.H, 7);
+      const auto r_h = random_values(size_t(s.B) * s.H, 8);
+      const auto r_c = random_values(size_t(s.B) * s.H, 9);
+      const auto loss = [&] {
+        const auto f = reference::lstm_forward(s, p, x, h0, c0, masks, reverse);
+        return dot(f.out, r_out) + dot(f.h_n, r_h) + dot(f.c_n, r_c);
+      };
+      const auto fwd = reference::lstm_forward(s, p, x, h0, c0, masks, reverse);
+      const auto g = reference::lstm_backward(s, p, x, h0, c0, masks, reverse, fwd, r_out, r_h, r_c);
+      const Tolerance fd{1e-7, 1e-5};  // central differences with h = 1e-6 in double
+      SCOPED_TRACE(std::string(reverse ? "reverse" : "forward") + (with_dropout ? ", dropout" : ""));
+      EXPECT_TRUE(all_close("dx", g.dx, finite_difference(x, loss), fd));
+      EXPECT_TRUE(all_close("dh0", g.dh0, finite_difference(h0, loss), fd));
+      EXPECT_TRUE(all_close("dc0", g.dc0, finite_difference(c0, loss), fd));
+      EXPECT_TRUE(all_close("dw_ih", g.dw_ih, finite_difference(p.w_ih, loss), fd));
+      EXPECT_TRUE(all_close("dw_hh", g.dw_hh, finite_difference(p.w_hh, loss), fd));
+      EXPECT_TRUE(all_close("db_ih", g.db_ih, finite_difference(p.b_ih, loss), fd));
+      EXPECT_TRUE(all_close("db_hh", g.db_hh, finite_difference(p.b_hh, loss), fd));
+    }
+  }
+}
+
+// Runs forward (and backward) of one case on the device and the reference and compares.
+void check_lstm(const RnnCase& c, bool reverse, bool backward) {
+  Context& ctx = test_context();
+  const RnnShape& s = c.shape;
+  const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
+  const reference::RnnParams p = random_rnn_params(s, 4, 11);
+  const auto x = random_values(TBI, 12), h0 = random_values(BH, 13), c0 = random_values(BH, 14);
+  nn::Lstm lstm(ctx, "lstm", s.I, s.H, reverse);
+  upload_params(lstm, p);
+  lstm.dropout = {c.p_input, c.p_recurrent};
+  const bool train = c.p_input > 0 || c.p_recurrent > 0;
+
+  GuardedBuffer x_dev(ctx, x), h0_dev(ctx, h0), c0_dev(ctx, c0), out(ctx, TBH);
+  lstm.forward(*x_dev, s.T, s.B, {out.get(), s.H, 0}, h0_dev.get(), c0_dev.get(), train,
+               {2024, 3, 10});
+  EXPECT_TRUE(out.guards_intact("out"));
+  const reference::RnnMasks masks = device_masks(lstm, s.B);
+  const auto ref = reference::lstm_forward(s, p, x, h0, c0, masks, reverse);
+  EXPECT_TRUE(all_close("out", out.download(), ref.out, kFloatTolerance));
+  std::vector<float> h_n = lstm.h_n().download(), c_n = lstm.c_n().download();
+  h_n.resize(BH);
+  c_n.resize(BH);
+  EXPECT_TRUE(all_close("h_n", h_n, ref.h_n, kFloatTolerance));
+  EXPECT_TRUE(all_close("c_n", c_n, ref.c_n, kFloatTolerance));
+  if (!backward) return;
+
+  const auto dout = random_values(TBH, 15), dh_n = random_values(BH, 16), dc_n = random_values(BH, 17);
+  GuardedBuffer dout_dev(ctx, dout), dh_n_dev(ctx, dh_n), dc_n_dev(ctx, dc_n);
+  GuardedBuffer dx(ctx, TBI), dh0(ctx, BH), dc0(ctx, BH);
+  lstm.backward({dout_dev.get(), s.H, 0}, dh_n_dev.get(), dc_n_dev.get(), dx.get(), false,
+                dh0.get(), dc0.get());
+  EXPECT_TRUE(dx.guards_intact("dx"));
+  EXPECT_TRUE(dh0.guards_intact("dh0"));
+  EXPECT_TRUE(dc0.guards_intact("dc0"));
+  const auto g = reference::lstm_backward(s, p, x, h0, c0, masks, reverse, ref, dout, dh_n, dc_n);
+  const Tolerance tol = grad_tolerance(s);
+  EXPECT_TRUE(all_close("dx", dx.download(), g.dx, tol));
+  EXPECT_TRUE(all_close("dh0", dh0.download(), g.dh0, tol));
+  EXPECT_TRUE(all_close("dc0", dc0.download(), g.dc0, tol));
+  expect_param_grads(lstm, g, tol);
+}
+
+class LstmSweep : public ::testing::TestWithParam<RnnCase> {};
+
+TEST_P(LstmSweep, ForwardMatchesReference) { check_lstm(GetParam(), false, false); }
+TEST_P(LstmSweep, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
+TEST_P(LstmSweep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true); }
+
+INSTANTIATE_TEST_SUITE_P(Shapes, LstmSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
+
+class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
+TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
+INSTANTIATE_TEST_SUITE_P(Sizes, LstmPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
+
+TEST(Lstm, BackwardAccumulatesParameterGradients) {
+  Context& ctx = test_context();
+  const RnnShape s{3, 2, 4, 5};
+  nn::Lstm lstm(ctx, "lstm", s.I, s.H);
+  upload_params(lstm, random_rnn_params(s, 4, 21));
+  const auto x = random_values(size_t(s.T) * s.B * s.I, 22);
+  const auto dout = random_values(size_t(s.T) * s.B * s.H, 23);
+  Buffer<float> x_dev(ctx, to_float(x)), out(ctx, size_t(s.T) * s.B * s.H), dout_dev(ctx, to_float(dout));
+  lstm.forward(x_dev, s.T, s.B, {&out, s.H, 0}, nullptr, nullptr, false);
+  lstm.backward({&dout_dev, s.H, 0}, nullptr, nullptr, nullptr, false);
+  const std::vector<float> once = lstm.weight_hh.grad.download();
+  lstm.backward({&dout_dev, s.H, 0}, nullptr, nullptr, nullptr, false);
+  const std::vector<float> twice = lstm.weight_hh.grad.download();
+  std::vector<double> doubled(once.size());
+  for (size_t i = 0; i < once.size(); ++i) doubled[i] = 2.0 * once[i];
+  EXPECT_TRUE(all_close("2 x grad", twice, doubled, kFloatTolerance));
+}
+
+}  // namespace
+}  // namespace gesturecl

@@ -1,0 +1,77 @@
+// Minibatch discrimination (nn/minibatch.hpp, kernels/minibatch.cl): the reference backward
+// against finite differences, and the device layer against the reference, forward and backward,
+// including the paper's shape (batch 32, 100 frames x 63 values, 300 kernels x 5 dims).
+#include <gtest/gtest.h>
+
+#include "nn/minibatch.hpp"
+#include "tests/reference/minibatch.hpp"
+#include "tests/test_context.hpp"
+#include "tests/test_data.hpp"
+#include "tests/tolerance.hpp"
+
+namespace gesturecl {
+namespace {
+
+using namespace testing;
+using reference::MinibatchShape;
+
+struct MbdCase {
+  std::string name;
+  MinibatchShape shape;
+};
+
+std::vector<MbdCase> mbd_cases() {
+  return {{"N1_A1_K1_C1", {1, 1, 1, 1}},       {"N3_A7_K3_C5", {3, 7, 3, 5}},
+          {"N7_A33_K7_C3", {7, 33, 7, 3}},     {"N33_A93_K33_C5", {33, 93, 33, 5}},
+          {"N3_A257_K93_C1", {3, 257, 93, 1}}, {"paper_N32_A6300_K300_C5", {32, 6300, 300, 5}}};
+}
+
+// W scaled so that projections are O(1) and exp(-d) stays away from 0 and 1.
+std::vector<double> mbd_weight(const MinibatchShape& s, std::uint32_t seed) {
+  const double k = 1.0 / std::sqrt(static_cast<double>(s.A));
+  return random_values(size_t(s.A) * s.K * s.C, seed, -k, k);
+}
+
+TEST(MinibatchDiscrimination, ReferenceBackwardMatchesFiniteDifferences) {
+  const MinibatchShape s{4, 3, 2, 3};
+  std::vector<double> x = random_values(size_t(s.N) * s.A, 1), W = mbd_weight(s, 2);
+  const auto R = random_values(size_t(s.N) * (s.A + s.K), 3);
+  const auto loss = [&] { return dot(reference::minibatch_forward(s, x, W), R); };
+  const auto g = reference::minibatch_backward(s, x, W, R);
+  const Tolerance fd{1e-7, 1e-5};  // random inputs keep every |M_i - M_j| away from the kink at 0
+  EXPECT_TRUE(all_close("dx", g.dx, finite_difference(x, loss), fd));
+  EXPECT_TRUE(all_close("dW", g.dW, finite_difference(W, loss), fd));
+}
+
+class MbdSweep : public ::testing::TestWithParam<MbdCase> {};
+
+void check_mbd(const MinibatchShape& s, bool backward) {
+  Context& ctx = test_context();
+  const auto x = random_values(size_t(s.N) * s.A, 11), W = mbd_weight(s, 12);
+  nn::MinibatchDiscrimination mbd(ctx, "minibatch", s.A, s.K, s.C);
+  EXPECT_EQ(mbd.weight.name, "minibatch.weight");
+  mbd.weight.value.upload(to_float(W));
+  GuardedBuffer x_dev(ctx, x), out(ctx, size_t(s.N) * (s.A + s.K));
+  mbd.forward(*x_dev, s.N, *out);
+  EXPECT_TRUE(out.guards_intact("out"));
+  // o sums N-1 exponentials of A-term projections.
+  const Tolerance tol{1e-5 * s.N, 1e-4};
+  EXPECT_TRUE(all_close("out", out.download(), reference::minibatch_forward(s, x, W), tol));
+  if (!backward) return;
+  const auto dout = random_values(size_t(s.N) * (s.A + s.K), 13);
+  GuardedBuffer dout_dev(ctx, dout), dx(ctx, size_t(s.N) * s.A);
+  mbd.backward(*dout_dev, dx.get());
+  EXPECT_TRUE(dx.guards_intact("dx"));
+  const auto g = reference::minibatch_backward(s, x, W, dout);
+  const Tolerance gtol{2e-5 * s.N, 2e-4};
+  EXPECT_TRUE(all_close("dx", dx.download(), g.dx, gtol));
+  EXPECT_TRUE(all_close("dW", mbd.weight.grad.download(), g.dW, gtol));
+}
+
+TEST_P(MbdSweep, ForwardMatchesReference) { check_mbd(GetParam().shape, false); }
+TEST_P(MbdSweep, BackwardMatchesReference) { check_mbd(GetParam().shape, true); }
+INSTANTIATE_TEST_SUITE_P(Shapes, MbdSweep, ::testing::ValuesIn(mbd_cases()),
+                         [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace gesturecl

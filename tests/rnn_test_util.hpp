@@ -1,0 +1,98 @@
+// Shared pieces of the LSTM, BiLSTM and GRU tests: the shape sweep, random parameters, and
+// moving parameters and gradients between a device layer and the reference.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nn/recurrent.hpp"
+#include "tests/reference/rnn_common.hpp"
+#include "tests/test_data.hpp"
+#include "tests/tolerance.hpp"
+
+namespace gesturecl::testing {
+
+struct RnnCase {
+  std::string name;
+  reference::RnnShape shape;
+  float p_input = 0.0f, p_recurrent = 0.0f;  // dropout (training mode when either is > 0)
+};
+
+// Sizes 1, 3, 7, 33, 93, 257 for batch, features and hidden units, T from 1 to 100, with and
+// without dropout.
+inline std::vector<RnnCase> rnn_sweep() {
+  return {
+      {"T1_B1_I1_H1", {1, 1, 1, 1}},
+      {"T3_B3_I7_H3", {3, 3, 7, 3}},
+      {"T7_B7_I3_H7", {7, 7, 3, 7}},
+      {"T2_B33_I93_H33", {2, 33, 93, 33}},
+      {"T5_B93_I33_H7", {5, 93, 33, 7}},
+      {"T4_B3_I257_H93", {4, 3, 257, 93}},
+      {"T3_B7_I33_H257", {3, 7, 33, 257}},
+      {"T100_B1_I3_H7", {100, 1, 3, 7}},
+      {"T50_B3_I7_H33_dropout", {50, 3, 7, 33}, 0.3f, 0.2f},
+      {"T9_B257_I7_H3", {9, 257, 7, 3}},
+      {"T6_B7_I33_H33_dropout", {6, 7, 33, 33}, 0.5f, 0.4f},
+  };
+}
+
+// The paper's sizes: T = 100, hidden 256, batch 32 and 64.
+inline std::vector<RnnCase> rnn_paper_sizes() {
+  return {{"paper_T100_B32_I256_H256", {100, 32, 256, 256}},
+          {"paper_T100_B64_I256_H256_dropout", {100, 64, 256, 256}, 0.4f, 0.3f}};
+}
+
+inline std::string case_name(const ::testing::TestParamInfo<RnnCase>& info) { return info.param.name; }
+
+// Parameters drawn like PyTorch's default init, U(-1/sqrt(H), 1/sqrt(H)), rounded to float.
+inline reference::RnnParams random_rnn_params(const reference::RnnShape& s, int gates,
+                                              std::uint32_t seed) {
+  const double k = 1.0 / std::sqrt(static_cast<double>(s.H));
+  return {random_values(size_t(gates) * s.H * s.I, seed, -k, k),
+          random_values(size_t(gates) * s.H * s.H, seed + 1, -k, k),
+          random_values(size_t(gates) * s.H, seed + 2, -k, k),
+          random_values(size_t(gates) * s.H, seed + 3, -k, k)};
+}
+
+inline void upload_params(nn::Recurrent& layer, const reference::RnnParams& p) {
+  layer.weight_ih.value.upload(to_float(p.w_ih));
+  layer.weight_hh.value.upload(to_float(p.w_hh));
+  layer.bias_ih.value.upload(to_float(p.b_ih));
+  layer.bias_hh.value.upload(to_float(p.b_hh));
+}
+
+// The masks the device drew in its last forward, for the reference.
+inline reference::RnnMasks device_masks(const nn::Recurrent& layer, int B) {
+  reference::RnnMasks m;
+  if (const auto* mx = layer.input_mask()) {
+    m.x = to_double(mx->download());
+    m.x.resize(size_t(B) * layer.input_size());
+  }
+  if (const auto* mh = layer.recurrent_mask()) {
+    m.h = to_double(mh->download());
+    m.h.resize(size_t(B) * layer.hidden_size());
+  }
+  return m;
+}
+
+// Masks with elements 0 or 1/(1-p), for the finite-difference checks of the references.
+inline std::vector<double> random_mask(size_t n, double p, std::uint32_t seed) {
+  std::vector<double> u = random_values(n, seed, 0.0, 1.0);
+  for (double& v : u) v = v < p ? 0.0 : 1.0 / (1.0 - p);
+  return u;
+}
+
+// Weight gradients sum T*B terms: the absolute part grows with the number of terms.
+inline Tolerance grad_tolerance(const reference::RnnShape& s) {
+  return {2e-5 * std::sqrt(static_cast<double>(s.T) * s.B), 2e-4};
+}
+
+inline void expect_param_grads(const nn::Recurrent& layer, const reference::RnnGrads& want,
+                               Tolerance tol) {
+  EXPECT_TRUE(all_close(layer.weight_ih.name + ".grad", layer.weight_ih.grad.download(), want.dw_ih, tol));
+  EXPECT_TRUE(all_close(layer.weight_hh.name + ".grad", layer.weight_hh.grad.download(), want.dw_hh, tol));
+  EXPECT_TRUE(all_close(layer.bias_ih.name + ".grad", layer.bias_ih.grad.download(), want.db_ih, tol));
+  EXPECT_TRUE(all_close(layer.bias_hh.name + ".grad", layer.bias_hh.grad.download(), want.db_hh, tol));
+}
+
+}  // namespace gesturecl::testing
