@@ -18,6 +18,7 @@ find_package(OpenCLHeaders REQUIRED)
 find_package(OpenCLHeadersCpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings for our own targets only (third-party headers are system headers).
 add_library(gesturecl_warnings INTERFACE)

@@ -76,10 +76,12 @@ class Buffer {
     return out;
   }
 
-  // Sets every element to value (clEnqueueFillBuffer, OpenCL 1.2). Not blocking; the in-order
-  // queue orders it before later commands.
+  // Sets every element to value. A blocking write of a host copy rather than
+  // clEnqueueFillBuffer: oclgrind does not count filled memory as initialised, and would report
+  // every later read as an uninitialised one. Layers zero large buffers with kernels instead.
   void fill(const T& value) {
-    cl_check(ctx_->queue().enqueueFillBuffer(buffer_, value, 0, bytes()), "clEnqueueFillBuffer");
+    const std::vector<T> values(count_, value);
+    upload(values);
   }
 
  private:

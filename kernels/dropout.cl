@@ -37,5 +37,6 @@ __kernel void dropout_apply_seq(__global float* y, __global const float* x,
   const int i = get_global_id(0);
   if (i >= T * BF) return;
   const float v = x[i] * mask[i % BF];
-  y[i] = accumulate ? y[i] + v : v;
+  if (accumulate) y[i] += v;  // an if, not ?:, so that y is not read when it is not needed
+  else y[i] = v;
 }

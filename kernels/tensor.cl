@@ -18,7 +18,8 @@ __kernel void sum_rows(__global float* out, __global const float* in, const int 
   if (j >= cols) return;
   float s = 0.0f;
   for (int r = 0; r < rows; ++r) s += in[r * cols + j];
-  out[j] = beta != 0.0f ? beta * out[j] + s : s;
+  if (beta != 0.0f) out[j] = beta * out[j] + s;  // out is not read when beta == 0
+  else out[j] = s;
 }
 
 // Copies a (rows, cols) block: out[r * ld_out + out_off + c] = in[r * ld_in + in_off + c]
@@ -31,5 +32,6 @@ __kernel void copy_block(__global float* out, const int out_off, const int ld_ou
   if (c >= cols || r >= rows) return;
   const float v = in[r * ld_in + in_off + c];
   __global float* o = out + r * ld_out + out_off + c;
-  *o = accumulate ? *o + v : v;
+  if (accumulate) *o += v;  // out is not read when not accumulating
+  else *o = v;
 }

@@ -5,7 +5,8 @@ add_library(gesturecl_nn STATIC
     lstm.cpp
     minibatch.cpp
     recurrent.cpp
+    safetensors.cpp
     tensor_ops.cpp)
 add_library(gesturecl::nn ALIAS gesturecl_nn)
 target_compile_features(gesturecl_nn PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE gesturecl::warnings)
+target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE nlohmann_json::nlohmann_json gesturecl::warnings)

@@ -32,9 +32,15 @@ struct Param {
   }
 };
 
-// Grows a workspace buffer to at least n elements (contents are not kept).
+// Grows a workspace buffer to at least n elements (contents are not kept). A new buffer is
+// zeroed once: kernels such as the GEMM with beta = 0 never read their output, but the compiler
+// may turn "if (beta != 0) c += beta * C[i]; C[i] = c;" into a select over a speculated load,
+// which oclgrind then reports as a write of an uninitialised value.
 inline void ensure_size(Context& ctx, Buffer<float>& buffer, std::size_t n) {
-  if (buffer.size() < n) buffer = Buffer<float>(ctx, n);
+  if (buffer.size() < n) {
+    buffer = Buffer<float>(ctx, n);
+    buffer.fill(0.0f);
+  }
 }
 
 }  // namespace gesturecl::nn

@@ -19,24 +19,60 @@ function(gesturecl_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
+# Test binaries re-run on the oclgrind simulator, which fails the run on any invalid access,
+# data race or uninitialised read that it logs (oclgrind itself exits 0 on those). oclgrind is
+# slow (about 100x PoCL), so kernel tests run on a reduced sweep chosen by a gtest filter.
+find_program(OCLGRIND_EXECUTABLE oclgrind)
+if(NOT OCLGRIND_EXECUTABLE)
+  message(STATUS "oclgrind not found: the oclgrind tests are not registered")
+endif()
+function(gesturecl_add_oclgrind_test name target filter)
+  if(OCLGRIND_EXECUTABLE)
+    add_test(NAME ${name}
+             COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/oclgrind/run_oclgrind.sh"
+                     $<TARGET_FILE:${target}> "--gtest_filter=${filter}")
+    set_tests_properties(${name} PROPERTIES LABELS "oclgrind" TIMEOUT 900)
+  endif()
+endfunction()
+
 gesturecl_add_test(backend_test
     SOURCES backend_device_test.cpp backend_buffer_test.cpp backend_kernel_test.cpp
     LABELS backend)
-
+gesturecl_add_test(gemm_test SOURCES gemm_test.cpp LABELS kernels)
+gesturecl_add_test(dropout_test SOURCES dropout_test.cpp LABELS kernels)
 gesturecl_add_test(lstm_test SOURCES lstm_test.cpp LABELS kernels)
 gesturecl_add_test(bilstm_test SOURCES bilstm_test.cpp LABELS kernels)
 gesturecl_add_test(gru_test SOURCES gru_test.cpp LABELS kernels)
-gesturecl_add_test(gemm_test SOURCES gemm_test.cpp LABELS kernels)
 gesturecl_add_test(minibatch_test SOURCES minibatch_test.cpp LABELS kernels)
-gesturecl_add_test(dropout_test SOURCES dropout_test.cpp LABELS kernels)
+gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
+target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The same backend tests on the oclgrind simulator, which fails the run on any invalid access,
-# data race or uninitialised read that it logs (oclgrind itself exits 0 on those).
-find_program(OCLGRIND_EXECUTABLE oclgrind)
-if(OCLGRIND_EXECUTABLE)
-  add_test(NAME backend_oclgrind
-           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/oclgrind/run_oclgrind.sh" $<TARGET_FILE:backend_test>)
-  set_tests_properties(backend_oclgrind PROPERTIES LABELS "backend;oclgrind" TIMEOUT 600)
-else()
-  message(STATUS "oclgrind not found: the oclgrind tests are not registered")
-endif()
+# gesturecl_add_oclgrind_cases(<target> <suite> TESTS <tests...> SHAPES <shapes...>)
+# One oclgrind process per test case "<suite>.<test>/<shape>": several recurrent cases in one
+# process make oclgrind report uninitialised reads in gemm_nn that no case shows on its own
+# (see the README, "oclgrind").
+function(gesturecl_add_oclgrind_cases target suite)
+  cmake_parse_arguments(ARG "" "" "TESTS;SHAPES" ${ARGN})
+  foreach(test IN LISTS ARG_TESTS)
+    foreach(shape IN LISTS ARG_SHAPES)
+      gesturecl_add_oclgrind_test(oclgrind.${suite}.${test}.${shape} ${target}
+                                  "Shapes/${suite}.${test}/${shape}")
+    endforeach()
+  endforeach()
+endfunction()
+
+# The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small
+# GEMM and minibatch shapes, and the RNG.
+gesturecl_add_oclgrind_test(backend_oclgrind backend_test "*")
+gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:Gemm.*:TensorOps.*")
+gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
+gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*")
+set(oclgrind_rnn_shapes T3_B3_I7_H3 T6_B7_I33_H33_dropout)
+gesturecl_add_oclgrind_cases(lstm_test LstmSweep
+    TESTS ForwardMatchesReference BackwardMatchesReference ReverseBackwardMatchesReference
+    SHAPES ${oclgrind_rnn_shapes})
+gesturecl_add_oclgrind_cases(gru_test GruSweep
+    TESTS ForwardMatchesReference BackwardMatchesReference ReverseBackwardMatchesReference
+    SHAPES ${oclgrind_rnn_shapes})
+gesturecl_add_oclgrind_cases(bilstm_test BiLstmSweep
+    TESTS ForwardMatchesReference BackwardMatchesReference SHAPES ${oclgrind_rnn_shapes})

@@ -17,7 +17,13 @@ export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED=1 OCLGRIND_LOG="$dir/oclgrin
 export GESTURECL_DEVICE=oclgrind
 
 status=0
-"$@" || status=$?
+"$@" 2>&1 | tee "$dir/output" || status=$?
+status=${PIPESTATUS[0]}
+# A gtest filter that matches nothing would pass silently.
+if grep -q "Running 0 tests" "$dir/output"; then
+  echo "no test ran under oclgrind (filter matches nothing?)" >&2
+  exit 1
+fi
 if [ -s "$dir/oclgrind.log" ]; then
   echo "oclgrind reported errors:" >&2
   head -c 20000 "$dir/oclgrind.log" >&2
