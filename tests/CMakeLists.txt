@@ -16,7 +16,8 @@ function(gesturecl_add_test name)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE gesturecl_test_support GTest::gtest_main
                                         gesturecl::warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                       PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 # Test binaries re-run on the oclgrind simulator, which fails the run on any invalid access,
