@@ -26,6 +26,7 @@ test: build
 
 bench: build
 	$(BUILD)/bench/backend_bench --benchmark_min_time=0.1
+	$(BUILD)/bench/gemm_bench --benchmark_min_time=0.1
 
 clean:
 	rm -rf $(BUILD)

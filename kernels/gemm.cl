@@ -17,87 +17,56 @@
 #define GEMM_TM 8
 #endif
 
-#define GEMM_STORE()                                                    \
-  for (int r = 0; r < GEMM_TM; ++r) {                                   \
-    const int m = m0 + r;                                               \
-    if (m < M) {                                                        \
-      float c = alpha * acc[r];                                         \
-      if (has_bias) c += bias[n];                                       \
-      if (beta != 0.0f) c += beta * C[m * ldc + n];                     \
-      C[m * ldc + n] = c;                                               \
-    }                                                                   \
-  }
-
-__kernel void gemm_nn(const int M, const int N, const int K, const float alpha,
-                      __global const float* A, const int a_off, const int lda,
-                      __global const float* B, const int b_off, const int ldb, const float beta,
-                      __global float* C, const int c_off, const int ldc,
-                      __global const float* bias, const int has_bias) {
+// The body the three forms share: op(A)(m, k) = A[m * a_ms + k * a_ks] and
+// op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides as expressions with a
+// literal 1 where memory is contiguous, so after inlining the compiler sees unit strides.
+inline void gemm_tile(const int M, const int N, const int K, const float alpha,
+                      __global const float* A, const int a_ms, const int a_ks,
+                      __global const float* B, const int b_ks, const int b_ns, const float beta,
+                      __global float* C, const int ldc, __global const float* bias,
+                      const int has_bias) {
   const int n = get_global_id(0);
   const int m0 = get_global_id(1) * GEMM_TM;
   if (n >= N || m0 >= M) return;
-  A += a_off;
-  B += b_off;
-  C += c_off;
-  int row[GEMM_TM];
+  int a_row[GEMM_TM];
   float acc[GEMM_TM];
   for (int r = 0; r < GEMM_TM; ++r) {
-    row[r] = min(m0 + r, M - 1) * lda;
+    a_row[r] = min(m0 + r, M - 1) * a_ms;
     acc[r] = 0.0f;
   }
+  __global const float* b_col = B + n * b_ns;
   for (int k = 0; k < K; ++k) {
-    const float b = B[k * ldb + n];
-    for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[row[r] + k], b, acc[r]);
+    const float b = b_col[k * b_ks];
+    for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[a_row[r] + k * a_ks], b, acc[r]);
   }
-  GEMM_STORE()
+  for (int r = 0; r < GEMM_TM; ++r) {
+    const int m = m0 + r;
+    if (m < M) {
+      float c = alpha * acc[r];
+      if (has_bias) c += bias[n];
+      if (beta != 0.0f) c += beta * C[m * ldc + n];
+      C[m * ldc + n] = c;
+    }
+  }
 }
 
-__kernel void gemm_tn(const int M, const int N, const int K, const float alpha,
-                      __global const float* A, const int a_off, const int lda,
-                      __global const float* B, const int b_off, const int ldb, const float beta,
-                      __global float* C, const int c_off, const int ldc,
-                      __global const float* bias, const int has_bias) {
-  const int n = get_global_id(0);
-  const int m0 = get_global_id(1) * GEMM_TM;
-  if (n >= N || m0 >= M) return;
-  A += a_off;
-  B += b_off;
-  C += c_off;
-  int col[GEMM_TM];
-  float acc[GEMM_TM];
-  for (int r = 0; r < GEMM_TM; ++r) {
-    col[r] = min(m0 + r, M - 1);
-    acc[r] = 0.0f;
-  }
-  for (int k = 0; k < K; ++k) {
-    const float b = B[k * ldb + n];
-    const int a_row = k * lda;
-    for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[a_row + col[r]], b, acc[r]);
-  }
-  GEMM_STORE()
+#define GEMM_ARGS                                                                          \
+  const int M, const int N, const int K, const float alpha, __global const float* A,       \
+      const int a_off, const int lda, __global const float* B, const int b_off,           \
+      const int ldb, const float beta, __global float* C, const int c_off, const int ldc, \
+      __global const float* bias, const int has_bias
+
+__kernel void gemm_nn(GEMM_ARGS) {
+  gemm_tile(M, N, K, alpha, A + a_off, lda, 1, B + b_off, ldb, 1, beta, C + c_off, ldc, bias,
+            has_bias);
 }
 
-__kernel void gemm_nt(const int M, const int N, const int K, const float alpha,
-                      __global const float* A, const int a_off, const int lda,
-                      __global const float* B, const int b_off, const int ldb, const float beta,
-                      __global float* C, const int c_off, const int ldc,
-                      __global const float* bias, const int has_bias) {
-  const int n = get_global_id(0);
-  const int m0 = get_global_id(1) * GEMM_TM;
-  if (n >= N || m0 >= M) return;
-  A += a_off;
-  B += b_off;
-  C += c_off;
-  int row[GEMM_TM];
-  float acc[GEMM_TM];
-  for (int r = 0; r < GEMM_TM; ++r) {
-    row[r] = min(m0 + r, M - 1) * lda;
-    acc[r] = 0.0f;
-  }
-  const int b_row = n * ldb;
-  for (int k = 0; k < K; ++k) {
-    const float b = B[b_row + k];
-    for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[row[r] + k], b, acc[r]);
-  }
-  GEMM_STORE()
+__kernel void gemm_tn(GEMM_ARGS) {
+  gemm_tile(M, N, K, alpha, A + a_off, 1, lda, B + b_off, ldb, 1, beta, C + c_off, ldc, bias,
+            has_bias);
+}
+
+__kernel void gemm_nt(GEMM_ARGS) {
+  gemm_tile(M, N, K, alpha, A + a_off, lda, 1, B + b_off, 1, ldb, beta, C + c_off, ldc, bias,
+            has_bias);
 }

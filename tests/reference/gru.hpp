@@ -97,20 +97,7 @@ inline RnnGrads gru_backward(const RnnShape& s, const RnnParams& p, const std::v
         dha[H + j] = daz;
         dha[2 * H + j] = dan * rg;
       }
-      for (int g = 0; g < G; ++g) {
-        d.db_ih[g] += dxa[g];
-        d.db_hh[g] += dha[g];
-        for (int i = 0; i < I; ++i) {
-          const double mx = mask_at(masks.x, b * I + i);
-          d.dw_ih[g * I + i] += dxa[g] * x[(t * B + b) * I + i] * mx;
-          d.dx[(t * B + b) * I + i] += dxa[g] * p.w_ih[g * I + i] * mx;
-        }
-        for (int k = 0; k < H; ++k) {
-          const double mh = mask_at(masks.h, b * H + k);
-          d.dw_hh[g * H + k] += dha[g] * h_prev[b * H + k] * mh;
-          dh_prev[b * H + k] += dha[g] * p.w_hh[g * H + k] * mh;
-        }
-      }
+      rnn_backward_products(s, p, x, masks, t, b, dxa, dha, h_prev, d, dh_prev);
     }
     dh_next = dh_prev;
   }

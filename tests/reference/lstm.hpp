@@ -107,20 +107,7 @@ inline RnnGrads lstm_backward(const RnnShape& s, const RnnParams& p, const std::
         da[3 * H + j] = dh * tc * og * (1.0 - og);
         dc_prev[b * H + j] = dc * fg;
       }
-      for (int g = 0; g < G; ++g) {
-        d.db_ih[g] += da[g];
-        d.db_hh[g] += da[g];
-        for (int i = 0; i < I; ++i) {
-          const double xd = x[(t * B + b) * I + i] * mask_at(masks.x, b * I + i);
-          d.dw_ih[g * I + i] += da[g] * xd;
-          d.dx[(t * B + b) * I + i] += da[g] * p.w_ih[g * I + i] * mask_at(masks.x, b * I + i);
-        }
-        for (int k = 0; k < H; ++k) {
-          const double mh = mask_at(masks.h, b * H + k);
-          d.dw_hh[g * H + k] += da[g] * h_prev[b * H + k] * mh;
-          dh_prev[b * H + k] += da[g] * p.w_hh[g * H + k] * mh;
-        }
-      }
+      rnn_backward_products(s, p, x, masks, t, b, da, da, h_prev, d, dh_prev);
     }
     dh_next = dh_prev;
     dc_next = dc_prev;

@@ -4,6 +4,7 @@ Debian 12 has no python3-safetensors; the format is small enough to read with st
 an 8-byte little-endian header length, a JSON header, then the raw tensor bytes.
 """
 import json
+import os
 import struct
 
 import torch
@@ -41,5 +42,4 @@ def save(path, tensors):
         f.write(text)
         for raw in blobs:
             f.write(raw)
-    import os
     os.replace(path + ".tmp", path)
