@@ -19,14 +19,18 @@ class Buffer {
 
  public:
   Buffer() = default;
+  // A new buffer holds zeros: every byte a kernel can read has been written. Kernels never rely
+  // on it, but compilers may merge "if (accumulate) y += v; else y = v;" into a load of y under
+  // a select, which oclgrind reports as a read of uninitialised memory; zeroing also makes the
+  // contents of a buffer deterministic from the start.
   Buffer(Context& ctx, std::size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE)
-      : ctx_(&ctx), count_(count) {
-    if (count == 0) throw BackendError("a device buffer needs at least one element");
+      : Buffer(ctx, std::vector<T>(count, T{}), flags) {}
+  Buffer(Context& ctx, const std::vector<T>& values, cl_mem_flags flags = CL_MEM_READ_WRITE)
+      : ctx_(&ctx), count_(values.size()) {
+    if (count_ == 0) throw BackendError("a device buffer needs at least one element");
     cl_int err = CL_SUCCESS;
     buffer_ = cl::Buffer(ctx.cl_context(), flags, bytes(), nullptr, &err);
     cl_check(err, "clCreateBuffer", std::to_string(bytes()) + " bytes");
-  }
-  Buffer(Context& ctx, const std::vector<T>& values) : Buffer(ctx, values.size()) {
     upload(values);
   }
 

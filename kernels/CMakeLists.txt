@@ -1,12 +1,19 @@
 # Every kernel file, listed explicitly; they are embedded into gesturecl_backend.
 set(GESTURECL_KERNEL_FILES
+    ${CMAKE_CURRENT_SOURCE_DIR}/batchnorm.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/dense.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/dropout.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/gemm.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/gru.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/loss.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/lstm.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/minibatch.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/optim.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/philox.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/reduce.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/rnn.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/sequence.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cl
+    ${CMAKE_CURRENT_SOURCE_DIR}/softmax.cl
     ${CMAKE_CURRENT_SOURCE_DIR}/tensor.cl
     PARENT_SCOPE)

@@ -1,10 +1,17 @@
 add_library(gesturecl_nn STATIC
+    batchnorm.cpp
+    dense.cpp
     dropout.cpp
     gemm.cpp
     gru.cpp
+    loss.cpp
     lstm.cpp
     minibatch.cpp
+    optim.cpp
     recurrent.cpp
+    reduce.cpp
+    sequence_ops.cpp
+    softmax.cpp
     safetensors.cpp
     tensor_ops.cpp)
 add_library(gesturecl::nn ALIAS gesturecl_nn)

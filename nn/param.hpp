@@ -18,8 +18,6 @@ namespace gesturecl::nn {
 struct Param {
   Param(Context& ctx, std::string name_, std::vector<int> shape_)
       : name(std::move(name_)), shape(std::move(shape_)), value(ctx, count()), grad(ctx, count()) {
-    value.fill(0.0f);
-    grad.fill(0.0f);
   }
   std::string name;            // "gru.weight_ih_l0"
   std::vector<int> shape;      // PyTorch layout, e.g. (3H, I)
@@ -32,15 +30,9 @@ struct Param {
   }
 };
 
-// Grows a workspace buffer to at least n elements (contents are not kept). A new buffer is
-// zeroed once: kernels such as the GEMM with beta = 0 never read their output, but the compiler
-// may turn "if (beta != 0) c += beta * C[i]; C[i] = c;" into a select over a speculated load,
-// which oclgrind then reports as a write of an uninitialised value.
+// Grows a workspace buffer to at least n elements (contents are not kept; a new buffer is zeroed).
 inline void ensure_size(Context& ctx, Buffer<float>& buffer, std::size_t n) {
-  if (buffer.size() < n) {
-    buffer = Buffer<float>(ctx, n);
-    buffer.fill(0.0f);
-  }
+  if (buffer.size() < n) buffer = Buffer<float>(ctx, n);
 }
 
 }  // namespace gesturecl::nn

@@ -45,22 +45,15 @@ gesturecl_add_test(lstm_test SOURCES lstm_test.cpp LABELS kernels)
 gesturecl_add_test(bilstm_test SOURCES bilstm_test.cpp LABELS kernels)
 gesturecl_add_test(gru_test SOURCES gru_test.cpp LABELS kernels)
 gesturecl_add_test(minibatch_test SOURCES minibatch_test.cpp LABELS kernels)
+gesturecl_add_test(dense_test SOURCES dense_test.cpp LABELS kernels)
+gesturecl_add_test(batchnorm_test SOURCES batchnorm_test.cpp LABELS kernels)
+gesturecl_add_test(softmax_test SOURCES softmax_test.cpp LABELS kernels)
+gesturecl_add_test(loss_test SOURCES loss_test.cpp LABELS kernels)
+gesturecl_add_test(sequence_test SOURCES sequence_test.cpp LABELS kernels)
+gesturecl_add_test(reduce_test SOURCES reduce_test.cpp LABELS kernels)
+gesturecl_add_test(optim_test SOURCES optim_test.cpp LABELS kernels)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-# gesturecl_add_oclgrind_cases(<target> <suite> TESTS <tests...> SHAPES <shapes...>)
-# One oclgrind process per test case "<suite>.<test>/<shape>": several recurrent cases in one
-# process make oclgrind report uninitialised reads in gemm_nn that no case shows on its own
-# (see the README, "oclgrind").
-function(gesturecl_add_oclgrind_cases target suite)
-  cmake_parse_arguments(ARG "" "" "TESTS;SHAPES" ${ARGN})
-  foreach(test IN LISTS ARG_TESTS)
-    foreach(shape IN LISTS ARG_SHAPES)
-      gesturecl_add_oclgrind_test(oclgrind.${suite}.${test}.${shape} ${target}
-                                  "Shapes/${suite}.${test}/${shape}")
-    endforeach()
-  endforeach()
-endfunction()
 
 # The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small
 # GEMM and minibatch shapes, and the RNG.
@@ -68,12 +61,14 @@ gesturecl_add_oclgrind_test(backend_oclgrind backend_test "*")
 gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:Gemm.*:TensorOps.*")
 gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
 gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*")
-set(oclgrind_rnn_shapes T3_B3_I7_H3 T6_B7_I33_H33_dropout)
-gesturecl_add_oclgrind_cases(lstm_test LstmSweep
-    TESTS ForwardMatchesReference BackwardMatchesReference ReverseBackwardMatchesReference
-    SHAPES ${oclgrind_rnn_shapes})
-gesturecl_add_oclgrind_cases(gru_test GruSweep
-    TESTS ForwardMatchesReference BackwardMatchesReference ReverseBackwardMatchesReference
-    SHAPES ${oclgrind_rnn_shapes})
-gesturecl_add_oclgrind_cases(bilstm_test BiLstmSweep
-    TESTS ForwardMatchesReference BackwardMatchesReference SHAPES ${oclgrind_rnn_shapes})
+set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
+gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}")
+gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}")
+gesturecl_add_oclgrind_test(bilstm_oclgrind bilstm_test "${oclgrind_rnn_cases}")
+gesturecl_add_oclgrind_test(dense_oclgrind dense_test "*N3_I7_O3_*:*N7_I3_O33_relu*:*N7_I3_O33_tanh*")
+gesturecl_add_oclgrind_test(batchnorm_oclgrind batchnorm_test "*R3_F7*:*R33_F3*")
+gesturecl_add_oclgrind_test(softmax_oclgrind softmax_test "*rows3_C4*:*rows7_C6*")
+gesturecl_add_oclgrind_test(loss_oclgrind loss_test "LossTest.*")
+gesturecl_add_oclgrind_test(sequence_oclgrind sequence_test "*T3_B7_F3*")
+gesturecl_add_oclgrind_test(reduce_oclgrind reduce_test "Sizes/ReduceSweep.*/2:Reduce.*")
+gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.Adam*")

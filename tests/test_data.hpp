@@ -36,17 +36,14 @@ inline std::vector<double> to_double(const std::vector<float>& v) {
 // A device buffer with guard regions before and after it: the data is a sub-buffer of a larger
 // buffer whose guards hold a sentinel bit pattern. guards_intact() says whether anything wrote
 // outside the data (an out-of-bounds write of a kernel).
-// On oclgrind the data is a plain zeroed buffer without guards: oclgrind reports every
-// out-of-bounds access itself, and its uninitialised-value tracking mislocates writes made
-// through sub-buffers (it then reports reads of properly written data). Zeroed, because kernels
-// may read an output under a false condition the compiler turned into a select (see
-// nn/param.hpp, ensure_size).
+// On oclgrind the data is a plain buffer without guards: oclgrind reports every out-of-bounds
+// access itself, and its uninitialised-value tracking mislocates writes made through
+// sub-buffers (it then reports reads of properly written data).
 class GuardedBuffer {
  public:
   GuardedBuffer(Context& ctx, size_t n) : n_(n) {
     if (ctx.device().platform_name == "Oclgrind") {
       data_ = Buffer<float>(ctx, n);
-      data_.fill(0.0f);
       return;
     }
     // The front guard is a whole number of CL_DEVICE_MEM_BASE_ADDR_ALIGN units (sub-buffer rule).

@@ -1,0 +1,62 @@
+// Reference sequence helpers (the definitions of nn/sequence_ops.hpp) and their backward
+// passes, double precision. Sequences are (T, B, F) with BF = B * F values per step.
+#pragma once
+
+#include <vector>
+
+namespace gesturecl::reference {
+
+inline std::vector<double> frame_offsets(int T, int BF, const std::vector<double>& x) {
+  std::vector<double> out(size_t(T) * BF, 0.0);
+  for (int t = 1; t < T; ++t)
+    for (int i = 0; i < BF; ++i) out[t * BF + i] = x[t * BF + i] - x[(t - 1) * BF + i];
+  return out;
+}
+
+// The transpose of frame_offsets: each x[t] enters out[t] with + and out[t+1] with -.
+inline std::vector<double> frame_offsets_backward(int T, int BF, const std::vector<double>& dy) {
+  std::vector<double> dx(size_t(T) * BF, 0.0);
+  for (int t = 1; t < T; ++t)
+    for (int i = 0; i < BF; ++i) {
+      dx[t * BF + i] += dy[t * BF + i];
+      dx[(t - 1) * BF + i] -= dy[t * BF + i];
+    }
+  return dx;
+}
+
+inline std::vector<double> gather_columns(int R, int F_in, const std::vector<int>& index,
+                                          const std::vector<double>& x) {
+  const int F_out = static_cast<int>(index.size());
+  std::vector<double> out(size_t(R) * F_out);
+  for (int r = 0; r < R; ++r)
+    for (int k = 0; k < F_out; ++k) out[r * F_out + k] = x[r * F_in + index[k]];
+  return out;
+}
+
+inline std::vector<double> scatter_columns(int R, int F_in, const std::vector<int>& index,
+                                           const std::vector<double>& dy) {
+  const int F_out = static_cast<int>(index.size());
+  std::vector<double> dx(size_t(R) * F_in, 0.0);
+  for (int r = 0; r < R; ++r)
+    for (int k = 0; k < F_out; ++k) dx[r * F_in + index[k]] += dy[r * F_out + k];
+  return dx;
+}
+
+inline std::vector<double> reverse_time(int T, int BF, const std::vector<double>& x) {
+  std::vector<double> out(x.size());
+  for (int t = 0; t < T; ++t)
+    for (int i = 0; i < BF; ++i) out[t * BF + i] = x[(T - 1 - t) * BF + i];
+  return out;
+}
+
+inline std::vector<double> select_step(int t, int BF, const std::vector<double>& x) {
+  return std::vector<double>(x.begin() + size_t(t) * BF, x.begin() + size_t(t + 1) * BF);
+}
+
+inline std::vector<double> select_step_backward(int t, int T, int BF, const std::vector<double>& dy) {
+  std::vector<double> dx(size_t(T) * BF, 0.0);
+  for (int i = 0; i < BF; ++i) dx[t * BF + i] = dy[i];
+  return dx;
+}
+
+}  // namespace gesturecl::reference
