@@ -1,10 +1,5 @@
-// optim.cl: optimizer steps, gradient zeroing and global-norm clipping, elementwise over one
-// parameter tensor of n values.
-
-__kernel void fill_value(__global float* x, const int n, const float value) {
-  const int i = get_global_id(0);
-  if (i < n) x[i] = value;
-}
+// optim.cl: optimizer steps and global-norm clipping, elementwise over one parameter tensor of
+// n values. (Gradients are zeroed with tensor.cl's fill_value.)
 
 // RMSprop with Keras semantics: v = rho v + (1 - rho) g^2; p -= lr g / (sqrt(v) + eps)
 // (eps outside the square root).

@@ -1,5 +1,12 @@
 // tensor.cl: layout and reduction helpers the layers share.
 
+// x[i] = value for i < n: zeroing gradients and state carries on the device, without a host
+// transfer (and, unlike clEnqueueFillBuffer, counted as initialised by oclgrind).
+__kernel void fill_value(__global float* x, const int n, const float value) {
+  const int i = get_global_id(0);
+  if (i < n) x[i] = value;
+}
+
 // out (cols, rows) = in (rows, cols)^T. Used once per layer call to give the GEMMs the
 // weight layout they read fastest (PyTorch keeps W as (out, in)).
 __kernel void transpose(__global float* out, __global const float* in, const int rows,

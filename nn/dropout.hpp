@@ -21,7 +21,9 @@ class Dropout {
   explicit Dropout(Context& ctx);
   // mask[0..n) for drop probability p in [0, 1).
   void mask(Buffer<float>& mask, int n, float p, RngKey key);
-  // y (+)= x * mask over T steps of (B*F) values; the mask (B*F) repeats every step.
+  // y (+)= x * mask over T steps of (B*F) values; the mask (B*F) repeats every step. With
+  // T = 1 and a mask as large as x it is element dropout (the Dense layers' dropout), forward
+  // and backward (dx = dy * mask).
   void apply_seq(Buffer<float>& y, const Buffer<float>& x, const Buffer<float>& mask, int T,
                  int BF, bool accumulate = false);
 

@@ -42,7 +42,7 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   ensure_size(ctx_, carry_, size_t(BH));
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dh_n) ops_.copy_block(carry_, 0, H, *dh_n, 0, H, B, H);
-  else carry_.fill(0.0f);
+  else ops_.fill(carry_, BH, 0.0f);
   const Buffer<float>* mask_h = recurrent_mask();
   const Range items(H, B), local(std::min(H, 64), 1);
   for (int s = T - 1; s >= 0; --s) {

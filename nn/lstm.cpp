@@ -40,7 +40,7 @@ void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>
   ensure_size(ctx_, dc_carry_, size_t(BH));
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
-  else dc_carry_.fill(0.0f);
+  else ops_.fill(dc_carry_, BH, 0.0f);
   const Buffer<float>* mask_h = recurrent_mask();
   const Range items(H, B), local(std::min(H, 64), 1);
   for (int s = T - 1; s >= 0; --s) {

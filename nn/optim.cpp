@@ -16,7 +16,7 @@ int as_int(std::size_t n) { return static_cast<int>(n); }
 GradTools::GradTools(Context& ctx)
     : ctx_(ctx),
       reduce_(ctx),
-      fill_(ctx, {"optim.cl"}, "fill_value"),
+      ops_(ctx),
       clip_scale_(ctx, {"optim.cl"}, "clip_scale"),
       scale_by_(ctx, {"optim.cl"}, "scale_by"),
       sums_(ctx, 1),
@@ -24,7 +24,7 @@ GradTools::GradTools(Context& ctx)
       norm_sq_(ctx, 1) {}
 
 void GradTools::zero(const std::vector<Param*>& params) {
-  for (Param* p : params) fill_.args(p->grad, as_int(p->count()), 0.0f).launch(p->count(), 64);
+  for (Param* p : params) ops_.fill(p->grad, as_int(p->count()), 0.0f);
 }
 
 void GradTools::clip_global_norm(const std::vector<Param*>& params, float max_norm) {

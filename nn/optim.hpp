@@ -8,6 +8,7 @@
 #include "backend/kernel.hpp"
 #include "nn/param.hpp"
 #include "nn/reduce.hpp"
+#include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 
@@ -24,7 +25,8 @@ class GradTools {
  private:
   Context& ctx_;
   Reduce reduce_;
-  Kernel fill_, clip_scale_, scale_by_;
+  TensorOps ops_;
+  Kernel clip_scale_, scale_by_;
   Buffer<float> sums_, scale_, norm_sq_;
 };
 

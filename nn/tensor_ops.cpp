@@ -3,9 +3,14 @@
 namespace gesturecl::nn {
 
 TensorOps::TensorOps(Context& ctx)
-    : transpose_(ctx, {"tensor.cl"}, "transpose"),
+    : fill_(ctx, {"tensor.cl"}, "fill_value"),
+      transpose_(ctx, {"tensor.cl"}, "transpose"),
       sum_rows_(ctx, {"tensor.cl"}, "sum_rows"),
       copy_block_(ctx, {"tensor.cl"}, "copy_block") {}
+
+void TensorOps::fill(Buffer<float>& x, int n, float value) {
+  fill_.args(x, n, value).launch(n, 64);
+}
 
 void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols) {
   transpose_.args(out, in, rows, cols).launch(Range(cols, rows), Range(16, 4));

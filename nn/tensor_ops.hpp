@@ -8,6 +8,8 @@ namespace gesturecl::nn {
 class TensorOps {
  public:
   explicit TensorOps(Context& ctx);
+  // x[0 .. n) = value, on the device.
+  void fill(Buffer<float>& x, int n, float value);
   // out (cols, rows) = in (rows, cols)^T
   void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols);
   // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (rows added in order).
@@ -17,7 +19,7 @@ class TensorOps {
                   int in_off, int ld_in, int rows, int cols, bool accumulate = false);
 
  private:
-  Kernel transpose_, sum_rows_, copy_block_;
+  Kernel fill_, transpose_, sum_rows_, copy_block_;
 };
 
 }  // namespace gesturecl::nn

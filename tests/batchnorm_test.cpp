@@ -40,7 +40,7 @@ struct BnCase {
 
 class BatchNormSweep : public ::testing::TestWithParam<BnCase> {};
 
-void check_batchnorm(const BnCase& c, bool training) {
+void check_batchnorm(const BnCase& c, bool training, bool backward) {
   Context& ctx = test_context();
   const auto x = random_values(size_t(c.R) * c.F, 21, -2.0, 3.0);
   const auto gamma = random_values(c.F, 22, 0.5, 1.5), beta = random_values(c.F, 23);
@@ -67,6 +67,7 @@ void check_batchnorm(const BnCase& c, bool training) {
   }
   EXPECT_TRUE(all_close("running_mean", bn.running_mean.download(), want_rm, kFloatTolerance));
   EXPECT_TRUE(all_close("running_var", bn.running_var.download(), want_rv, kFloatTolerance));
+  if (!backward) return;
 
   const auto dy = random_values(x.size(), 26);
   GuardedBuffer dy_dev(ctx, dy), dx(ctx, x.size());
@@ -79,8 +80,10 @@ void check_batchnorm(const BnCase& c, bool training) {
   EXPECT_TRUE(all_close("dbeta", bn.bias.grad.download(), g.dbeta, tol));
 }
 
-TEST_P(BatchNormSweep, TrainingForwardAndBackwardMatchReference) { check_batchnorm(GetParam(), true); }
-TEST_P(BatchNormSweep, InferenceForwardAndBackwardMatchReference) { check_batchnorm(GetParam(), false); }
+TEST_P(BatchNormSweep, TrainingForwardMatchesReference) { check_batchnorm(GetParam(), true, false); }
+TEST_P(BatchNormSweep, TrainingBackwardMatchesReference) { check_batchnorm(GetParam(), true, true); }
+TEST_P(BatchNormSweep, InferenceForwardMatchesReference) { check_batchnorm(GetParam(), false, false); }
+TEST_P(BatchNormSweep, InferenceBackwardMatchesReference) { check_batchnorm(GetParam(), false, true); }
 INSTANTIATE_TEST_SUITE_P(Shapes, BatchNormSweep,
                          ::testing::Values(BnCase{"R1_F1", 1, 1}, BnCase{"R3_F7", 3, 7},
                                            BnCase{"R33_F3", 33, 3}, BnCase{"R93_F257", 93, 257},

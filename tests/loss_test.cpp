@@ -51,7 +51,7 @@ class LossTest : public ::testing::Test {
   Buffer<float> value{ctx, 4};
 };
 
-TEST_F(LossTest, BceOnLogitsMatchesReferenceAndIsStableForLargeLogits) {
+TEST_F(LossTest, BceOnLogitsValueAndGradientMatchReferenceAndStayFinite) {
   const int n = 257;
   const auto z = random_values(n, 11, -8, 8);
   GuardedBuffer z_dev(ctx, z), grad(ctx, n);
@@ -75,7 +75,7 @@ TEST_F(LossTest, BceOnLogitsMatchesReferenceAndIsStableForLargeLogits) {
   EXPECT_NEAR(g[1], 0.0, 1e-6);
 }
 
-TEST_F(LossTest, MseWeightedAndAccumulated) {
+TEST_F(LossTest, MseValueAndWeightedAccumulatedGradientMatchReference) {
   const int n = 6300;
   const auto p = random_values(n, 21), t = random_values(n, 22), start = random_values(n, 23);
   GuardedBuffer p_dev(ctx, p), t_dev(ctx, t), grad(ctx, start);
@@ -88,7 +88,7 @@ TEST_F(LossTest, MseWeightedAndAccumulated) {
   EXPECT_TRUE(grad.guards_intact("grad"));
 }
 
-TEST_F(LossTest, SoftmaxCrossEntropyWithClassWeightsAndUnlabelledFrames) {
+TEST_F(LossTest, SoftmaxCrossEntropyValueAndGradientMatchReference) {
   const int rows = 100, C = 6;
   const auto z = random_values(size_t(rows) * C, 31, -3, 3);
   std::vector<int> labels(rows);
@@ -108,7 +108,7 @@ TEST_F(LossTest, SoftmaxCrossEntropyWithClassWeightsAndUnlabelledFrames) {
   EXPECT_TRUE(all_close("dz", grad.download(), constant(z.size(), 0.0), {0, 0}));
 }
 
-TEST_F(LossTest, ContinuityPenalty) {
+TEST_F(LossTest, ContinuityValueAndGradientMatchReference) {
   for (const auto& [T, B, F] : {std::tuple{100, 7, 63}, std::tuple{1, 3, 5}, std::tuple{5, 1, 3}}) {
     SCOPED_TRACE("T=" + std::to_string(T) + " B=" + std::to_string(B));
     const auto x = random_values(size_t(T) * B * F, 41);
@@ -121,7 +121,7 @@ TEST_F(LossTest, ContinuityPenalty) {
   }
 }
 
-TEST_F(LossTest, FingerDistancePenalty) {
+TEST_F(LossTest, FingerDistanceValueAndGradientMatchReference) {
   const int R = 300, J3 = 63;
   // The five fingertips of each hand against its wrist (joint numbers as a 21-joint map would
   // give them: wrist 8 with tips 9..13, wrist 16 with tips 17..20 and 15).

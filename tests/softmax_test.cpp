@@ -22,10 +22,10 @@ TEST(Softmax, ReferenceBackwardMatchesFiniteDifferences) {
   EXPECT_TRUE(all_close("dx", dx, finite_difference(x, loss), {1e-8, 1e-6}));
 }
 
+
 class SoftmaxSweep : public ::testing::TestWithParam<std::pair<int, int>> {};
 
-TEST_P(SoftmaxSweep, ForwardAndBackwardMatchReference) {
-  const auto [rows, C] = GetParam();
+void check_softmax(int rows, int C, bool backward) {
   Context& ctx = test_context();
   // Large logits on purpose: the max subtraction keeps exp finite.
   const auto x = random_values(size_t(rows) * C, 3, -40, 40), dy = random_values(size_t(rows) * C, 4);
@@ -37,8 +37,13 @@ TEST_P(SoftmaxSweep, ForwardAndBackwardMatchReference) {
   EXPECT_TRUE(dx.guards_intact("dx"));
   const auto want_y = reference::softmax_forward(rows, C, x);
   EXPECT_TRUE(all_close("y", y.download(), want_y, kFloatTolerance));
-  EXPECT_TRUE(all_close("dx", dx.download(), reference::softmax_backward(rows, C, want_y, dy), kFloatTolerance));
+  if (backward) {
+    EXPECT_TRUE(all_close("dx", dx.download(), reference::softmax_backward(rows, C, want_y, dy), kFloatTolerance));
+  }
 }
+
+TEST_P(SoftmaxSweep, ForwardMatchesReference) { check_softmax(GetParam().first, GetParam().second, false); }
+TEST_P(SoftmaxSweep, BackwardMatchesReference) { check_softmax(GetParam().first, GetParam().second, true); }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxSweep,
                          ::testing::Values(std::pair{1, 1}, std::pair{3, 4}, std::pair{7, 6},
