@@ -2,7 +2,7 @@
 # (scripts/install-deps.sh), then configures and builds Release in $(BUILD).
 #   make demo    build, then run the main job
 #   make test    build, then run every test with ctest
-#   make bench   build, then run the benchmarks in short mode
+#   make bench   build, then run the benchmarks in short mode (gesturecl bench --short)
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
@@ -25,8 +25,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: build
-	$(BUILD)/bench/backend_bench --benchmark_min_time=0.1
-	$(BUILD)/bench/gemm_bench --benchmark_min_time=0.1
+	$(BUILD)/gesturecl bench --short
 
 clean:
 	rm -rf $(BUILD)

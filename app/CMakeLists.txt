@@ -1,4 +1,5 @@
 add_executable(gesturecl
+    bench_command.cpp
     devices_command.cpp
     main.cpp
     smoke_command.cpp)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace gesturecl::app {
 
@@ -16,5 +17,9 @@ int run_devices(const GlobalOptions& global);
 
 // `gesturecl smoke`: runs a tiny kernel on the selected device and checks it against the host.
 int run_smoke(const GlobalOptions& global, int count);
+
+// `gesturecl bench`: runs the benchmark binary (bench/gesturecl_bench beside gesturecl), in
+// short mode or full, passing further arguments (Google Benchmark flags) through.
+int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<std::string>& extra);
 
 }  // namespace gesturecl::app

@@ -31,10 +31,20 @@ int main(int argc, char** argv) {
   int smoke_count = 1025;
   smoke->add_option("-n,--count", smoke_count, "number of floats")->check(CLI::Range(1, 1 << 26));
 
+  CLI::App* bench = cli.add_subcommand(
+      "bench", "Run the kernel benchmarks beside their peers (oneDNN, Eigen); extra arguments "
+               "go to Google Benchmark, e.g. --benchmark_filter=lstm");
+  bool bench_short = false;
+  std::vector<std::string> bench_args;
+  bench->add_flag("--short", bench_short, "a subset with few iterations (under 3 minutes on 2 cores)");
+  bench->allow_extras();
+
   CLI11_PARSE(cli, argc, argv);
+  if (*bench) bench_args = bench->remaining();
   try {
     if (*devices) return app::run_devices(global);
     if (*smoke) return app::run_smoke(global, smoke_count);
+    if (*bench) return app::run_bench(global, bench_short, bench_args);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;

@@ -11,6 +11,7 @@
 // assuming anything.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -49,11 +50,17 @@ class Context {
   // Waits for everything enqueued so far.
   void finish() const;
 
+  // Kernel launches enqueued through this context so far (Kernel::launch counts them): the
+  // benchmarks report launches per layer call.
+  std::uint64_t launch_count() const { return launches_; }
+  void count_launch() { ++launches_; }
+
  private:
   DeviceInfo device_;
   cl::Context context_;
   cl::CommandQueue queue_;
   std::string base_options_;
+  std::uint64_t launches_ = 0;
   std::mutex mutex_;
   std::map<std::pair<std::string, std::string>, std::unique_ptr<cl::Program>> programs_;
 };

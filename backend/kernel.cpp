@@ -64,6 +64,7 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
   cl_check(ctx_->queue().enqueueNDRangeKernel(kernel_, cl::NullRange, cl_global, cl_local,
                                               nullptr, &event),
            "clEnqueueNDRangeKernel", name_);
+  ctx_->count_launch();
   return event;
 }
 

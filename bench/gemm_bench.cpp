@@ -1,55 +1,73 @@
-// gemm_bench: the GEMM kernels (kernels/gemm.cl) at the shapes the networks use, timed with
-// OpenCL profiling events; GFLOP/s counts a multiply-add as 2 (nn::gemm_flops).
-#include <benchmark/benchmark.h>
-
+// The GEMM kernels (kernels/gemm.cl) at the shapes the networks use, beside Eigen's GEMM
+// (OpenMP, 2 threads) on the same shapes in the same run.
+#include <Eigen/Core>
 #include <vector>
 
-#include "backend/profiling.hpp"
+#include "bench/bench_util.hpp"
+#include "bench/flops.hpp"
 #include "nn/gemm.hpp"
+
+namespace gesturecl::bench {
 
 namespace {
 
-using namespace gesturecl;
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-Context& bench_context() {
-  static Context ctx(select_device_from_env());
-  return ctx;
+// Eigen computing the same product in the same layout.
+double eigen_seconds(nn::GemmForm form, int M, int N, int K) {
+  Eigen::setNbThreads(2);
+  const RowMatrix A = RowMatrix::Constant(form == nn::GemmForm::TN ? K : M, form == nn::GemmForm::TN ? M : K, 0.5f);
+  const RowMatrix B = RowMatrix::Constant(form == nn::GemmForm::NT ? N : K, form == nn::GemmForm::NT ? K : N, 0.25f);
+  RowMatrix C(M, N);
+  return best_wall_seconds(
+      [&] {
+        if (form == nn::GemmForm::NN) C.noalias() = A * B;
+        else if (form == nn::GemmForm::TN) C.noalias() = A.transpose() * B;
+        else C.noalias() = A * B.transpose();
+      },
+      short_mode() ? 2 : 5);
 }
 
-// args: form (0 NN, 1 TN, 2 NT), M, N, K
-void BM_gemm(benchmark::State& state) {
-  const auto form = static_cast<nn::GemmForm>(state.range(0));
-  const int M = static_cast<int>(state.range(1)), N = static_cast<int>(state.range(2)),
-            K = static_cast<int>(state.range(3));
+void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K) {
   Context& ctx = bench_context();
   const bool a_t = form == nn::GemmForm::TN, b_t = form == nn::GemmForm::NT;
   Buffer<float> A(ctx, std::vector<float>(size_t(M) * K, 0.5f));
   Buffer<float> B(ctx, std::vector<float>(size_t(K) * N, 0.25f));
-  Buffer<float> C(ctx, std::vector<float>(size_t(M) * N, 0.0f));
+  Buffer<float> C(ctx, size_t(M) * N);
   nn::Gemm gemm(ctx);
-  const auto run = [&] {
-    return gemm.run(form, M, N, K, 1.0f, {&A, 0, a_t ? M : K}, {&B, 0, b_t ? K : N}, 0.0f, {&C, 0, N});
-  };
-  run().wait();  // warm-up (and program build)
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const cl::Event e = run();
-    const double s = event_seconds(e, e);
-    seconds += s;
-    state.SetIterationTime(s);
-  }
-  state.counters["GFLOP/s"] = nn::gemm_flops(M, N, K) * static_cast<double>(state.iterations()) / seconds / 1e9;
+  const double peer = eigen_seconds(form, M, N, K);
+  run_device_case(state, gemm_flops(M, N, K), [&] {
+    gemm.run(form, M, N, K, 1.0f, {&A, 0, a_t ? M : K}, {&B, 0, b_t ? K : N}, 0.0f, {&C, 0, N});
+  }, peer);
 }
-BENCHMARK(BM_gemm)
-    ->ArgNames({"form", "M", "N", "K"})
-    ->Args({0, 64, 1024, 256})    // per-step recurrent product, batch 64, H 256
-    ->Args({0, 256, 1024, 512})   // the large GEMM shape
-    ->Args({0, 6400, 1024, 256})  // input projection of a whole batch: T*B rows
-    ->Args({1, 1024, 256, 6400})  // weight gradient, K = T*B
-    ->Args({2, 32, 6300, 1500})   // minibatch discrimination dx
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+
+struct Shape {
+  const char* what;
+  nn::GemmForm form;
+  int M, N, K;
+  bool in_short;
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+void register_gemm_benchmarks() {
+  const Shape shapes[] = {
+      {"recurrent_step", nn::GemmForm::NN, 64, 1024, 256, true},   // per-step product, B 64, H 256
+      {"large", nn::GemmForm::NN, 256, 1024, 512, true},           // the large shape
+      {"input_projection", nn::GemmForm::NN, 6400, 1024, 256, false},  // T*B rows
+      {"weight_gradient", nn::GemmForm::TN, 1024, 256, 6400, false},   // K = T*B
+      {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false},
+  };
+  const char* forms[] = {"nn", "tn", "nt"};
+  for (const Shape& s : shapes) {
+    if (short_mode() && !s.in_short) continue;
+    const std::string name = std::string("gemm_") + forms[static_cast<int>(s.form)] + "/" + s.what +
+                             "/" + std::to_string(s.M) + "x" + std::to_string(s.N) + "x" + std::to_string(s.K);
+    benchmark::RegisterBenchmark(name.c_str(), [s](benchmark::State& st) { gemm_case(st, s.form, s.M, s.N, s.K); })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(short_mode() ? 0.05 : 0.5);
+  }
+}
+
+}  // namespace gesturecl::bench

@@ -7,45 +7,87 @@
 // buffer, or one half of a concatenated output, is addressed without sub-buffers. bias (N) is
 // added to every row when has_bias != 0. When beta == 0, C is not read (it may be uninitialised).
 //
-// Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (n, mb) computes the
-// GEMM_TM rows m = mb*GEMM_TM .. +GEMM_TM-1 of column n. Consecutive work-items of dimension 0
-// are consecutive columns, so PoCL's work-item-loop vectoriser turns the B loads into vector
-// loads and the A loads into broadcasts: GEMM_TM vector FMAs per vector load. No local memory,
-// no barriers. Rows past M read row M-1 (always in bounds) and are not stored.
+// Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (ng, mg) computes a
+// register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .. . When B is
+// contiguous along n (NN, TN), the tile is 2 x GEMM_TM float16 accumulators: per k two vload16
+// of B, GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs. Explicit vectors, because PoCL's
+// work-item-loop vectoriser reached about 19 GFLOP/s on the one-column-per-work-item form, one
+// float16 per row about 70 and two about 90 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B strided along n) take the
+// scalar path, one column at a time. No local memory, no barriers. Rows past M read row M-1
+// (always in bounds) and are not stored.
 
 #ifndef GEMM_TM
 #define GEMM_TM 8
 #endif
+#define GEMM_TN 32
 
 // The body the three forms share: op(A)(m, k) = A[m * a_ms + k * a_ks] and
-// op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides as expressions with a
-// literal 1 where memory is contiguous, so after inlining the compiler sees unit strides.
+// op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides with a literal 1 where
+// memory is contiguous, so after inlining the compiler sees unit strides and folds the
+// b_ns == 1 test.
 inline void gemm_tile(const int M, const int N, const int K, const float alpha,
                       __global const float* A, const int a_ms, const int a_ks,
                       __global const float* B, const int b_ks, const int b_ns, const float beta,
                       __global float* C, const int ldc, __global const float* bias,
                       const int has_bias) {
-  const int n = get_global_id(0);
+  const int n0 = get_global_id(0) * GEMM_TN;
   const int m0 = get_global_id(1) * GEMM_TM;
-  if (n >= N || m0 >= M) return;
+  if (n0 >= N || m0 >= M) return;
   int a_row[GEMM_TM];
-  float acc[GEMM_TM];
-  for (int r = 0; r < GEMM_TM; ++r) {
-    a_row[r] = min(m0 + r, M - 1) * a_ms;
-    acc[r] = 0.0f;
+  for (int r = 0; r < GEMM_TM; ++r) a_row[r] = min(m0 + r, M - 1) * a_ms;
+
+  if (b_ns == 1 && n0 + GEMM_TN <= N) {
+    float16 acc0[GEMM_TM], acc1[GEMM_TM];
+    for (int r = 0; r < GEMM_TM; ++r) {
+      acc0[r] = (float16)(0.0f);
+      acc1[r] = (float16)(0.0f);
+    }
+    for (int k = 0; k < K; ++k) {
+      const float16 b0 = vload16(0, B + k * b_ks + n0);
+      const float16 b1 = vload16(0, B + k * b_ks + n0 + 16);
+      for (int r = 0; r < GEMM_TM; ++r) {
+        const float16 a = (float16)(A[a_row[r] + k * a_ks]);
+        acc0[r] = fma(a, b0, acc0[r]);
+        acc1[r] = fma(a, b1, acc1[r]);
+      }
+    }
+    for (int r = 0; r < GEMM_TM; ++r) {
+      const int m = m0 + r;
+      if (m < M) {
+        __global float* c_row = C + m * ldc + n0;
+        float16 c0 = alpha * acc0[r], c1 = alpha * acc1[r];
+        if (has_bias) {
+          c0 += vload16(0, bias + n0);
+          c1 += vload16(0, bias + n0 + 16);
+        }
+        if (beta != 0.0f) {
+          c0 += beta * vload16(0, c_row);
+          c1 += beta * vload16(0, c_row + 16);
+        }
+        vstore16(c0, 0, c_row);
+        vstore16(c1, 0, c_row + 16);
+      }
+    }
+    return;
   }
-  __global const float* b_col = B + n * b_ns;
-  for (int k = 0; k < K; ++k) {
-    const float b = b_col[k * b_ks];
-    for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[a_row[r] + k * a_ks], b, acc[r]);
-  }
-  for (int r = 0; r < GEMM_TM; ++r) {
-    const int m = m0 + r;
-    if (m < M) {
-      float c = alpha * acc[r];
-      if (has_bias) c += bias[n];
-      if (beta != 0.0f) c += beta * C[m * ldc + n];
-      C[m * ldc + n] = c;
+
+  const int n_end = min(N, n0 + GEMM_TN);
+  for (int n = n0; n < n_end; ++n) {
+    float acc[GEMM_TM];
+    for (int r = 0; r < GEMM_TM; ++r) acc[r] = 0.0f;
+    __global const float* b_col = B + n * b_ns;
+    for (int k = 0; k < K; ++k) {
+      const float b = b_col[k * b_ks];
+      for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[a_row[r] + k * a_ks], b, acc[r]);
+    }
+    for (int r = 0; r < GEMM_TM; ++r) {
+      const int m = m0 + r;
+      if (m < M) {
+        float c = alpha * acc[r];
+        if (has_bias) c += bias[n];
+        if (beta != 0.0f) c += beta * C[m * ldc + n];
+        C[m * ldc + n] = c;
+      }
     }
   }
 }

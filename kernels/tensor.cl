@@ -7,13 +7,14 @@ __kernel void fill_value(__global float* x, const int n, const float value) {
   if (i < n) x[i] = value;
 }
 
-// out (cols, rows) = in (rows, cols)^T. Used once per layer call to give the GEMMs the
-// weight layout they read fastest (PyTorch keeps W as (out, in)).
-__kernel void transpose(__global float* out, __global const float* in, const int rows,
-                        const int cols) {
+// out (cols, rows) = in (rows, cols)^T, in read at element in_off with row stride ld_in. Used to
+// give the GEMMs the layout they read fastest: the weights once per layer call (PyTorch keeps
+// W as (out, in)), and the strided operand of a TN or NT product.
+__kernel void transpose(__global float* out, __global const float* in, const int in_off,
+                        const int ld_in, const int rows, const int cols) {
   const int c = get_global_id(0);
   const int r = get_global_id(1);
-  if (c < cols && r < rows) out[c * rows + r] = in[r * cols + c];
+  if (c < cols && r < rows) out[c * rows + r] = in[in_off + r * ld_in + c];
 }
 
 // out[j] = beta * out[j] + sum_r in[r * cols + j] for j < cols: bias gradients over all T*B

@@ -6,23 +6,42 @@ namespace gesturecl::nn {
 
 namespace {
 const std::string kTileOption = "-DGEMM_TM=" + std::to_string(Gemm::kRowsPerItem);
+static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
 }
 
 Gemm::Gemm(Context& ctx)
-    : nn_(ctx, {"gemm.cl"}, "gemm_nn", kTileOption),
+    : ctx_(ctx),
+      ops_(ctx),
+      nn_(ctx, {"gemm.cl"}, "gemm_nn", kTileOption),
       tn_(ctx, {"gemm.cl"}, "gemm_tn", kTileOption),
-      nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption) {}
+      nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption),
+      transposed_(ctx, 1) {}
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                     float beta, MatView C, const Buffer<float>* bias) {
+  if (form == GemmForm::TN) {  // A stored (K, M) -> A^T (M, K)
+    ensure_transposed(size_t(M) * K);
+    ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
+    return run_direct(GemmForm::NN, M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
+  }
+  return run_direct(form, M, N, K, alpha, A, B, beta, C, bias);
+}
+
+void Gemm::ensure_transposed(std::size_t n) {
+  if (transposed_.size() < n) transposed_ = Buffer<float>(ctx_, n);
+}
+
+cl::Event Gemm::run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                           float beta, MatView C, const Buffer<float>* bias) {
   Kernel& k = form == GemmForm::NN ? nn_ : form == GemmForm::TN ? tn_ : nt_;
   k.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer,
          C.offset, C.ld, bias, bias ? 1 : 0);
-  // Columns in groups of up to 64 work-items (one PoCL work-group = one vectorised loop).
-  const std::size_t local = std::min<std::size_t>(
-      {64, (static_cast<std::size_t>(N) + 7) / 8 * 8, k.max_work_group_size()});
+  // One work-item per tile of kRowsPerItem rows x kColsPerItem columns; work-groups of 4 tiles
+  // down the rows (a PoCL work-group is one task; the vectors are explicit in the kernel).
+  const std::size_t col_groups = (static_cast<std::size_t>(N) + kColsPerItem - 1) / kColsPerItem;
   const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
-  return k.launch(Range(N, row_groups), Range(local, 1));
+  return k.launch(Range(col_groups, row_groups),
+                  Range(1, std::min<std::size_t>(4, k.max_work_group_size())));
 }
 
 }  // namespace gesturecl::nn

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "backend/kernel.hpp"
+#include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 
@@ -20,17 +21,30 @@ enum class GemmForm {
   NT,  // C(M,N) = A(M,K) B(N,K)^T
 };
 
+// TN runs as a transpose of A into a workspace followed by NN: the direct kernel reads A with a
+// stride of a whole row per k and reached 20 GFLOP/s on the weight-gradient shape, transpose +
+// NN 51 (bench: gemm_tn). NT stays direct: there the transpose of the large B cost more than it
+// saved (14 against 22 GFLOP/s on the minibatch dx shape). run_direct() runs the direct kernel
+// of any form, for tests and benchmarks.
 class Gemm {
  public:
   explicit Gemm(Context& ctx);
   // When beta == 0, C is not read. bias (N) may be null.
   cl::Event run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                 float beta, MatView C, const Buffer<float>* bias = nullptr);
-  // Rows of C one work-item computes (GEMM_TM in gemm.cl).
+  // The same with the direct kernel of each form (no transpose).
+  cl::Event run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                       float beta, MatView C, const Buffer<float>* bias = nullptr);
+  // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl).
   static constexpr int kRowsPerItem = 8;
+  static constexpr int kColsPerItem = 32;
 
  private:
+  void ensure_transposed(std::size_t n);
+  Context& ctx_;
+  TensorOps ops_;
   Kernel nn_, tn_, nt_;
+  Buffer<float> transposed_;  // workspace: A^T of a TN product
 };
 
 // FLOPs of one GEMM (a multiply-add counts 2), the figure benchmarks report.

@@ -12,8 +12,10 @@ void TensorOps::fill(Buffer<float>& x, int n, float value) {
   fill_.args(x, n, value).launch(n, 64);
 }
 
-void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols) {
-  transpose_.args(out, in, rows, cols).launch(Range(cols, rows), Range(16, 4));
+void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
+                          int in_off, int ld_in) {
+  transpose_.args(out, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
+      .launch(Range(cols, rows), Range(16, 4));
 }
 
 void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,

@@ -10,8 +10,10 @@ class TensorOps {
   explicit TensorOps(Context& ctx);
   // x[0 .. n) = value, on the device.
   void fill(Buffer<float>& x, int n, float value);
-  // out (cols, rows) = in (rows, cols)^T
-  void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols);
+  // out (cols, rows) = in (rows, cols)^T; in starts at element in_off with row stride ld_in
+  // (ld_in 0 means cols).
+  void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, int in_off = 0,
+                 int ld_in = 0);
   // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (rows added in order).
   void sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, float beta);
   // out[r * ld_out + out_off + c] (+)= in[r * ld_in + in_off + c] for a (rows, cols) block.

@@ -39,7 +39,7 @@ nn::GemmForm device_form(Form f) {
 
 // C = alpha op(A) op(B) + beta C + bias with every matrix at an offset inside a larger buffer
 // and with a leading dimension wider than the matrix.
-void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias) {
+void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias, bool direct = false) {
   Context& ctx = test_context();
   const int M = c.M, N = c.N, K = c.K;
   const int a_rows = form == Form::TN ? K : M, a_cols = form == Form::TN ? M : K;
@@ -52,7 +52,8 @@ void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias) {
 
   GuardedBuffer a(ctx, A), b(ctx, B), cbuf(ctx, C), bias_dev(ctx, bias);
   nn::Gemm gemm(ctx);
-  gemm.run(device_form(form), M, N, K, 0.75f, {a.get(), off, lda}, {b.get(), off, ldb},
+  const auto run = direct ? &nn::Gemm::run_direct : &nn::Gemm::run;
+  (gemm.*run)(device_form(form), M, N, K, 0.75f, {a.get(), off, lda}, {b.get(), off, ldb},
            static_cast<float>(beta), {cbuf.get(), off, ldc}, with_bias ? bias_dev.get() : nullptr);
   EXPECT_TRUE(cbuf.guards_intact("C"));
 
@@ -71,6 +72,8 @@ class GemmSweep : public ::testing::TestWithParam<GemmCase> {};
 TEST_P(GemmSweep, NnForwardMatchesReference) { check_gemm(Form::NN, GetParam(), 0.0, true); }
 TEST_P(GemmSweep, TnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 1.0, false); }
 TEST_P(GemmSweep, NtForwardMatchesReference) { check_gemm(Form::NT, GetParam(), 0.5, true); }
+// run() computes TN as transpose + NN; the direct TN kernel is checked on its own.
+TEST_P(GemmSweep, DirectTnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 0.5, true, true); }
 INSTANTIATE_TEST_SUITE_P(Shapes, GemmSweep, ::testing::ValuesIn(gemm_cases()),
                          [](const auto& info) { return info.param.name; });
 

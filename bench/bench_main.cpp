@@ -1,0 +1,29 @@
+// gesturecl_bench: every benchmark of the project in one binary (also `gesturecl bench`).
+//   gesturecl_bench [--short] [Google Benchmark flags]
+// --short runs a subset with few iterations (CI; under 3 minutes on 2 cores) and does not judge
+// the figures. The device is $GESTURECL_DEVICE or the default one.
+#include <cstring>
+#include <iostream>
+#include <vector>
+
+#include "bench/bench_util.hpp"
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--short") == 0) gesturecl::bench::set_short_mode(true);
+    else args.push_back(argv[i]);
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
+  std::cerr << "gesturecl_bench on " << gesturecl::bench::bench_context().device().label()
+            << (gesturecl::bench::short_mode() ? " (short mode)" : "") << "\n";
+  gesturecl::bench::register_backend_benchmarks();
+  gesturecl::bench::register_gemm_benchmarks();
+  gesturecl::bench::register_recurrent_benchmarks();
+  gesturecl::bench::register_minibatch_benchmarks();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,57 @@
+#include "bench/bench_util.hpp"
+
+#include <algorithm>
+
+namespace gesturecl::bench {
+
+namespace {
+bool g_short = false;
+}
+
+void set_short_mode(bool on) { g_short = on; }
+bool short_mode() { return g_short; }
+
+Context& bench_context() {
+  static Context* ctx = new Context(select_device_from_env());  // never destroyed: see tests
+  return *ctx;
+}
+
+double device_seconds(const std::function<void()>& work) {
+  const cl::CommandQueue& q = bench_context().queue();
+  cl::Event before, after;
+  cl_check(q.enqueueMarkerWithWaitList(nullptr, &before), "clEnqueueMarkerWithWaitList");
+  work();
+  cl_check(q.enqueueMarkerWithWaitList(nullptr, &after), "clEnqueueMarkerWithWaitList");
+  return event_seconds(before, after);
+}
+
+double best_wall_seconds(const std::function<void()>& work, int repeats) {
+  work();
+  double best = 1e30;
+  for (int i = 0; i < repeats; ++i) best = std::min(best, wall_seconds(work));
+  return best;
+}
+
+void run_device_case(benchmark::State& state, double amount, const std::function<void()>& work,
+                     double peer_seconds, const std::string& unit) {
+  Context& ctx = bench_context();
+  device_seconds(work);  // warm-up: program builds, workspace allocation
+  double device_total = 0.0, wall_total = 0.0;
+  const std::uint64_t launches_before = ctx.launch_count();
+  for (auto _ : state) {
+    double s = 0.0;
+    wall_total += wall_seconds([&] { s = device_seconds(work); });
+    device_total += s;
+    state.SetIterationTime(s);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters[unit] = amount * n / device_total / 1e9;
+  state.counters["wall_ms"] = wall_total / n * 1e3;
+  state.counters["launches"] = static_cast<double>(ctx.launch_count() - launches_before) / n;
+  if (peer_seconds > 0.0) {
+    state.counters["peer_" + unit] = amount / peer_seconds / 1e9;
+    state.counters["ratio"] = (n / device_total) / (1.0 / peer_seconds);
+  }
+}
+
+}  // namespace gesturecl::bench

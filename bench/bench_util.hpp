@@ -1,0 +1,55 @@
+// Shared pieces of the benchmark binary (bench/*.cpp, one file per operation family):
+// the device, the short/full mode, timing of device work with OpenCL profiling events, and
+// wall-clock timing of peers.
+//
+// Every case reports its throughput as a counter (GFLOP/s, or GB/s for memory-bound cases),
+// and, where a peer exists, the peer's figure measured in the same run on the same shape and
+// the ratio ours / peer beside it. FLOP models are in bench/flops.hpp, written once.
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include "backend/context.hpp"
+#include "backend/profiling.hpp"
+
+namespace gesturecl::bench {
+
+Context& bench_context();
+
+// --short: fewer shapes and iterations (CI, under 3 minutes on 2 cores); full mode otherwise.
+bool short_mode();
+void set_short_mode(bool on);
+
+// Device seconds of the commands `work` enqueues: from a marker before to a marker after
+// (OpenCL profiling), waiting for the second.
+double device_seconds(const std::function<void()>& work);
+
+// Wall seconds of one call of `work` (which must wait for its own completion).
+inline double wall_seconds(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The best of `repeats` wall timings, after one warm-up call: the peer's figure.
+double best_wall_seconds(const std::function<void()>& work, int repeats);
+
+// Runs the benchmark loop: each iteration's manual time is the device time of `work`. Sets
+// the counters <unit> (amount per iteration, in units of 1e9 per second of device time:
+// FLOPs for GFLOP/s, bytes for GB/s), wall_ms (host time per iteration, enqueue included),
+// launches (kernel launches per iteration), and, when peer_seconds > 0, peer_<unit> and ratio
+// (ours / peer, ours by device time).
+void run_device_case(benchmark::State& state, double amount, const std::function<void()>& work,
+                     double peer_seconds = 0.0, const std::string& unit = "GFLOP/s");
+
+// Registration functions of the bench/*.cpp files (called by bench_main.cpp).
+void register_backend_benchmarks();
+void register_gemm_benchmarks();
+void register_recurrent_benchmarks();
+void register_minibatch_benchmarks();
+
+}  // namespace gesturecl::bench

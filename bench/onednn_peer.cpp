@@ -1,0 +1,134 @@
+#include "bench/onednn_peer.hpp"
+
+#ifdef GESTURECL_HAVE_ONEDNN
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <functional>
+#include <oneapi/dnnl/dnnl.hpp>
+#include <unordered_map>
+#include <vector>
+
+namespace gesturecl::bench {
+
+namespace {
+
+using namespace dnnl;
+using tag = memory::format_tag;
+using dt = memory::data_type;
+
+// A memory of the descriptor the primitive chose, filled with a small constant (the values do
+// not change the work; they keep exp and tanh away from overflow).
+memory filled(const memory::desc& md, const engine& eng) {
+  memory m(md, eng);
+  const size_t n = md.get_size() / sizeof(float);
+  auto* p = static_cast<float*>(m.get_data_handle());
+  std::fill(p, p + n, 0.01f);
+  return m;
+}
+
+double best_of(int repeats, const std::function<void()>& f) {
+  f();
+  double best = 1e30;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+}  // namespace
+
+bool onednn_available() { return true; }
+
+double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats) {
+  engine eng(engine::kind::cpu, 0);
+  stream s(eng);
+  const bool gru = kind == RnnKind::Gru;
+  const int D = kind == RnnKind::BiLstm ? 2 : 1, G = gru ? 3 : 4, G_bias = 4;  // lbr_gru: 4 biases
+  const auto dir = D == 2 ? rnn_direction::bidirectional_concat : rnn_direction::unidirectional_left2right;
+  const memory::desc src_layer({T, B, I}, dt::f32, tag::tnc);
+  const memory::desc iter({1, D, B, H}, dt::f32, tag::ldnc);
+  const memory::desc w_layer({1, D, I, G, H}, dt::f32, tag::any);
+  const memory::desc w_iter({1, D, H, G, H}, dt::f32, tag::any);
+  const memory::desc bias({1, D, G_bias, H}, dt::f32, tag::ldgo);
+  const memory::desc dst_layer({T, B, D * H}, dt::f32, tag::tnc);
+  const prop_kind fwd_kind = train ? prop_kind::forward_training : prop_kind::forward_inference;
+
+  std::unordered_map<int, memory> fwd_args, bwd_args;
+  primitive fwd, bwd;
+  if (!gru) {
+    lstm_forward::primitive_desc pd(
+        lstm_forward::desc(fwd_kind, dir, src_layer, iter, iter, w_layer, w_iter, bias, dst_layer, iter, iter), eng);
+    fwd = lstm_forward(pd);
+    fwd_args = {{DNNL_ARG_SRC_LAYER, filled(pd.src_layer_desc(), eng)}, {DNNL_ARG_SRC_ITER, filled(pd.src_iter_desc(), eng)},
+                {DNNL_ARG_SRC_ITER_C, filled(pd.src_iter_c_desc(), eng)}, {DNNL_ARG_WEIGHTS_LAYER, filled(pd.weights_layer_desc(), eng)},
+                {DNNL_ARG_WEIGHTS_ITER, filled(pd.weights_iter_desc(), eng)}, {DNNL_ARG_BIAS, filled(pd.bias_desc(), eng)},
+                {DNNL_ARG_DST_LAYER, filled(pd.dst_layer_desc(), eng)}, {DNNL_ARG_DST_ITER, filled(pd.dst_iter_desc(), eng)},
+                {DNNL_ARG_DST_ITER_C, filled(pd.dst_iter_c_desc(), eng)}};
+    if (train) {
+      fwd_args.insert({DNNL_ARG_WORKSPACE, filled(pd.workspace_desc(), eng)});
+      lstm_backward::primitive_desc bpd(
+          lstm_backward::desc(prop_kind::backward, dir, src_layer, iter, iter, w_layer, w_iter, bias, dst_layer, iter, iter,
+                              src_layer, iter, iter, w_layer, w_iter, bias, dst_layer, iter, iter),
+          eng, pd);
+      bwd = lstm_backward(bpd);
+      bwd_args = fwd_args;
+      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = filled(bpd.weights_layer_desc(), eng);
+      bwd_args[DNNL_ARG_WEIGHTS_ITER] = filled(bpd.weights_iter_desc(), eng);
+      bwd_args.insert({{DNNL_ARG_DIFF_SRC_LAYER, filled(bpd.diff_src_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_SRC_ITER, filled(bpd.diff_src_iter_desc(), eng)},
+                       {DNNL_ARG_DIFF_SRC_ITER_C, filled(bpd.diff_src_iter_c_desc(), eng)},
+                       {DNNL_ARG_DIFF_WEIGHTS_LAYER, filled(bpd.diff_weights_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_WEIGHTS_ITER, filled(bpd.diff_weights_iter_desc(), eng)},
+                       {DNNL_ARG_DIFF_BIAS, filled(bpd.diff_bias_desc(), eng)},
+                       {DNNL_ARG_DIFF_DST_LAYER, filled(bpd.diff_dst_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_DST_ITER, filled(bpd.diff_dst_iter_desc(), eng)},
+                       {DNNL_ARG_DIFF_DST_ITER_C, filled(bpd.diff_dst_iter_c_desc(), eng)}});
+    }
+  } else {
+    lbr_gru_forward::primitive_desc pd(
+        lbr_gru_forward::desc(fwd_kind, dir, src_layer, iter, w_layer, w_iter, bias, dst_layer, iter), eng);
+    fwd = lbr_gru_forward(pd);
+    fwd_args = {{DNNL_ARG_SRC_LAYER, filled(pd.src_layer_desc(), eng)}, {DNNL_ARG_SRC_ITER, filled(pd.src_iter_desc(), eng)},
+                {DNNL_ARG_WEIGHTS_LAYER, filled(pd.weights_layer_desc(), eng)}, {DNNL_ARG_WEIGHTS_ITER, filled(pd.weights_iter_desc(), eng)},
+                {DNNL_ARG_BIAS, filled(pd.bias_desc(), eng)}, {DNNL_ARG_DST_LAYER, filled(pd.dst_layer_desc(), eng)},
+                {DNNL_ARG_DST_ITER, filled(pd.dst_iter_desc(), eng)}};
+    if (train) {
+      fwd_args.insert({DNNL_ARG_WORKSPACE, filled(pd.workspace_desc(), eng)});
+      lbr_gru_backward::primitive_desc bpd(
+          lbr_gru_backward::desc(prop_kind::backward, dir, src_layer, iter, w_layer, w_iter, bias, dst_layer, iter,
+                                 src_layer, iter, w_layer, w_iter, bias, dst_layer, iter),
+          eng, pd);
+      bwd = lbr_gru_backward(bpd);
+      bwd_args = fwd_args;
+      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = filled(bpd.weights_layer_desc(), eng);
+      bwd_args[DNNL_ARG_WEIGHTS_ITER] = filled(bpd.weights_iter_desc(), eng);
+      bwd_args.insert({{DNNL_ARG_DIFF_SRC_LAYER, filled(bpd.diff_src_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_SRC_ITER, filled(bpd.diff_src_iter_desc(), eng)},
+                       {DNNL_ARG_DIFF_WEIGHTS_LAYER, filled(bpd.diff_weights_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_WEIGHTS_ITER, filled(bpd.diff_weights_iter_desc(), eng)},
+                       {DNNL_ARG_DIFF_BIAS, filled(bpd.diff_bias_desc(), eng)},
+                       {DNNL_ARG_DIFF_DST_LAYER, filled(bpd.diff_dst_layer_desc(), eng)},
+                       {DNNL_ARG_DIFF_DST_ITER, filled(bpd.diff_dst_iter_desc(), eng)}});
+    }
+  }
+  return best_of(repeats, [&] {
+    fwd.execute(s, fwd_args);
+    if (train) bwd.execute(s, bwd_args);
+    s.wait();
+  });
+}
+
+}  // namespace gesturecl::bench
+
+#else
+
+namespace gesturecl::bench {
+bool onednn_available() { return false; }
+double onednn_rnn_seconds(RnnKind, bool, int, int, int, int, int) { return 0.0; }
+}  // namespace gesturecl::bench
+
+#endif

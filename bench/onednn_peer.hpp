@@ -1,0 +1,18 @@
+// oneDNN's RNN primitives as the CPU peer of the recurrent benchmarks: lstm_forward /
+// lstm_backward (unidirectional and bidirectional_concat) and lbr_gru_forward /
+// lbr_gru_backward (the linear-before-reset GRU, PyTorch's form), f32, on the same shapes.
+// Built when CMake finds oneDNN (Debian libdnnl-dev); otherwise onednn_available() is false.
+#pragma once
+
+namespace gesturecl::bench {
+
+enum class RnnKind { Lstm, BiLstm, Gru };
+
+bool onednn_available();
+
+// Best wall seconds over `repeats` calls (after a warm-up) of forward (train = false:
+// forward_inference) or forward_training + backward (train = true), x (T, B, I), hidden H.
+// Weight reorders are done once outside the timing. 0 when oneDNN is not available.
+double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats);
+
+}  // namespace gesturecl::bench
