@@ -19,6 +19,8 @@ packages=(
   python3 python3-torch python3-numpy
   # tests and benchmarks
   googletest libgtest-dev libbenchmark-dev
+  # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)
+  libdnnl-dev
 )
 
 if [ "${1:-}" = "--list" ]; then printf '%s\n' "${packages[@]}"; exit 0; fi
