@@ -10,9 +10,10 @@
 // Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (ng, mg) computes a
 // register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .. . When B is
 // contiguous along n (NN, TN), the tile is 2 x GEMM_TM float16 accumulators: per k two vload16
-// of B, GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs. Explicit vectors, because PoCL's
-// work-item-loop vectoriser reached about 19 GFLOP/s on the one-column-per-work-item form, one
-// float16 per row about 70 and two about 90 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B strided along n) take the
+// of B, GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs (this path needs GEMM_TM == 8).
+// Explicit vectors, because PoCL's work-item-loop vectoriser reached about 19 GFLOP/s on the
+// one-column-per-work-item form; one float16 per row about 70, two about 90, and two held in
+// named registers 150-240 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B strided along n) take the
 // scalar path, one column at a time. No local memory, no barriers. Rows past M read row M-1
 // (always in bounds) and are not stored.
 
@@ -36,36 +37,50 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
   int a_row[GEMM_TM];
   for (int r = 0; r < GEMM_TM; ++r) a_row[r] = min(m0 + r, M - 1) * a_ms;
 
-  if (b_ns == 1 && n0 + GEMM_TN <= N) {
-    float16 acc0[GEMM_TM], acc1[GEMM_TM];
-    for (int r = 0; r < GEMM_TM; ++r) {
-      acc0[r] = (float16)(0.0f);
-      acc1[r] = (float16)(0.0f);
-    }
+  if (b_ns == 1 && n0 + GEMM_TN <= N && GEMM_TM == 8) {
+    // The 16 accumulators are named variables, not an array: LLVM then keeps them in registers.
+    // With float16 acc[8] arrays the same tile ran at 84-100 GFLOP/s, with named ones at
+    // 149-238 (bench: gemm_nn, 2 cores).
+    float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
+    float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
+    __global const float* a0 = A + a_row[0];
+    __global const float* a1 = A + a_row[1];
+    __global const float* a2 = A + a_row[2];
+    __global const float* a3 = A + a_row[3];
+    __global const float* a4 = A + a_row[4];
+    __global const float* a5 = A + a_row[5];
+    __global const float* a6 = A + a_row[6];
+    __global const float* a7 = A + a_row[7];
     for (int k = 0; k < K; ++k) {
       const float16 b0 = vload16(0, B + k * b_ks + n0);
       const float16 b1 = vload16(0, B + k * b_ks + n0 + 16);
-      for (int r = 0; r < GEMM_TM; ++r) {
-        const float16 a = (float16)(A[a_row[r] + k * a_ks]);
-        acc0[r] = fma(a, b0, acc0[r]);
-        acc1[r] = fma(a, b1, acc1[r]);
-      }
+      const int ka = k * a_ks;
+#define GEMM_ROW(r)                     \
+  {                                     \
+    const float16 a = (float16)(a##r[ka]); \
+    c0##r = fma(a, b0, c0##r);          \
+    c1##r = fma(a, b1, c1##r);          \
+  }
+      GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5) GEMM_ROW(6) GEMM_ROW(7)
+#undef GEMM_ROW
     }
+    const float16 acc0[8] = {c00, c01, c02, c03, c04, c05, c06, c07};
+    const float16 acc1[8] = {c10, c11, c12, c13, c14, c15, c16, c17};
     for (int r = 0; r < GEMM_TM; ++r) {
       const int m = m0 + r;
       if (m < M) {
         __global float* c_row = C + m * ldc + n0;
-        float16 c0 = alpha * acc0[r], c1 = alpha * acc1[r];
+        float16 v0 = alpha * acc0[r], v1 = alpha * acc1[r];
         if (has_bias) {
-          c0 += vload16(0, bias + n0);
-          c1 += vload16(0, bias + n0 + 16);
+          v0 += vload16(0, bias + n0);
+          v1 += vload16(0, bias + n0 + 16);
         }
         if (beta != 0.0f) {
-          c0 += beta * vload16(0, c_row);
-          c1 += beta * vload16(0, c_row + 16);
+          v0 += beta * vload16(0, c_row);
+          v1 += beta * vload16(0, c_row + 16);
         }
-        vstore16(c0, 0, c_row);
-        vstore16(c1, 0, c_row + 16);
+        vstore16(v0, 0, c_row);
+        vstore16(v1, 0, c_row + 16);
       }
     }
     return;
