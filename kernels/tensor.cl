@@ -9,25 +9,79 @@ __kernel void fill_value(__global float* x, const int n, const float value) {
 
 // out (cols, rows) = in (rows, cols)^T, in read at element in_off with row stride ld_in. Used to
 // give the GEMMs the layout they read fastest: the weights once per layer call (PyTorch keeps
-// W as (out, in)), and the strided operand of a TN or NT product.
+// W as (out, in)), and the strided operand of a TN product. Work-item (cb, rb) transposes a
+// 16 x 16 block in registers (16 row loads, 16 column stores); blocks at the edges go element by
+// element.
+#define TRANSPOSE_COLUMN(c) \
+  (float16)(v[0].c, v[1].c, v[2].c, v[3].c, v[4].c, v[5].c, v[6].c, v[7].c, v[8].c, v[9].c, \
+            v[10].c, v[11].c, v[12].c, v[13].c, v[14].c, v[15].c)
+
 __kernel void transpose(__global float* out, __global const float* in, const int in_off,
                         const int ld_in, const int rows, const int cols) {
-  const int c = get_global_id(0);
-  const int r = get_global_id(1);
-  if (c < cols && r < rows) out[c * rows + r] = in[in_off + r * ld_in + c];
+  const int c0 = get_global_id(0) * 16;
+  const int r0 = get_global_id(1) * 16;
+  if (c0 >= cols || r0 >= rows) return;
+  in += in_off;
+  if (c0 + 16 <= cols && r0 + 16 <= rows) {
+    float16 v[16];
+    for (int i = 0; i < 16; ++i) v[i] = vload16(0, in + (r0 + i) * ld_in + c0);
+    vstore16(TRANSPOSE_COLUMN(s0), 0, out + (c0 + 0) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s1), 0, out + (c0 + 1) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s2), 0, out + (c0 + 2) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s3), 0, out + (c0 + 3) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s4), 0, out + (c0 + 4) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s5), 0, out + (c0 + 5) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s6), 0, out + (c0 + 6) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s7), 0, out + (c0 + 7) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s8), 0, out + (c0 + 8) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(s9), 0, out + (c0 + 9) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(sa), 0, out + (c0 + 10) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(sb), 0, out + (c0 + 11) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(sc), 0, out + (c0 + 12) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(sd), 0, out + (c0 + 13) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(se), 0, out + (c0 + 14) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(sf), 0, out + (c0 + 15) * rows + r0);
+    return;
+  }
+  const int c_end = min(cols, c0 + 16), r_end = min(rows, r0 + 16);
+  for (int r = r0; r < r_end; ++r)
+    for (int c = c0; c < c_end; ++c) out[c * rows + r] = in[r * ld_in + c];
 }
+#undef TRANSPOSE_COLUMN
 
 // out[j] = beta * out[j] + sum_r in[r * cols + j] for j < cols: bias gradients over all T*B
-// rows. One work-item per column adds the rows in order, so the result has the same bits on
-// every run and device (no atomics, no data-dependent order). When beta == 0, out is not read.
-__kernel void sum_rows(__global float* out, __global const float* in, const int rows,
-                       const int cols, const float beta) {
-  const int j = get_global_id(0);
-  if (j >= cols) return;
-  float s = 0.0f;
-  for (int r = 0; r < rows; ++r) s += in[r * cols + j];
-  if (beta != 0.0f) out[j] = beta * out[j] + s;  // out is not read when beta == 0
+// rows; out2, when not null, gets the same sum (the LSTM's bias_ih and bias_hh gradients are
+// equal). Work-item g owns columns 16g .. 16g+15 and adds the rows in order (one float16
+// accumulator; a column tail is summed one column at a time), so the result has the same bits
+// on every run and device (no atomics, no data-dependent order). When beta == 0, out is not read.
+// (One work-item per column, vectorised by PoCL across work-items, read 1 GB/s here; the float16
+// form about 10x that.)
+inline void sum_rows_store(__global float* out, const int j, const float s, const float beta) {
+  if (beta != 0.0f) out[j] = beta * out[j] + s;
   else out[j] = s;
+}
+
+__kernel void sum_rows(__global float* out, __global float* out2, __global const float* in,
+                       const int rows, const int cols, const float beta) {
+  const int j0 = get_global_id(0) * 16;
+  if (j0 >= cols) return;
+  if (j0 + 16 <= cols) {
+    float16 s = 0.0f;
+    for (int r = 0; r < rows; ++r) s += vload16(0, in + r * cols + j0);
+    const float v[16] = {s.s0, s.s1, s.s2, s.s3, s.s4, s.s5, s.s6, s.s7,
+                         s.s8, s.s9, s.sa, s.sb, s.sc, s.sd, s.se, s.sf};
+    for (int i = 0; i < 16; ++i) {
+      sum_rows_store(out, j0 + i, v[i], beta);
+      if (out2) sum_rows_store(out2, j0 + i, v[i], beta);
+    }
+    return;
+  }
+  for (int j = j0; j < cols; ++j) {
+    float s = 0.0f;
+    for (int r = 0; r < rows; ++r) s += in[r * cols + j];
+    sum_rows_store(out, j, s, beta);
+    if (out2) sum_rows_store(out2, j, s, beta);
+  }
 }
 
 // Copies a (rows, cols) block: out[r * ld_out + out_off + c] = in[r * ld_in + in_off + c]

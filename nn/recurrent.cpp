@@ -78,8 +78,12 @@ void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>
   const int first_prev = (reverse_ ? 1 : 0) * B_ * H_;
   gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
             {&weight_hh.grad, 0, H_});
-  ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f);
-  ops_.sum_rows(bias_hh.grad, d_rec, TB, GH, 1.0f);
+  if (&d_proj == &d_rec) {  // LSTM: both biases see the same gate gradients
+    ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f, &bias_hh.grad);
+  } else {
+    ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f);
+    ops_.sum_rows(bias_hh.grad, d_rec, TB, GH, 1.0f);
+  }
   if (dx == nullptr) return;
   if (use_input_mask_) {
     ensure_size(ctx_, dxd_, size_t(TB) * I_);

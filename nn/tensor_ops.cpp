@@ -14,13 +14,15 @@ void TensorOps::fill(Buffer<float>& x, int n, float value) {
 
 void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
                           int in_off, int ld_in) {
+  // One work-item per 16 x 16 block, work-groups of 4 blocks down the rows.
   transpose_.args(out, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
-      .launch(Range(cols, rows), Range(16, 4));
+      .launch(Range((cols + 15) / 16, (rows + 15) / 16), Range(1, 4));
 }
 
 void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
-                         float beta) {
-  sum_rows_.args(out, in, rows, cols, beta).launch(cols, 64);
+                         float beta, Buffer<float>* out2) {
+  // One work-item per 16 columns; work-groups of one item (the vectors are explicit).
+  sum_rows_.args(out, out2, in, rows, cols, beta).launch((cols + 15) / 16, 1);
 }
 
 void TensorOps::copy_block(Buffer<float>& out, int out_off, int ld_out, const Buffer<float>& in,

@@ -14,8 +14,10 @@ class TensorOps {
   // (ld_in 0 means cols).
   void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, int in_off = 0,
                  int ld_in = 0);
-  // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (rows added in order).
-  void sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, float beta);
+  // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (rows added in order). out2, when
+  // given, receives the same (one pass over in for two equal gradients).
+  void sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, float beta,
+                Buffer<float>* out2 = nullptr);
   // out[r * ld_out + out_off + c] (+)= in[r * ld_in + in_off + c] for a (rows, cols) block.
   void copy_block(Buffer<float>& out, int out_off, int ld_out, const Buffer<float>& in,
                   int in_off, int ld_in, int rows, int cols, bool accumulate = false);
