@@ -9,7 +9,7 @@ add_executable(gesturecl_bench
     bench_main.cpp
     bench_util.cpp
     gemm_bench.cpp
-    lstm_bench.cpp
+    recurrent_bench.cpp
     minibatch_bench.cpp
     onednn_peer.cpp)
 target_compile_features(gesturecl_bench PRIVATE cxx_std_17)

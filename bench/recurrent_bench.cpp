@@ -1,4 +1,5 @@
-// LSTM, bidirectional LSTM and GRU forward and forward+backward at T = 100, I = H = 256,
+// recurrent_bench: the layers of nn/recurrent.hpp — LSTM, bidirectional LSTM and GRU —
+// forward and forward+backward at T = 100, I = H = 256,
 // batch 32, 64 and 128 (the shapes; the networks' recurrent layers are of this order),
 // beside oneDNN's RNN primitives on the same shapes (bench/onednn_peer.hpp). The launches
 // counter is the number of kernel launches per call (the host never waits inside the loop).
