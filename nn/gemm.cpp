@@ -24,6 +24,11 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
     return run_direct(GemmForm::NN, M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
   }
+  if (form == GemmForm::NT) {  // B stored (N, K) -> B^T (K, N)
+    ensure_transposed(size_t(K) * N);
+    ops_.transpose(transposed_, *B.buffer, N, K, B.offset, B.ld);
+    return run_direct(GemmForm::NN, M, N, K, alpha, A, {&transposed_, 0, N}, beta, C, bias);
+  }
   return run_direct(form, M, N, K, alpha, A, B, beta, C, bias);
 }
 

@@ -21,11 +21,11 @@ enum class GemmForm {
   NT,  // C(M,N) = A(M,K) B(N,K)^T
 };
 
-// TN runs as a transpose of A into a workspace followed by NN: the direct kernel reads A with a
-// stride of a whole row per k and reached 20 GFLOP/s on the weight-gradient shape, transpose +
-// NN 51 (bench: gemm_tn). NT stays direct: there the transpose of the large B cost more than it
-// saved (14 against 22 GFLOP/s on the minibatch dx shape). run_direct() runs the direct kernel
-// of any form, for tests and benchmarks.
+// TN and NT run as a transpose of the strided operand into a workspace (16 x 16 register
+// blocks) followed by NN: the direct kernels read that operand with a stride of a whole row per
+// k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
+// (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
+// for tests and benchmarks.
 class Gemm {
  public:
   explicit Gemm(Context& ctx);
@@ -44,7 +44,7 @@ class Gemm {
   Context& ctx_;
   TensorOps ops_;
   Kernel nn_, tn_, nt_;
-  Buffer<float> transposed_;  // workspace: A^T of a TN product
+  Buffer<float> transposed_;  // workspace: A^T of a TN product, B^T of an NT product
 };
 
 // FLOPs of one GEMM (a multiply-add counts 2), the figure benchmarks report.

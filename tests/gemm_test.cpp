@@ -72,8 +72,9 @@ class GemmSweep : public ::testing::TestWithParam<GemmCase> {};
 TEST_P(GemmSweep, NnForwardMatchesReference) { check_gemm(Form::NN, GetParam(), 0.0, true); }
 TEST_P(GemmSweep, TnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 1.0, false); }
 TEST_P(GemmSweep, NtForwardMatchesReference) { check_gemm(Form::NT, GetParam(), 0.5, true); }
-// run() computes TN as transpose + NN; the direct TN kernel is checked on its own.
+// run() computes TN and NT as transpose + NN; the direct kernels are checked on their own.
 TEST_P(GemmSweep, DirectTnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 0.5, true, true); }
+TEST_P(GemmSweep, DirectNtForwardMatchesReference) { check_gemm(Form::NT, GetParam(), 1.0, false, true); }
 INSTANTIATE_TEST_SUITE_P(Shapes, GemmSweep, ::testing::ValuesIn(gemm_cases()),
                          [](const auto& info) { return info.param.name; });
 
