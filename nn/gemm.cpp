@@ -22,14 +22,32 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
   if (form == GemmForm::TN) {  // A stored (K, M) -> A^T (M, K)
     ensure_transposed(size_t(M) * K);
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
-    return run_direct(GemmForm::NN, M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
+    return run_nn_blocked(M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
   }
   if (form == GemmForm::NT) {  // B stored (N, K) -> B^T (K, N)
     ensure_transposed(size_t(K) * N);
     ops_.transpose(transposed_, *B.buffer, N, K, B.offset, B.ld);
-    return run_direct(GemmForm::NN, M, N, K, alpha, A, {&transposed_, 0, N}, beta, C, bias);
+    return run_nn_blocked(M, N, K, alpha, A, {&transposed_, 0, N}, beta, C, bias);
   }
-  return run_direct(form, M, N, K, alpha, A, B, beta, C, bias);
+  return run_nn_blocked(M, N, K, alpha, A, B, beta, C, bias);
+}
+
+cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
+                               MatView C, const Buffer<float>* bias) {
+  const int kb = k_block(N);
+  if (K <= kb) return run_direct(GemmForm::NN, M, N, K, alpha, A, B, beta, C, bias);
+  cl::Event e;
+  for (int k0 = 0; k0 < K; k0 += kb) {
+    const int kc = std::min(kb, K - k0);
+    e = run_direct(GemmForm::NN, M, N, kc, alpha, {A.buffer, A.offset + k0, A.ld},
+                   {B.buffer, B.offset + k0 * B.ld, B.ld}, k0 == 0 ? beta : 1.0f, C,
+                   k0 == 0 ? bias : nullptr);
+  }
+  return e;
+}
+
+int Gemm::k_block(int N) {
+  return std::clamp(kBlockFloats / std::max(N, 1), kMinKBlock, kMaxKBlock);
 }
 
 void Gemm::ensure_transposed(std::size_t n) {

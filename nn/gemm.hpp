@@ -25,7 +25,7 @@ enum class GemmForm {
 // blocks) followed by NN: the direct kernels read that operand with a stride of a whole row per
 // k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
 // (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
-// for tests and benchmarks.
+// for tests and benchmarks; it does not split K.
 class Gemm {
  public:
   explicit Gemm(Context& ctx);
@@ -38,9 +38,20 @@ class Gemm {
   // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl).
   static constexpr int kRowsPerItem = 8;
   static constexpr int kColsPerItem = 32;
+  // run() splits a long K into blocks whose slice of B (k_block(N) x N floats) stays in a
+  // core's L2 cache (1 MiB, half of the development machine's 2 MiB), accumulating with
+  // beta = 1 after the first block. Measured on 2 cores: the weight gradient 1024x256x6400
+  // 85-113 -> 186-191 GFLOP/s (K blocks of 512), 256x1024x512 148-158 -> 180-213 (blocks of
+  // 256). The block is clamped to [128, 512]; 128 and 1024 were slower on both shapes.
+  static constexpr int kBlockFloats = 256 * 1024;
+  static constexpr int kMinKBlock = 128;
+  static constexpr int kMaxKBlock = 512;
+  static int k_block(int N);
 
  private:
   void ensure_transposed(std::size_t n);
+  cl::Event run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
+                           MatView C, const Buffer<float>* bias);
   Context& ctx_;
   TensorOps ops_;
   Kernel nn_, tn_, nt_;

@@ -30,6 +30,9 @@ std::vector<GemmCase> gemm_cases() {
       }
   cases.push_back({"recurrent_M64_N1024_K256", 64, 1024, 256});
   cases.push_back({"projection_M256_N1024_K512", 256, 1024, 512});
+  // run() splits K into blocks of Gemm::k_block(N) (512 here): two whole blocks and a tail,
+  // with beta and the bias applied once.
+  cases.push_back({"k_blocks_M33_N257_K1100", 33, 257, 1100});
   return cases;
 }
 
