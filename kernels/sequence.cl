@@ -68,3 +68,15 @@ __kernel void select_step_backward(__global float* dx, __global const float* dy,
   if (accumulate) dx[step * BF + j] += g;
   else dx[step * BF + j] = g;
 }
+
+// out (D1, D0, F) = x (D0, D1, F) with the two leading axes swapped: time-major (T, B, F) to
+// batch-major (B, T, F) (the minibatch discriminator sees each sequence's T frames as one row),
+// and back with D0 and D1 exchanged, which is also its backward.
+__kernel void swap_leading_axes(__global float* out, __global const float* x, const int D0,
+                                const int D1, const int F) {
+  const int f = get_global_id(0);
+  const int j = get_global_id(1);
+  const int i = get_global_id(2);
+  if (f >= F || j >= D1 || i >= D0) return;
+  out[(j * D0 + i) * F + f] = x[(i * D1 + j) * F + f];
+}

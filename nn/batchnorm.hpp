@@ -18,6 +18,10 @@ class BatchNorm {
             float epsilon = 1e-3f);
   int features() const { return F_; }
   std::vector<Param*> params() { return {&weight, &bias}; }
+  // The running statistics, under their names (for checkpoints).
+  std::vector<StateTensor> state() {
+    return {{running_mean_name, {F_}, &running_mean}, {running_var_name, {F_}, &running_var}};
+  }
 
   // x (R, F) -> y (R, F). Keeps a reference to x for backward.
   void forward(const Buffer<float>& x, int R, Buffer<float>& y, bool train);

@@ -22,4 +22,26 @@ void Dropout::apply_seq(Buffer<float>& y, const Buffer<float>& x, const Buffer<f
   apply_seq_.args(y, x, mask, T, BF, accumulate ? 1 : 0).launch(T * BF, 64);
 }
 
+DropoutLayer::DropoutLayer(Context& ctx)
+    : ctx_(ctx), drop_(ctx), ops_(ctx), mask_(ctx, 1), out_(ctx, 1) {}
+
+const Buffer<float>& DropoutLayer::forward(const Buffer<float>& x, int n, bool train, RngKey key) {
+  n_ = n;
+  active_ = train && p > 0.0f;
+  if (!active_) return x;
+  if (mask_.size() < size_t(n)) mask_ = Buffer<float>(ctx_, n);
+  if (out_.size() < size_t(n)) out_ = Buffer<float>(ctx_, n);
+  drop_.mask(mask_, n, p, key);
+  drop_.apply_seq(out_, x, mask_, 1, n);
+  return out_;
+}
+
+void DropoutLayer::backward(const Buffer<float>& dy, Buffer<float>& dx) {
+  if (active_) {
+    drop_.apply_seq(dx, dy, mask_, 1, n_);
+  } else {
+    ops_.copy_block(dx, 0, n_, dy, 0, n_, 1, n_);
+  }
+}
+
 }  // namespace gesturecl::nn

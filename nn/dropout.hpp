@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "backend/kernel.hpp"
+#include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 
@@ -29,6 +30,29 @@ class Dropout {
 
  private:
   Kernel mask_, apply_seq_;
+};
+
+// Element dropout as a layer (Keras' Dropout: a new mask per element and step, inverted
+// scaling). In training with p > 0 it writes x * mask into its own buffer; otherwise it is the
+// identity and forward() returns x itself (no copy, no launch).
+class DropoutLayer {
+ public:
+  explicit DropoutLayer(Context& ctx);
+  float p = 0.0f;  // drop probability
+  // x (n) -> the output (x itself when inactive). Keeps the mask for backward.
+  const Buffer<float>& forward(const Buffer<float>& x, int n, bool train, RngKey key);
+  // dy (n) -> dx (n), written: dy * mask, or a copy of dy when inactive.
+  void backward(const Buffer<float>& dy, Buffer<float>& dx);
+  // Whether the last forward dropped anything (so backward's dx may alias nothing but dy).
+  bool active() const { return active_; }
+
+ private:
+  Context& ctx_;
+  Dropout drop_;
+  TensorOps ops_;
+  bool active_ = false;
+  int n_ = 0;
+  Buffer<float> mask_, out_;
 };
 
 }  // namespace gesturecl::nn

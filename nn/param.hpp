@@ -30,6 +30,18 @@ struct Param {
   }
 };
 
+// A tensor a checkpoint keeps that the optimizer does not train (batch-norm running statistics).
+struct StateTensor {
+  std::string name;
+  std::vector<int> shape;
+  Buffer<float>* buffer;
+};
+
+// Appends a layer's parameters to a network's list.
+inline void append(std::vector<Param*>& all, const std::vector<Param*>& more) {
+  all.insert(all.end(), more.begin(), more.end());
+}
+
 // Grows a workspace buffer to at least n elements (contents are not kept; a new buffer is zeroed).
 inline void ensure_size(Context& ctx, Buffer<float>& buffer, std::size_t n) {
   if (buffer.size() < n) buffer = Buffer<float>(ctx, n);

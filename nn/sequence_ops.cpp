@@ -9,7 +9,13 @@ SequenceOps::SequenceOps(Context& ctx)
       gather_(ctx, {"sequence.cl"}, "gather_columns"),
       scatter_(ctx, {"sequence.cl"}, "scatter_columns"),
       reverse_(ctx, {"sequence.cl"}, "reverse_time"),
-      select_backward_(ctx, {"sequence.cl"}, "select_step_backward") {}
+      select_backward_(ctx, {"sequence.cl"}, "select_step_backward"),
+      swap_(ctx, {"sequence.cl"}, "swap_leading_axes") {}
+
+void SequenceOps::swap_leading_axes(Buffer<float>& out, const Buffer<float>& x, int D0, int D1,
+                                    int F) {
+  swap_.args(out, x, D0, D1, F).launch(Range(F, D1, D0), Range(std::min(F, 64), 1, 1));
+}
 
 void SequenceOps::frame_offsets(Buffer<float>& out, const Buffer<float>& x, int T, int BF) {
   offsets_.args(out, x, T, BF).launch(T * BF, 64);

@@ -34,12 +34,15 @@ class SequenceOps {
   // out (R, F_a + F_b) = [a (R, F_a) | b (R, F_b)], and its backward into da and db.
   void concat(Buffer<float>& out, const Buffer<float>& a, int F_a, const Buffer<float>& b, int F_b,
               int R);
+  // out (D1, D0, F) = x (D0, D1, F): (T, B, F) <-> (B, T, F). Its backward is the same call with
+  // D0 and D1 exchanged.
+  void swap_leading_axes(Buffer<float>& out, const Buffer<float>& x, int D0, int D1, int F);
   void concat_backward(Buffer<float>* da, Buffer<float>* db, const Buffer<float>& dout, int F_a,
                        int F_b, int R, bool accumulate = false);
 
  private:
   TensorOps ops_;
-  Kernel offsets_, offsets_backward_, gather_, scatter_, reverse_, select_backward_;
+  Kernel offsets_, offsets_backward_, gather_, scatter_, reverse_, select_backward_, swap_;
 };
 
 }  // namespace gesturecl::nn

@@ -52,6 +52,7 @@ gesturecl_add_test(loss_test SOURCES loss_test.cpp LABELS kernels)
 gesturecl_add_test(sequence_test SOURCES sequence_test.cpp LABELS kernels)
 gesturecl_add_test(reduce_test SOURCES reduce_test.cpp LABELS kernels)
 gesturecl_add_test(optim_test SOURCES optim_test.cpp LABELS kernels)
+gesturecl_add_test(networks_test SOURCES networks_test.cpp LABELS networks)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

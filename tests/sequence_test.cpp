@@ -120,6 +120,21 @@ TEST_P(SequenceTest, ConcatAlongFeaturesForwardAndBackward) {
   EXPECT_TRUE(db.guards_intact("db"));
 }
 
+// (T, B, F) -> (B, T, F) for the minibatch discriminator; its backward is the swap back.
+TEST_P(SequenceTest, SwapLeadingAxesForwardAndBackward) {
+  const auto [T, B, F] = GetParam();
+  const auto x = random_values(size_t(T) * B * F, 20), dy = random_values(x.size(), 21);
+  GuardedBuffer x_dev(ctx, x), out(ctx, x.size()), dy_dev(ctx, dy), dx(ctx, x.size());
+  ops.swap_leading_axes(*out, *x_dev, T, B, F);
+  ops.swap_leading_axes(*dx, *dy_dev, B, T, F);
+  EXPECT_TRUE(all_close("swap", out.download(), reference::swap_leading_axes(T, B, F, x), kExact));
+  // The backward of a permutation is its inverse: dx = the swap of dy from (B, T, F).
+  EXPECT_TRUE(all_close("d swap", dx.download(), reference::swap_leading_axes(B, T, F, dy), kExact));
+  EXPECT_TRUE(all_close("swap twice", reference::swap_leading_axes(B, T, F, reference::swap_leading_axes(T, B, F, x)), x, kExact));
+  EXPECT_TRUE(out.guards_intact("out"));
+  EXPECT_TRUE(dx.guards_intact("dx"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, SequenceTest,
                          ::testing::Values(std::tuple{1, 1, 1}, std::tuple{3, 7, 3},
                                            std::tuple{33, 3, 7}, std::tuple{100, 64, 48}),

@@ -59,4 +59,13 @@ inline std::vector<double> select_step_backward(int t, int T, int BF, const std:
   return dx;
 }
 
+// out (D1, D0, F) = x (D0, D1, F).
+inline std::vector<double> swap_leading_axes(int D0, int D1, int F, const std::vector<double>& x) {
+  std::vector<double> out(x.size());
+  for (int i = 0; i < D0; ++i)
+    for (int j = 0; j < D1; ++j)
+      for (int f = 0; f < F; ++f) out[(size_t(j) * D0 + i) * F + f] = x[(size_t(i) * D1 + j) * F + f];
+  return out;
+}
+
 }  // namespace gesturecl::reference

@@ -1,0 +1,50 @@
+// Checkpoints: one safetensors file (nn/safetensors.hpp) holding the tensors of any set of
+// networks under their PyTorch-style names ("generator.gru.weight_ih_l0",
+// "phase_classifier.bilstm.weight_hh_l0_reverse", "generator.bn.running_mean", ...), in F32,
+// and string metadata:
+//   format          "gesturecl-checkpoint"
+//   format_version  "1" (kCheckpointFormatVersion)
+//   networks        the saved networks' names, comma-separated
+//   config          the configuration the networks were built from (TOML text)
+//   stage, step     the training stage and its step
+//   normalisation   the feature normalisation statistics (JSON text; "{}" when none)
+// Saving is atomic (temporary file + rename). Loading checks everything before it changes
+// anything: the format and its version, and, for every requested network, that each of its
+// tensors is present with its shape and that the file holds no other tensor under its name.
+// Any problem throws CheckpointError naming the file and the problem, and no network is
+// touched. Networks of the file that were not requested are ignored (a generator can be loaded
+// from a full training checkpoint).
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nn/network.hpp"
+
+namespace gesturecl::nn {
+
+constexpr int kCheckpointFormatVersion = 1;
+
+struct CheckpointInfo {
+  std::string config;             // TOML text
+  std::string stage;              // e.g. "pretrain_generator"
+  long step = 0;
+  std::string normalisation = "{}";  // JSON text
+  std::vector<std::string> networks;  // filled by load/read; ignored by save
+};
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
+                     const CheckpointInfo& info);
+// Loads the listed networks (all or nothing) and returns the metadata.
+CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks);
+// The metadata alone (checks the format and version).
+CheckpointInfo read_checkpoint_info(const std::string& path);
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,46 @@
+// The minibatch discriminator (paper §6.3, eq. 2, Figure 6 b): the 63 joint values of all T
+// frames of a sequence, flattened to one row of T*63 -> minibatch discrimination "minibatch"
+// (K kernels of C dimensions; the row gets K similarity features appended) -> Dense(256, relu)
+// "fc_hidden" -> dropout -> Dense(1) "fc_out" -> one logit per sequence. It compares the
+// sequences of a batch with each other, so a batch of one judges nothing but itself.
+// x (T, B, 63), time-major like every sequence, is turned into (B, T*63) on the device.
+#pragma once
+
+#include "nn/dense.hpp"
+#include "nn/minibatch.hpp"
+#include "nn/network.hpp"
+#include "nn/network_config.hpp"
+#include "nn/sequence_ops.hpp"
+
+namespace gesturecl::nn {
+
+class MinibatchDiscriminator : public Discriminator {
+ public:
+  // frames: T, fixed by the flattened input size.
+  MinibatchDiscriminator(Context& ctx, const MinibatchDiscriminatorConfig& config, int frames);
+  int input_features() const override { return config_.features; }
+  int frames() const { return frames_; }
+  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}) override;
+  void backward(const Buffer<float>& dlogits, Buffer<float>* dx,
+                bool accumulate_dx = false) override;
+  const Buffer<float>& logits() const override { return logits_; }
+  std::vector<Param*> params() override;
+  void init(std::uint64_t seed) override;
+
+  MinibatchDiscrimination minibatch;
+  Dense fc_hidden;
+  DropoutLayer drop;
+  Dense fc_out;
+
+ private:
+  Context& ctx_;
+  SequenceOps seq_;
+  TensorOps ops_;
+  MinibatchDiscriminatorConfig config_;
+  int frames_;
+  int B_ = 0;
+  Buffer<float> rows_, m_, a1_, logits_;
+  Buffer<float> da1d_, da1_, dm_, drows_, dx_tmp_;
+};
+
+}  // namespace gesturecl::nn

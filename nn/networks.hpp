@@ -1,0 +1,43 @@
+// The paper's six networks built from one configuration (nn/network_config.hpp), in the order
+// of the training schedule. The displacement discriminator shares the motion discriminator's
+// architecture under its own name.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "nn/generator.hpp"
+#include "nn/minibatch_discriminator.hpp"
+#include "nn/motion_discriminator.hpp"
+#include "nn/phase_classifier.hpp"
+#include "nn/phase_discriminator.hpp"
+
+namespace gesturecl::nn {
+
+struct Networks {
+  Networks(Context& ctx, const NetworksConfig& config)
+      : generator(ctx, config.generator),
+        phase_classifier(ctx, config.phase_classifier),
+        phase_discriminator(ctx, config.phase_discriminator, config.phase_classifier.classes),
+        motion_discriminator(ctx, "motion_discriminator", config.motion_discriminator),
+        displacement_discriminator(ctx, "displacement_discriminator",
+                                   config.displacement_discriminator),
+        minibatch_discriminator(ctx, config.minibatch_discriminator, config.frames) {}
+
+  std::vector<Network*> all() {
+    return {&generator, &phase_classifier, &phase_discriminator, &motion_discriminator,
+            &displacement_discriminator, &minibatch_discriminator};
+  }
+  void init(std::uint64_t seed) {
+    for (Network* n : all()) n->init(seed);
+  }
+
+  Generator generator;
+  PhaseClassifier phase_classifier;
+  PhaseDiscriminator phase_discriminator;
+  MotionDiscriminator motion_discriminator;
+  MotionDiscriminator displacement_discriminator;
+  MinibatchDiscriminator minibatch_discriminator;
+};
+
+}  // namespace gesturecl::nn

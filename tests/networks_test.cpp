@@ -1,0 +1,419 @@
+// The six networks of the paper (nn/networks.hpp) at tiny sizes: whole-network gradients
+// against central finite differences of the device forward (parameters and input), train and
+// inference modes, Keras initialisation, checkpoints (save -> load bit for bit, and every
+// refusal), and a 50-step training smoke test per network.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "nn/checkpoint.hpp"
+#include "nn/init.hpp"
+#include "nn/loss.hpp"
+#include "nn/optim.hpp"
+#include "nn/safetensors.hpp"
+#include "tests/network_test_util.hpp"
+#include "tests/test_context.hpp"
+#include "tests/test_data.hpp"
+#include "tests/tolerance.hpp"
+
+namespace gesturecl {
+namespace {
+
+using namespace testing;
+
+constexpr int kT = 6, kB = 3;
+
+const std::vector<std::string> kNetworks = {"generator",            "phase_classifier",
+                                            "phase_discriminator",  "motion_discriminator",
+                                            "displacement_discriminator", "minibatch_discriminator"};
+
+NetCase find_case(nn::Networks& nets, const std::string& name, int T = kT, int B = kB) {
+  for (NetCase& c : net_cases(nets, T, B))
+    if (c.name == name) return c;
+  throw std::runtime_error("no network " + name);
+}
+
+// n indices spread over [0, size), first and last included.
+std::vector<size_t> spread(size_t size, size_t n) {
+  std::vector<size_t> out;
+  if (size <= n) {
+    for (size_t i = 0; i < size; ++i) out.push_back(i);
+    return out;
+  }
+  for (size_t k = 0; k < n; ++k) out.push_back(k * (size - 1) / (n - 1));
+  return out;
+}
+
+std::string temp_path(const std::string& stem) {
+  return (std::filesystem::temp_directory_path() /
+          (stem + "_" + std::to_string(::getpid()) + ".safetensors"))
+      .string();
+}
+
+class NetworkTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  Context& ctx = test_context();
+};
+
+// L = sum(out .* R). The analytic gradients of one backward against central differences of the
+// device forward, in training mode (dropout masks are fixed by the key, so the forward is a
+// deterministic function), for a spread of elements of every parameter and of the input.
+TEST_P(NetworkTest, BackwardMatchesFiniteDifferences) {
+  nn::Networks nets(ctx, tiny_config(kT));
+  nets.init(7);
+  NetCase nc = find_case(nets, GetParam());
+  const auto x = random_values(size_t(kT) * kB * nc.in_features, 1);
+  const auto R = random_values(nc.out_count, 2);
+  Buffer<float> xd(ctx, to_float(x)), r(ctx, to_float(R)), dx(ctx, x.size());
+  const nn::RngKey key{11, 3, 0};
+  const auto loss = [&] {
+    nc.forward(xd, true, key);
+    const std::vector<float> out = nc.output().download();
+    double s = 0;
+    for (size_t i = 0; i < nc.out_count; ++i) s += double(out[i]) * R[i];
+    return s;
+  };
+  nn::GradTools(ctx).zero(nc.net->params());
+  loss();
+  nc.backward(r, &dx);
+
+  // Float forwards: h = 1e-3 keeps the rounding error of the difference (~1e-7 |L| / h) near
+  // 1e-4; a larger h (4e-3 was tried) moves a relu's input across its kink for some elements.
+  const double h = 1e-3;
+  const Tolerance tol{5e-4, 1e-2};
+  const auto check = [&](const std::string& what, Buffer<float>& values, const std::vector<float>& analytic,
+                         size_t count) {
+    std::vector<float> v = values.download();
+    std::vector<double> got, fd;
+    for (size_t i : spread(count, 6)) {
+      const float keep = v[i];
+      v[i] = keep + float(h);
+      values.upload(v);
+      const double up = loss();
+      v[i] = keep - float(h);
+      values.upload(v);
+      const double down = loss();
+      v[i] = keep;
+      values.upload(v);
+      got.push_back(analytic[i]);
+      fd.push_back((up - down) / (2 * h));
+    }
+    EXPECT_TRUE(all_close(what, got, fd, tol));
+  };
+  check("dx", xd, dx.download(), x.size());
+  for (nn::Param* p : nc.net->params()) check(p->name, p->value, p->grad.download(), p->count());
+}
+
+// Inference mode: no dropout (the key changes nothing) and the running statistics of batch
+// norm are used and left alone. Training mode: the key changes the dropout masks, and the same
+// key repeats them.
+TEST_P(NetworkTest, TrainAndInferenceModes) {
+  nn::Networks nets(ctx, tiny_config(kT));
+  nets.init(3);
+  NetCase nc = find_case(nets, GetParam());
+  Buffer<float> x(ctx, to_float(random_values(size_t(kT) * kB * nc.in_features, 4)));
+  const auto run = [&](bool train, nn::RngKey key) {
+    nc.forward(x, train, key);
+    std::vector<float> out = nc.output().download();
+    out.resize(nc.out_count);
+    return out;
+  };
+  const auto state = [&] {
+    std::vector<float> all;
+    for (const nn::StateTensor& s : nc.net->state()) {
+      const auto v = s.buffer->download();
+      all.insert(all.end(), v.begin(), v.end());
+    }
+    return all;
+  };
+  const auto state0 = state();
+  EXPECT_EQ(run(false, {1, 0, 0}), run(false, {2, 5, 0}));
+  EXPECT_EQ(state(), state0) << "inference changed the running statistics";
+  const auto a = run(true, {1, 0, 0});
+  EXPECT_EQ(a, run(true, {1, 0, 0})) << "the same key must give the same masks";
+  EXPECT_NE(a, run(true, {1, 1, 0})) << "another step must give other masks";
+  if (!state0.empty()) EXPECT_NE(state(), state0) << "training must move the running statistics";
+}
+
+// Save -> load into networks initialised from another seed -> the same outputs, bit for bit,
+// in inference mode (which uses the loaded running statistics).
+TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {
+  const std::string path = temp_path("gesturecl_roundtrip_" + GetParam());
+  nn::Networks a(ctx, tiny_config(kT)), b(ctx, tiny_config(kT));
+  a.init(1);
+  b.init(2);
+  NetCase ca = find_case(a, GetParam()), cb = find_case(b, GetParam());
+  Buffer<float> x(ctx, to_float(random_values(size_t(kT) * kB * ca.in_features, 5)));
+  for (std::uint32_t s = 0; s < 3; ++s) ca.forward(x, true, {9, s, 0});  // move the running stats
+  ca.forward(x, false, {});
+  const std::vector<float> want = ca.output().download();
+  nn::save_checkpoint(path, {ca.net}, {"[model]", "test", 42, "{}"});
+  cb.forward(x, false, {});
+  ASSERT_NE(cb.output().download(), want) << "another seed should give other outputs";
+  const nn::CheckpointInfo info = nn::load_checkpoint(path, {cb.net});
+  cb.forward(x, false, {});
+  EXPECT_EQ(cb.output().download(), want);
+  EXPECT_EQ(info.stage, "test");
+  EXPECT_EQ(info.step, 42);
+  EXPECT_EQ(info.config, "[model]");
+  EXPECT_EQ(info.networks, std::vector<std::string>{GetParam()});
+  std::remove(path.c_str());
+}
+
+// 50 Adam steps (lr 0.01) on a tiny fixed problem, in training mode (dropout on, at the paper's
+// rates), with the hidden layers 16 wide (dropout of 0.5 on 5 units leaves little to learn
+// with): the mean loss of the last 5 steps is at most kFactor times the first step's.
+// The problems are learnable from the input: the generator's target is a fixed linear map of
+// its input, the classifier's label is the largest of the first 4 input features, and the
+// discriminators tell inputs in [0, 1) ("real") from inputs in [-1, 0) ("fake").
+constexpr double kFactor = 0.5;
+nn::NetworksConfig smoke_config(int T) {
+  nn::NetworksConfig c = tiny_config(T);
+  c.generator.dense = c.generator.gru = 16;
+  c.phase_classifier.dense = c.phase_classifier.lstm = c.phase_classifier.bilstm = 16;
+  c.phase_discriminator.dense = c.phase_discriminator.bilstm = 16;
+  c.motion_discriminator.dense = c.motion_discriminator.lstm = 16;
+  c.displacement_discriminator.dense = c.displacement_discriminator.lstm = 16;
+  c.minibatch_discriminator.dense = 16;
+  return c;
+}
+TEST_P(NetworkTest, FiftyTrainingStepsLowerTheLoss) {
+  const int T = 8, B = 4;
+  nn::Networks nets(ctx, smoke_config(T));
+  nets.init(5);
+  NetCase nc = find_case(nets, GetParam(), T, B);
+  nn::Loss loss(ctx);
+  nn::GradTools grads(ctx);
+  nn::Adam adam(ctx, nc.net->params(), 1e-2f);
+  Buffer<float> value(ctx, 2), dout(ctx, nc.out_count);
+  const size_t n_in = size_t(T) * B * nc.in_features;
+  const bool discriminator = nc.out_count == size_t(B);
+  // Discriminators: "real" inputs around +0.5 against "fake" ones around -0.5. Others: fixed
+  // targets (MSE for the generator, labels for the classifier).
+  const std::vector<double> x_real = random_values(n_in, 6, 0.0, 1.0);
+  Buffer<float> real(ctx, to_float(x_real));
+  Buffer<float> fake(ctx, to_float(random_values(n_in, 7, -1.0, 0.0)));
+  std::vector<double> y(nc.out_count);
+  const int F_in = nc.in_features, F_out = int(nc.out_count / (size_t(T) * B));
+  for (size_t i = 0; i < y.size(); ++i) {
+    const size_t frame = i / F_out, j = i % F_out;
+    y[i] = x_real[frame * F_in + j % F_in] - 0.5 * x_real[frame * F_in + (j + 1) % F_in];
+  }
+  Buffer<float> target(ctx, to_float(y));
+  std::vector<int> labels(size_t(T) * B);
+  for (size_t f = 0; f < labels.size(); ++f) {
+    labels[f] = 0;
+    for (int k = 1; k < 4; ++k)
+      if (x_real[f * F_in + k] > x_real[f * F_in + labels[f]]) labels[f] = k;
+  }
+  Buffer<int> label_dev(ctx, labels);
+  auto& classifier = nets.phase_classifier;
+  std::vector<double> history;
+  for (std::uint32_t step = 0; step < 50; ++step) {
+    grads.zero(nc.net->params());
+    const nn::RngKey key{21, step, 0};
+    double l = 0;
+    if (discriminator) {
+      for (int side = 0; side < 2; ++side) {
+        nc.forward(side == 0 ? real : fake, true, key);
+        loss.bce_logits(value, 0, dout, nc.output(), B, side == 0 ? 1.0f : 0.0f, nullptr, {0.5f, false});
+        nc.backward(dout, nullptr);
+        l += 0.5 * value.download()[0];
+      }
+    } else if (GetParam() == "phase_classifier") {
+      classifier.forward(real, T, B, true, key);
+      loss.softmax_xent(value, 0, dout, classifier.logits(), label_dev, T * B, classifier.classes());
+      classifier.backward_logits(dout, nullptr);
+      l = value.download()[0];
+    } else {
+      nc.forward(real, true, key);
+      loss.mse(value, 0, dout, nc.output(), target, int(nc.out_count));
+      nc.backward(dout, nullptr);
+      l = value.download()[0];
+    }
+    history.push_back(l);
+    adam.step();
+  }
+  double last = 0;
+  for (int i = 45; i < 50; ++i) last += history[i] / 5;
+  EXPECT_LT(last, kFactor * history[0]) << GetParam() << ": loss " << history[0] << " -> " << last;
+  std::cout << GetParam() << ": loss " << history[0] << " -> " << last << " (mean of the last 5 steps)\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Networks, NetworkTest, ::testing::ValuesIn(kNetworks),
+                         [](const auto& info) { return info.param; });
+
+// ---- Keras initialisation ------------------------------------------------------------------
+
+TEST(NetworkInit, KerasDefaults) {
+  Context& ctx = test_context();
+  nn::NetworksConfig config = tiny_config();
+  nn::Networks nets(ctx, config);
+  nets.init(17);
+  // Glorot uniform: inside the limit, variance near limit^2 / 3 (a 27 x 256 matrix).
+  const auto w = nn::glorot_uniform(17, "x", 27, 256, 27 * 256);
+  const double limit = std::sqrt(6.0 / (27 + 256));
+  double var = 0;
+  for (float v : w) {
+    EXPECT_LE(std::abs(v), limit);
+    var += double(v) * v / w.size();
+  }
+  EXPECT_NEAR(var, limit * limit / 3, 0.05 * limit * limit / 3);
+  // Orthogonal recurrent weights: W^T W = I for (G*H, H).
+  auto& hh = nets.generator.gru.weight_hh;
+  const auto q = hh.value.download();
+  const int rows = hh.shape[0], cols = hh.shape[1];
+  for (int i = 0; i < cols; ++i)
+    for (int j = 0; j < cols; ++j) {
+      double s = 0;
+      for (int r = 0; r < rows; ++r) s += double(q[r * cols + i]) * q[r * cols + j];
+      EXPECT_NEAR(s, i == j ? 1.0 : 0.0, 1e-5) << i << "," << j;
+    }
+  // The LSTM's forget-gate bias is 1 (in bias_ih; bias_hh stays 0), the others 0.
+  auto& lstm = nets.motion_discriminator.lstm;
+  const int H = lstm.hidden_size();
+  const auto b = lstm.bias_ih.value.download();
+  for (int i = 0; i < 4 * H; ++i) EXPECT_EQ(b[i], (i >= H && i < 2 * H) ? 1.0f : 0.0f) << i;
+  for (float v : lstm.bias_hh.value.download()) EXPECT_EQ(v, 0.0f);
+  for (float v : nets.generator.fc_in.bias.value.download()) EXPECT_EQ(v, 0.0f);
+  for (float v : nets.generator.bn.weight.value.download()) EXPECT_EQ(v, 1.0f);
+  for (float v : nets.generator.bn.running_var.download()) EXPECT_EQ(v, 1.0f);
+}
+
+TEST(NetworkInit, SameSeedSameValuesWhateverElseIsBuilt) {
+  Context& ctx = test_context();
+  const nn::NetworksConfig config = tiny_config();
+  nn::Networks all(ctx, config);
+  all.init(5);
+  nn::Generator alone(ctx, config.generator);
+  alone.init(5);
+  const auto p_all = all.generator.params(), p_alone = alone.params();
+  for (size_t i = 0; i < p_all.size(); ++i) {
+    EXPECT_EQ(p_all[i]->value.download(), p_alone[i]->value.download()) << p_all[i]->name;
+  }
+  alone.init(6);
+  EXPECT_NE(all.generator.gru.weight_ih.value.download(), alone.gru.weight_ih.value.download());
+  // The two directions of a BiLSTM differ (their names differ).
+  EXPECT_NE(all.phase_classifier.bilstm.forward_direction().weight_hh.value.download(),
+            all.phase_classifier.bilstm.reverse_direction().weight_hh.value.download());
+}
+
+TEST(Networks, PaperSizes) {
+  Context& ctx = test_context();
+  nn::NetworksConfig config;
+  nn::Networks nets(ctx, config);
+  EXPECT_EQ(nets.generator.input_features(), 27);
+  EXPECT_EQ(nets.generator.output_features(), 63);
+  EXPECT_EQ(nets.phase_classifier.input_features(), 49);
+  EXPECT_EQ(nets.phase_discriminator.input_features(), 5);  // 4 classes + F0
+  EXPECT_EQ(nets.motion_discriminator.input_features(), 90);
+  EXPECT_EQ(nets.displacement_discriminator.input_features(), 48);
+  EXPECT_EQ(nets.minibatch_discriminator.minibatch.weight.shape, (std::vector<int>{6300, 300, 5}));
+  // Dense 27x256 + BN 2x256 + GRU 3x256x(256+256) + 2x3x256 + Dense 256x63 + 63.
+  EXPECT_EQ(nets.generator.parameter_count(),
+            size_t(27 * 256 + 256 + 2 * 256 + 3 * 256 * 512 + 2 * 3 * 256 + 256 * 63 + 63));
+  nets.generator.set_stage(true);
+  EXPECT_FLOAT_EQ(nets.generator.drop.p, 0.2f);
+  EXPECT_FLOAT_EQ(nets.generator.gru.dropout.input, 0.2f);
+  nets.generator.set_stage(false);
+  EXPECT_FLOAT_EQ(nets.generator.drop.p, 0.3f);
+  EXPECT_FLOAT_EQ(nets.generator.gru.dropout.input, 0.5f);
+  EXPECT_FLOAT_EQ(nets.phase_discriminator.bilstm.forward_direction().dropout.recurrent, 0.3f);
+  EXPECT_FLOAT_EQ(nets.motion_discriminator.lstm.dropout.recurrent, 0.1f);
+}
+
+// ---- checkpoint refusals ---------------------------------------------------------------------
+
+class CheckpointRefusal : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    nets.init(1);
+    nn::save_checkpoint(path, {&nets.generator, &nets.phase_classifier}, {"cfg", "s", 1, "{}"});
+    other.init(2);
+    before = snapshot();
+  }
+  void TearDown() override { std::remove(path.c_str()); }
+  std::vector<std::vector<float>> snapshot() {
+    std::vector<std::vector<float>> all;
+    for (nn::Network* n : {(nn::Network*)&other.generator, (nn::Network*)&other.phase_classifier})
+      for (nn::Param* p : n->params()) all.push_back(p->value.download());
+    return all;
+  }
+  // Loading fails with a message naming the file and containing `problem`; nothing changed.
+  void expect_refused(const std::string& problem) {
+    try {
+      nn::load_checkpoint(path, {&other.generator, &other.phase_classifier});
+      ADD_FAILURE() << "loaded a bad checkpoint (" << problem << ")";
+    } catch (const nn::CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(snapshot(), before) << "a refused checkpoint changed a network";
+  }
+  void rewrite(const std::function<void(nn::TensorFile&)>& change) {
+    nn::TensorFile f = nn::read_safetensors(path);
+    change(f);
+    nn::write_safetensors(path, f);
+  }
+  Context& ctx = test_context();
+  const std::string path = temp_path("gesturecl_refusal");
+  nn::Networks nets{ctx, tiny_config()}, other{ctx, tiny_config()};
+  std::vector<std::vector<float>> before;
+};
+
+TEST_F(CheckpointRefusal, TruncatedFile) {
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  expect_refused("not a valid safetensors file");
+}
+
+TEST_F(CheckpointRefusal, MissingTensor) {
+  // The missing tensor is in the second network, so the first one would be loaded by a reader
+  // that loads as it checks.
+  rewrite([](nn::TensorFile& f) { f.tensors.erase("phase_classifier.fc_out.bias"); });
+  expect_refused("missing tensor 'phase_classifier.fc_out.bias'");
+}
+
+TEST_F(CheckpointRefusal, WrongShape) {
+  rewrite([](nn::TensorFile& f) {
+    nn::Tensor& t = f.tensors.at("phase_classifier.bilstm.weight_hh_l0_reverse");
+    t.shape = {t.shape[1], t.shape[0]};
+  });
+  expect_refused("has shape (4, 16), the network needs (16, 4)");
+}
+
+TEST_F(CheckpointRefusal, UnexpectedTensor) {
+  rewrite([](nn::TensorFile& f) { f.tensors["phase_classifier.extra.weight"] = {{1}, {0.0}, "F32"}; });
+  expect_refused("'phase_classifier.extra.weight' is not part of phase_classifier");
+}
+
+TEST_F(CheckpointRefusal, UnknownFormatVersion) {
+  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "2"; });
+  expect_refused("unknown format version '2'");
+}
+
+TEST_F(CheckpointRefusal, NotAGestureclFile) {
+  rewrite([](nn::TensorFile& f) { f.metadata.clear(); });
+  expect_refused("not a gesturecl checkpoint");
+}
+
+TEST_F(CheckpointRefusal, NetworkNotInTheFile) {
+  try {
+    nn::load_checkpoint(path, {&other.motion_discriminator});
+    ADD_FAILURE() << "loaded a network the file does not hold";
+  } catch (const nn::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no motion_discriminator (it holds: generator, phase_classifier)"),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CheckpointRefusal, OtherNetworksOfTheFileAreIgnored) {
+  nn::load_checkpoint(path, {&other.generator});
+  EXPECT_EQ(other.generator.gru.weight_hh.value.download(), nets.generator.gru.weight_hh.value.download());
+}
+
+}  // namespace
+}  // namespace gesturecl
