@@ -19,6 +19,7 @@ find_package(OpenCLHeadersCpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
 
 # Warnings for our own targets only (third-party headers are system headers).
 add_library(gesturecl_warnings INTERFACE)
@@ -28,6 +29,7 @@ add_library(gesturecl::warnings ALIAS gesturecl_warnings)
 add_subdirectory(kernels)
 add_subdirectory(backend)
 add_subdirectory(nn)
+add_subdirectory(train)
 add_subdirectory(app)
 
 if(GESTURECL_BUILD_TESTS)

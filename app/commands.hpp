@@ -22,4 +22,12 @@ int run_smoke(const GlobalOptions& global, int count);
 // short mode or full, passing further arguments (Google Benchmark flags) through.
 int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<std::string>& extra);
 
+// `gesturecl init`: the six networks of a config, initialised from a seed (seed < 0: the
+// config's), saved as a checkpoint.
+int run_init(const GlobalOptions& global, const std::string& output, const std::string& config_path,
+             long seed);
+
+// `gesturecl inspect`: a checkpoint's metadata, networks, layers and parameter counts.
+int run_inspect(const std::string& path, bool print_config);
+
 }  // namespace gesturecl::app

@@ -39,12 +39,32 @@ int main(int argc, char** argv) {
   bench->add_flag("--short", bench_short, "a subset with few iterations (under 3 minutes on 2 cores)");
   bench->allow_extras();
 
+  CLI::App* init = cli.add_subcommand(
+      "init", "Build the six networks of a config, initialise them as Keras does from a seed, "
+              "and save them as a checkpoint (stage \"init\")");
+  std::string init_output, init_config;
+  long init_seed = -1;
+  init->add_option("-o,--output", init_output, "checkpoint to write (.safetensors)")->required();
+  init->add_option("-c,--config", init_config, "TOML config (default: the built-in paper settings, "
+                                               "configs/paper.toml)")->check(CLI::ExistingFile);
+  init->add_option("--seed", init_seed, "initialisation seed (default: the config's [model] seed)")
+      ->check(CLI::NonNegativeNumber);
+
+  CLI::App* inspect = cli.add_subcommand(
+      "inspect", "Print a checkpoint's metadata and, per network, its layers and parameter counts");
+  std::string inspect_path;
+  bool inspect_config = false;
+  inspect->add_option("checkpoint", inspect_path, "checkpoint (.safetensors)")->required()->check(CLI::ExistingFile);
+  inspect->add_flag("--config", inspect_config, "print the stored config in full");
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
     if (*devices) return app::run_devices(global);
     if (*smoke) return app::run_smoke(global, smoke_count);
     if (*bench) return app::run_bench(global, bench_short, bench_args);
+    if (*init) return app::run_init(global, init_output, init_config, init_seed);
+    if (*inspect) return app::run_inspect(inspect_path, inspect_config);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;

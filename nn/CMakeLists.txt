@@ -2,6 +2,7 @@ add_library(gesturecl_nn STATIC
     batchnorm.cpp
     checkpoint.cpp
     dense.cpp
+    discriminator_inputs.cpp
     dropout.cpp
     gemm.cpp
     generator.cpp

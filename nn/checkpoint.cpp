@@ -43,7 +43,9 @@ std::string get(const std::map<std::string, std::string>& m, const std::string& 
   return it->second;
 }
 
-CheckpointInfo info_from(const TensorFile& file, const std::string& path) {
+}  // namespace
+
+CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) {
   const auto& m = file.metadata;
   auto format = m.find("format");
   if (format == m.end() || format->second != kFormat) {
@@ -69,18 +71,25 @@ CheckpointInfo info_from(const TensorFile& file, const std::string& path) {
   info.normalisation = get(m, "normalisation", path);
   std::stringstream names(get(m, "networks", path));
   for (std::string n; std::getline(names, n, ',');) info.networks.push_back(n);
+  auto order = m.find("layer_order");
+  if (order != m.end()) {
+    std::stringstream layers(order->second);
+    for (std::string l; std::getline(layers, l, ',');) info.layer_order.push_back(l);
+  }
   return info;
 }
-
-}  // namespace
 
 void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
                      const CheckpointInfo& info) {
   TensorFile file;
-  std::string names;
+  std::string names, layers;
+  std::set<std::string> seen;
   for (Network* net : networks) {
     names += (names.empty() ? "" : ",") + net->name();
     for (const Entry& e : entries(*net)) {
+      // "<network>.<layer>.<tensor>": params() lists the layers in forward order.
+      const std::string layer = e.name.substr(0, e.name.rfind('.'));
+      if (seen.insert(layer).second) layers += (layers.empty() ? "" : ",") + layer;
       const std::vector<float> v = e.buffer->download();
       size_t n = 1;
       for (long d : e.shape) n *= size_t(d);
@@ -93,7 +102,8 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
                    {"config", info.config},
                    {"stage", info.stage},
                    {"step", std::to_string(info.step)},
-                   {"normalisation", info.normalisation}};
+                   {"normalisation", info.normalisation},
+                   {"layer_order", layers}};
   write_safetensors(path, file);
 }
 
@@ -104,7 +114,7 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
   } catch (const std::runtime_error& e) {
     throw CheckpointError(std::string("checkpoint ") + e.what());
   }
-  return info_from(file, path);
+  return checkpoint_info(file, path);
 }
 
 CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks) {
@@ -114,7 +124,7 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Networ
   } catch (const std::runtime_error& e) {
     throw CheckpointError(std::string("checkpoint ") + e.what());
   }
-  CheckpointInfo info = info_from(file, path);
+  CheckpointInfo info = checkpoint_info(file, path);
 
   // Check everything first.
   std::vector<std::pair<const Entry, const Tensor*>> plan;

@@ -8,6 +8,7 @@
 //   config          the configuration the networks were built from (TOML text)
 //   stage, step     the training stage and its step
 //   normalisation   the feature normalisation statistics (JSON text; "{}" when none)
+//   layer_order     "<network>.<layer>" names in forward order, comma-separated (for inspect)
 // Saving is atomic (temporary file + rename). Loading checks everything before it changes
 // anything: the format and its version, and, for every requested network, that each of its
 // tensors is present with its shape and that the file holds no other tensor under its name.
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "nn/network.hpp"
+#include "nn/safetensors.hpp"
 
 namespace gesturecl::nn {
 
@@ -32,7 +34,8 @@ struct CheckpointInfo {
   std::string stage;              // e.g. "pretrain_generator"
   long step = 0;
   std::string normalisation = "{}";  // JSON text
-  std::vector<std::string> networks;  // filled by load/read; ignored by save
+  std::vector<std::string> networks;     // filled by load/read; ignored by save
+  std::vector<std::string> layer_order;  // likewise
 };
 
 class CheckpointError : public std::runtime_error {
@@ -46,5 +49,7 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
 CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks);
 // The metadata alone (checks the format and version).
 CheckpointInfo read_checkpoint_info(const std::string& path);
+// The metadata of a file already read (path names it in errors).
+CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path);
 
 }  // namespace gesturecl::nn

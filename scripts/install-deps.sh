@@ -14,7 +14,7 @@ packages=(
   # oclgrind: the OpenCL simulator the memory/race tests run on
   oclgrind
   # host libraries
-  libeigen3-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   # the numeric peer of the conformance tests: PyTorch (CPU, float64), run with /usr/bin/python3
   python3 python3-torch python3-numpy
   # tests and benchmarks

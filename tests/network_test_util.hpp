@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "nn/checkpoint.hpp"
 #include "nn/networks.hpp"
 
 namespace gesturecl::testing {
@@ -36,6 +37,14 @@ inline nn::NetworksConfig tiny_config(int frames = 6) {
   c.minibatch_discriminator.dims = 3;
   c.minibatch_discriminator.dense = 6;
   return c;
+}
+
+inline nn::CheckpointInfo checkpoint_info(const std::string& config, const std::string& stage, long step) {
+  nn::CheckpointInfo info;
+  info.config = config;
+  info.stage = stage;
+  info.step = step;
+  return info;
 }
 
 // One network seen as x (T, B, in) -> out (out_count values) with a backward from dout.

@@ -10,10 +10,12 @@
 #include <fstream>
 
 #include "nn/checkpoint.hpp"
+#include "nn/discriminator_inputs.hpp"
 #include "nn/init.hpp"
 #include "nn/loss.hpp"
 #include "nn/optim.hpp"
 #include "nn/safetensors.hpp"
+#include "nn/skeleton.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
@@ -135,7 +137,9 @@ TEST_P(NetworkTest, TrainAndInferenceModes) {
   const auto a = run(true, {1, 0, 0});
   EXPECT_EQ(a, run(true, {1, 0, 0})) << "the same key must give the same masks";
   EXPECT_NE(a, run(true, {1, 1, 0})) << "another step must give other masks";
-  if (!state0.empty()) EXPECT_NE(state(), state0) << "training must move the running statistics";
+  if (!state0.empty()) {
+    EXPECT_NE(state(), state0) << "training must move the running statistics";
+  }
 }
 
 // Save -> load into networks initialised from another seed -> the same outputs, bit for bit,
@@ -150,7 +154,7 @@ TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {
   for (std::uint32_t s = 0; s < 3; ++s) ca.forward(x, true, {9, s, 0});  // move the running stats
   ca.forward(x, false, {});
   const std::vector<float> want = ca.output().download();
-  nn::save_checkpoint(path, {ca.net}, {"[model]", "test", 42, "{}"});
+  nn::save_checkpoint(path, {ca.net}, checkpoint_info("[model]", "test", 42));
   cb.forward(x, false, {});
   ASSERT_NE(cb.output().download(), want) << "another seed should give other outputs";
   const nn::CheckpointInfo info = nn::load_checkpoint(path, {cb.net});
@@ -246,6 +250,111 @@ TEST_P(NetworkTest, FiftyTrainingStepsLowerTheLoss) {
 INSTANTIATE_TEST_SUITE_P(Networks, NetworkTest, ::testing::ValuesIn(kNetworks),
                          [](const auto& info) { return info.param; });
 
+// ---- the generator's adversarial gradient through each discriminator -------------------------
+
+// x (speech) -> generator -> y -> the discriminator's input (nn/discriminator_inputs.hpp) ->
+// discriminator -> logits; for the phase discriminator through the frozen phase classifier (in
+// inference mode) and the offsets. L = sum(logits .* R); the generator's parameter gradients
+// against central differences of the whole chain.
+class AdversarialChain : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
+  Context& ctx = test_context();
+  nn::NetworksConfig config = tiny_config(kT);
+  config.generator.joints = nn::kModelJoints;
+  config.phase_classifier.inputs = 3 * nn::kArmJoints + 1;
+  config.motion_discriminator.inputs = 3 * nn::kModelJoints + config.generator.speech_features;
+  config.displacement_discriminator.inputs = 3 * nn::kArmJoints;
+  config.minibatch_discriminator.features = 3 * nn::kModelJoints;
+  nn::Networks nets(ctx, config);
+  nets.init(9);
+  auto& g = nets.generator;
+  auto& cls = nets.phase_classifier;
+  const int S = g.input_features(), J = g.output_features(), C = cls.classes(), R = kT * kB;
+  nn::DiscriminatorInputs inputs(ctx, nn::arm_joint_columns(), J, S);
+  nn::Discriminator* d = GetParam() == "phase_discriminator" ? (nn::Discriminator*)&nets.phase_discriminator
+                         : GetParam() == "motion_discriminator" ? (nn::Discriminator*)&nets.motion_discriminator
+                         : GetParam() == "displacement_discriminator" ? (nn::Discriminator*)&nets.displacement_discriminator
+                                                                       : (nn::Discriminator*)&nets.minibatch_discriminator;
+  Buffer<float> speech(ctx, to_float(random_values(size_t(R) * S, 1)));
+  const auto Rw = random_values(kB, 2);
+  Buffer<float> r(ctx, to_float(Rw));
+  Buffer<float> d_in(ctx, size_t(R) * d->input_features()), dd_in(ctx, d_in.size());
+  Buffer<float> c_in(ctx, size_t(R) * cls.input_features()), dc_in(ctx, c_in.size());
+  Buffer<float> dprob(ctx, size_t(R) * C), dy(ctx, size_t(R) * J);
+  const nn::RngKey key{4, 1, 0};
+  const auto loss = [&] {
+    g.forward(speech, kT, kB, true, key);
+    const Buffer<float>& y = g.output();
+    const Buffer<float>* x = &d_in;
+    if (GetParam() == "phase_discriminator") {
+      inputs.classifier(c_in, y, speech, kT, kB);
+      cls.forward(c_in, kT, kB, false);
+      inputs.phase(d_in, cls.probabilities(), C, speech, kT, kB);
+    } else if (GetParam() == "motion_discriminator") {
+      inputs.motion(d_in, y, speech, kT, kB);
+    } else if (GetParam() == "displacement_discriminator") {
+      inputs.displacement(d_in, y, kT, kB);
+    } else {
+      x = &y;
+    }
+    d->forward(*x, kT, kB, true, key);
+    const auto logits = d->logits().download();
+    double s = 0;
+    for (int b = 0; b < kB; ++b) s += double(logits[b]) * Rw[b];
+    return s;
+  };
+  nn::GradTools(ctx).zero(g.params());
+  loss();
+  nn::TensorOps(ctx).fill(dy, R * J, 0.0f);
+  if (GetParam() == "minibatch_discriminator") {
+    d->backward(r, &dy);
+  } else {
+    d->backward(r, &dd_in);
+    if (GetParam() == "phase_discriminator") {
+      inputs.phase_backward(dprob, dd_in, C, kT, kB);
+      cls.backward_probabilities(dprob, &dc_in);
+      inputs.classifier_backward(dy, dc_in, kT, kB);
+    } else if (GetParam() == "motion_discriminator") {
+      inputs.motion_backward(dy, dd_in, kT, kB);
+    } else {
+      inputs.displacement_backward(dy, dd_in, kT, kB);
+    }
+  }
+  g.backward(dy, nullptr);
+
+  const double h = 1e-3;
+  const Tolerance tol{5e-4, 1e-2};
+  for (nn::Param* p : g.params()) {
+    const std::vector<float> analytic = p->grad.download();
+    std::vector<float> v = p->value.download();
+    std::vector<double> got, fd;
+    for (size_t i : spread(p->count(), 4)) {
+      const float keep = v[i];
+      v[i] = keep + float(h);
+      p->value.upload(v);
+      const double up = loss();
+      v[i] = keep - float(h);
+      p->value.upload(v);
+      const double down = loss();
+      v[i] = keep;
+      p->value.upload(v);
+      got.push_back(analytic[i]);
+      fd.push_back((up - down) / (2 * h));
+    }
+    EXPECT_TRUE(all_close(p->name, got, fd, tol));
+  }
+  // The gradient reached the generator: not all zero.
+  double norm = 0;
+  for (float v : g.fc_in.weight.grad.download()) norm += double(v) * v;
+  EXPECT_GT(norm, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Discriminators, AdversarialChain,
+                         ::testing::Values("phase_discriminator", "motion_discriminator",
+                                           "displacement_discriminator", "minibatch_discriminator"),
+                         [](const auto& info) { return std::string(info.param); });
+
 // ---- Keras initialisation ------------------------------------------------------------------
 
 TEST(NetworkInit, KerasDefaults) {
@@ -331,7 +440,7 @@ class CheckpointRefusal : public ::testing::Test {
  protected:
   void SetUp() override {
     nets.init(1);
-    nn::save_checkpoint(path, {&nets.generator, &nets.phase_classifier}, {"cfg", "s", 1, "{}"});
+    nn::save_checkpoint(path, {&nets.generator, &nets.phase_classifier}, checkpoint_info("cfg", "s", 1));
     other.init(2);
     before = snapshot();
   }

@@ -1,4 +1,4 @@
-"""Minimal safetensors reader/writer for the conformance scripts (F32 and F64 only).
+"""Minimal safetensors reader/writer for gesturecl's scripts (F32 and F64 only).
 
 Debian 12 has no python3-safetensors; the format is small enough to read with struct and json:
 an 8-byte little-endian header length, a JSON header, then the raw tensor bytes.
@@ -13,11 +13,17 @@ _DTYPES = {"F32": (torch.float32, 4), "F64": (torch.float64, 8)}
 
 
 def load(path):
+    """The tensors of a file, as float64, by name."""
+    return load_with_metadata(path)[0]
+
+
+def load_with_metadata(path):
+    """(tensors as float64 by name, the string metadata)."""
     with open(path, "rb") as f:
         data = f.read()
     (n,) = struct.unpack("<Q", data[:8])
     header = json.loads(data[8:8 + n])
-    header.pop("__metadata__", None)
+    metadata = header.pop("__metadata__", None) or {}
     body = data[8 + n:]
     out = {}
     for name, entry in header.items():
@@ -25,7 +31,7 @@ def load(path):
         begin, end = entry["data_offsets"]
         t = torch.frombuffer(bytearray(body[begin:end]), dtype=dtype)
         out[name] = t.reshape(entry["shape"]).to(torch.float64)
-    return out
+    return out, metadata
 
 
 def save(path, tensors):

@@ -1,0 +1,110 @@
+// `gesturecl inspect CHECKPOINT`: the metadata of a checkpoint, and per network its layers
+// (kind and sizes, read from the tensors' names and shapes) with their parameter counts. Needs
+// no OpenCL device.
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "app/commands.hpp"
+#include "nn/checkpoint.hpp"
+
+namespace gesturecl::app {
+
+namespace {
+
+std::string with_commas(std::size_t n) {
+  std::string s = std::to_string(n);
+  for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(size_t(i), ",");
+  return s;
+}
+
+std::size_t count(const nn::Tensor& t) {
+  std::size_t n = 1;
+  for (long d : t.shape) n *= size_t(d);
+  return n;
+}
+
+// A layer's kind from its tensors ("weight", "weight_ih_l0", "running_mean", ...).
+std::string describe(const std::map<std::string, const nn::Tensor*>& t) {
+  auto has = [&](const char* n) { return t.count(n) != 0; };
+  if (has("weight_ih_l0") && has("weight_hh_l0")) {
+    const long H = t.at("weight_hh_l0")->shape[1], G = t.at("weight_ih_l0")->shape[0] / H;
+    const long I = t.at("weight_ih_l0")->shape[1];
+    const std::string kind = G == 3 ? "GRU" : G == 4 ? "LSTM" : "RNN";
+    if (has("weight_ih_l0_reverse")) return "Bi" + kind + " " + std::to_string(I) + " -> 2 x " + std::to_string(H);
+    return kind + " " + std::to_string(I) + " -> " + std::to_string(H);
+  }
+  if (has("running_mean")) return "BatchNorm " + std::to_string(t.at("running_mean")->shape[0]);
+  if (has("weight") && t.at("weight")->shape.size() == 3) {
+    const auto& s = t.at("weight")->shape;
+    return "MinibatchDiscrimination " + std::to_string(s[0]) + " -> " + std::to_string(s[0] + s[1]) + " (" +
+           std::to_string(s[1]) + " kernels x " + std::to_string(s[2]) + " dims)";
+  }
+  if (has("weight") && t.at("weight")->shape.size() == 2) {
+    const auto& s = t.at("weight")->shape;
+    return "Dense " + std::to_string(s[1]) + " -> " + std::to_string(s[0]);
+  }
+  return "?";
+}
+
+}  // namespace
+
+int run_inspect(const std::string& path, bool print_config) {
+  const nn::TensorFile file = nn::read_safetensors(path);
+  const nn::CheckpointInfo info = nn::checkpoint_info(file, path);
+  std::cout << "checkpoint " << path << "\n"
+            << "  format gesturecl-checkpoint, version " << nn::kCheckpointFormatVersion << "\n"
+            << "  stage " << (info.stage.empty() ? "(none)" : info.stage) << ", step " << info.step << "\n"
+            << "  normalisation " << (info.normalisation == "{}" ? "(none)" : info.normalisation.substr(0, 200)) << "\n";
+  if (print_config) {
+    std::cout << "  config:\n";
+    std::string line;
+    for (char c : info.config + "\n") {
+      if (c == '\n') { std::cout << "    " << line << "\n"; line.clear(); }
+      else line += c;
+    }
+  } else {
+    std::size_t lines = 0;
+    for (char c : info.config) lines += c == '\n';
+    std::cout << "  config " << lines << " lines (--config prints it)\n";
+  }
+
+  // Layers: "<network>.<layer>" -> its tensors by their last name part.
+  std::map<std::string, std::map<std::string, const nn::Tensor*>> layers;
+  for (const auto& [name, t] : file.tensors) {
+    const auto dot = name.rfind('.');
+    layers[name.substr(0, dot)][name.substr(dot + 1)] = &t;
+  }
+  std::vector<std::string> order = info.layer_order;
+  std::set<std::string> listed(order.begin(), order.end());
+  for (const auto& [layer, t] : layers)
+    if (!listed.count(layer)) order.push_back(layer);
+
+  std::size_t total = 0;
+  for (const std::string& net : info.networks) {
+    std::size_t net_params = 0;
+    std::vector<std::string> rows;
+    for (const std::string& layer : order) {
+      if (layer.compare(0, net.size() + 1, net + ".") != 0 || !layers.count(layer)) continue;
+      std::size_t params = 0, state = 0;
+      for (const auto& [part, t] : layers.at(layer)) {
+        (part == "running_mean" || part == "running_var" ? state : params) += count(*t);
+      }
+      net_params += params;
+      char row[256];
+      std::snprintf(row, sizeof row, "    %-12s %-52s %12s%s", layer.substr(net.size() + 1).c_str(),
+                    describe(layers.at(layer)).c_str(), with_commas(params).c_str(),
+                    state ? ("  (+" + with_commas(state) + " running statistics)").c_str() : "");
+      rows.push_back(row);
+    }
+    std::cout << "\n  " << net << "  " << with_commas(net_params) << " parameters\n";
+    for (const std::string& r : rows) std::cout << r << "\n";
+    total += net_params;
+  }
+  std::cout << "\n  total " << with_commas(total) << " parameters in " << info.networks.size()
+            << " networks\n";
+  return 0;
+}
+
+}  // namespace gesturecl::app

@@ -1,0 +1,49 @@
+// The model's 21 joints (paper Figure 2) in the order of the generator's 63 outputs (x, y, z per
+// joint): five spine, neck and head joints, then per side (left, then right) shoulder, elbow,
+// wrist and the five fingertips. A skeleton's joints are mapped onto these by the joint map of
+// the data pipeline. The 16 arm and hand joints are the last 16: their per-frame offsets feed
+// the phase classifier and the displacement discriminator; the (fingertip, wrist) pairs feed
+// the finger penalty (eq. 5).
+#pragma once
+
+#include <array>
+#include <vector>
+
+namespace gesturecl::nn {
+
+constexpr int kModelJoints = 21;
+constexpr int kArmJoints = 16;
+constexpr int kFirstArmJoint = 5;
+
+inline const std::array<const char*, kModelJoints>& model_joint_names() {
+  static const std::array<const char*, kModelJoints> names = {
+      "spine", "spine1", "spine2", "neck", "head",
+      "left_shoulder", "left_elbow", "left_wrist", "left_thumb_tip", "left_index_tip",
+      "left_middle_tip", "left_ring_tip", "left_pinky_tip",
+      "right_shoulder", "right_elbow", "right_wrist", "right_thumb_tip", "right_index_tip",
+      "right_middle_tip", "right_ring_tip", "right_pinky_tip"};
+  return names;
+}
+
+// The 48 columns (x, y, z of the 16 arm and hand joints) among the 63, in joint order.
+inline std::vector<int> arm_joint_columns() {
+  std::vector<int> cols;
+  for (int j = kFirstArmJoint; j < kModelJoints; ++j)
+    for (int c = 0; c < 3; ++c) cols.push_back(3 * j + c);
+  return cols;
+}
+
+// (fingertip, wrist) joint pairs, flattened: 10 pairs.
+inline std::vector<int> finger_wrist_pairs() {
+  std::vector<int> pairs;
+  for (int side = 0; side < 2; ++side) {
+    const int wrist = kFirstArmJoint + 8 * side + 2;
+    for (int tip = 1; tip <= 5; ++tip) {
+      pairs.push_back(wrist + tip);
+      pairs.push_back(wrist);
+    }
+  }
+  return pairs;
+}
+
+}  // namespace gesturecl::nn

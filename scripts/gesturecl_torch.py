@@ -1,0 +1,226 @@
+"""PyTorch definitions of gesturecl's six networks, loading a gesturecl checkpoint.
+
+The modules mirror nn/*.hpp layer by layer under the same names, so a checkpoint's tensors
+("generator.gru.weight_ih_l0", "phase_classifier.bn.running_mean", ...) load with
+load_state_dict. Sizes are read from the tensors' shapes. Inference mode only: the recurrent
+layers' Keras-style dropout (one mask per sequence, on x_t and h_{t-1}) has no PyTorch
+counterpart, and in inference every dropout is off anyway. Batch norm uses eps 1e-3 (Keras).
+
+Sequences are time-major, (T, B, F), as in gesturecl. Discriminators return logits (B,).
+
+usage (Debian's PyTorch: run with /usr/bin/python3):
+  gesturecl_torch.py summary CHECKPOINT
+      the networks and their parameter counts, as PyTorch sees them
+  gesturecl_torch.py compare CHECKPOINT INPUTS OUTPUTS [--abs A] [--rel R]
+      runs every network of CHECKPOINT on INPUTS["<network>.x"] and compares with
+      OUTPUTS["<network>.out"] (gesturecl's outputs on the same input, in inference mode;
+      the phase classifier's output is its class probabilities); exits 1 on a mismatch
+      |ours - torch| > A + R |torch|
+In Python: `networks = load_networks(path)` gives {name: module}, in float64 and eval mode.
+"""
+import argparse
+import os
+import sys
+
+import torch
+from torch import nn
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import safetensors_io  # noqa: E402
+
+BN_EPS = 1e-3
+
+
+def _bn(features):
+    return nn.BatchNorm1d(features, eps=BN_EPS, momentum=0.01)
+
+
+def _per_frame(layer, x):
+    """A (rows, F) layer applied to every frame of x (T, B, F)."""
+    T, B, F = x.shape
+    return layer(x.reshape(T * B, F)).reshape(T, B, -1)
+
+
+class Generator(nn.Module):
+    """27 speech features -> Dense(relu) -> dropout -> BatchNorm -> GRU -> Dense: 63 joint values."""
+
+    def __init__(self, sd):
+        super().__init__()
+        dense, inputs = sd["fc_in.weight"].shape
+        hidden = sd["gru.weight_hh_l0"].shape[1]
+        self.fc_in = nn.Linear(inputs, dense)
+        self.bn = _bn(dense)
+        self.gru = nn.GRU(dense, hidden)
+        self.fc_out = nn.Linear(hidden, sd["fc_out.weight"].shape[0])
+
+    def forward(self, x):
+        a = torch.relu(self.fc_in(x))
+        a = _per_frame(self.bn, a)
+        h, _ = self.gru(a)
+        return self.fc_out(h)
+
+
+class PhaseClassifier(nn.Module):
+    """49 inputs -> Dense -> LSTM -> BiLSTM -> BatchNorm -> Dense -> softmax per frame."""
+
+    def __init__(self, sd):
+        super().__init__()
+        dense, inputs = sd["fc_in.weight"].shape
+        h1 = sd["lstm.weight_hh_l0"].shape[1]
+        h2 = sd["bilstm.weight_hh_l0"].shape[1]
+        self.fc_in = nn.Linear(inputs, dense)
+        self.lstm = nn.LSTM(dense, h1)
+        self.bilstm = nn.LSTM(h1, h2, bidirectional=True)
+        self.bn = _bn(2 * h2)
+        self.fc_out = nn.Linear(2 * h2, sd["fc_out.weight"].shape[0])
+
+    def logits(self, x):
+        a = self.fc_in(x)
+        h1, _ = self.lstm(a)
+        h2, _ = self.bilstm(h1)
+        return self.fc_out(_per_frame(self.bn, h2))
+
+    def forward(self, x):
+        return torch.softmax(self.logits(x), dim=-1)
+
+
+class PhaseDiscriminator(nn.Module):
+    """classes + F0 -> Dense(relu) -> BiLSTM -> Dense(1) on both final states."""
+
+    def __init__(self, sd):
+        super().__init__()
+        dense, inputs = sd["fc_in.weight"].shape
+        hidden = sd["bilstm.weight_hh_l0"].shape[1]
+        self.fc_in = nn.Linear(inputs, dense)
+        self.bilstm = nn.LSTM(dense, hidden, bidirectional=True)
+        self.fc_out = nn.Linear(2 * hidden, 1)
+
+    def forward(self, x):
+        _, (h_n, _) = self.bilstm(torch.relu(self.fc_in(x)))
+        return self.fc_out(torch.cat([h_n[0], h_n[1]], dim=1)).squeeze(1)
+
+
+class MotionDiscriminator(nn.Module):
+    """F inputs -> Dense(relu) -> LSTM -> Dense(1) on the final state (also the displacement one)."""
+
+    def __init__(self, sd):
+        super().__init__()
+        dense, inputs = sd["fc_in.weight"].shape
+        hidden = sd["lstm.weight_hh_l0"].shape[1]
+        self.fc_in = nn.Linear(inputs, dense)
+        self.lstm = nn.LSTM(dense, hidden)
+        self.fc_out = nn.Linear(hidden, 1)
+
+    def forward(self, x):
+        _, (h_n, _) = self.lstm(torch.relu(self.fc_in(x)))
+        return self.fc_out(h_n[0]).squeeze(1)
+
+
+class MinibatchDiscrimination(nn.Module):
+    """Salimans et al. 2016 (paper eq. 2): out = [x | o], o[i,k] = sum_{j != i} exp(-|M_ik - M_jk|_1)."""
+
+    def __init__(self, inputs, kernels, dims):
+        super().__init__()
+        self.weight = nn.Parameter(torch.zeros(inputs, kernels, dims))
+
+    def forward(self, x):
+        A, K, C = self.weight.shape
+        m = (x @ self.weight.reshape(A, K * C)).reshape(-1, K, C)
+        d = (m.unsqueeze(0) - m.unsqueeze(1)).abs().sum(dim=3)  # (B, B, K)
+        o = torch.exp(-d).sum(dim=1) - 1.0                      # without j == i (exp(0) = 1)
+        return torch.cat([x, o], dim=1)
+
+
+class MinibatchDiscriminator(nn.Module):
+    """All frames flattened -> minibatch discrimination -> Dense(relu) -> Dense(1)."""
+
+    def __init__(self, sd):
+        super().__init__()
+        self.minibatch = MinibatchDiscrimination(*sd["minibatch.weight"].shape)
+        hidden, wide = sd["fc_hidden.weight"].shape
+        self.fc_hidden = nn.Linear(wide, hidden)
+        self.fc_out = nn.Linear(hidden, 1)
+
+    def forward(self, x):
+        T, B, F = x.shape
+        rows = x.permute(1, 0, 2).reshape(B, T * F)
+        return self.fc_out(torch.relu(self.fc_hidden(self.minibatch(rows)))).squeeze(1)
+
+
+CLASSES = {
+    "generator": Generator,
+    "phase_classifier": PhaseClassifier,
+    "phase_discriminator": PhaseDiscriminator,
+    "motion_discriminator": MotionDiscriminator,
+    "displacement_discriminator": MotionDiscriminator,
+    "minibatch_discriminator": MinibatchDiscriminator,
+}
+
+
+def load_networks(path):
+    """{name: module} for every network of a gesturecl checkpoint, float64, eval mode."""
+    tensors, metadata = safetensors_io.load_with_metadata(path)
+    if metadata.get("format") != "gesturecl-checkpoint":
+        raise ValueError(f"{path}: not a gesturecl checkpoint")
+    if metadata.get("format_version") != "1":
+        raise ValueError(f"{path}: unknown format version {metadata.get('format_version')!r}")
+    out = {}
+    for name in metadata["networks"].split(","):
+        prefix = name + "."
+        sd = {k[len(prefix):]: v for k, v in tensors.items() if k.startswith(prefix)}
+        module = CLASSES[name](sd).double()
+        for key in list(module.state_dict()):
+            if key.endswith("num_batches_tracked"):
+                sd[key] = torch.tensor(0)
+        module.load_state_dict(sd, strict=True)
+        out[name] = module.eval()
+    return out
+
+
+def summary(path):
+    for name, module in load_networks(path).items():
+        count = sum(p.numel() for p in module.parameters())
+        print(f"{name}: {count:,} parameters")
+        for child_name, child in module.named_children():
+            print(f"  {child_name}: {child}")
+
+
+def compare(path, inputs_path, outputs_path, abs_tol, rel_tol):
+    networks = load_networks(path)
+    inputs = safetensors_io.load(inputs_path)
+    ours = safetensors_io.load(outputs_path)
+    failed = False
+    for name, module in networks.items():
+        if name + ".x" not in inputs:
+            continue
+        with torch.no_grad():
+            want = module(inputs[name + ".x"])
+        got = ours[name + ".out"].reshape(want.shape)
+        err = (got - want).abs()
+        bad = err > abs_tol + rel_tol * want.abs()
+        print(f"{name}: {want.numel()} values, largest |ours - torch| {err.max().item():.3g}, "
+              f"{int(bad.sum())} outside {abs_tol} + {rel_tol}|torch|")
+        failed = failed or bool(bad.any())
+    return 1 if failed else 0
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("summary")
+    s.add_argument("checkpoint")
+    c = sub.add_parser("compare")
+    c.add_argument("checkpoint")
+    c.add_argument("inputs")
+    c.add_argument("outputs")
+    c.add_argument("--abs", type=float, default=1e-4)
+    c.add_argument("--rel", type=float, default=1e-3)
+    args = parser.parse_args()
+    if args.command == "summary":
+        summary(args.checkpoint)
+        return 0
+    return compare(args.checkpoint, args.inputs, args.outputs, args.abs, args.rel)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

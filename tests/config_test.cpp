@@ -1,0 +1,73 @@
+// The TOML configuration (train/config.hpp): configs/paper.toml states exactly the built-in
+// defaults, a file overrides only what it states, and bad files are refused with the file,
+// line and key.
+#include <gtest/gtest.h>
+
+#include "train/config.hpp"
+
+#ifndef GESTURECL_SOURCE_DIR
+#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
+#endif
+
+namespace gesturecl {
+namespace {
+
+// Every field, so that a field added to the struct but not to the comparison shows here.
+std::string describe(const train::Config& c) {
+  const nn::NetworksConfig& n = c.networks;
+  std::ostringstream s;
+  const auto& g = n.generator;
+  s << n.frames << " " << c.seed << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
+    << g.joints << " " << g.dropout_pretrain << " " << g.dropout_adversarial << " " << g.gru_dropout_pretrain
+    << " " << g.gru_dropout_adversarial << " " << g.gru_recurrent_dropout << " | ";
+  const auto& p = n.phase_classifier;
+  s << p.inputs << " " << p.dense << " " << p.lstm << " " << p.bilstm << " " << p.classes << " " << p.dropout << " | ";
+  const auto& d = n.phase_discriminator;
+  s << d.dense << " " << d.bilstm << " " << d.dropout << " " << d.rnn_dropout << " " << d.rnn_recurrent_dropout << " | ";
+  for (const auto* m : {&n.motion_discriminator, &n.displacement_discriminator})
+    s << m->inputs << " " << m->dense << " " << m->lstm << " " << m->dropout << " " << m->rnn_dropout << " "
+      << m->rnn_recurrent_dropout << " | ";
+  const auto& b = n.minibatch_discriminator;
+  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout;
+  return s.str();
+}
+
+TEST(Config, PaperTomlStatesTheDefaults) {
+  const train::Config paper = train::load_config(GESTURECL_SOURCE_DIR "/configs/paper.toml");
+  EXPECT_EQ(describe(paper), describe(train::default_config()));
+  EXPECT_EQ(paper.networks.generator.dense, 256);
+  EXPECT_EQ(paper.networks.minibatch_discriminator.kernels, 300);
+  EXPECT_NE(paper.text.find("[generator]"), std::string::npos);
+}
+
+TEST(Config, AFileOverridesOnlyWhatItStates) {
+  const train::Config c = train::parse_config("[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n", "x.toml");
+  train::Config want = train::default_config();
+  want.networks.generator.gru = 64;
+  want.networks.phase_classifier.classes = 6;
+  EXPECT_EQ(describe(c), describe(want));
+}
+
+void expect_error(const std::string& text, const std::string& message) {
+  try {
+    train::parse_config(text, "bad.toml");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const train::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
+  expect_error("[generator]\ndense = 256\ngru_size = 3\n", "bad.toml:3:1: unknown key 'gru_size' in [generator]");
+  expect_error("[generatr]\n", "bad.toml:1:2: unknown table [generatr]");
+  expect_error("[generator]\ndense = \"big\"\n", "bad.toml:2:9: [generator] dense must be an integer");
+  expect_error("[generator]\ndense = 2.5\n", "[generator] dense must be an integer");
+  expect_error("[generator]\ndense = 0\n", "dense must be in [1, 1000000], got 0");
+  expect_error("[motion_discriminator]\ndropout = 1.0\n", "[motion_discriminator] dropout must be a drop probability in [0, 1)");
+  expect_error("[phase_classifier]\nclasses = 5\n", "classes must be 4 or 6");
+  expect_error("[generator\n", "bad.toml:1:");
+  EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
+}
+
+}  // namespace
+}  // namespace gesturecl

@@ -1,0 +1,159 @@
+#include "train/config.hpp"
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace gesturecl::train {
+
+namespace {
+
+std::string where(const std::string& source, const toml::source_region& r) {
+  return source + ":" + std::to_string(r.begin.line) + ":" + std::to_string(r.begin.column);
+}
+
+// One table's keys: each binds a name to a field with its check. (Keys are copied into a map,
+// so the setters take the Keys they run for instead of capturing `this`.)
+class Keys {
+ public:
+  Keys(const std::string& source, const std::string& table) : source_(source), table_(table) {}
+
+  Keys& positive(const char* key, int& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto i = v.value_exact<std::int64_t>();
+      if (!i) self.fail(v, std::string(key) + " must be an integer");
+      if (*i <= 0 || *i > 1000000) self.fail(v, std::string(key) + " must be in [1, 1000000], got " + std::to_string(*i));
+      field = static_cast<int>(*i);
+    };
+    return *this;
+  }
+  Keys& probability(const char* key, float& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto d = v.value<double>();  // an integer 0 is accepted too
+      if (!d || !(v.is_floating_point() || v.is_integer())) self.fail(v, std::string(key) + " must be a number");
+      if (!(*d >= 0.0 && *d < 1.0)) self.fail(v, std::string(key) + " must be a drop probability in [0, 1), got " + std::to_string(*d));
+      field = static_cast<float>(*d);
+    };
+    return *this;
+  }
+  Keys& seed(const char* key, std::uint64_t& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto i = v.value_exact<std::int64_t>();
+      if (!i || *i < 0) self.fail(v, std::string(key) + " must be a non-negative integer");
+      field = static_cast<std::uint64_t>(*i);
+    };
+    return *this;
+  }
+
+  void apply(const toml::table& t) const {
+    for (auto&& [k, v] : t) {
+      auto it = setters_.find(std::string(k.str()));
+      if (it == setters_.end()) {
+        throw ConfigError(where(source_, k.source()) + ": unknown key '" + std::string(k.str()) +
+                          "' in [" + table_ + "]");
+      }
+      it->second(*this, v);
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const toml::node& v, const std::string& what) const {
+    throw ConfigError(where(source_, v.source()) + ": [" + table_ + "] " + what);
+  }
+  std::string source_, table_;
+  std::map<std::string, std::function<void(const Keys&, const toml::node&)>> setters_;
+};
+
+Keys motion_keys(const std::string& source, const std::string& table, nn::MotionDiscriminatorConfig& m) {
+  Keys k(source, table);
+  k.positive("inputs", m.inputs).positive("dense", m.dense).positive("lstm", m.lstm)
+      .probability("dropout", m.dropout).probability("rnn_dropout", m.rnn_dropout)
+      .probability("rnn_recurrent_dropout", m.rnn_recurrent_dropout);
+  return k;
+}
+
+}  // namespace
+
+Config default_config() {
+  Config c;
+  c.source = "<defaults>";
+  return c;
+}
+
+Config parse_config(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(where(source, e.source()) + ": " + std::string(e.description()));
+  }
+  Config c = default_config();
+  c.text = text;
+  c.source = source;
+  nn::NetworksConfig& n = c.networks;
+  std::map<std::string, Keys> tables;
+  tables.emplace("model", Keys(source, "model").positive("frames", n.frames).seed("seed", c.seed));
+  {
+    auto& g = n.generator;
+    Keys k(source, "generator");
+    k.positive("speech_features", g.speech_features).positive("dense", g.dense).positive("gru", g.gru)
+        .positive("joints", g.joints).probability("dropout_pretrain", g.dropout_pretrain)
+        .probability("dropout_adversarial", g.dropout_adversarial)
+        .probability("gru_dropout_pretrain", g.gru_dropout_pretrain)
+        .probability("gru_dropout_adversarial", g.gru_dropout_adversarial)
+        .probability("gru_recurrent_dropout", g.gru_recurrent_dropout);
+    tables.emplace("generator", k);
+  }
+  {
+    auto& p = n.phase_classifier;
+    Keys k(source, "phase_classifier");
+    k.positive("inputs", p.inputs).positive("dense", p.dense).positive("lstm", p.lstm)
+        .positive("bilstm", p.bilstm).positive("classes", p.classes).probability("dropout", p.dropout);
+    tables.emplace("phase_classifier", k);
+  }
+  {
+    auto& p = n.phase_discriminator;
+    Keys k(source, "phase_discriminator");
+    k.positive("dense", p.dense).positive("bilstm", p.bilstm).probability("dropout", p.dropout)
+        .probability("rnn_dropout", p.rnn_dropout).probability("rnn_recurrent_dropout", p.rnn_recurrent_dropout);
+    tables.emplace("phase_discriminator", k);
+  }
+  tables.emplace("motion_discriminator", motion_keys(source, "motion_discriminator", n.motion_discriminator));
+  tables.emplace("displacement_discriminator",
+                 motion_keys(source, "displacement_discriminator", n.displacement_discriminator));
+  {
+    auto& m = n.minibatch_discriminator;
+    Keys k(source, "minibatch_discriminator");
+    k.positive("features", m.features).positive("kernels", m.kernels).positive("dims", m.dims)
+        .positive("dense", m.dense).probability("dropout", m.dropout);
+    tables.emplace("minibatch_discriminator", k);
+  }
+
+  for (auto&& [k, v] : root) {
+    auto it = tables.find(std::string(k.str()));
+    if (it == tables.end()) {
+      throw ConfigError(where(source, k.source()) + ": unknown table [" + std::string(k.str()) + "]");
+    }
+    if (!v.is_table()) {
+      throw ConfigError(where(source, k.source()) + ": '" + std::string(k.str()) + "' must be a table");
+    }
+    it->second.apply(*v.as_table());
+  }
+  if (n.phase_classifier.classes != 4 && n.phase_classifier.classes != 6) {
+    throw ConfigError(source + ": [phase_classifier] classes must be 4 or 6 (paper §4.1), got " +
+                      std::to_string(n.phase_classifier.classes));
+  }
+  return c;
+}
+
+Config load_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), path);
+}
+
+}  // namespace gesturecl::train
