@@ -1,6 +1,8 @@
 #include "backend/kernel.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <iostream>
 
 namespace gesturecl {
 
@@ -65,6 +67,17 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
                                               nullptr, &event),
            "clEnqueueNDRangeKernel", name_);
   ctx_->count_launch();
+  // GESTURECL_TRACE_LAUNCHES=1: name every launch and wait for it, so that a driver crash or
+  // hang points at its kernel.
+  static const bool trace = [] {
+    const char* v = std::getenv("GESTURECL_TRACE_LAUNCHES");
+    return v != nullptr && *v != '\0' && *v != '0';
+  }();
+  if (trace) {
+    std::cerr << "[gesturecl] launch " << name_ << " global " << rounded[0] << "x" << rounded[1]
+              << "x" << rounded[2] << std::endl;
+    cl_check(ctx_->queue().finish(), "clFinish", name_);
+  }
   return event;
 }
 

@@ -10,11 +10,16 @@ __kernel void fill_value(__global float* x, const int n, const float value) {
 // out (cols, rows) = in (rows, cols)^T, in read at element in_off with row stride ld_in. Used to
 // give the GEMMs the layout they read fastest: the weights once per layer call (PyTorch keeps
 // W as (out, in)), and the strided operand of a TN product. Work-item (cb, rb) transposes a
-// 16 x 16 block in registers (16 row loads, 16 column stores); blocks at the edges go element by
-// element.
+// 16 x 16 block: each column of the block is gathered from the 16 rows (which share 16 cache
+// lines) into a float16 and written with one vstore16; blocks at the edges go element by
+// element. (Sixteen row vloads whose lanes were then shuffled into columns ran as fast on PoCL,
+// but oclgrind's uninitialised-value plugin crashed on those 16-lane shuffles; scalar stores
+// of each lane cost 20-40 % of the TN and NT products.)
 #define TRANSPOSE_COLUMN(c) \
-  (float16)(v[0].c, v[1].c, v[2].c, v[3].c, v[4].c, v[5].c, v[6].c, v[7].c, v[8].c, v[9].c, \
-            v[10].c, v[11].c, v[12].c, v[13].c, v[14].c, v[15].c)
+  (float16)(p[0 * ld_in + c], p[1 * ld_in + c], p[2 * ld_in + c], p[3 * ld_in + c], \
+            p[4 * ld_in + c], p[5 * ld_in + c], p[6 * ld_in + c], p[7 * ld_in + c], \
+            p[8 * ld_in + c], p[9 * ld_in + c], p[10 * ld_in + c], p[11 * ld_in + c], \
+            p[12 * ld_in + c], p[13 * ld_in + c], p[14 * ld_in + c], p[15 * ld_in + c])
 
 __kernel void transpose(__global float* out, __global const float* in, const int in_off,
                         const int ld_in, const int rows, const int cols) {
@@ -23,24 +28,23 @@ __kernel void transpose(__global float* out, __global const float* in, const int
   if (c0 >= cols || r0 >= rows) return;
   in += in_off;
   if (c0 + 16 <= cols && r0 + 16 <= rows) {
-    float16 v[16];
-    for (int i = 0; i < 16; ++i) v[i] = vload16(0, in + (r0 + i) * ld_in + c0);
-    vstore16(TRANSPOSE_COLUMN(s0), 0, out + (c0 + 0) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s1), 0, out + (c0 + 1) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s2), 0, out + (c0 + 2) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s3), 0, out + (c0 + 3) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s4), 0, out + (c0 + 4) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s5), 0, out + (c0 + 5) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s6), 0, out + (c0 + 6) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s7), 0, out + (c0 + 7) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s8), 0, out + (c0 + 8) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(s9), 0, out + (c0 + 9) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(sa), 0, out + (c0 + 10) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(sb), 0, out + (c0 + 11) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(sc), 0, out + (c0 + 12) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(sd), 0, out + (c0 + 13) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(se), 0, out + (c0 + 14) * rows + r0);
-    vstore16(TRANSPOSE_COLUMN(sf), 0, out + (c0 + 15) * rows + r0);
+    __global const float* p = in + r0 * ld_in + c0;
+    vstore16(TRANSPOSE_COLUMN(0), 0, out + (c0 + 0) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(1), 0, out + (c0 + 1) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(2), 0, out + (c0 + 2) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(3), 0, out + (c0 + 3) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(4), 0, out + (c0 + 4) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(5), 0, out + (c0 + 5) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(6), 0, out + (c0 + 6) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(7), 0, out + (c0 + 7) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(8), 0, out + (c0 + 8) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(9), 0, out + (c0 + 9) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(10), 0, out + (c0 + 10) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(11), 0, out + (c0 + 11) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(12), 0, out + (c0 + 12) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(13), 0, out + (c0 + 13) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(14), 0, out + (c0 + 14) * rows + r0);
+    vstore16(TRANSPOSE_COLUMN(15), 0, out + (c0 + 15) * rows + r0);
     return;
   }
   const int c_end = min(cols, c0 + 16), r_end = min(rows, r0 + 16);

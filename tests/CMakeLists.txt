@@ -64,7 +64,8 @@ target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="
 # The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small
 # GEMM and minibatch shapes, and the RNG.
 gesturecl_add_oclgrind_test(backend_oclgrind backend_test "*")
-gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:Gemm.*:TensorOps.*")
+# M33_N93_K33 runs whole 8 x 32 GEMM tiles and whole 16 x 16 transpose blocks beside edges.
+gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:Gemm.*:TensorOps.*")
 gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
 gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*")
 set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
@@ -77,4 +78,12 @@ gesturecl_add_oclgrind_test(softmax_oclgrind softmax_test "*rows3_C4*:*rows7_C6*
 gesturecl_add_oclgrind_test(loss_oclgrind loss_test "LossTest.*")
 gesturecl_add_oclgrind_test(sequence_oclgrind sequence_test "*T3_B7_F3*")
 gesturecl_add_oclgrind_test(reduce_oclgrind reduce_test "Sizes/ReduceSweep.*/2:Reduce.*")
+# The six networks whole, at tiny sizes: modes, save/load, init (the finite-difference and
+# training tests run hundreds of forwards: 270 s here; their kernels have their own sweeps).
+gesturecl_add_oclgrind_test(networks_oclgrind networks_test "-*FiftyTraining*:*FiniteDifferences*")
 gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.Adam*")
+
+# The command line end to end (init, inspect, their errors).
+add_test(NAME cli_checkpoint_commands
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TIMEOUT 300)

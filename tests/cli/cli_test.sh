@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The checkpoint commands end to end: `gesturecl init` with a small config, `gesturecl inspect`
+# on its checkpoint (layers, counts, metadata), and the errors for a bad config and a
+# truncated checkpoint (exit status 1, the file named).
+#   tests/cli/cli_test.sh path/to/gesturecl
+set -euo pipefail
+exe=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cat > "$dir/small.toml" <<'TOML'
+[generator]
+dense = 32
+gru = 24
+[minibatch_discriminator]
+kernels = 10
+[model]
+frames = 20
+TOML
+out=$("$exe" init -o "$dir/a.safetensors" -c "$dir/small.toml" --seed 3)
+echo "$out"
+[[ $out == *"init: 6 networks"*"seed 3"* ]] || fail "init output"
+count=$(sed -E 's/.* networks, ([0-9]+) parameters.*/\1/' <<<"$out")
+
+out=$("$exe" inspect "$dir/a.safetensors")
+echo "$out"
+[[ $out == *"stage init, step 0"* ]] || fail "inspect: stage"
+[[ $out == *"GRU 32 -> 24"* ]] || fail "inspect: the generator's GRU"
+[[ $out == *"BiLSTM 128 -> 2 x 128"* ]] || fail "inspect: the classifier's BiLSTM"
+[[ $out == *"MinibatchDiscrimination 1260 -> 1270 (10 kernels x 5 dims)"* ]] || fail "inspect: minibatch"
+total=$(grep -E "^  total" <<<"$out" | sed -E 's/^  total ([0-9,]+) parameters.*/\1/; s/,//g')
+[[ $total == "$count" ]] || fail "inspect total $total != init's $count"
+
+out=$("$exe" inspect --config "$dir/a.safetensors")
+[[ $out == *"gru = 24"* ]] || fail "inspect --config does not print the config"
+
+printf '[generator]\nsize = 3\n' > "$dir/bad.toml"
+if err=$("$exe" init -o "$dir/b.safetensors" -c "$dir/bad.toml" 2>&1); then fail "a bad config was accepted"; fi
+echo "$err"
+[[ $err == *"bad.toml:2:1: unknown key 'size' in [generator]"* ]] || fail "bad config message"
+[[ ! -e "$dir/b.safetensors" ]] || fail "a checkpoint was written for a bad config"
+
+head -c 1000 "$dir/a.safetensors" > "$dir/cut.safetensors"
+if err=$("$exe" inspect "$dir/cut.safetensors" 2>&1); then fail "a truncated checkpoint was accepted"; fi
+echo "$err"
+[[ $err == *"cut.safetensors"*"not a valid safetensors file"* ]] || fail "truncated checkpoint message"
+echo "cli_test: all checks passed"
