@@ -29,6 +29,7 @@ add_library(gesturecl::warnings ALIAS gesturecl_warnings)
 add_subdirectory(kernels)
 add_subdirectory(backend)
 add_subdirectory(nn)
+add_subdirectory(data)
 add_subdirectory(train)
 add_subdirectory(app)
 

@@ -1,0 +1,15 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET aubio)
+
+add_library(gesturecl_data STATIC
+    audio.cpp
+    features.cpp)
+add_library(gesturecl::data ALIAS gesturecl_data)
+target_compile_features(gesturecl_data PUBLIC cxx_std_17)
+target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(gesturecl_data
+    PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO
+            gesturecl::warnings)

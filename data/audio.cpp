@@ -1,0 +1,77 @@
+#include "data/audio.hpp"
+
+#include <samplerate.h>
+#include <sndfile.h>
+
+#include <filesystem>
+#include <memory>
+
+namespace gesturecl::data {
+
+namespace {
+
+// Whether libsndfile's log says the header promised more data than the file holds. libsndfile
+// then reads what is there and only logs the mismatch.
+bool log_says_truncated(SNDFILE* f) {
+  char log[4096] = {0};
+  sf_command(f, SFC_GET_LOG_INFO, log, sizeof log);
+  const std::string s(log);
+  return s.find("should be") != std::string::npos || s.find("truncated") != std::string::npos ||
+         s.find("Length mismatch") != std::string::npos;
+}
+
+}  // namespace
+
+Audio read_audio(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw DataError(path + ": no such audio file");
+  SF_INFO info{};
+  std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> f(sf_open(path.c_str(), SFM_READ, &info), sf_close);
+  if (!f) throw DataError(path + ": cannot read as audio: " + sf_strerror(nullptr));
+  if (info.channels <= 0 || info.samplerate <= 0) {
+    throw DataError(path + ": invalid header (" + std::to_string(info.channels) + " channels, " +
+                    std::to_string(info.samplerate) + " Hz)");
+  }
+  if (info.frames <= 0) throw DataError(path + ": holds no audio frames");
+  if (log_says_truncated(f.get())) {
+    throw DataError(path + ": truncated: the header's data length is larger than the file");
+  }
+  std::vector<float> interleaved(static_cast<size_t>(info.frames) * info.channels);
+  const sf_count_t got = sf_readf_float(f.get(), interleaved.data(), info.frames);
+  if (got != info.frames) {
+    throw DataError(path + ": truncated: the header promises " + std::to_string(info.frames) +
+                    " frames, the file holds " + std::to_string(got));
+  }
+  Audio a;
+  a.sample_rate = info.samplerate;
+  a.samples.resize(static_cast<size_t>(info.frames));
+  for (sf_count_t i = 0; i < info.frames; ++i) {
+    double s = 0;
+    for (int c = 0; c < info.channels; ++c) s += interleaved[size_t(i) * info.channels + c];
+    a.samples[size_t(i)] = static_cast<float>(s / info.channels);
+  }
+  return a;
+}
+
+Audio resample(const Audio& audio, int rate) {
+  if (audio.sample_rate == rate) return audio;
+  const double ratio = double(rate) / audio.sample_rate;
+  Audio out;
+  out.sample_rate = rate;
+  out.samples.resize(static_cast<size_t>(audio.samples.size() * ratio) + 16);
+  SRC_DATA d{};
+  d.data_in = audio.samples.data();
+  d.input_frames = static_cast<long>(audio.samples.size());
+  d.data_out = out.samples.data();
+  d.output_frames = static_cast<long>(out.samples.size());
+  d.src_ratio = ratio;
+  d.end_of_input = 1;
+  if (const int err = src_simple(&d, SRC_SINC_BEST_QUALITY, 1)) {
+    throw DataError(std::string("resampling failed: ") + src_strerror(err));
+  }
+  out.samples.resize(static_cast<size_t>(d.output_frames_gen));
+  return out;
+}
+
+Audio load_speech(const std::string& path, int rate) { return resample(read_audio(path), rate); }
+
+}  // namespace gesturecl::data

@@ -1,0 +1,31 @@
+// Audio input for the speech features: any file libsndfile reads (WAV, FLAC, ...), mixed to mono
+// and resampled with libsamplerate (SRC_SINC_BEST_QUALITY) to the feature rate (16 kHz). Errors
+// (a missing or unreadable file, an unsupported sample format, a truncated data chunk) throw
+// DataError naming the file and the problem.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gesturecl::data {
+
+class DataError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Audio {
+  std::vector<float> samples;  // mono, in [-1, 1]
+  int sample_rate = 0;
+  double seconds() const { return sample_rate ? double(samples.size()) / sample_rate : 0.0; }
+};
+
+// The file's samples mixed to mono (the mean of the channels), at the file's rate.
+Audio read_audio(const std::string& path);
+// Resampled to `rate` (unchanged when it already has that rate).
+Audio resample(const Audio& audio, int rate);
+// read_audio + resample: what the feature extraction reads.
+Audio load_speech(const std::string& path, int rate = 16000);
+
+}  // namespace gesturecl::data
