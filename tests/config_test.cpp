@@ -28,7 +28,11 @@ std::string describe(const train::Config& c) {
     s << m->inputs << " " << m->dense << " " << m->lstm << " " << m->dropout << " " << m->rnn_dropout << " "
       << m->rnn_recurrent_dropout << " | ";
   const auto& b = n.minibatch_discriminator;
-  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout;
+  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout << " | ";
+  const auto& f = c.features;
+  s << f.sample_rate << " " << f.window << " " << f.hop << " " << f.preemphasis << " " << f.fft_size << " "
+    << f.mel_filters << " " << f.coefficients << " " << f.lifter << " " << f.mel_low << " " << f.mel_high << " "
+    << f.pitch_method << " " << f.pitch_buffer << " " << f.voicing_confidence << " " << f.f0_min << " " << f.f0_max;
   return s.str();
 }
 
@@ -41,8 +45,10 @@ TEST(Config, PaperTomlStatesTheDefaults) {
 }
 
 TEST(Config, AFileOverridesOnlyWhatItStates) {
-  const train::Config c = train::parse_config("[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n", "x.toml");
+  const train::Config c = train::parse_config(
+      "[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n[features]\npitch_method = \"yinfft\"\n", "x.toml");
   train::Config want = train::default_config();
+  want.features.pitch_method = "yinfft";
   want.networks.generator.gru = 64;
   want.networks.phase_classifier.classes = 6;
   EXPECT_EQ(describe(c), describe(want));
@@ -66,6 +72,8 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[motion_discriminator]\ndropout = 1.0\n", "[motion_discriminator] dropout must be a drop probability in [0, 1)");
   expect_error("[phase_classifier]\nclasses = 5\n", "classes must be 4 or 6");
   expect_error("[generator\n", "bad.toml:1:");
+  expect_error("[features]\npitch_method = \"crepe\"\n", "pitch_method must be one of yin, yinfft");
+  expect_error("[features]\npreemphasis = 1.5\n", "preemphasis must be in [0.000000, 1.000000], got 1.5");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
 }
 

@@ -2,4 +2,4 @@ add_library(gesturecl_train STATIC
     config.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_train PUBLIC gesturecl::nn PRIVATE tomlplusplus::tomlplusplus gesturecl::warnings)
+target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus gesturecl::warnings)

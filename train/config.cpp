@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 #include <toml++/toml.h>
+#include <vector>
 
 namespace gesturecl::train {
 
@@ -35,6 +36,31 @@ class Keys {
       if (!d || !(v.is_floating_point() || v.is_integer())) self.fail(v, std::string(key) + " must be a number");
       if (!(*d >= 0.0 && *d < 1.0)) self.fail(v, std::string(key) + " must be a drop probability in [0, 1), got " + std::to_string(*d));
       field = static_cast<float>(*d);
+    };
+    return *this;
+  }
+  Keys& number(const char* key, float& field, double lo, double hi) {
+    setters_[key] = [key, &field, lo, hi](const Keys& self, const toml::node& v) {
+      const auto d = v.value<double>();
+      if (!d || !(v.is_floating_point() || v.is_integer())) self.fail(v, std::string(key) + " must be a number");
+      if (!(*d >= lo && *d <= hi)) {
+        self.fail(v, std::string(key) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                         "], got " + std::to_string(*d));
+      }
+      field = static_cast<float>(*d);
+    };
+    return *this;
+  }
+  Keys& choice(const char* key, std::string& field, std::vector<std::string> allowed) {
+    setters_[key] = [key, &field, allowed](const Keys& self, const toml::node& v) {
+      const auto text = v.value_exact<std::string>();
+      if (!text) self.fail(v, std::string(key) + " must be a string");
+      std::string list;
+      for (const std::string& a : allowed) {
+        if (*text == a) { field = *text; return; }
+        list += (list.empty() ? "" : ", ") + a;
+      }
+      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + *text + "'");
     };
     return *this;
   }
@@ -129,6 +155,19 @@ Config parse_config(const std::string& text, const std::string& source) {
     k.positive("features", m.features).positive("kernels", m.kernels).positive("dims", m.dims)
         .positive("dense", m.dense).probability("dropout", m.dropout);
     tables.emplace("minibatch_discriminator", k);
+  }
+
+  {
+    auto& f = c.features;
+    Keys k(source, "features");
+    k.positive("sample_rate", f.sample_rate).positive("window", f.window).positive("hop", f.hop)
+        .number("preemphasis", f.preemphasis, 0.0, 1.0).positive("fft_size", f.fft_size)
+        .positive("mel_filters", f.mel_filters).positive("coefficients", f.coefficients)
+        .positive("lifter", f.lifter).number("mel_low", f.mel_low, 0.0, 1e6)
+        .number("mel_high", f.mel_high, 0.0, 1e6).choice("pitch_method", f.pitch_method, {"yin", "yinfft", "yinfast", "mcomb", "fcomb", "schmitt", "specacf"})
+        .positive("pitch_buffer", f.pitch_buffer).number("voicing_confidence", f.voicing_confidence, 0.0, 1.0)
+        .number("f0_min", f.f0_min, 1.0, 1e5).number("f0_max", f.f0_max, 1.0, 1e5);
+    tables.emplace("features", k);
   }
 
   for (auto&& [k, v] : root) {

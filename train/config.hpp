@@ -8,12 +8,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "data/features.hpp"
 #include "nn/network_config.hpp"
 
 namespace gesturecl::train {
 
 struct Config {
   nn::NetworksConfig networks;
+  data::FeatureConfig features;
   std::uint64_t seed = 1;
   std::string text;    // the file's text, kept in checkpoints
   std::string source;  // the file name, or "<defaults>"

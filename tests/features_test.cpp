@@ -1,0 +1,226 @@
+// Audio input and speech features (data/audio.hpp, data/features.hpp) on real speech: the
+// LibriVox recordings of Debian's pocketsphinx-testdata. MFCCs against torchaudio configured
+// identically (tests/data/torchaudio_mfcc.py; correlation >= 0.99 per coefficient); F0 against
+// SPTK's RAPT (`sptk pitch -a 0`; within 5 % on >= 90 % of the frames both call voiced). And
+// the audio reader's handling of stereo, resampling and bad files. Skipped, with the reason,
+// where a reference tool or the recordings are missing.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+#include "data/features.hpp"
+
+#ifndef GESTURECL_SOURCE_DIR
+#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
+#endif
+
+namespace gesturecl {
+namespace {
+
+namespace fs = std::filesystem;
+using data::Audio;
+using data::FeatureConfig;
+
+const char* kLibrivox = "/usr/share/pocketsphinx/test/data/librivox";
+
+std::vector<std::string> recordings() {
+  std::vector<std::string> files;
+  if (fs::is_directory(kLibrivox))
+    for (const auto& e : fs::directory_iterator(kLibrivox))
+      if (e.path().extension() == ".wav") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("gesturecl_features_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+void write_f32(const std::string& path, const std::vector<float>& v) {
+  std::ofstream o(path, std::ios::binary);
+  o.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
+}
+std::vector<float> read_f32(const std::string& path) {
+  std::ifstream i(path, std::ios::binary | std::ios::ate);
+  std::vector<float> v(size_t(i.tellg()) / sizeof(float));
+  i.seekg(0);
+  i.read(reinterpret_cast<char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
+  return v;
+}
+
+bool has(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()) == 0; }
+
+double correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = double(x.size());
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sx += x[i]; sy += y[i]; sxx += x[i] * x[i]; syy += y[i] * y[i]; sxy += x[i] * y[i];
+  }
+  const double cov = sxy / n - sx / n * sy / n;
+  return cov / std::sqrt((sxx / n - sx / n * sx / n) * (syy / n - sy / n * sy / n));
+}
+
+void write_wav(const std::string& path, const std::vector<float>& interleaved, int channels, int rate) {
+  SF_INFO info{};
+  info.channels = channels;
+  info.samplerate = rate;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+  sf_writef_float(f, interleaved.data(), sf_count_t(interleaved.size() / channels));
+  sf_close(f);
+}
+
+TEST(Features, MfccMatchesTorchaudio) {
+  if (recordings().empty()) GTEST_SKIP() << kLibrivox << " is missing (Debian pocketsphinx-testdata)";
+  if (!has("/usr/bin/python3 -c 'import torchaudio'")) GTEST_SKIP() << "python3-torchaudio is not installed for /usr/bin/python3";
+  TempDir dir;
+  const FeatureConfig c;
+  for (const std::string& wav : recordings()) {
+    SCOPED_TRACE(wav);
+    const Audio a = data::load_speech(wav, c.sample_rate);
+    int frames = 0;
+    const std::vector<float> ours = data::mfcc(a.samples, c, frames);
+    write_f32(dir.file("x.f32"), a.samples);
+    const std::string cmd = "/usr/bin/python3 " GESTURECL_SOURCE_DIR "/tests/data/torchaudio_mfcc.py " +
+                            dir.file("x.f32") + " " + dir.file("t.f32") + " " + std::to_string(c.sample_rate) + " " +
+                            std::to_string(c.window) + " " + std::to_string(c.hop) + " " + std::to_string(c.fft_size) +
+                            " " + std::to_string(c.mel_filters) + " " + std::to_string(c.coefficients) + " " +
+                            std::to_string(c.lifter) + " " + std::to_string(c.mel_low) + " " +
+                            std::to_string(c.mel_high) + " " + std::to_string(c.preemphasis);
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::vector<float> ref = read_f32(dir.file("t.f32"));
+    ASSERT_EQ(ref.size(), ours.size()) << "frame counts differ";
+    double worst = 1;
+    for (int k = 0; k < c.coefficients; ++k) {
+      std::vector<double> x, y;
+      for (int t = 0; t < frames; ++t) {
+        x.push_back(ours[size_t(t) * c.coefficients + k]);
+        y.push_back(ref[size_t(t) * c.coefficients + k]);
+      }
+      const double r = correlation(x, y);
+      worst = std::min(worst, r);
+      EXPECT_GE(r, 0.99) << "coefficient " << k;
+    }
+    std::cout << fs::path(wav).filename().string() << ": " << frames << " frames, lowest MFCC correlation "
+              << std::setprecision(7) << worst << "\n";
+  }
+}
+
+TEST(Features, F0MatchesSptkRapt) {
+  if (recordings().empty()) GTEST_SKIP() << kLibrivox << " is missing (Debian pocketsphinx-testdata)";
+  if (!has("command -v sptk")) GTEST_SKIP() << "SPTK is not installed (Debian sptk)";
+  TempDir dir;
+  const FeatureConfig c;
+  for (const std::string& wav : recordings()) {
+    SCOPED_TRACE(wav);
+    const Audio a = data::load_speech(wav, c.sample_rate);
+    const data::SpeechFeatures f = data::extract_features(a, c, wav);
+    // RAPT wants 16-bit sample values; its frame t is centred where ours is (checked on a
+    // frequency step: both switch between the same frames).
+    std::vector<float> scaled(a.samples);
+    for (float& v : scaled) v *= 32768.0f;
+    write_f32(dir.file("x.f32"), scaled);
+    const std::string cmd = "sptk pitch -a 0 -s " + std::to_string(c.sample_rate / 1000) + " -p " +
+                            std::to_string(c.hop) + " -L " + std::to_string(int(c.f0_min)) + " -H " +
+                            std::to_string(int(c.f0_max)) + " -o 1 < " + dir.file("x.f32") + " > " + dir.file("p.f32");
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::vector<float> rapt = read_f32(dir.file("p.f32"));
+    int both = 0, close = 0, ours_voiced = 0, rapt_voiced = 0;
+    for (int t = 0; t < f.frames && t < int(rapt.size()); ++t) {
+      const double o = f.f0(t), r = rapt[size_t(t)];
+      ours_voiced += o > 0;
+      rapt_voiced += r > 0;
+      if (o > 0 && r > 0) {
+        ++both;
+        close += std::abs(o - r) <= 0.05 * r;
+      }
+    }
+    ASSERT_GT(both, 50);
+    EXPECT_GE(double(close) / both, 0.90);
+    std::cout << fs::path(wav).filename().string() << ": " << both << " frames both voiced (ours " << ours_voiced
+              << ", RAPT " << rapt_voiced << "), " << 100.0 * close / both << " % within 5 %\n";
+  }
+}
+
+TEST(Features, FrameCountsAndLayout) {
+  Audio a;
+  a.sample_rate = 16000;
+  a.samples.resize(16000);  // 1 s of a 200 Hz tone
+  for (size_t i = 0; i < a.samples.size(); ++i) a.samples[i] = 0.3f * std::sin(2 * M_PI * 200 * i / 16000.0);
+  const data::SpeechFeatures f = data::extract_features(a, FeatureConfig{});
+  EXPECT_EQ(f.frames, 1 + (16000 - 320) / 160);
+  EXPECT_EQ(f.mfcc, 26);
+  EXPECT_EQ(f.values.size(), size_t(f.frames) * 27);
+  EXPECT_FLOAT_EQ(f.fps, 100.0f);
+  int near = 0;
+  for (int t = 0; t < f.frames; ++t) near += std::abs(f.f0(t) - 200.0f) < 2.0f;
+  EXPECT_GE(near, f.frames - 12) << "a steady 200 Hz tone";
+  Audio silence = a;
+  std::fill(silence.samples.begin(), silence.samples.end(), 0.0f);
+  const data::SpeechFeatures s = data::extract_features(silence, FeatureConfig{});
+  for (int t = 0; t < s.frames; ++t) EXPECT_EQ(s.f0(t), 0.0f) << "silence is unvoiced";
+  Audio tiny = a;
+  tiny.samples.resize(100);
+  EXPECT_THROW(data::extract_features(tiny, FeatureConfig{}, "tiny.wav"), data::DataError);
+  Audio wrong_rate = a;
+  wrong_rate.sample_rate = 44100;
+  EXPECT_THROW(data::extract_features(wrong_rate, FeatureConfig{}), data::DataError);
+}
+
+TEST(Audio, StereoIsMixedAndResampled) {
+  TempDir dir;
+  const int rate = 48000;
+  std::vector<float> st(size_t(rate) * 2);  // 1 s: left 440 Hz, right silent
+  for (int i = 0; i < rate; ++i) st[size_t(i) * 2] = 0.5f * std::sin(2 * M_PI * 440 * i / rate);
+  write_wav(dir.file("st.wav"), st, 2, rate);
+  const Audio a = data::read_audio(dir.file("st.wav"));
+  ASSERT_EQ(a.sample_rate, rate);
+  ASSERT_EQ(a.samples.size(), size_t(rate));
+  for (int i = 0; i < 1000; ++i) EXPECT_NEAR(a.samples[size_t(i)], 0.25 * std::sin(2 * M_PI * 440 * i / rate), 1e-4);
+  const Audio r = data::resample(a, 16000);
+  EXPECT_NEAR(double(r.samples.size()), 16000.0, 2.0);
+  int crossings = 0;
+  for (size_t i = 1; i < r.samples.size(); ++i) crossings += (r.samples[i - 1] < 0) != (r.samples[i] < 0);
+  EXPECT_NEAR(crossings, 880, 4) << "440 Hz survives resampling";
+}
+
+TEST(Audio, BadFilesAreRefusedWithTheirName) {
+  TempDir dir;
+  const auto expect_error = [](const std::string& path, const std::string& problem) {
+    try {
+      data::read_audio(path);
+      ADD_FAILURE() << "read " << path;
+    } catch (const data::DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  };
+  expect_error(dir.file("missing.wav"), "no such audio file");
+  { std::ofstream(dir.file("text.wav")) << "this is not audio at all, just text"; }
+  expect_error(dir.file("text.wav"), "cannot read as audio");
+  std::vector<float> tone(16000);
+  for (size_t i = 0; i < tone.size(); ++i) tone[i] = 0.5f * std::sin(0.1 * i);
+  write_wav(dir.file("full.wav"), tone, 1, 16000);
+  const auto size = fs::file_size(dir.file("full.wav"));
+  fs::copy_file(dir.file("full.wav"), dir.file("cut.wav"));
+  fs::resize_file(dir.file("cut.wav"), size / 2);
+  expect_error(dir.file("cut.wav"), "truncated");
+  EXPECT_EQ(data::read_audio(dir.file("full.wav")).samples.size(), tone.size());
+}
+
+}  // namespace
+}  // namespace gesturecl
