@@ -3,13 +3,16 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET GLOBAL sndfile)
 pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET GLOBAL samplerate)
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET GLOBAL fftw3f)
 pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET GLOBAL aubio)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET GLOBAL assimp)
 
 add_library(gesturecl_data STATIC
     audio.cpp
-    features.cpp)
+    features.cpp
+    bvh.cpp
+    motion.cpp)
 add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesturecl_data
-    PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO
+    PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP
             gesturecl::warnings)

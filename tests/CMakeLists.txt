@@ -61,6 +61,8 @@ target_compile_definitions(networks_torch_test PRIVATE GESTURECL_SOURCE_DIR="${P
 gesturecl_add_test(features_test SOURCES features_test.cpp LABELS data)
 target_link_libraries(features_test PRIVATE gesturecl::data PkgConfig::SNDFILE)
 target_compile_definitions(features_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gesturecl_add_test(motion_test SOURCES motion_test.cpp LABELS data)
+target_link_libraries(motion_test PRIVATE gesturecl::data)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

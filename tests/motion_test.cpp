@@ -1,0 +1,239 @@
+// Motion import (data/motion.hpp, through assimp) and our BVH writer (data/bvh.hpp) on real
+// motion capture: assimp-testmodels' CMU 01_01.bvh (120 fps) and Boxing_Toes.bvh (100 fps).
+// World positions from the importer against an independent forward kinematics written from the
+// BVH definition (tests/reference/bvh_fk.hpp), within 1e-4 of the skeleton's height; BVH write
+// -> read gives the same positions; root locking, resampling, the 5 offsets of 20 fps, and
+// refusals. Skipped where assimp-testmodels is missing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "data/bvh.hpp"
+#include "data/motion.hpp"
+#include "tests/reference/bvh_fk.hpp"
+
+namespace gesturecl {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kModels = "/usr/share/assimp/models/BVH/";
+
+class TempDir {
+ public:
+  TempDir() : path_(fs::temp_directory_path() / ("gesturecl_motion_" + std::to_string(::getpid()))) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  fs::path path_;
+};
+
+double height(const reference::BvhFk& fk) {
+  double lo = 1e30, hi = -1e30;
+  for (size_t j = 0; j < fk.names.size(); ++j) {
+    lo = std::min(lo, fk.positions[j * 3 + 1]);
+    hi = std::max(hi, fk.positions[j * 3 + 1]);
+  }
+  return hi - lo;
+}
+
+// Every joint of the reference, found by name in the clip, at the given frames.
+void expect_same_positions(const data::MotionClip& clip, const reference::BvhFk& fk, double tol,
+                           const std::vector<int>& frames) {
+  ASSERT_EQ(clip.frames, fk.frames);
+  const size_t J = fk.names.size();
+  double worst = 0;
+  for (size_t j = 0; j < J; ++j) {
+    const int k = clip.skeleton.find(fk.names[j]);
+    ASSERT_GE(k, 0) << "the import has no joint " << fk.names[j];
+    for (int f : frames) {
+      const auto p = clip.at(f, k);
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::abs(p[size_t(c)] - fk.positions[(size_t(f) * J + j) * 3 + size_t(c)]);
+        worst = std::max(worst, d);
+        ASSERT_LE(d, tol) << fk.names[j] << " frame " << f << " axis " << c;
+      }
+    }
+  }
+  std::cout << "  largest difference " << worst << " (tolerance " << tol << ")\n";
+}
+
+std::vector<int> some_frames(int frames) { return {0, 1, frames / 3, frames / 2, frames - 2, frames - 1}; }
+
+bool have_models() { return fs::exists(kModels + "01_01.bvh"); }
+
+class RealMotion : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (!have_models()) GTEST_SKIP() << kModels << " is missing (Debian assimp-testmodels)";
+  }
+};
+
+TEST_P(RealMotion, ImportMatchesIndependentForwardKinematics) {
+  const std::string path = kModels + GetParam();
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
+  const data::MotionClip clip = data::import_motion(path);
+  EXPECT_NEAR(clip.fps, 1.0 / fk.frame_time, 1e-3);
+  std::cout << GetParam() << ": " << clip.frames << " frames at " << clip.fps << " fps, " << fk.names.size()
+            << " joints, height " << height(fk) << "\n";
+  expect_same_positions(clip, fk, 1e-4 * height(fk), some_frames(fk.frames));
+}
+
+// The reference's joints, offsets and local rotations through our writer, read back by assimp
+// (and by the reference parser): the original positions.
+TEST_P(RealMotion, BvhWriteThenReadGivesTheSamePositions) {
+  const std::string path = kModels + GetParam();
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
+  const size_t J = fk.names.size();
+  data::BvhMotion m;
+  m.fps = 1.0 / fk.frame_time;
+  m.frames = std::min(fk.frames, 400);
+  for (size_t j = 0; j < J; ++j) {
+    m.joints.push_back({fk.end_site[j] ? "" : fk.names[j], fk.parents[j], fk.offsets[j], bool(fk.has_position[j]),
+                        bool(fk.end_site[j])});
+  }
+  m.translations.assign(fk.translations.begin(), fk.translations.begin() + long(size_t(m.frames) * J * 3));
+  m.rotations.assign(fk.rotations.begin(), fk.rotations.begin() + long(size_t(m.frames) * J * 9));
+  // Position channels are written as the full local translation (OFFSET + channels) with
+  // OFFSET 0, so the file states it once.
+  for (size_t j = 0; j < J; ++j)
+    if (m.joints[j].position_channels) m.joints[j].offset = {0, 0, 0};
+  TempDir dir;
+  const std::string out = dir.file("out.bvh");
+  data::write_bvh(out, m);
+  reference::BvhFk original = fk;
+  original.frames = m.frames;
+  original.positions.resize(size_t(m.frames) * J * 3);
+  const double tol = 1e-4 * height(fk);
+  expect_same_positions(data::import_motion(out), original, tol, some_frames(m.frames));
+  const reference::BvhFk again = reference::bvh_forward_kinematics(out);
+  ASSERT_EQ(again.names, fk.names);
+  for (size_t i = 0; i < original.positions.size(); ++i) ASSERT_NEAR(again.positions[i], original.positions[i], tol) << i;
+}
+
+// Locked root (§3.1): the root at the origin every frame; the others are the unlocked
+// positions seen from the root: R^T (p - t) with the root's rotation R and translation t.
+TEST_P(RealMotion, LockedRootStaysAtTheOriginWithZeroRotation) {
+  const std::string path = kModels + GetParam();
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
+  data::ImportOptions options;
+  options.lock_root = true;
+  const data::MotionClip clip = data::import_motion(path, options);
+  const size_t J = fk.names.size();
+  const int root = clip.skeleton.find(fk.names[0]);
+  const double tol = 1e-4 * height(fk);
+  for (int f : some_frames(fk.frames)) {
+    const auto r = clip.at(f, root);
+    for (float v : r) EXPECT_NEAR(v, 0.0, 1e-6);
+    const double* R = &fk.rotations[size_t(f) * J * 9];
+    const double* t = &fk.translations[size_t(f) * J * 3];
+    for (size_t j = 1; j < J; ++j) {
+      const double* p = &fk.positions[(size_t(f) * J + j) * 3];
+      const auto got = clip.at(f, clip.skeleton.find(fk.names[j]));
+      for (int a = 0; a < 3; ++a) {
+        double want = 0;
+        for (int b = 0; b < 3; ++b) want += R[b * 3 + a] * (p[b] - t[b]);
+        ASSERT_NEAR(got[size_t(a)], want, tol) << fk.names[j] << " frame " << f;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Assimp, RealMotion, ::testing::Values("01_01.bvh", "Boxing_Toes.bvh"),
+                         [](const auto& info) { return info.param.substr(0, info.param.find('.')); });
+
+TEST(Motion, PositionsBvhRoundTrip) {
+  const std::vector<std::string> names = {"spine", "head", "left_wrist", "right_wrist"};
+  const int frames = 7;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-50.0f, 50.0f);
+  std::vector<float> pos(size_t(frames) * names.size() * 3);
+  for (float& v : pos) v = u(rng);
+  TempDir dir;
+  data::write_bvh(dir.file("p.bvh"), data::positions_as_bvh(names, pos, frames, 20.0));
+  const data::MotionClip clip = data::import_motion(dir.file("p.bvh"));
+  ASSERT_EQ(clip.frames, frames);
+  EXPECT_NEAR(clip.fps, 20.0, 1e-6);
+  for (size_t j = 0; j < names.size(); ++j) {
+    const int k = clip.skeleton.find(names[j]);
+    ASSERT_GE(k, 0) << names[j];
+    for (int f = 0; f < frames; ++f)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(clip.at(f, k)[size_t(c)], pos[(size_t(f) * names.size() + j) * 3 + size_t(c)], 1e-4);
+  }
+}
+
+TEST(Motion, EulerZxyRoundTrip) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-80.0, 80.0);
+  for (int i = 0; i < 100; ++i) {
+    const double z = u(rng), x = u(rng), y = u(rng);
+    reference::bvh_detail::Mat R = reference::bvh_detail::mul(
+        reference::bvh_detail::mul(reference::bvh_detail::rotation('Z', z), reference::bvh_detail::rotation('X', x)),
+        reference::bvh_detail::rotation('Y', y));
+    const double m[9] = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+    const auto e = data::euler_zxy_degrees(m);
+    EXPECT_NEAR(e[0], z, 1e-9);
+    EXPECT_NEAR(e[1], x, 1e-9);
+    EXPECT_NEAR(e[2], y, 1e-9);
+  }
+}
+
+data::MotionClip ramp(int frames, double fps) {
+  data::MotionClip c;
+  c.skeleton.names = {"a", "b"};
+  c.skeleton.parents = {-1, 0};
+  c.fps = fps;
+  c.frames = frames;
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 3; ++k) c.positions.push_back(float(f) / float(fps) * float(1 + j + k));  // linear in time
+  return c;
+}
+
+TEST(Motion, ResampleTo100FpsAndTheFiveOffsetsOf20Fps) {
+  for (double fps : {120.0, 60.0, 100.0}) {
+    const data::MotionClip c = ramp(int(fps) * 2 + 1, fps);  // 2 s
+    const data::MotionClip r = data::resample_motion(c, 100.0);
+    EXPECT_EQ(r.frames, 201) << fps;
+    EXPECT_DOUBLE_EQ(r.fps, 100.0);
+    for (int f = 0; f < r.frames; ++f) EXPECT_NEAR(r.at(f, 1)[2], f / 100.0 * 4, 1e-5) << fps << " frame " << f;
+  }
+  const data::MotionClip c100 = ramp(203, 100.0);
+  for (int o = 0; o < 5; ++o) {
+    const data::MotionClip s = data::subsample_motion(c100, 5, o);
+    EXPECT_DOUBLE_EQ(s.fps, 20.0);
+    EXPECT_EQ(s.frames, (203 - o + 4) / 5);
+    for (int f = 0; f < s.frames; ++f) EXPECT_FLOAT_EQ(s.at(f, 0)[0], c100.at(o + 5 * f, 0)[0]);
+  }
+  EXPECT_THROW(data::subsample_motion(c100, 5, 5), data::DataError);
+}
+
+TEST(Motion, BadFilesAreRefusedWithTheirName) {
+  TempDir dir;
+  const auto expect_error = [](const std::string& path, const std::string& problem) {
+    try {
+      data::import_motion(path);
+      ADD_FAILURE() << "imported " << path;
+    } catch (const data::DataError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  };
+  expect_error(dir.file("missing.bvh"), "no such motion file");
+  { std::ofstream(dir.file("text.bvh")) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"; }
+  expect_error(dir.file("text.bvh"), "cannot import");
+  if (have_models()) {
+    std::ifstream in(kModels + "01_01.bvh");
+    std::string all((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(dir.file("cut.bvh")) << all.substr(0, all.size() / 2);
+    expect_error(dir.file("cut.bvh"), "cannot import");
+  }
+}
+
+}  // namespace
+}  // namespace gesturecl
