@@ -8,6 +8,7 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET GLOBAL assimp)
 add_library(gesturecl_data STATIC
     audio.cpp
     features.cpp
+    joint_map.cpp
     bvh.cpp
     motion.cpp)
 add_library(gesturecl::data ALIAS gesturecl_data)

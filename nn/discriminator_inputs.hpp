@@ -16,7 +16,7 @@ namespace gesturecl::nn {
 
 class DiscriminatorInputs {
  public:
-  // arm_columns: the 48 columns of the 16 arm and hand joints (nn/skeleton.hpp);
+  // arm_columns: the 48 columns of the 16 arm and hand joints (data/model_skeleton.hpp);
   // joint_values: the generator's outputs (63); speech_features: 27, F0 the last.
   DiscriminatorInputs(Context& ctx, const std::vector<int>& arm_columns, int joint_values,
                       int speech_features);

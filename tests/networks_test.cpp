@@ -15,7 +15,7 @@
 #include "nn/loss.hpp"
 #include "nn/optim.hpp"
 #include "nn/safetensors.hpp"
-#include "nn/skeleton.hpp"
+#include "data/model_skeleton.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
@@ -261,17 +261,17 @@ class AdversarialChain : public ::testing::TestWithParam<std::string> {};
 TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   Context& ctx = test_context();
   nn::NetworksConfig config = tiny_config(kT);
-  config.generator.joints = nn::kModelJoints;
-  config.phase_classifier.inputs = 3 * nn::kArmJoints + 1;
-  config.motion_discriminator.inputs = 3 * nn::kModelJoints + config.generator.speech_features;
-  config.displacement_discriminator.inputs = 3 * nn::kArmJoints;
-  config.minibatch_discriminator.features = 3 * nn::kModelJoints;
+  config.generator.joints = data::kModelJoints;
+  config.phase_classifier.inputs = 3 * data::kArmJoints + 1;
+  config.motion_discriminator.inputs = 3 * data::kModelJoints + config.generator.speech_features;
+  config.displacement_discriminator.inputs = 3 * data::kArmJoints;
+  config.minibatch_discriminator.features = 3 * data::kModelJoints;
   nn::Networks nets(ctx, config);
   nets.init(9);
   auto& g = nets.generator;
   auto& cls = nets.phase_classifier;
   const int S = g.input_features(), J = g.output_features(), C = cls.classes(), R = kT * kB;
-  nn::DiscriminatorInputs inputs(ctx, nn::arm_joint_columns(), J, S);
+  nn::DiscriminatorInputs inputs(ctx, data::arm_joint_columns(), J, S);
   nn::Discriminator* d = GetParam() == "phase_discriminator" ? (nn::Discriminator*)&nets.phase_discriminator
                          : GetParam() == "motion_discriminator" ? (nn::Discriminator*)&nets.motion_discriminator
                          : GetParam() == "displacement_discriminator" ? (nn::Discriminator*)&nets.displacement_discriminator

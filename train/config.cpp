@@ -187,6 +187,62 @@ Config parse_config(const std::string& text, const std::string& source) {
   return c;
 }
 
+data::JointMap load_joint_map(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ": cannot open the joint map");
+  std::ostringstream text;
+  text << in.rdbuf();
+  toml::table root;
+  try {
+    root = toml::parse(text.str(), path);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(where(path, e.source()) + ": " + std::string(e.description()));
+  }
+  data::JointMap map;
+  map.source = path;
+  const auto& names = data::model_joint_names();
+  std::array<bool, data::kModelJoints> seen{};
+  for (auto&& [k, v] : root) {
+    const std::string key(k.str());
+    if (key == "name" || key == "root") {
+      const auto t = v.value_exact<std::string>();
+      if (!t) throw ConfigError(where(path, v.source()) + ": " + key + " must be a string");
+      (key == "name" ? map.name : map.root) = *t;
+    } else if (key == "scale") {
+      const auto d = v.value<double>();
+      if (!d || !(*d > 0)) throw ConfigError(where(path, v.source()) + ": scale must be a positive number");
+      map.scale = *d;
+    } else if (key == "joints" && v.is_table()) {
+      for (auto&& [jk, jv] : *v.as_table()) {
+        const std::string joint(jk.str());
+        int m = -1;
+        for (int i = 0; i < data::kModelJoints; ++i)
+          if (joint == names[size_t(i)]) m = i;
+        if (m < 0) throw ConfigError(where(path, jk.source()) + ": '" + joint + "' is not one of the 21 model joints");
+        std::vector<std::string>& out = map.joints[size_t(m)];
+        if (const auto t = jv.value_exact<std::string>()) {
+          out.push_back(*t);
+        } else if (const toml::array* a = jv.as_array()) {
+          for (const toml::node& e : *a) {
+            const auto t = e.value_exact<std::string>();
+            if (!t) throw ConfigError(where(path, e.source()) + ": " + joint + ": candidates must be strings");
+            out.push_back(*t);
+          }
+        }
+        if (out.empty()) throw ConfigError(where(path, jv.source()) + ": " + joint + " must be a joint name or a list of them");
+        seen[size_t(m)] = true;
+      }
+    } else {
+      throw ConfigError(where(path, k.source()) + ": unknown key '" + key + "' in the joint map");
+    }
+  }
+  if (map.name.empty()) throw ConfigError(path + ": the joint map has no name");
+  for (int m = 0; m < data::kModelJoints; ++m) {
+    if (!seen[size_t(m)]) throw ConfigError(path + ": [joints] has no entry for " + names[size_t(m)]);
+  }
+  return map;
+}
+
 Config load_config(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open the config file");

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "data/features.hpp"
+#include "data/joint_map.hpp"
 #include "nn/network_config.hpp"
 
 namespace gesturecl::train {
@@ -32,5 +33,10 @@ Config load_config(const std::string& path);
 Config parse_config(const std::string& text, const std::string& source);
 // The built-in defaults (the paper's settings).
 Config default_config();
+
+// A joint map file (configs/joint_maps/*.toml): name, root, scale and a [joints] table that maps
+// each of the 21 model joints to a name or a list of candidate names. Every model joint must be
+// there; unknown keys are refused.
+data::JointMap load_joint_map(const std::string& path);
 
 }  // namespace gesturecl::train

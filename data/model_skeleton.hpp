@@ -9,7 +9,7 @@
 #include <array>
 #include <vector>
 
-namespace gesturecl::nn {
+namespace gesturecl::data {
 
 constexpr int kModelJoints = 21;
 constexpr int kArmJoints = 16;
@@ -46,4 +46,4 @@ inline std::vector<int> finger_wrist_pairs() {
   return pairs;
 }
 
-}  // namespace gesturecl::nn
+}  // namespace gesturecl::data
