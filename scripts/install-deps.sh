@@ -15,6 +15,11 @@ packages=(
   oclgrind
   # host libraries
   libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
+  # the data pipeline: audio I/O and resampling, FFT, pitch, motion import, annotation XML
+  libsndfile1-dev libsamplerate0-dev libfftw3-dev libaubio-dev libassimp-dev libpugixml-dev
+  # real recordings and motion capture for the data tests, and their independent references
+  # (SPTK's RAPT for F0, torchaudio for MFCCs)
+  pocketsphinx-testdata assimp-testmodels sptk python3-torchaudio
   # the numeric peer of the conformance tests: PyTorch (CPU, float64), run with /usr/bin/python3
   python3 python3-torch python3-numpy
   # tests and benchmarks

@@ -66,6 +66,8 @@ target_link_libraries(motion_test PRIVATE gesturecl::data)
 gesturecl_add_test(joint_map_test SOURCES joint_map_test.cpp LABELS data)
 target_link_libraries(joint_map_test PRIVATE gesturecl::train)
 target_compile_definitions(joint_map_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gesturecl_add_test(phases_test SOURCES phases_test.cpp LABELS data)
+target_link_libraries(phases_test PRIVATE gesturecl::data)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 target_compile_definitions(torch_conformance_test PRIVATE GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
