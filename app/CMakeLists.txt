@@ -4,6 +4,7 @@ add_executable(gesturecl
     init_command.cpp
     inspect_command.cpp
     main.cpp
+    prepare_command.cpp
     smoke_command.cpp)
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")

@@ -27,6 +27,10 @@ int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<st
 int run_init(const GlobalOptions& global, const std::string& output, const std::string& config_path,
              long seed);
 
+// `gesturecl prepare`: a dataset folder into a training cache.
+int run_prepare(const std::string& data_dir, const std::string& cache_dir, const std::string& config_path,
+                const std::string& joint_map);
+
 // `gesturecl inspect`: a checkpoint's metadata, networks, layers and parameter counts.
 int run_inspect(const std::string& path, bool print_config);
 

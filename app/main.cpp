@@ -57,6 +57,17 @@ int main(int argc, char** argv) {
   inspect->add_option("checkpoint", inspect_path, "checkpoint (.safetensors)")->required()->check(CLI::ExistingFile);
   inspect->add_flag("--config", inspect_config, "print the stored config in full");
 
+  CLI::App* prepare = cli.add_subcommand(
+      "prepare", "Extract speech features, model joints and phase labels of every take of a dataset "
+                 "folder (NAME.wav + NAME.bvh/.fbx [+ NAME.tsv/.eaf/.anvil]) into a training cache");
+  std::string prepare_dir, prepare_out, prepare_config, prepare_map;
+  prepare->add_option("data_dir", prepare_dir, "dataset folder")->required()->check(CLI::ExistingDirectory);
+  prepare->add_option("-o,--output", prepare_out, "cache folder to write")->required();
+  prepare->add_option("-c,--config", prepare_config, "TOML config (default: the built-in paper settings)")
+      ->check(CLI::ExistingFile);
+  prepare->add_option("--joint-map", prepare_map, "joint map: a name (configs/joint_maps/NAME.toml) or a .toml "
+                                                  "path (default: the config's [data] joint_map)");
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -65,6 +76,7 @@ int main(int argc, char** argv) {
     if (*bench) return app::run_bench(global, bench_short, bench_args);
     if (*init) return app::run_init(global, init_output, init_config, init_seed);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
+    if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;

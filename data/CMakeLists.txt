@@ -11,8 +11,10 @@ add_library(gesturecl_data STATIC
     features.cpp
     joint_map.cpp
     bvh.cpp
+    dataset.cpp
     motion.cpp
-    phases.cpp)
+    phases.cpp
+    windows.cpp)
 add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")

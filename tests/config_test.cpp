@@ -32,7 +32,11 @@ std::string describe(const train::Config& c) {
   const auto& f = c.features;
   s << f.sample_rate << " " << f.window << " " << f.hop << " " << f.preemphasis << " " << f.fft_size << " "
     << f.mel_filters << " " << f.coefficients << " " << f.lifter << " " << f.mel_low << " " << f.mel_high << " "
-    << f.pitch_method << " " << f.pitch_buffer << " " << f.voicing_confidence << " " << f.f0_min << " " << f.f0_max;
+    << f.pitch_method << " " << f.pitch_buffer << " " << f.voicing_confidence << " " << f.f0_min << " " << f.f0_max
+    << " | ";
+  const auto& dc = c.data;
+  s << dc.joint_map << " " << dc.length_tolerance << " " << dc.validation_segments << " " << dc.validation_seconds << " '"
+    << dc.annotation_tier << "'";
   return s.str();
 }
 

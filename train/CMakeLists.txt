@@ -1,5 +1,7 @@
 add_library(gesturecl_train STATIC
-    config.cpp)
+    config.cpp
+    dataset_cache.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus gesturecl::warnings)
+target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json gesturecl::warnings)
+target_compile_definitions(gesturecl_train PRIVATE GESTURECL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

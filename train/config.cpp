@@ -1,11 +1,16 @@
 #include "train/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
 #include <toml++/toml.h>
 #include <vector>
+
+#ifndef GESTURECL_CONFIG_DIR
+#error "GESTURECL_CONFIG_DIR must name the source tree's configs/ (set by train/CMakeLists.txt)"
+#endif
 
 namespace gesturecl::train {
 
@@ -61,6 +66,22 @@ class Keys {
         list += (list.empty() ? "" : ", ") + a;
       }
       self.fail(v, std::string(key) + " must be one of " + list + ", got '" + *text + "'");
+    };
+    return *this;
+  }
+  Keys& text(const char* key, std::string& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto t = v.value_exact<std::string>();
+      if (!t) self.fail(v, std::string(key) + " must be a string");
+      field = *t;
+    };
+    return *this;
+  }
+  Keys& nonnegative(const char* key, int& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto i = v.value_exact<std::int64_t>();
+      if (!i || *i < 0 || *i > 1000000) self.fail(v, std::string(key) + " must be an integer in [0, 1000000]");
+      field = static_cast<int>(*i);
     };
     return *this;
   }
@@ -170,6 +191,15 @@ Config parse_config(const std::string& text, const std::string& source) {
     tables.emplace("features", k);
   }
 
+  {
+    auto& d = c.data;
+    Keys k(source, "data");
+    k.text("joint_map", d.joint_map).number("length_tolerance", d.length_tolerance, 0.0, 3600.0)
+        .nonnegative("validation_segments", d.validation_segments)
+        .number("validation_seconds", d.validation_seconds, 1.0, 36000.0).text("annotation_tier", d.annotation_tier);
+    tables.emplace("data", k);
+  }
+
   for (auto&& [k, v] : root) {
     auto it = tables.find(std::string(k.str()));
     if (it == tables.end()) {
@@ -241,6 +271,23 @@ data::JointMap load_joint_map(const std::string& path) {
     if (!seen[size_t(m)]) throw ConfigError(path + ": [joints] has no entry for " + names[size_t(m)]);
   }
   return map;
+}
+
+std::string joint_map_path(const Config& config, const std::string& name_or_path) {
+  namespace fs = std::filesystem;
+  const fs::path base = config.source == "<defaults>" ? fs::current_path() : fs::path(config.source).parent_path();
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".toml");
+  if (is_path) {
+    const fs::path p(name_or_path);
+    return (p.is_absolute() ? p : base / p).string();
+  }
+  std::vector<fs::path> tried = {base / "joint_maps" / (name_or_path + ".toml"),
+                                 fs::path(GESTURECL_CONFIG_DIR) / "joint_maps" / (name_or_path + ".toml")};
+  for (const fs::path& p : tried)
+    if (fs::exists(p)) return p.string();
+  throw ConfigError(config.source + ": no joint map '" + name_or_path + "' (looked for " + tried[0].string() +
+                    " and " + tried[1].string() + ")");
 }
 
 Config load_config(const std::string& path) {

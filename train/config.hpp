@@ -14,9 +14,19 @@
 
 namespace gesturecl::train {
 
+// [data]: how `gesturecl prepare` reads a dataset folder.
+struct DataConfig {
+  std::string joint_map = "synthetic";  // a name (configs/joint_maps/NAME.toml) or a .toml path
+  float length_tolerance = 0.5f;        // seconds audio and motion may differ
+  int validation_segments = 13;         // §4.2: 13 random 30 s segments without overlap
+  float validation_seconds = 30.0f;
+  std::string annotation_tier;          // ELAN tier / ANVIL track; empty: auto
+};
+
 struct Config {
   nn::NetworksConfig networks;
   data::FeatureConfig features;
+  DataConfig data;
   std::uint64_t seed = 1;
   std::string text;    // the file's text, kept in checkpoints
   std::string source;  // the file name, or "<defaults>"
@@ -38,5 +48,8 @@ Config default_config();
 // each of the 21 model joints to a name or a list of candidate names. Every model joint must be
 // there; unknown keys are refused.
 data::JointMap load_joint_map(const std::string& path);
+// The joint map a config names: a path (relative to the config's folder), or a name looked up
+// as joint_maps/NAME.toml beside the config, then in the source tree's configs/.
+std::string joint_map_path(const Config& config, const std::string& name_or_path);
 
 }  // namespace gesturecl::train

@@ -1,0 +1,47 @@
+// Datasets: a folder of takes, each NAME.wav (or .flac) + NAME.bvh (or .fbx) + an optional
+// phase annotation NAME.tsv / .eaf / .anvil. prepare_take() extracts everything once, at 100 fps:
+// the 27 speech features (data/features.hpp), the 63 model joint values (data/motion.hpp, the
+// root locked, resampled to 100 fps, data/joint_map.hpp) and the per-frame phase classes in both
+// schemes (data/phases.hpp). Audio and motion must agree in length within `length_tolerance`
+// seconds; both are then cut to the shorter. Training reads these through train/dataset_cache
+// and data/windows.hpp (20 fps from 5 offsets, 5 s windows).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "data/features.hpp"
+#include "data/joint_map.hpp"
+#include "data/phases.hpp"
+
+namespace gesturecl::data {
+
+struct Take {
+  std::string name;
+  std::string audio, motion, annotation;  // paths; annotation may be empty
+};
+
+// Takes found in `dir`, by name. Files that do not pair up are listed in `unpaired` with why.
+std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* unpaired = nullptr);
+
+struct PrepareOptions {
+  FeatureConfig features;
+  JointMap joint_map;
+  double length_tolerance = 0.5;  // seconds
+  std::string annotation_tier;    // ELAN tier / ANVIL track; empty: auto
+};
+
+struct PreparedTake {
+  std::string name;
+  int frames = 0;                 // at 100 fps
+  std::vector<float> speech;      // (frames, 27): 26 MFCC, F0
+  std::vector<float> motion;      // (frames, 63)
+  std::vector<int> phase6, phase4;  // (frames), kUnannotated without annotation
+  double audio_seconds = 0, motion_seconds = 0;
+  int annotated_frames() const;
+};
+
+// Throws DataError naming the take's file, the place and the problem.
+PreparedTake prepare_take(const Take& take, const PrepareOptions& options);
+
+}  // namespace gesturecl::data

@@ -1,0 +1,152 @@
+#include "data/windows.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace gesturecl::data {
+
+namespace {
+constexpr int kSpeech = 27, kMotion = 63;
+
+bool in_segment(const std::vector<Segment>& segs, int take, int a, int b, bool whole) {
+  for (const Segment& s : segs) {
+    if (s.take != take) continue;
+    if (whole ? (a >= s.start && b <= s.end) : (a < s.end && b > s.start)) return true;
+  }
+  return false;
+}
+}  // namespace
+
+std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, int count, double seconds,
+                                       std::uint64_t seed) {
+  const int len = static_cast<int>(std::lround(seconds * 100.0));
+  std::vector<int> eligible;
+  long total = 0;
+  for (size_t t = 0; t < takes.size(); ++t) {
+    if (takes[t].frames >= len) {
+      eligible.push_back(static_cast<int>(t));
+      total += takes[t].frames - len + 1;
+    }
+  }
+  std::vector<Segment> out;
+  if (eligible.empty()) return out;
+  std::mt19937_64 rng(seed);
+  for (int attempt = 0; attempt < 1000 && int(out.size()) < count; ++attempt) {
+    // A start uniform over all eligible start positions.
+    long pick = static_cast<long>(rng() % static_cast<std::uint64_t>(total));
+    for (int t : eligible) {
+      const long n = takes[size_t(t)].frames - len + 1;
+      if (pick < n) {
+        const Segment s{t, static_cast<int>(pick), static_cast<int>(pick) + len};
+        if (!in_segment(out, t, s.start, s.end, false)) out.push_back(s);
+        break;
+      }
+      pick -= n;
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Segment& a, const Segment& b) {
+    return a.take != b.take ? a.take < b.take : a.start < b.start;
+  });
+  return out;
+}
+
+Normalisation compute_normalisation(const std::vector<PreparedTake>& takes, const std::vector<Segment>& validation) {
+  std::vector<double> s_sum(kSpeech), s_sq(kSpeech), m_sum(kMotion), m_sq(kMotion);
+  double n = 0;
+  for (size_t t = 0; t < takes.size(); ++t) {
+    for (int f = 0; f < takes[t].frames; ++f) {
+      if (in_segment(validation, int(t), f, f + 1, false)) continue;
+      for (int k = 0; k < kSpeech; ++k) {
+        const double v = takes[t].speech[size_t(f) * kSpeech + k];
+        s_sum[size_t(k)] += v;
+        s_sq[size_t(k)] += v * v;
+      }
+      for (int k = 0; k < kMotion; ++k) {
+        const double v = takes[t].motion[size_t(f) * kMotion + k];
+        m_sum[size_t(k)] += v;
+        m_sq[size_t(k)] += v * v;
+      }
+      n += 1;
+    }
+  }
+  if (n == 0) throw DataError("normalisation: no training frames (all in validation?)");
+  Normalisation z;
+  const auto fill = [n](const std::vector<double>& sum, const std::vector<double>& sq, std::vector<float>& mean,
+                        std::vector<float>& sd) {
+    for (size_t k = 0; k < sum.size(); ++k) {
+      const double m = sum[k] / n, var = std::max(0.0, sq[k] / n - m * m);
+      mean.push_back(static_cast<float>(m));
+      sd.push_back(std::sqrt(var) < 1e-6 ? 1.0f : static_cast<float>(std::sqrt(var)));
+    }
+  };
+  fill(s_sum, s_sq, z.speech_mean, z.speech_std);
+  fill(m_sum, m_sq, z.motion_mean, z.motion_std);
+  return z;
+}
+
+std::vector<Window> make_windows(const std::vector<PreparedTake>& takes, const std::vector<Segment>& validation,
+                                 Split split, const WindowOptions& o) {
+  std::vector<Window> out;
+  for (size_t t = 0; t < takes.size(); ++t) {
+    for (int off = 0; off < o.step; ++off) {
+      const int frames20 = takes[t].frames > off ? (takes[t].frames - off + o.step - 1) / o.step : 0;
+      for (int start = 0; start + o.frames <= frames20; start += o.frames) {
+        // 100 fps frames the window covers: off + step * [start, start + frames - 1].
+        const int a = off + o.step * start, b = off + o.step * (start + o.frames - 1) + 1;
+        const bool val = in_segment(validation, int(t), a, b, true);
+        const bool touches = in_segment(validation, int(t), a, b, false);
+        if ((split == Split::Validation && val) || (split == Split::Train && !touches)) {
+          out.push_back({static_cast<int>(t), off, start});
+        }
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows, int B, const WindowOptions& o) {
+  std::vector<std::vector<Window>> out;
+  std::vector<Window> run;
+  for (const Window& w : windows) {
+    const bool follows = !run.empty() && run.back().take == w.take && run.back().offset == w.offset &&
+                         w.start == run.back().start + o.frames;
+    if (!run.empty() && !follows) run.clear();
+    run.push_back(w);
+    if (int(run.size()) == B) {
+      out.push_back(run);
+      run.clear();
+    }
+  }
+  return out;
+}
+
+Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTake>& takes,
+                 const Normalisation& z, int classes, const WindowOptions& o) {
+  Batch out;
+  out.T = o.frames;
+  out.B = static_cast<int>(batch.size());
+  const int T = out.T, B = out.B;
+  out.speech.resize(size_t(T) * B * kSpeech);
+  out.motion.resize(size_t(T) * B * kMotion);
+  out.labels.resize(size_t(T) * B);
+  for (int b = 0; b < B; ++b) {
+    const Window& w = batch[size_t(b)];
+    const PreparedTake& take = takes[size_t(w.take)];
+    const std::vector<int>& labels = classes == 6 ? take.phase6 : take.phase4;
+    for (int t = 0; t < T; ++t) {
+      const int f = w.offset + o.step * (w.start + t);
+      const size_t row = size_t(t) * B + b;
+      for (int k = 0; k < kSpeech; ++k) {
+        out.speech[row * kSpeech + k] = (take.speech[size_t(f) * kSpeech + k] - z.speech_mean[size_t(k)]) / z.speech_std[size_t(k)];
+      }
+      for (int k = 0; k < kMotion; ++k) {
+        out.motion[row * kMotion + k] = (take.motion[size_t(f) * kMotion + k] - z.motion_mean[size_t(k)]) / z.motion_std[size_t(k)];
+      }
+      out.labels[row] = labels[size_t(f)];
+    }
+  }
+  return out;
+}
+
+}  // namespace gesturecl::data

@@ -1,0 +1,69 @@
+// Training windows from prepared takes (data/dataset.hpp, 100 fps), as paper §3.1 and §4.2
+// describe them:
+//   - normalisation to zero mean and unit variance per feature, from the training frames only
+//     (a feature whose deviation is below 1e-6 gets a deviation of 1);
+//   - 20 fps from 5 offsets of the 100 fps data: frame t of offset o is 100 fps frame 5t + o;
+//   - windows of T = 100 frames (5 s), consecutive and not overlapping within a take and
+//     offset; batches of B consecutive windows of one take and offset, because the continuity
+//     penalty compares neighbours in a batch;
+//   - the validation split: `count` random segments of `seconds` each, without overlap, from a
+//     seed (the paper's 13 x 30 s); a window belongs to validation when it lies inside a
+//     segment, to training when it touches none, and to neither otherwise.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "data/dataset.hpp"
+
+namespace gesturecl::data {
+
+struct Normalisation {
+  std::vector<float> speech_mean, speech_std;  // 27
+  std::vector<float> motion_mean, motion_std;  // 63
+};
+
+struct Segment {
+  int take = 0;
+  int start = 0, end = 0;  // 100 fps frames, [start, end)
+};
+
+struct WindowOptions {
+  int frames = 100;  // T at 20 fps
+  int step = 5;      // 100 fps -> 20 fps
+};
+
+struct Window {
+  int take = 0, offset = 0;
+  int start = 0;  // first 20 fps frame
+};
+
+enum class Split { Train, Validation };
+
+// Random non-overlapping segments, each inside one take; fewer than `count` when the takes are
+// too short (the caller reports it).
+std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, int count, double seconds,
+                                       std::uint64_t seed);
+
+Normalisation compute_normalisation(const std::vector<PreparedTake>& takes,
+                                    const std::vector<Segment>& validation);
+
+// Every window of the split, grouped by (take, offset) in time order.
+std::vector<Window> make_windows(const std::vector<PreparedTake>& takes, const std::vector<Segment>& validation,
+                                 Split split, const WindowOptions& o = {});
+
+// Batches of B consecutive windows of one take and offset (a shorter run is dropped).
+std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows, int B,
+                                              const WindowOptions& o = {});
+
+// A batch as time-major tensors: speech (T, B, 27), motion (T, B, 63), labels (T, B) of the
+// given scheme (6 or 4), normalised.
+struct Batch {
+  int T = 0, B = 0;
+  std::vector<float> speech, motion;
+  std::vector<int> labels;
+};
+Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTake>& takes,
+                 const Normalisation& norm, int classes, const WindowOptions& o = {});
+
+}  // namespace gesturecl::data

@@ -1,0 +1,229 @@
+// Datasets end to end (data/dataset.hpp, data/windows.hpp, train/dataset_cache.hpp): a folder
+// of takes built from real recordings (pocketsphinx-testdata's LibriVox speech) and real motion
+// capture (CMU 01_01.bvh, cut to each recording's length through our BVH writer), with good
+// takes and one of each kind of bad input; `prepare` keeps the good ones, reports each bad one
+// with its file and problem, and writes a cache that reads back the same. Windows, batches, the
+// validation split and the normalisation on synthetic takes with known values.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "data/bvh.hpp"
+#include "tests/reference/bvh_fk.hpp"
+#include "train/dataset_cache.hpp"
+
+#ifndef GESTURECL_SOURCE_DIR
+#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
+#endif
+
+namespace gesturecl {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSpeech = "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-";
+const std::string kCmu = "/usr/share/assimp/models/BVH/01_01.bvh";
+
+// CMU frames [first, first + count) through our writer.
+void write_cmu_cut(const reference::BvhFk& fk, int first, int count, const std::string& path) {
+  const size_t J = fk.names.size();
+  data::BvhMotion m;
+  m.fps = 1.0 / fk.frame_time;
+  m.frames = count;
+  for (size_t j = 0; j < J; ++j) {
+    m.joints.push_back({fk.end_site[j] ? "" : fk.names[j], fk.parents[j],
+                        fk.has_position[j] ? std::array<double, 3>{0, 0, 0} : fk.offsets[j], bool(fk.has_position[j]),
+                        bool(fk.end_site[j])});
+  }
+  m.translations.assign(fk.translations.begin() + long(size_t(first) * J * 3), fk.translations.begin() + long(size_t(first + count) * J * 3));
+  m.rotations.assign(fk.rotations.begin() + long(size_t(first) * J * 9), fk.rotations.begin() + long(size_t(first + count) * J * 9));
+  data::write_bvh(path, m);
+}
+
+double wav_seconds(const std::string& path) {
+  SF_INFO info{};
+  SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
+  const double s = double(info.frames) / info.samplerate;
+  sf_close(f);
+  return s;
+}
+
+class DatasetTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kSpeech + "0870.wav") || !fs::exists(kCmu)) {
+      GTEST_SKIP() << "needs pocketsphinx-testdata and assimp-testmodels";
+    }
+    fs::create_directories(data_dir);
+  }
+  void TearDown() override { fs::remove_all(root); }
+  std::string take(const std::string& name, const std::string& ext) const { return (data_dir / (name + ext)).string(); }
+  fs::path root = fs::temp_directory_path() / ("gesturecl_dataset_" + std::to_string(::getpid()));
+  fs::path data_dir = root / "data", cache_dir = root / "cache";
+};
+
+TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
+  const auto add = [&](const std::string& name, const std::string& wav, int first, double seconds) {
+    fs::copy_file(kSpeech + wav, take(name, ".wav"));
+    write_cmu_cut(fk, first, int(std::lround(seconds * 120.0)), take(name, ".bvh"));
+  };
+  const double a = wav_seconds(kSpeech + "0870.wav"), b = wav_seconds(kSpeech + "0920.wav");
+  add("good_a", "0870.wav", 0, a);
+  std::ofstream(take("good_a", ".tsv")) << "start\tend\tlabel\n0.5\t1.5\tpreparation\n1.5\t2.5\tstroke\n2.5\t3.0\thold\n";
+  add("good_b", "0920.wav", 900, b);
+  add("bad_length", "0880.wav", 0, a);  // 3 s of speech, 7 s of motion
+  add("bad_truncated", "0870.wav", 0, a);
+  fs::resize_file(take("bad_truncated", ".wav"), fs::file_size(take("bad_truncated", ".wav")) / 2);
+  add("bad_label", "0870.wav", 0, a);
+  std::ofstream(take("bad_label", ".tsv")) << "0.5\t1.5\twiggle\n";
+  add("bad_outside", "0870.wav", 0, a);
+  std::ofstream(take("bad_outside", ".tsv")) << "0.5\t1.5\tstroke\n6.0\t9.0\thold\n";
+  fs::copy_file(kSpeech + "0870.wav", take("bad_joint", ".wav"));
+  data::write_bvh(take("bad_joint", ".bvh"),
+                  data::positions_as_bvh({"Hips", "Head"}, std::vector<float>(size_t(std::lround(a * 120)) * 6, 0.0f),
+                                         int(std::lround(a * 120)), 120.0));
+  fs::copy_file(kSpeech + "0880.wav", take("orphan", ".wav"));
+
+  train::Config config = train::default_config();
+  config.data.validation_segments = 2;
+  config.data.validation_seconds = 1.0f;
+  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  std::vector<std::string> lines;
+  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config, map,
+                                                       [&](const std::string& l) { lines.push_back(l); });
+  for (const auto& l : lines) std::cout << "  " << l << "\n";
+  ASSERT_EQ(c.takes.size(), 2u);
+  EXPECT_EQ(c.takes[0].name, "good_a");
+  EXPECT_EQ(c.takes[1].name, "good_b");
+  ASSERT_EQ(c.skipped.size(), 6u);
+  const auto skipped = [&](const std::string& name, const std::string& problem) {
+    for (const std::string& s : c.skipped)
+      if (s.rfind(name + ":", 0) == 0) {
+        EXPECT_NE(s.find(problem), std::string::npos) << s;
+        return;
+      }
+    ADD_FAILURE() << name << " was not reported";
+  };
+  skipped("bad_length", "more than the tolerance of 0.5");
+  skipped("bad_truncated", take("bad_truncated", ".wav") + ": truncated");
+  skipped("bad_label", take("bad_label", ".tsv") + ":1: unknown phase label 'wiggle'");
+  skipped("bad_outside", take("bad_outside", ".tsv") + ":2: the segment 6.000000-9.000000 s is outside its take");
+  skipped("bad_joint", take("bad_joint", ".bvh") + ": the joint map 'cmu'");
+  skipped("orphan", "no motion");
+
+  // good_a: 100 fps features and motion, the annotated frames from 0.5 s to 3.0 s.
+  const data::PreparedTake& g = c.takes[0];
+  EXPECT_NEAR(g.frames, a * 100, 3);
+  EXPECT_EQ(g.annotated_frames(), 250);
+  EXPECT_EQ(g.phase6[49], -1);
+  EXPECT_EQ(g.phase6[50], 0);
+  EXPECT_EQ(g.phase6[150], 1);
+  EXPECT_EQ(g.phase4[299], 2);
+  EXPECT_EQ(g.phase6[300], -1);
+  EXPECT_EQ(c.validation.size(), 2u);
+
+  // The cache reads back the same.
+  const train::DatasetCache r = train::read_cache(cache_dir.string());
+  ASSERT_EQ(r.takes.size(), 2u);
+  EXPECT_EQ(r.takes[0].speech, g.speech);
+  EXPECT_EQ(r.takes[0].motion, g.motion);
+  EXPECT_EQ(r.takes[0].phase6, g.phase6);
+  EXPECT_EQ(r.skipped, c.skipped);
+  EXPECT_EQ(r.normalisation.motion_std, c.normalisation.motion_std);
+  ASSERT_EQ(r.validation.size(), c.validation.size());
+  EXPECT_EQ(r.validation[0].start, c.validation[0].start);
+}
+
+// Synthetic takes with known values: frame f of take k has speech feature j = 1000k + f + j and
+// motion value j = -(f + j).
+data::PreparedTake synthetic_take(int k, int frames) {
+  data::PreparedTake t;
+  t.name = "t" + std::to_string(k);
+  t.frames = frames;
+  for (int f = 0; f < frames; ++f) {
+    for (int j = 0; j < 27; ++j) t.speech.push_back(float(1000 * k + f + j));
+    for (int j = 0; j < 63; ++j) t.motion.push_back(float(-(f + j)));
+    t.phase6.push_back(f % 6);
+    t.phase4.push_back(f % 4);
+  }
+  return t;
+}
+
+TEST(Windows, TwentyFpsFromFiveOffsetsAndConsecutiveBatches) {
+  const std::vector<data::PreparedTake> takes = {synthetic_take(0, 2000), synthetic_take(1, 1003)};
+  // Take 0: 400 frames at 20 fps per offset -> 4 windows of 100 per offset, 20 in all; take 1:
+  // 201 (offsets 0-2) or 200 frames -> 2 windows per offset, 10 in all.
+  const auto train_all = data::make_windows(takes, {}, data::Split::Train);
+  EXPECT_EQ(train_all.size(), 30u);
+  // A validation segment of take 0 over 100 fps frames [500, 1500): windows inside it are
+  // validation, windows touching it neither.
+  const std::vector<data::Segment> val = {{0, 500, 1500}};
+  const auto v = data::make_windows(takes, val, data::Split::Validation);
+  const auto t = data::make_windows(takes, val, data::Split::Train);
+  for (const auto& w : v) {
+    EXPECT_EQ(w.take, 0);
+    EXPECT_GE(w.offset + 5 * w.start, 500);
+    EXPECT_LE(w.offset + 5 * (w.start + 99), 1499);
+  }
+  // Per offset, starts 100 (frames 500+o .. 995+o) and 200 (1000+o .. 1495+o) lie inside it;
+  // starts 0 and 300 touch nothing and stay in training, with take 1's 10.
+  EXPECT_EQ(v.size(), 10u);
+  EXPECT_EQ(t.size(), 10u + 10u);
+  const auto batches = data::make_batches(train_all, 2);
+  for (const auto& b : batches) {
+    ASSERT_EQ(b.size(), 2u);
+    EXPECT_EQ(b[0].take, b[1].take);
+    EXPECT_EQ(b[0].offset, b[1].offset);
+    EXPECT_EQ(b[1].start, b[0].start + 100) << "consecutive windows";
+  }
+  EXPECT_EQ(batches.size(), 10u + 5u);
+  // With a gap (the validation windows removed), windows before and after it do not pair.
+  for (const auto& b : data::make_batches(t, 2)) EXPECT_EQ(b[1].start, b[0].start + 100);
+
+  data::Normalisation z;
+  z.speech_mean.assign(27, 10.0f);
+  z.speech_std.assign(27, 2.0f);
+  z.motion_mean.assign(63, 0.0f);
+  z.motion_std.assign(63, 1.0f);
+  const data::Batch batch = data::fill_batch(batches[0], takes, z, 6);
+  ASSERT_EQ(batch.T, 100);
+  ASSERT_EQ(batch.B, 2);
+  // Time-major (T, B, F): element (t, b, j) is 100 fps frame offset + 5 (start + t).
+  for (int tt : {0, 1, 99})
+    for (int b = 0; b < 2; ++b) {
+      const auto& w = batches[0][size_t(b)];
+      const int f = w.offset + 5 * (w.start + tt);
+      EXPECT_FLOAT_EQ(batch.speech[(size_t(tt) * 2 + b) * 27 + 3], (1000.0f * w.take + f + 3 - 10.0f) / 2.0f);
+      EXPECT_FLOAT_EQ(batch.motion[(size_t(tt) * 2 + b) * 63 + 5], -(f + 5.0f));
+      EXPECT_EQ(batch.labels[size_t(tt) * 2 + b], f % 6);
+    }
+}
+
+TEST(Windows, ValidationSegmentsAndNormalisationFromTrainingFramesOnly) {
+  const std::vector<data::PreparedTake> takes = {synthetic_take(0, 60000), synthetic_take(1, 40000)};
+  const auto segs = data::choose_validation(takes, 13, 30.0, 7);
+  ASSERT_EQ(segs.size(), 13u);
+  for (size_t i = 0; i < segs.size(); ++i) {
+    EXPECT_EQ(segs[i].end - segs[i].start, 3000);
+    EXPECT_LE(segs[i].end, takes[size_t(segs[i].take)].frames);
+    if (i > 0 && segs[i].take == segs[i - 1].take) {
+      EXPECT_GE(segs[i].start, segs[i - 1].end) << "no overlap";
+    }
+  }
+  EXPECT_EQ(data::choose_validation(takes, 13, 30.0, 7)[5].start, segs[5].start) << "the same seed, the same split";
+  EXPECT_NE(data::choose_validation(takes, 13, 30.0, 8)[5].start, segs[5].start) << "another seed, another split";
+  // Only 2 segments of 30 s fit in two 40 s takes.
+  EXPECT_LE(data::choose_validation({synthetic_take(0, 4000), synthetic_take(1, 4000)}, 13, 30.0, 1).size(), 2u);
+
+  // Normalisation: motion value 0 of take frames f is -f; over training frames only.
+  const std::vector<data::PreparedTake> one = {synthetic_take(0, 100)};
+  const data::Normalisation z = data::compute_normalisation(one, {{0, 50, 100}});
+  EXPECT_NEAR(z.motion_mean[0], -24.5, 1e-4);  // the mean of -0 .. -49
+  EXPECT_NEAR(z.motion_std[0], std::sqrt((50.0 * 50.0 - 1) / 12.0), 1e-3);
+}
+
+}  // namespace
+}  // namespace gesturecl

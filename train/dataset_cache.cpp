@@ -1,0 +1,184 @@
+#include "train/dataset_cache.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "nn/safetensors.hpp"
+
+namespace gesturecl::train {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+nn::Tensor tensor(std::vector<long> shape, const std::vector<float>& v) {
+  return {std::move(shape), std::vector<double>(v.begin(), v.end()), "F32"};
+}
+nn::Tensor tensor(std::vector<long> shape, const std::vector<int>& v) {
+  return {std::move(shape), std::vector<double>(v.begin(), v.end()), "F32"};
+}
+
+const nn::Tensor& need(const nn::TensorFile& f, const std::string& name, const std::vector<long>& shape,
+                       const std::string& path) {
+  auto it = f.tensors.find(name);
+  if (it == f.tensors.end()) throw data::DataError(path + ": missing tensor '" + name + "'");
+  if (it->second.shape != shape) throw data::DataError(path + ": tensor '" + name + "' has the wrong shape");
+  return it->second;
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary);
+    if (!o) throw data::DataError(tmp + ": cannot open for writing");
+    o << text;
+    if (!o) throw data::DataError(tmp + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw data::DataError(path + ": cannot rename " + tmp + " over it: " + ec.message());
+}
+
+}  // namespace
+
+std::string normalisation_json(const data::Normalisation& z) {
+  return json{{"speech_mean", z.speech_mean}, {"speech_std", z.speech_std}, {"motion_mean", z.motion_mean},
+              {"motion_std", z.motion_std}}
+      .dump();
+}
+
+void write_take(const std::string& path, const data::PreparedTake& t, const data::Take& source) {
+  nn::TensorFile f;
+  const long n = t.frames;
+  f.tensors["speech"] = tensor({n, 27}, t.speech);
+  f.tensors["motion"] = tensor({n, 63}, t.motion);
+  f.tensors["phase6"] = tensor({n}, t.phase6);
+  f.tensors["phase4"] = tensor({n}, t.phase4);
+  f.metadata = {{"take", t.name},        {"audio", source.audio}, {"motion", source.motion},
+                {"annotation", source.annotation}, {"fps", "100"}, {"frames", std::to_string(n)},
+                {"audio_seconds", std::to_string(t.audio_seconds)}, {"motion_seconds", std::to_string(t.motion_seconds)}};
+  nn::write_safetensors(path, f);
+}
+
+data::PreparedTake read_take(const std::string& path) {
+  const nn::TensorFile f = nn::read_safetensors(path);
+  data::PreparedTake t;
+  auto it = f.metadata.find("take");
+  if (it == f.metadata.end()) throw data::DataError(path + ": not a prepared take (no 'take' metadata)");
+  t.name = it->second;
+  auto fr = f.tensors.find("speech");
+  if (fr == f.tensors.end() || fr->second.shape.size() != 2) throw data::DataError(path + ": missing tensor 'speech'");
+  t.frames = static_cast<int>(fr->second.shape[0]);
+  const long n = t.frames;
+  const auto& s = need(f, "speech", {n, 27}, path).values;
+  const auto& m = need(f, "motion", {n, 63}, path).values;
+  const auto& p6 = need(f, "phase6", {n}, path).values;
+  const auto& p4 = need(f, "phase4", {n}, path).values;
+  t.speech.assign(s.begin(), s.end());
+  t.motion.assign(m.begin(), m.end());
+  for (double v : p6) t.phase6.push_back(static_cast<int>(v));
+  for (double v : p4) t.phase4.push_back(static_cast<int>(v));
+  return t;
+}
+
+void write_cache(const std::string& dir, const DatasetCache& c) {
+  json takes = json::array(), segments = json::array();
+  for (const auto& t : c.takes) takes.push_back({{"name", t.name}, {"frames", t.frames}, {"annotated_frames", t.annotated_frames()}});
+  for (const auto& s : c.validation) segments.push_back({{"take", c.takes[size_t(s.take)].name}, {"start", s.start}, {"end", s.end}});
+  const json index = {{"format", "gesturecl-dataset"},
+                      {"format_version", 1},
+                      {"fps", 100},
+                      {"takes", takes},
+                      {"skipped", c.skipped},
+                      {"validation", segments},
+                      {"normalisation", json::parse(normalisation_json(c.normalisation))},
+                      {"config", c.config}};
+  write_text_atomic((fs::path(dir) / "dataset.json").string(), index.dump(2) + "\n");
+}
+
+DatasetCache read_cache(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "dataset.json").string();
+  std::ifstream in(path);
+  if (!in) throw data::DataError(path + ": no prepared dataset here (run gesturecl prepare)");
+  json index;
+  try {
+    index = json::parse(in);
+  } catch (const json::exception& e) {
+    throw data::DataError(path + ": not valid JSON: " + e.what());
+  }
+  if (index.value("format", "") != "gesturecl-dataset" || index.value("format_version", 0) != 1) {
+    throw data::DataError(path + ": not a gesturecl dataset of format version 1");
+  }
+  DatasetCache c;
+  try {
+    std::map<std::string, int> by_name;
+    for (const auto& t : index.at("takes")) {
+      const std::string name = t.at("name");
+      by_name[name] = static_cast<int>(c.takes.size());
+      c.takes.push_back(read_take((fs::path(dir) / "takes" / (name + ".safetensors")).string()));
+    }
+    for (const auto& s : index.at("validation")) c.validation.push_back({by_name.at(s.at("take")), s.at("start"), s.at("end")});
+    const auto& z = index.at("normalisation");
+    c.normalisation = {z.at("speech_mean"), z.at("speech_std"), z.at("motion_mean"), z.at("motion_std")};
+    c.skipped = index.at("skipped").get<std::vector<std::string>>();
+    c.config = index.value("config", "");
+  } catch (const json::exception& e) {
+    throw data::DataError(path + ": " + e.what());
+  } catch (const std::out_of_range&) {
+    throw data::DataError(path + ": a validation segment names a take that is not listed");
+  }
+  return c;
+}
+
+DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const Config& config,
+                             const data::JointMap& map, const std::function<void(const std::string&)>& report) {
+  std::vector<std::string> unpaired;
+  const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired);
+  DatasetCache c;
+  c.config = config.text;
+  for (const std::string& u : unpaired) {
+    c.skipped.push_back(u);
+    report("skipped " + u);
+  }
+  fs::create_directories(fs::path(cache_dir) / "takes");
+  data::PrepareOptions o;
+  o.features = config.features;
+  o.joint_map = map;
+  o.length_tolerance = config.data.length_tolerance;
+  o.annotation_tier = config.data.annotation_tier;
+  for (size_t i = 0; i < takes.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string counter = "[" + std::to_string(i + 1) + "/" + std::to_string(takes.size()) + "] ";
+    try {
+      data::PreparedTake p = data::prepare_take(takes[i], o);
+      write_take((fs::path(cache_dir) / "takes" / (p.name + ".safetensors")).string(), p, takes[i]);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::ostringstream line;
+      line << counter << p.name << ": " << std::fixed << std::setprecision(1) << p.frames / 100.0 << " s, "
+           << p.frames << " frames at 100 fps, " << p.annotated_frames() << " annotated (" << secs << " s)";
+      report(line.str());
+      c.takes.push_back(std::move(p));
+    } catch (const std::exception& e) {
+      c.skipped.push_back(takes[i].name + ": " + e.what());
+      report(counter + "skipped " + takes[i].name + ": " + e.what());
+    }
+  }
+  if (c.takes.empty()) throw data::DataError(data_dir + ": no take could be prepared");
+  c.validation = data::choose_validation(c.takes, config.data.validation_segments, config.data.validation_seconds,
+                                         config.seed);
+  if (int(c.validation.size()) < config.data.validation_segments) {
+    report("validation: " + std::to_string(c.validation.size()) + " of " + std::to_string(config.data.validation_segments) +
+           " segments of " + std::to_string(config.data.validation_seconds) + " s fit in the takes");
+  }
+  c.normalisation = data::compute_normalisation(c.takes, c.validation);
+  write_cache(cache_dir, c);
+  return c;
+}
+
+}  // namespace gesturecl::train

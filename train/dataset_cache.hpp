@@ -1,0 +1,42 @@
+// The prepared dataset on disk, what `gesturecl prepare` writes and training reads:
+//   CACHE/takes/NAME.safetensors   per take, F32: speech (frames, 27), motion (frames, 63),
+//                                  phase6 and phase4 (frames; -1 unannotated), at 100 fps;
+//                                  metadata: the source files, fps, frames
+//   CACHE/dataset.json             the takes, the skipped ones with why, the validation segments
+//                                  (take, start and end frame at 100 fps), the normalisation
+//                                  (from the training frames only), the config text
+// Every file is written atomically (temporary file + rename).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "data/windows.hpp"
+#include "train/config.hpp"
+
+namespace gesturecl::train {
+
+struct DatasetCache {
+  std::vector<data::PreparedTake> takes;
+  std::vector<std::string> skipped;  // "NAME: why"
+  std::vector<data::Segment> validation;
+  data::Normalisation normalisation;
+  std::string config;
+};
+
+// The normalisation as JSON text (also what checkpoints keep in their metadata).
+std::string normalisation_json(const data::Normalisation& z);
+
+void write_take(const std::string& path, const data::PreparedTake& take, const data::Take& source);
+data::PreparedTake read_take(const std::string& path);
+void write_cache(const std::string& dir, const DatasetCache& cache);
+DatasetCache read_cache(const std::string& dir);
+
+// Prepares every take of data_dir into cache_dir. A take that fails is skipped and reported
+// (report receives one line per take, as it goes); the others are kept. Throws when no take
+// could be prepared.
+DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const Config& config,
+                             const data::JointMap& map, const std::function<void(const std::string&)>& report);
+
+}  // namespace gesturecl::train
