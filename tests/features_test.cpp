@@ -73,11 +73,12 @@ double correlation(const std::vector<double>& x, const std::vector<double>& y) {
   return cov / std::sqrt((sxx / n - sx / n * sx / n) * (syy / n - sy / n * sy / n));
 }
 
-void write_wav(const std::string& path, const std::vector<float>& interleaved, int channels, int rate) {
+void write_wav(const std::string& path, const std::vector<float>& interleaved, int channels, int rate,
+               int format = SF_FORMAT_WAV | SF_FORMAT_PCM_16) {
   SF_INFO info{};
   info.channels = channels;
   info.samplerate = rate;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  info.format = format;
   SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
   ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
   sf_writef_float(f, interleaved.data(), sf_count_t(interleaved.size() / channels));
@@ -196,6 +197,18 @@ TEST(Audio, StereoIsMixedAndResampled) {
   int crossings = 0;
   for (size_t i = 1; i < r.samples.size(); ++i) crossings += (r.samples[i - 1] < 0) != (r.samples[i] < 0);
   EXPECT_NEAR(crossings, 880, 4) << "440 Hz survives resampling";
+}
+
+TEST(Audio, FlacReadsLikeWav) {
+  TempDir dir;
+  std::vector<float> tone(8000);
+  for (size_t i = 0; i < tone.size(); ++i) tone[i] = 0.4f * std::sin(0.05 * i);
+  write_wav(dir.file("a.flac"), tone, 1, 16000, SF_FORMAT_FLAC | SF_FORMAT_PCM_16);
+  write_wav(dir.file("a.wav"), tone, 1, 16000);
+  const Audio f = data::read_audio(dir.file("a.flac")), w = data::read_audio(dir.file("a.wav"));
+  ASSERT_EQ(f.samples.size(), tone.size());
+  EXPECT_EQ(f.samples, w.samples) << "the same 16-bit samples through either container";
+  for (size_t i = 0; i < tone.size(); ++i) ASSERT_NEAR(f.samples[i], tone[i], 1.0 / 32768);
 }
 
 TEST(Audio, BadFilesAreRefusedWithTheirName) {

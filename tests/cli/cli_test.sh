@@ -45,4 +45,17 @@ head -c 1000 "$dir/a.safetensors" > "$dir/cut.safetensors"
 if err=$("$exe" inspect "$dir/cut.safetensors" 2>&1); then fail "a truncated checkpoint was accepted"; fi
 echo "$err"
 [[ $err == *"cut.safetensors"*"not a valid safetensors file"* ]] || fail "truncated checkpoint message"
+# prepare: a take whose motion (CMU 01_01, 23 s) is far longer than its speech (7 s) is reported
+# with both files and skipped; with no take left, prepare fails.
+wav=/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav
+bvh=/usr/share/assimp/models/BVH/01_01.bvh
+if [[ -e $wav && -e $bvh ]]; then
+  mkdir -p "$dir/data"
+  cp "$wav" "$dir/data/take1.wav"
+  cp "$bvh" "$dir/data/take1.bvh"
+  if out=$("$exe" prepare "$dir/data" -o "$dir/cache" --joint-map cmu 2>&1); then fail "prepare succeeded without a usable take"; fi
+  echo "$out"
+  [[ $out == *"[1/1] skipped take1: "*"take1.bvh: the motion lasts"*"more than the tolerance of 0.5"* ]] || fail "prepare's report"
+  [[ $out == *"no take could be prepared"* ]] || fail "prepare's final error"
+fi
 echo "cli_test: all checks passed"
