@@ -2,6 +2,7 @@
 // the process exit code. main.cpp only parses flags and dispatches.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ int run_init(const GlobalOptions& global, const std::string& output, const std::
 // `gesturecl prepare`: a dataset folder into a training cache.
 int run_prepare(const std::string& data_dir, const std::string& cache_dir, const std::string& config_path,
                 const std::string& joint_map);
+
+// `gesturecl synth`: the synthetic speech-gesture corpus.
+int run_synth(const std::string& dir, double minutes, std::uint64_t seed, double take_seconds);
 
 // `gesturecl inspect`: a checkpoint's metadata, networks, layers and parameter counts.
 int run_inspect(const std::string& path, bool print_config);

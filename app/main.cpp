@@ -68,6 +68,19 @@ int main(int argc, char** argv) {
   prepare->add_option("--joint-map", prepare_map, "joint map: a name (configs/joint_maps/NAME.toml) or a .toml "
                                                   "path (default: the config's [data] joint_map)");
 
+  CLI::App* synth = cli.add_subcommand(
+      "synth", "Write a synthetic speech-gesture corpus (espeak-ng speech, procedural gestures timed "
+               "by its prosody): per take a WAV, a 120 fps BVH and a phase TSV");
+  std::string synth_out;
+  double synth_minutes = 10, synth_take = 60;
+  std::uint64_t synth_seed = 1;
+  synth->add_option("-o,--output", synth_out, "folder to write")->required();
+  synth->add_option("--minutes", synth_minutes, "length of the corpus in minutes (default 10)")
+      ->check(CLI::Range(0.05, 10000.0));
+  synth->add_option("--seed", synth_seed, "seed: the same seed and length give the same files (default 1)");
+  synth->add_option("--take-seconds", synth_take, "length of a take in seconds (default 60)")
+      ->check(CLI::Range(5.0, 3600.0));
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -77,6 +90,7 @@ int main(int argc, char** argv) {
     if (*init) return app::run_init(global, init_output, init_config, init_seed);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
+    if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;

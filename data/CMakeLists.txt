@@ -14,6 +14,9 @@ add_library(gesturecl_data STATIC
     dataset.cpp
     motion.cpp
     phases.cpp
+    synth_corpus.cpp
+    synth_motion.cpp
+    synth_speech.cpp
     windows.cpp)
 add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
