@@ -17,9 +17,16 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The main job as far as it exists: a 2-minute synthetic corpus, prepared for training, and the
+# six networks initialised and inspected (training comes with its issue). Files go to $(DEMO).
+DEMO ?= $(BUILD)/demo
 demo: build
 	$(BUILD)/gesturecl devices
 	$(BUILD)/gesturecl smoke
+	$(BUILD)/gesturecl synth -o $(DEMO)/corpus --minutes 2 --seed 1
+	$(BUILD)/gesturecl prepare $(DEMO)/corpus -o $(DEMO)/cache --joint-map synthetic
+	$(BUILD)/gesturecl init -o $(DEMO)/init.safetensors
+	$(BUILD)/gesturecl inspect $(DEMO)/init.safetensors
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

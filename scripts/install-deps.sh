@@ -17,6 +17,8 @@ packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   # the data pipeline: audio I/O and resampling, FFT, pitch, motion import, annotation XML
   libsndfile1-dev libsamplerate0-dev libfftw3-dev libaubio-dev libassimp-dev libpugixml-dev
+  # the speech of the synthetic corpus (gesturecl synth)
+  espeak-ng
   # real recordings and motion capture for the data tests, and their independent references
   # (SPTK's RAPT for F0, torchaudio for MFCCs)
   pocketsphinx-testdata assimp-testmodels sptk python3-torchaudio

@@ -2,7 +2,8 @@
 // LibriVox recordings of Debian's pocketsphinx-testdata. MFCCs against torchaudio configured
 // identically (tests/data/torchaudio_mfcc.py; correlation >= 0.99 per coefficient); F0 against
 // SPTK's RAPT (`sptk pitch -a 0`; within 5 % on >= 90 % of the frames both call voiced). And
-// the audio reader's handling of stereo, resampling and bad files. Skipped, with the reason,
+// the audio reader's handling of stereo, resampling and bad files. The same MFCC and F0 checks
+// run on a generated take of the synthetic corpus (tests/synthetic_corpus.hpp). Skipped, with the reason,
 // where a reference tool or the recordings are missing.
 #include <gtest/gtest.h>
 #include <sndfile.h>
@@ -14,6 +15,7 @@
 #include <iomanip>
 
 #include "data/features.hpp"
+#include "tests/synthetic_corpus.hpp"
 
 #ifndef GESTURECL_SOURCE_DIR
 #error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
@@ -28,12 +30,16 @@ using data::FeatureConfig;
 
 const char* kLibrivox = "/usr/share/pocketsphinx/test/data/librivox";
 
+// The real recordings, then the synthetic corpus' takes (espeak-ng speech at 22050 Hz, which
+// load_speech resamples to 16 kHz).
 std::vector<std::string> recordings() {
   std::vector<std::string> files;
   if (fs::is_directory(kLibrivox))
     for (const auto& e : fs::directory_iterator(kLibrivox))
       if (e.path().extension() == ".wav") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
+  const std::string& synth = testing::synthetic_corpus();
+  if (!synth.empty()) files.push_back(synth + "/synth_001.wav");
   return files;
 }
 

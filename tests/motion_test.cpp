@@ -1,5 +1,6 @@
 // Motion import (data/motion.hpp, through assimp) and our BVH writer (data/bvh.hpp) on real
-// motion capture: assimp-testmodels' CMU 01_01.bvh (120 fps) and Boxing_Toes.bvh (100 fps).
+// motion capture: assimp-testmodels' CMU 01_01.bvh (120 fps) and Boxing_Toes.bvh (100 fps), and
+// on a take of the synthetic corpus.
 // World positions from the importer against an independent forward kinematics written from the
 // BVH definition (tests/reference/bvh_fk.hpp), within 1e-4 of the skeleton's height; BVH write
 // -> read gives the same positions; root locking, resampling, the 5 offsets of 20 fps, and
@@ -14,6 +15,7 @@
 #include "data/bvh.hpp"
 #include "data/motion.hpp"
 #include "tests/reference/bvh_fk.hpp"
+#include "tests/synthetic_corpus.hpp"
 
 namespace gesturecl {
 namespace {
@@ -67,15 +69,22 @@ std::vector<int> some_frames(int frames) { return {0, 1, frames / 3, frames / 2,
 
 bool have_models() { return fs::exists(kModels + "01_01.bvh"); }
 
+// The real files, and "synthetic": a take of the synthetic corpus (tests/synthetic_corpus.hpp).
 class RealMotion : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (!have_models()) GTEST_SKIP() << kModels << " is missing (Debian assimp-testmodels)";
+    if (GetParam() == "synthetic") {
+      if (testing::synthetic_corpus().empty()) GTEST_SKIP() << "espeak-ng is missing (the synthetic corpus needs it)";
+      path = testing::synthetic_corpus() + "/synth_001.bvh";
+    } else {
+      if (!have_models()) GTEST_SKIP() << kModels << " is missing (Debian assimp-testmodels)";
+      path = kModels + GetParam();
+    }
   }
+  std::string path;
 };
 
 TEST_P(RealMotion, ImportMatchesIndependentForwardKinematics) {
-  const std::string path = kModels + GetParam();
   const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
   const data::MotionClip clip = data::import_motion(path);
   EXPECT_NEAR(clip.fps, 1.0 / fk.frame_time, 1e-3);
@@ -87,7 +96,6 @@ TEST_P(RealMotion, ImportMatchesIndependentForwardKinematics) {
 // The reference's joints, offsets and local rotations through our writer, read back by assimp
 // (and by the reference parser): the original positions.
 TEST_P(RealMotion, BvhWriteThenReadGivesTheSamePositions) {
-  const std::string path = kModels + GetParam();
   const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
   const size_t J = fk.names.size();
   data::BvhMotion m;
@@ -119,7 +127,6 @@ TEST_P(RealMotion, BvhWriteThenReadGivesTheSamePositions) {
 // Locked root (§3.1): the root at the origin every frame; the others are the unlocked
 // positions seen from the root: R^T (p - t) with the root's rotation R and translation t.
 TEST_P(RealMotion, LockedRootStaysAtTheOriginWithZeroRotation) {
-  const std::string path = kModels + GetParam();
   const reference::BvhFk fk = reference::bvh_forward_kinematics(path);
   data::ImportOptions options;
   options.lock_root = true;
@@ -144,7 +151,7 @@ TEST_P(RealMotion, LockedRootStaysAtTheOriginWithZeroRotation) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Assimp, RealMotion, ::testing::Values("01_01.bvh", "Boxing_Toes.bvh"),
+INSTANTIATE_TEST_SUITE_P(Assimp, RealMotion, ::testing::Values("01_01.bvh", "Boxing_Toes.bvh", "synthetic"),
                          [](const auto& info) { return info.param.substr(0, info.param.find('.')); });
 
 TEST(Motion, PositionsBvhRoundTrip) {
