@@ -244,3 +244,48 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
 
 }  // namespace
 }  // namespace gesturecl
+
+namespace gesturecl {
+namespace {
+
+// FBX (the Trinity corpus' format) through the same importer: assimp-testmodels'
+// animation_with_skeleton.fbx (24 fps). No independent FBX kinematics exists here, so the checks
+// are structural: the frames and rate of its animation, finite positions that move, and bones
+// whose channel holds one translation key (rigid offsets) keeping their lengths.
+TEST(Motion, FbxImport) {
+  const std::string path = "/usr/share/assimp/models/FBX/animation_with_skeleton.fbx";
+  if (!fs::exists(path)) GTEST_SKIP() << path << " is missing (Debian assimp-testmodels)";
+  const data::MotionClip clip = data::import_motion(path);
+  EXPECT_NEAR(clip.fps, 24.0, 1e-6);
+  ASSERT_GT(clip.frames, 10);
+  double moved = 0, extent = 0;
+  for (int j = 0; j < clip.joints(); ++j) {
+    const auto a = clip.at(0, j);
+    for (int f = 0; f < clip.frames; ++f) {
+      const auto p = clip.at(f, j);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_TRUE(std::isfinite(p[size_t(c)]));
+        moved = std::max(moved, double(std::abs(p[size_t(c)] - a[size_t(c)])));
+        extent = std::max(extent, double(std::abs(p[size_t(c)])));
+      }
+    }
+  }
+  EXPECT_GT(moved, 1e-3 * extent) << "the animation moves joints";
+  // Children whose parent is animated by rotation only keep their distance to it.
+  int rigid = 0;
+  for (int j = 0; j < clip.joints(); ++j) {
+    const int p = clip.skeleton.parents[size_t(j)];
+    if (p < 0) continue;
+    const auto d = [&](int f) {
+      const auto a = clip.at(f, j), b = clip.at(f, p);
+      return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    };
+    bool constant = true;
+    for (int f = 1; f < clip.frames; ++f) constant = constant && std::abs(d(f) - d(0)) <= 1e-4 * std::max(1.0, extent);
+    rigid += constant && d(0) > 1e-6;
+  }
+  EXPECT_GT(rigid, 3) << "bones of constant length";
+}
+
+}  // namespace
+}  // namespace gesturecl
