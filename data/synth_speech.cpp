@@ -38,9 +38,18 @@ double uniform(std::mt19937_64& rng, double lo, double hi) {
 // its own `espeak-ng` process: its audio then depends on its text and parameters alone, and a
 // seed gives the same take whatever ran before it.
 Audio speak(const std::string& ssml, int rate_wpm, int pitch) {
-  static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("gesturecl_espeak_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  // A private folder for the sentence's text and audio, removed when the process ends.
+  struct Scratch {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("gesturecl_espeak_" + std::to_string(::getpid()));
+    Scratch() { std::filesystem::create_directories(path); }
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Scratch scratch;
+  const std::filesystem::path& dir = scratch.path;
   const std::string text = (dir / "sentence.ssml").string(), wav = (dir / "sentence.wav").string();
   {
     std::ofstream o(text);
