@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace gesturecl::data {
@@ -25,13 +26,30 @@ inline const std::array<const char*, kModelJoints>& model_joint_names() {
   return names;
 }
 
-// The 48 columns (x, y, z of the 16 arm and hand joints) among the 63, in joint order.
-inline std::vector<int> arm_joint_columns() {
+// The model joint of a name, or -1.
+inline int model_joint(const std::string& name) {
+  for (int j = 0; j < kModelJoints; ++j)
+    if (name == model_joint_names()[size_t(j)]) return j;
+  return -1;
+}
+
+// The 16 arm and hand joints: the last 16, in order (the default of the config's [skeleton]).
+inline std::vector<int> arm_joints() {
+  std::vector<int> joints;
+  for (int j = kFirstArmJoint; j < kModelJoints; ++j) joints.push_back(j);
+  return joints;
+}
+
+// The x, y, z columns of joints among the 63 values.
+inline std::vector<int> joint_columns(const std::vector<int>& joints) {
   std::vector<int> cols;
-  for (int j = kFirstArmJoint; j < kModelJoints; ++j)
+  for (int j : joints)
     for (int c = 0; c < 3; ++c) cols.push_back(3 * j + c);
   return cols;
 }
+
+// The 48 columns of the 16 arm and hand joints.
+inline std::vector<int> arm_joint_columns() { return joint_columns(arm_joints()); }
 
 // (fingertip, wrist) joint pairs, flattened: 10 pairs.
 inline std::vector<int> finger_wrist_pairs() {

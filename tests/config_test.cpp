@@ -36,7 +36,10 @@ std::string describe(const train::Config& c) {
     << " | ";
   const auto& dc = c.data;
   s << dc.joint_map << " " << dc.length_tolerance << " " << dc.validation_segments << " " << dc.validation_seconds << " '"
-    << dc.annotation_tier << "'";
+    << dc.annotation_tier << "' |";
+  for (int j : c.skeleton.arm_joints) s << " " << j;
+  s << " |";
+  for (int j : c.skeleton.finger_pairs) s << " " << j;
   return s.str();
 }
 
@@ -50,9 +53,11 @@ TEST(Config, PaperTomlStatesTheDefaults) {
 
 TEST(Config, AFileOverridesOnlyWhatItStates) {
   const train::Config c = train::parse_config(
-      "[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n[features]\npitch_method = \"yinfft\"\n", "x.toml");
+      "[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n[features]\npitch_method = \"yinfft\"\n"
+      "[skeleton]\nfinger_pairs = [[\"right_index_tip\", \"right_wrist\"]]\n", "x.toml");
   train::Config want = train::default_config();
   want.features.pitch_method = "yinfft";
+  want.skeleton.finger_pairs = {17, 15};
   want.networks.generator.gru = 64;
   want.networks.phase_classifier.classes = 6;
   EXPECT_EQ(describe(c), describe(want));
@@ -77,6 +82,11 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[phase_classifier]\nclasses = 5\n", "classes must be 4 or 6");
   expect_error("[generator\n", "bad.toml:1:");
   expect_error("[features]\npitch_method = \"crepe\"\n", "pitch_method must be one of yin, yinfft");
+  expect_error("[skeleton]\narm_joints = [\"left_elbow\", \"left_knee\"]\n", "arm_joints: 'left_knee' is not one of the 21 model joints");
+  expect_error("[skeleton]\narm_joints = [\"left_elbow\", \"left_wrist\"]\n",
+               "[phase_classifier] inputs (3 x [skeleton] arm_joints + F0) is 49, but must be 7");
+  expect_error("[skeleton]\nfinger_pairs = [[\"left_thumb_tip\"]]\n", "finger_pairs: each entry must be [fingertip, wrist]");
+  expect_error("[generator]\nspeech_features = 30\n", "[motion_discriminator] inputs (3 x [generator] joints + speech_features) is 90, but must be 93");
   expect_error("[features]\npreemphasis = 1.5\n", "preemphasis must be in [0.000000, 1.000000], got 1.5");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
 }

@@ -85,6 +85,31 @@ class Keys {
     };
     return *this;
   }
+  // A list of model joint names -> their indices.
+  Keys& joint_list(const char* key, std::vector<int>& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const toml::array* a = v.as_array();
+      if (!a || a->empty()) self.fail(v, std::string(key) + " must be a list of model joint names");
+      field.clear();
+      for (const toml::node& e : *a) field.push_back(self.joint(e, key));
+    };
+    return *this;
+  }
+  // A list of [tip, wrist] name pairs -> flattened indices.
+  Keys& joint_pairs(const char* key, std::vector<int>& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const toml::array* a = v.as_array();
+      if (!a) self.fail(v, std::string(key) + " must be a list of [fingertip, wrist] pairs");
+      field.clear();
+      for (const toml::node& e : *a) {
+        const toml::array* pair = e.as_array();
+        if (!pair || pair->size() != 2) self.fail(e, std::string(key) + ": each entry must be [fingertip, wrist]");
+        field.push_back(self.joint(*pair->get(0), key));
+        field.push_back(self.joint(*pair->get(1), key));
+      }
+    };
+    return *this;
+  }
   Keys& seed(const char* key, std::uint64_t& field) {
     setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
       const auto i = v.value_exact<std::int64_t>();
@@ -106,6 +131,13 @@ class Keys {
   }
 
  private:
+  int joint(const toml::node& e, const char* key) const {
+    const auto name = e.value_exact<std::string>();
+    if (!name) fail(e, std::string(key) + ": joints are given by name (strings)");
+    const int j = data::model_joint(*name);
+    if (j < 0) fail(e, std::string(key) + ": '" + *name + "' is not one of the 21 model joints");
+    return j;
+  }
   [[noreturn]] void fail(const toml::node& v, const std::string& what) const {
     throw ConfigError(where(source_, v.source()) + ": [" + table_ + "] " + what);
   }
@@ -200,6 +232,12 @@ Config parse_config(const std::string& text, const std::string& source) {
     tables.emplace("data", k);
   }
 
+  {
+    Keys k(source, "skeleton");
+    k.joint_list("arm_joints", c.skeleton.arm_joints).joint_pairs("finger_pairs", c.skeleton.finger_pairs);
+    tables.emplace("skeleton", k);
+  }
+
   for (auto&& [k, v] : root) {
     auto it = tables.find(std::string(k.str()));
     if (it == tables.end()) {
@@ -209,6 +247,22 @@ Config parse_config(const std::string& text, const std::string& source) {
       throw ConfigError(where(source, k.source()) + ": '" + std::string(k.str()) + "' must be a table");
     }
     it->second.apply(*v.as_table());
+  }
+  const int arm = 3 * static_cast<int>(c.skeleton.arm_joints.size());
+  const int joints = 3 * n.generator.joints;
+  const auto agree = [&](int have, int want, const std::string& what) {
+    if (have != want) {
+      throw ConfigError(source + ": " + what + " is " + std::to_string(have) + ", but must be " + std::to_string(want));
+    }
+  };
+  agree(n.phase_classifier.inputs, arm + 1, "[phase_classifier] inputs (3 x [skeleton] arm_joints + F0)");
+  agree(n.displacement_discriminator.inputs, arm, "[displacement_discriminator] inputs (3 x [skeleton] arm_joints)");
+  agree(n.motion_discriminator.inputs, joints + n.generator.speech_features,
+        "[motion_discriminator] inputs (3 x [generator] joints + speech_features)");
+  agree(n.minibatch_discriminator.features, joints, "[minibatch_discriminator] features (3 x [generator] joints)");
+  if (n.generator.joints != data::kModelJoints) {
+    throw ConfigError(source + ": [generator] joints must be " + std::to_string(data::kModelJoints) +
+                      " (the model joints the data pipeline produces), got " + std::to_string(n.generator.joints));
   }
   if (n.phase_classifier.classes != 4 && n.phase_classifier.classes != 6) {
     throw ConfigError(source + ": [phase_classifier] classes must be 4 or 6 (paper §4.1), got " +

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "data/features.hpp"
 #include "data/joint_map.hpp"
@@ -23,8 +24,16 @@ struct DataConfig {
   std::string annotation_tier;          // ELAN tier / ANVIL track; empty: auto
 };
 
+// [skeleton]: which of the 21 model joints feed the phase classifier and the displacement
+// discriminator, and the (fingertip, wrist) pairs of the finger penalty (eq. 5), by name.
+struct SkeletonConfig {
+  std::vector<int> arm_joints = data::arm_joints();     // model joint indices
+  std::vector<int> finger_pairs = data::finger_wrist_pairs();  // (tip, wrist) flattened
+};
+
 struct Config {
   nn::NetworksConfig networks;
+  SkeletonConfig skeleton;
   data::FeatureConfig features;
   DataConfig data;
   std::uint64_t seed = 1;
@@ -37,7 +46,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Reads and checks a config file.
+// Reads and checks a config file. Besides each value, the sizes must agree: the classifier's
+// inputs are 3 x the arm joints + 1 (F0), the displacement discriminator's 3 x the arm joints,
+// the motion discriminator's the generator's outputs + speech features, the minibatch
+// discriminator's features the generator's outputs.
 Config load_config(const std::string& path);
 // The same from text; source names it in errors.
 Config parse_config(const std::string& text, const std::string& source);
