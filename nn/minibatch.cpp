@@ -14,7 +14,10 @@ MinibatchDiscrimination::MinibatchDiscrimination(Context& ctx, const std::string
       K_(kernels),
       C_(dims),
       m_(ctx, 1),
-      dm_(ctx, 1) {}
+      dm_(ctx, 1),
+      dm_t_(ctx, 1),
+      dx_t_(ctx, 1),
+      dx_tmp_(ctx, 1) {}
 
 void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<float>& out) {
   const int KC = K_ * C_, W = A_ + K_;
@@ -34,9 +37,21 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
   backward_.args(dm_, m_, dout, A_, W, N, K_, C_).launch(Range(KC, N), Range(std::min(KC, 64), 1));
   gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});
   if (dx == nullptr) return;
-  ops_.copy_block(*dx, 0, A_, dout, 0, W, N, A_, accumulate_dx);
-  gemm_.run(GemmForm::NT, N, A_, KC, 1.0f, {&dm_, 0, KC}, {&weight.value, 0, KC}, 1.0f,
-            {dx, 0, A_});
+  // dx (N, A) (+)= dout's x columns + dm W^T. The product is computed as its transpose,
+  // W dm^T (A, N), an NN product that reads W once as stored; as an NT product W (38 MB at the
+  // paper's sizes) was transposed first, then read again.
+  ensure_size(ctx_, dm_t_, size_t(KC) * N);
+  ensure_size(ctx_, dx_t_, size_t(A_) * N);
+  ops_.transpose(dm_t_, dm_, N, KC);
+  gemm_.run(GemmForm::NN, A_, N, KC, 1.0f, {&weight.value, 0, KC}, {&dm_t_, 0, N}, 0.0f, {&dx_t_, 0, N});
+  Buffer<float>* target = dx;
+  if (accumulate_dx) {
+    ensure_size(ctx_, dx_tmp_, size_t(N) * A_);
+    target = &dx_tmp_;
+  }
+  ops_.transpose(*target, dx_t_, A_, N);
+  ops_.copy_block(*target, 0, A_, dout, 0, W, N, A_, true);
+  if (accumulate_dx) ops_.copy_block(*dx, 0, A_, dx_tmp_, 0, A_, N, A_, true);
 }
 
 }  // namespace gesturecl::nn

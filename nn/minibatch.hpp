@@ -35,7 +35,8 @@ class MinibatchDiscrimination {
   int A_, K_, C_;
   int N_ = 0;
   const Buffer<float>* x_ = nullptr;
-  Buffer<float> m_, dm_;  // (N, K*C)
+  Buffer<float> m_, dm_;          // (N, K*C)
+  Buffer<float> dm_t_, dx_t_, dx_tmp_;  // dm^T (K*C, N), dx^T (A, N), dx (N, A) when accumulating
 };
 
 }  // namespace gesturecl::nn

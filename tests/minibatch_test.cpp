@@ -66,6 +66,16 @@ void check_mbd(const MinibatchShape& s, bool backward) {
   const Tolerance gtol{2e-5 * s.N, 2e-4};
   EXPECT_TRUE(all_close("dx", dx.download(), g.dx, gtol));
   EXPECT_TRUE(all_close("dW", mbd.weight.grad.download(), g.dW, gtol));
+  // With accumulate_dx the same gradient adds to what dx holds; dW accumulates again.
+  const auto before = random_values(size_t(s.N) * s.A, 14);
+  dx->upload(to_float(before));
+  mbd.backward(*dout_dev, dx.get(), /*accumulate_dx=*/true);
+  EXPECT_TRUE(dx.guards_intact("dx accumulated"));
+  std::vector<double> want_dx(before), want_dW(g.dW);
+  for (size_t i = 0; i < want_dx.size(); ++i) want_dx[i] += g.dx[i];
+  for (double& v : want_dW) v *= 2;
+  EXPECT_TRUE(all_close("dx accumulated", dx.download(), want_dx, gtol));
+  EXPECT_TRUE(all_close("dW twice", mbd.weight.grad.download(), want_dW, {2 * gtol.abs, gtol.rel}));
 }
 
 TEST_P(MbdSweep, ForwardMatchesReference) { check_mbd(GetParam().shape, false); }
