@@ -25,7 +25,7 @@ demo: build
 	$(BUILD)/gesturecl smoke
 	$(BUILD)/gesturecl synth -o $(DEMO)/corpus --minutes 2 --seed 1
 	$(BUILD)/gesturecl prepare $(DEMO)/corpus -o $(DEMO)/cache --joint-map synthetic
-	$(BUILD)/gesturecl init -o $(DEMO)/init.safetensors
+	$(BUILD)/gesturecl init -o $(DEMO)/init.safetensors --dataset $(DEMO)/cache
 	$(BUILD)/gesturecl inspect $(DEMO)/init.safetensors
 
 test: build

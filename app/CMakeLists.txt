@@ -9,6 +9,6 @@ add_executable(gesturecl
     synth_command.cpp)
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gesturecl PRIVATE gesturecl::train CLI11::CLI11 gesturecl::warnings)
+target_link_libraries(gesturecl PRIVATE gesturecl::train CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
 # The binary lands at build/gesturecl, the path the README uses.
 set_target_properties(gesturecl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -24,9 +24,10 @@ int run_smoke(const GlobalOptions& global, int count);
 int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<std::string>& extra);
 
 // `gesturecl init`: the six networks of a config, initialised from a seed (seed < 0: the
-// config's), saved as a checkpoint.
+// config's), saved as a checkpoint; dataset (a prepared cache, may be empty) gives the
+// normalisation statistics.
 int run_init(const GlobalOptions& global, const std::string& output, const std::string& config_path,
-             long seed);
+             long seed, const std::string& dataset);
 
 // `gesturecl prepare`: a dataset folder into a training cache.
 int run_prepare(const std::string& data_dir, const std::string& cache_dir, const std::string& config_path,

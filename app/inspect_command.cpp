@@ -2,6 +2,9 @@
 // (kind and sizes, read from the tensors' names and shapes) with their parameter counts. Needs
 // no OpenCL device.
 #include <cstdio>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -48,6 +51,25 @@ std::string describe(const std::map<std::string, const nn::Tensor*>& t) {
   return "?";
 }
 
+// "27 speech and 63 motion features (F0 mean 180.2 Hz, deviation 61.0)", or "(none)".
+std::string describe_normalisation(const std::string& text) {
+  if (text.empty() || text == "{}") return "(none)";
+  try {
+    const nlohmann::json z = nlohmann::json::parse(text);
+    const auto& sm = z.at("speech_mean");
+    const auto& ss = z.at("speech_std");
+    std::ostringstream out;
+    out << sm.size() << " speech and " << z.at("motion_mean").size() << " motion features' means and deviations";
+    if (!sm.empty()) {
+      out << std::fixed << std::setprecision(1) << " (F0: mean " << sm.back().get<double>() << " Hz, deviation "
+          << ss.back().get<double>() << ")";
+    }
+    return out.str();
+  } catch (const std::exception& e) {
+    return std::string("(unreadable: ") + e.what() + ")";
+  }
+}
+
 }  // namespace
 
 int run_inspect(const std::string& path, bool print_config) {
@@ -56,7 +78,7 @@ int run_inspect(const std::string& path, bool print_config) {
   std::cout << "checkpoint " << path << "\n"
             << "  format gesturecl-checkpoint, version " << nn::kCheckpointFormatVersion << "\n"
             << "  stage " << (info.stage.empty() ? "(none)" : info.stage) << ", step " << info.step << "\n"
-            << "  normalisation " << (info.normalisation == "{}" ? "(none)" : info.normalisation.substr(0, 200)) << "\n";
+            << "  normalisation " << describe_normalisation(info.normalisation) << "\n";
   if (print_config) {
     std::cout << "  config:\n";
     std::string line;

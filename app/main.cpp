@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
                                                "configs/paper.toml)")->check(CLI::ExistingFile);
   init->add_option("--seed", init_seed, "initialisation seed (default: the config's [model] seed)")
       ->check(CLI::NonNegativeNumber);
+  std::string init_dataset;
+  init->add_option("--dataset", init_dataset, "a prepared dataset (gesturecl prepare): its normalisation "
+                                              "statistics go into the checkpoint")
+      ->check(CLI::ExistingDirectory);
 
   CLI::App* inspect = cli.add_subcommand(
       "inspect", "Print a checkpoint's metadata and, per network, its layers and parameter counts");
@@ -87,7 +91,7 @@ int main(int argc, char** argv) {
     if (*devices) return app::run_devices(global);
     if (*smoke) return app::run_smoke(global, smoke_count);
     if (*bench) return app::run_bench(global, bench_short, bench_args);
-    if (*init) return app::run_init(global, init_output, init_config, init_seed);
+    if (*init) return app::run_init(global, init_output, init_config, init_seed, init_dataset);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);

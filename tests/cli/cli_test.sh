@@ -26,6 +26,7 @@ count=$(sed -E 's/.* networks, ([0-9]+) parameters.*/\1/' <<<"$out")
 out=$("$exe" inspect "$dir/a.safetensors")
 echo "$out"
 [[ $out == *"stage init, step 0"* ]] || fail "inspect: stage"
+[[ $out == *"normalisation (none)"* ]] || fail "inspect: no normalisation without --dataset"
 [[ $out == *"GRU 32 -> 24"* ]] || fail "inspect: the generator's GRU"
 [[ $out == *"BiLSTM 128 -> 2 x 128"* ]] || fail "inspect: the classifier's BiLSTM"
 [[ $out == *"MinibatchDiscrimination 1260 -> 1270 (10 kernels x 5 dims)"* ]] || fail "inspect: minibatch"
@@ -57,5 +58,14 @@ if [[ -e $wav && -e $bvh ]]; then
   echo "$out"
   [[ $out == *"[1/1] skipped take1: "*"take1.bvh: the motion lasts"*"more than the tolerance of 0.5"* ]] || fail "prepare's report"
   [[ $out == *"no take could be prepared"* ]] || fail "prepare's final error"
+fi
+# synth -> prepare -> init --dataset: the normalisation reaches the checkpoint.
+if command -v espeak-ng >/dev/null; then
+  "$exe" synth -o "$dir/syn" --minutes 0.1 --seed 2 --take-seconds 6
+  [[ -e "$dir/syn/synth_001.wav" && -e "$dir/syn/synth_001.bvh" && -e "$dir/syn/synth_001.tsv" ]] || fail "synth files"
+  "$exe" prepare "$dir/syn" -o "$dir/syncache" --joint-map synthetic
+  "$exe" init -o "$dir/n.safetensors" -c "$dir/small.toml" --dataset "$dir/syncache"
+  out=$("$exe" inspect "$dir/n.safetensors")
+  [[ $out == *"normalisation 27 speech and 63 motion features' means and deviations"* ]] || fail "normalisation in the checkpoint"
 fi
 echo "cli_test: all checks passed"
