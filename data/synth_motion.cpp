@@ -189,7 +189,8 @@ struct Planner {
     if (prep_start < t + 0.05) return;  // too close to the previous gesture
     settle(prep_start, true);
     const double r = uniform(rng, 0, 1);
-    const bool use[2] = {r >= 0.45 && r < 0.70 ? true : r >= 0.70, r < 0.45 || r >= 0.70};  // left, right
+    // Right alone below 0.45, left alone below 0.70, both above.
+    const bool use[2] = {r >= 0.45, r < 0.45 || r >= 0.70};  // left, right
     const double amplitude = std::clamp((12.0 + 14.0 * prominence) * uniform(rng, 0.7, 1.3), 8.0, 35.0);
     const double shapes[4] = {5, 25, 60, 85};  // open, relaxed, pointing-like, fist
     const double curl = shapes[rng() % 4];
@@ -259,8 +260,9 @@ BvhMotion synthetic_skeleton() {
 }
 
 std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c, std::vector<bool>* active_out) {
-  const SpeechFeatures f = extract_features(a, c, "synthetic speech");
-  const int F = f.frames;
+  // F0 alone (the MFCCs are not needed here), on the feature frames.
+  const int F = a.samples.size() >= size_t(c.window) ? 1 + static_cast<int>((a.samples.size() - c.window) / c.hop) : 0;
+  const std::vector<float> f0 = pitch(a.samples, c, F);
   std::vector<double> energy(static_cast<size_t>(F));
   double top = -200;
   for (int i = 0; i < F; ++i) {
@@ -281,9 +283,9 @@ std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c,
     sum_e += energy[size_t(i)];
     sq_e += energy[size_t(i)] * energy[size_t(i)];
     ++n_e;
-    if (f.f0(i) > 0) {
-      sum_f += f.f0(i);
-      sq_f += double(f.f0(i)) * f.f0(i);
+    if (f0[size_t(i)] > 0) {
+      sum_f += f0[size_t(i)];
+      sq_f += double(f0[size_t(i)]) * f0[size_t(i)];
       ++n_f;
     }
   }
@@ -295,7 +297,7 @@ std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c,
   std::vector<double> score(size_t(F), -10);
   for (int i = 0; i < F; ++i) {
     if (!active[size_t(i)]) continue;
-    score[size_t(i)] = (energy[size_t(i)] - me) / se + (f.f0(i) > 0 ? (f.f0(i) - mf) / sf : 0.0);
+    score[size_t(i)] = (energy[size_t(i)] - me) / se + (f0[size_t(i)] > 0 ? (f0[size_t(i)] - mf) / sf : 0.0);
   }
   // Smoothed over 50 ms, then local maxima over +-100 ms above 0.5, greedily 0.45 s apart.
   std::vector<double> smooth(size_t(F), -10);

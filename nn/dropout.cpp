@@ -23,7 +23,7 @@ void Dropout::apply_seq(Buffer<float>& y, const Buffer<float>& x, const Buffer<f
 }
 
 DropoutLayer::DropoutLayer(Context& ctx)
-    : ctx_(ctx), drop_(ctx), ops_(ctx), mask_(ctx, 1), out_(ctx, 1) {}
+    : ctx_(ctx), drop_(ctx), mask_(ctx, 1), out_(ctx, 1), dx_(ctx, 1) {}
 
 const Buffer<float>& DropoutLayer::forward(const Buffer<float>& x, int n, bool train, RngKey key) {
   n_ = n;
@@ -36,12 +36,11 @@ const Buffer<float>& DropoutLayer::forward(const Buffer<float>& x, int n, bool t
   return out_;
 }
 
-void DropoutLayer::backward(const Buffer<float>& dy, Buffer<float>& dx) {
-  if (active_) {
-    drop_.apply_seq(dx, dy, mask_, 1, n_);
-  } else {
-    ops_.copy_block(dx, 0, n_, dy, 0, n_, 1, n_);
-  }
+const Buffer<float>& DropoutLayer::backward(const Buffer<float>& dy) {
+  if (!active_) return dy;
+  if (dx_.size() < size_t(n_)) dx_ = Buffer<float>(ctx_, n_);
+  drop_.apply_seq(dx_, dy, mask_, 1, n_);
+  return dx_;
 }
 
 }  // namespace gesturecl::nn

@@ -7,7 +7,6 @@
 #include <cstdint>
 
 #include "backend/kernel.hpp"
-#include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 
@@ -41,18 +40,18 @@ class DropoutLayer {
   float p = 0.0f;  // drop probability
   // x (n) -> the output (x itself when inactive). Keeps the mask for backward.
   const Buffer<float>& forward(const Buffer<float>& x, int n, bool train, RngKey key);
-  // dy (n) -> dx (n), written: dy * mask, or a copy of dy when inactive.
-  void backward(const Buffer<float>& dy, Buffer<float>& dx);
-  // Whether the last forward dropped anything (so backward's dx may alias nothing but dy).
+  // dy (n) -> dx = dy * mask, in the layer's own buffer; when the last forward was inactive, dy
+  // itself (no copy, no launch). The result is valid until the next backward.
+  const Buffer<float>& backward(const Buffer<float>& dy);
+  // Whether the last forward dropped anything.
   bool active() const { return active_; }
 
  private:
   Context& ctx_;
   Dropout drop_;
-  TensorOps ops_;
   bool active_ = false;
   int n_ = 0;
-  Buffer<float> mask_, out_;
+  Buffer<float> mask_, out_, dx_;
 };
 
 }  // namespace gesturecl::nn

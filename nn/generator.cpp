@@ -18,7 +18,7 @@ Generator::Generator(Context& ctx, const GeneratorConfig& c)
       ctx_(ctx),
       config_(c),
       a1_(ctx, 1), a2_(ctx, 1), h_(ctx, 1), y_(ctx, 1),
-      dh_(ctx, 1), da2_(ctx, 1), da1d_(ctx, 1), da1_(ctx, 1) {
+      dh_(ctx, 1), da2_(ctx, 1), da1d_(ctx, 1) {
   set_stage(false);
 }
 
@@ -48,12 +48,10 @@ void Generator::backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumu
   ensure_size(ctx_, dh_, size_t(N) * config_.gru);
   ensure_size(ctx_, da2_, size_t(N) * D);
   ensure_size(ctx_, da1d_, size_t(N) * D);
-  ensure_size(ctx_, da1_, size_t(N) * D);
   fc_out.backward(dy, &dh_);
   gru.backward({&dh_, config_.gru, 0}, nullptr, &da2_, false);
   bn.backward(da2_, &da1d_);
-  drop.backward(da1d_, da1_);
-  fc_in.backward(da1_, dx, accumulate_dx);
+  fc_in.backward(drop.backward(da1d_), dx, accumulate_dx);
 }
 
 std::vector<Param*> Generator::params() {

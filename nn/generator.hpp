@@ -44,7 +44,7 @@ class Generator : public Network {
   GeneratorConfig config_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, a2_, h_, y_;  // (T*B, 256) fc_in out, bn out; (T, B, 256) gru out; (T*B, 63)
-  Buffer<float> dh_, da2_, da1d_, da1_;
+  Buffer<float> dh_, da2_, da1d_;
 };
 
 }  // namespace gesturecl::nn

@@ -22,7 +22,7 @@ MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const MinibatchDisc
       config_(c),
       frames_(frames),
       rows_(ctx, 1), m_(ctx, 1), a1_(ctx, 1), logits_(ctx, 1),
-      da1d_(ctx, 1), da1_(ctx, 1), dm_(ctx, 1), drows_(ctx, 1), dx_tmp_(ctx, 1) {
+      da1d_(ctx, 1), dm_(ctx, 1), drows_(ctx, 1), dx_tmp_(ctx, 1) {
   drop.p = c.dropout;
 }
 
@@ -48,11 +48,9 @@ void MinibatchDiscriminator::backward(const Buffer<float>& dlogits, Buffer<float
                                       bool accumulate_dx) {
   const int A = minibatch.in_features(), W = minibatch.out_features(), D = config_.dense;
   ensure_size(ctx_, da1d_, size_t(B_) * D);
-  ensure_size(ctx_, da1_, size_t(B_) * D);
   ensure_size(ctx_, dm_, size_t(B_) * W);
   fc_out.backward(dlogits, &da1d_);
-  drop.backward(da1d_, da1_);
-  fc_hidden.backward(da1_, &dm_);
+  fc_hidden.backward(drop.backward(da1d_), &dm_);
   if (dx == nullptr) {
     minibatch.backward(dm_, nullptr);
     return;

@@ -40,7 +40,7 @@ class MinibatchDiscriminator : public Discriminator {
   int frames_;
   int B_ = 0;
   Buffer<float> rows_, m_, a1_, logits_;
-  Buffer<float> da1d_, da1_, dm_, drows_, dx_tmp_;
+  Buffer<float> da1d_, dm_, drows_, dx_tmp_;
 };
 
 }  // namespace gesturecl::nn

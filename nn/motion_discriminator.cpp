@@ -20,7 +20,7 @@ MotionDiscriminator::MotionDiscriminator(Context& ctx, const std::string& name,
       fc_out(ctx, name + ".fc_out", c.lstm, 1, Activation::Linear),
       ctx_(ctx),
       config_(c),
-      a1_(ctx, 1), h_(ctx, 1), logits_(ctx, 1), dh_n_(ctx, 1), da1d_(ctx, 1), da1_(ctx, 1) {
+      a1_(ctx, 1), h_(ctx, 1), logits_(ctx, 1), dh_n_(ctx, 1), da1d_(ctx, 1) {
   drop.p = c.dropout;
   lstm.dropout = {c.rnn_dropout, c.rnn_recurrent_dropout};
 }
@@ -43,11 +43,9 @@ void MotionDiscriminator::backward(const Buffer<float>& dlogits, Buffer<float>* 
   const int N = T_ * B_, D = config_.dense, H = config_.lstm;
   ensure_size(ctx_, dh_n_, size_t(B_) * H);
   ensure_size(ctx_, da1d_, size_t(N) * D);
-  ensure_size(ctx_, da1_, size_t(N) * D);
   fc_out.backward(dlogits, &dh_n_);
   lstm.backward({nullptr, H, 0}, &dh_n_, nullptr, &da1d_, false);
-  drop.backward(da1d_, da1_);
-  fc_in.backward(da1_, dx, accumulate_dx);
+  fc_in.backward(drop.backward(da1d_), dx, accumulate_dx);
 }
 
 std::vector<Param*> MotionDiscriminator::params() {

@@ -36,7 +36,7 @@ class MotionDiscriminator : public Discriminator {
   MotionDiscriminatorConfig config_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, h_, logits_;
-  Buffer<float> dh_n_, da1d_, da1_;
+  Buffer<float> dh_n_, da1d_;
 };
 
 }  // namespace gesturecl::nn

@@ -20,8 +20,7 @@ PhaseClassifier::PhaseClassifier(Context& ctx, const PhaseClassifierConfig& c)
       ctx_(ctx),
       config_(c),
       a1_(ctx, 1), h1_(ctx, 1), h2_(ctx, 1), a3_(ctx, 1), logits_(ctx, 1), prob_(ctx, 1),
-      dlogits_(ctx, 1), da3_(ctx, 1), dh2d_(ctx, 1), dh2_(ctx, 1), dh1d_(ctx, 1), dh1_(ctx, 1),
-      da1d_(ctx, 1), da1_(ctx, 1) {
+      dlogits_(ctx, 1), da3_(ctx, 1), dh2d_(ctx, 1), dh1d_(ctx, 1), da1d_(ctx, 1) {
   drop_in.p = drop_lstm.p = drop_bilstm.p = c.dropout;
 }
 
@@ -51,19 +50,13 @@ void PhaseClassifier::backward_logits(const Buffer<float>& dlogits, Buffer<float
   const int N = T_ * B_, D = config_.dense, H1 = config_.lstm, H2 = 2 * config_.bilstm;
   ensure_size(ctx_, da3_, size_t(N) * H2);
   ensure_size(ctx_, dh2d_, size_t(N) * H2);
-  ensure_size(ctx_, dh2_, size_t(N) * H2);
   ensure_size(ctx_, dh1d_, size_t(N) * H1);
-  ensure_size(ctx_, dh1_, size_t(N) * H1);
   ensure_size(ctx_, da1d_, size_t(N) * D);
-  ensure_size(ctx_, da1_, size_t(N) * D);
   fc_out.backward(dlogits, &da3_);
   bn.backward(da3_, &dh2d_);
-  drop_bilstm.backward(dh2d_, dh2_);
-  bilstm.backward(&dh2_, nullptr, nullptr, &dh1d_);
-  drop_lstm.backward(dh1d_, dh1_);
-  lstm.backward({&dh1_, H1, 0}, nullptr, nullptr, &da1d_, false);
-  drop_in.backward(da1d_, da1_);
-  fc_in.backward(da1_, dx, accumulate_dx);
+  bilstm.backward(&drop_bilstm.backward(dh2d_), nullptr, nullptr, &dh1d_);
+  lstm.backward({&drop_lstm.backward(dh1d_), H1, 0}, nullptr, nullptr, &da1d_, false);
+  fc_in.backward(drop_in.backward(da1d_), dx, accumulate_dx);
 }
 
 void PhaseClassifier::backward_probabilities(const Buffer<float>& dprob, Buffer<float>* dx,

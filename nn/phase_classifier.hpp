@@ -50,7 +50,7 @@ class PhaseClassifier : public Network {
   PhaseClassifierConfig config_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, h1_, h2_, a3_, logits_, prob_;
-  Buffer<float> dlogits_, da3_, dh2d_, dh2_, dh1d_, dh1_, da1d_, da1_;
+  Buffer<float> dlogits_, da3_, dh2d_, dh1d_, da1d_;
 };
 
 }  // namespace gesturecl::nn

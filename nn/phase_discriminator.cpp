@@ -20,7 +20,7 @@ PhaseDiscriminator::PhaseDiscriminator(Context& ctx, const PhaseDiscriminatorCon
       config_(c),
       inputs_(classes + 1),
       a1_(ctx, 1), out_(ctx, 1), final_(ctx, 1), logits_(ctx, 1),
-      dfinal_(ctx, 1), dh_fwd_(ctx, 1), dh_rev_(ctx, 1), da1d_(ctx, 1), da1_(ctx, 1) {
+      dfinal_(ctx, 1), dh_fwd_(ctx, 1), dh_rev_(ctx, 1), da1d_(ctx, 1) {
   drop.p = c.dropout;
   bilstm.set_dropout({c.rnn_dropout, c.rnn_recurrent_dropout});
 }
@@ -47,12 +47,10 @@ void PhaseDiscriminator::backward(const Buffer<float>& dlogits, Buffer<float>* d
   ensure_size(ctx_, dh_fwd_, size_t(B_) * H);
   ensure_size(ctx_, dh_rev_, size_t(B_) * H);
   ensure_size(ctx_, da1d_, size_t(N) * D);
-  ensure_size(ctx_, da1_, size_t(N) * D);
   fc_out.backward(dlogits, &dfinal_);
   seq_.concat_backward(&dh_fwd_, &dh_rev_, dfinal_, H, H, B_);
   bilstm.backward(nullptr, &dh_fwd_, &dh_rev_, &da1d_);
-  drop.backward(da1d_, da1_);
-  fc_in.backward(da1_, dx, accumulate_dx);
+  fc_in.backward(drop.backward(da1d_), dx, accumulate_dx);
 }
 
 std::vector<Param*> PhaseDiscriminator::params() {

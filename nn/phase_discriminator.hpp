@@ -37,7 +37,7 @@ class PhaseDiscriminator : public Discriminator {
   int inputs_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, out_, final_, logits_;
-  Buffer<float> dfinal_, dh_fwd_, dh_rev_, da1d_, da1_;
+  Buffer<float> dfinal_, dh_fwd_, dh_rev_, da1d_;
 };
 
 }  // namespace gesturecl::nn

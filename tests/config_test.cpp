@@ -4,10 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "train/config.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {
@@ -64,12 +62,7 @@ TEST(Config, AFileOverridesOnlyWhatItStates) {
 }
 
 void expect_error(const std::string& text, const std::string& message) {
-  try {
-    train::parse_config(text, "bad.toml");
-    ADD_FAILURE() << "accepted: " << text;
-  } catch (const train::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-  }
+  testing::expect_refusal<train::ConfigError>([&] { train::parse_config(text, "bad.toml"); }, {message});
 }
 
 TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {

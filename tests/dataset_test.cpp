@@ -14,10 +14,8 @@
 #include "data/bvh.hpp"
 #include "tests/reference/bvh_fk.hpp"
 #include "train/dataset_cache.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {

@@ -16,10 +16,8 @@
 
 #include "data/features.hpp"
 #include "tests/synthetic_corpus.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {
@@ -43,17 +41,7 @@ std::vector<std::string> recordings() {
   return files;
 }
 
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("gesturecl_features_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using TempDir = testing::ScratchDir;
 
 void write_f32(const std::string& path, const std::vector<float>& v) {
   std::ofstream o(path, std::ios::binary);
@@ -94,7 +82,7 @@ void write_wav(const std::string& path, const std::vector<float>& interleaved, i
 TEST(Features, MfccMatchesTorchaudio) {
   if (recordings().empty()) GTEST_SKIP() << kLibrivox << " is missing (Debian pocketsphinx-testdata)";
   if (!has("/usr/bin/python3 -c 'import torchaudio'")) GTEST_SKIP() << "python3-torchaudio is not installed for /usr/bin/python3";
-  TempDir dir;
+  TempDir dir("gesturecl_features");
   const FeatureConfig c;
   for (const std::string& wav : recordings()) {
     SCOPED_TRACE(wav);
@@ -130,7 +118,7 @@ TEST(Features, MfccMatchesTorchaudio) {
 TEST(Features, F0MatchesSptkRapt) {
   if (recordings().empty()) GTEST_SKIP() << kLibrivox << " is missing (Debian pocketsphinx-testdata)";
   if (!has("command -v sptk")) GTEST_SKIP() << "SPTK is not installed (Debian sptk)";
-  TempDir dir;
+  TempDir dir("gesturecl_features");
   const FeatureConfig c;
   for (const std::string& wav : recordings()) {
     SCOPED_TRACE(wav);
@@ -189,7 +177,7 @@ TEST(Features, FrameCountsAndLayout) {
 }
 
 TEST(Audio, StereoIsMixedAndResampled) {
-  TempDir dir;
+  TempDir dir("gesturecl_features");
   const int rate = 48000;
   std::vector<float> st(size_t(rate) * 2);  // 1 s: left 440 Hz, right silent
   for (int i = 0; i < rate; ++i) st[size_t(i) * 2] = 0.5f * std::sin(2 * M_PI * 440 * i / rate);
@@ -206,7 +194,7 @@ TEST(Audio, StereoIsMixedAndResampled) {
 }
 
 TEST(Audio, FlacReadsLikeWav) {
-  TempDir dir;
+  TempDir dir("gesturecl_features");
   std::vector<float> tone(8000);
   for (size_t i = 0; i < tone.size(); ++i) tone[i] = 0.4f * std::sin(0.05 * i);
   write_wav(dir.file("a.flac"), tone, 1, 16000, SF_FORMAT_FLAC | SF_FORMAT_PCM_16);
@@ -218,15 +206,9 @@ TEST(Audio, FlacReadsLikeWav) {
 }
 
 TEST(Audio, BadFilesAreRefusedWithTheirName) {
-  TempDir dir;
+  TempDir dir("gesturecl_features");
   const auto expect_error = [](const std::string& path, const std::string& problem) {
-    try {
-      data::read_audio(path);
-      ADD_FAILURE() << "read " << path;
-    } catch (const data::DataError& e) {
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
-    }
+    testing::expect_refusal<data::DataError>([&] { data::read_audio(path); }, {path, problem});
   };
   expect_error(dir.file("missing.wav"), "no such audio file");
   { std::ofstream(dir.file("text.wav")) << "this is not audio at all, just text"; }

@@ -10,10 +10,8 @@
 
 #include "data/joint_map.hpp"
 #include "train/config.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {

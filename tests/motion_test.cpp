@@ -16,6 +16,7 @@
 #include "data/motion.hpp"
 #include "tests/reference/bvh_fk.hpp"
 #include "tests/synthetic_corpus.hpp"
+#include "tests/test_files.hpp"
 
 namespace gesturecl {
 namespace {
@@ -23,17 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kModels = "/usr/share/assimp/models/BVH/";
 
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("gesturecl_motion_" + std::to_string(::getpid()))) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using TempDir = testing::ScratchDir;
 
 double height(const reference::BvhFk& fk) {
   double lo = 1e30, hi = -1e30;
@@ -111,7 +102,7 @@ TEST_P(RealMotion, BvhWriteThenReadGivesTheSamePositions) {
   // OFFSET 0, so the file states it once.
   for (size_t j = 0; j < J; ++j)
     if (m.joints[j].position_channels) m.joints[j].offset = {0, 0, 0};
-  TempDir dir;
+  TempDir dir("gesturecl_motion");
   const std::string out = dir.file("out.bvh");
   data::write_bvh(out, m);
   reference::BvhFk original = fk;
@@ -161,7 +152,7 @@ TEST(Motion, PositionsBvhRoundTrip) {
   std::uniform_real_distribution<float> u(-50.0f, 50.0f);
   std::vector<float> pos(size_t(frames) * names.size() * 3);
   for (float& v : pos) v = u(rng);
-  TempDir dir;
+  TempDir dir("gesturecl_motion");
   data::write_bvh(dir.file("p.bvh"), data::positions_as_bvh(names, pos, frames, 20.0));
   const data::MotionClip clip = data::import_motion(dir.file("p.bvh"));
   ASSERT_EQ(clip.frames, frames);
@@ -221,15 +212,9 @@ TEST(Motion, ResampleTo100FpsAndTheFiveOffsetsOf20Fps) {
 }
 
 TEST(Motion, BadFilesAreRefusedWithTheirName) {
-  TempDir dir;
+  TempDir dir("gesturecl_motion");
   const auto expect_error = [](const std::string& path, const std::string& problem) {
-    try {
-      data::import_motion(path);
-      ADD_FAILURE() << "imported " << path;
-    } catch (const data::DataError& e) {
-      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
-    }
+    testing::expect_refusal<data::DataError>([&] { data::import_motion(path); }, {path, problem});
   };
   expect_error(dir.file("missing.bvh"), "no such motion file");
   { std::ofstream(dir.file("text.bvh")) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"; }

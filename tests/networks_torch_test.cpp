@@ -14,10 +14,8 @@
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {

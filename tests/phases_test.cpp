@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "data/phases.hpp"
+#include "tests/test_files.hpp"
 
 namespace gesturecl {
 namespace {
@@ -16,24 +17,18 @@ using data::Phase;
 
 class PhasesTest : public ::testing::Test {
  protected:
-  void SetUp() override { fs::create_directories(dir); }
-  void TearDown() override { fs::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
+    const std::string p = scratch.file(name);
     std::ofstream(p) << text;
     return p;
   }
-  fs::path dir = fs::temp_directory_path() / ("gesturecl_phases_" + std::to_string(::getpid()));
+  testing::ScratchDir scratch{"gesturecl_phases"};
+  const fs::path& dir = scratch.path();
 };
 
 template <typename F>
 void expect_error(F&& f, const std::string& problem) {
-  try {
-    f();
-    ADD_FAILURE() << "no error (" << problem << ")";
-  } catch (const data::DataError& e) {
-    EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
-  }
+  testing::expect_refusal<data::DataError>(f, {problem});
 }
 
 TEST(Phases, NineLabelsAndTheirClasses) {

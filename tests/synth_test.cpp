@@ -13,10 +13,8 @@
 #include "data/synth_corpus.hpp"
 #include "data/synth_motion.hpp"
 #include "train/dataset_cache.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {

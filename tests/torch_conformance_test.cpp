@@ -12,10 +12,8 @@
 #include "nn/safetensors.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
+#include "tests/test_files.hpp"
 
-#ifndef GESTURECL_SOURCE_DIR
-#error "GESTURECL_SOURCE_DIR must point at the source tree (set by tests/CMakeLists.txt)"
-#endif
 
 namespace gesturecl {
 namespace {
