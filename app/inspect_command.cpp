@@ -76,7 +76,7 @@ int run_inspect(const std::string& path, bool print_config) {
   const nn::TensorFile file = nn::read_safetensors(path);
   const nn::CheckpointInfo info = nn::checkpoint_info(file, path);
   std::cout << "checkpoint " << path << "\n"
-            << "  format gesturecl-checkpoint, version " << nn::kCheckpointFormatVersion << "\n"
+            << "  format gesturecl-checkpoint, version " << info.format_version << "\n"
             << "  stage " << (info.stage.empty() ? "(none)" : info.stage) << ", step " << info.step << "\n"
             << "  normalisation " << describe_normalisation(info.normalisation) << "\n";
   if (print_config) {

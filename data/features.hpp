@@ -9,7 +9,7 @@
 // bins' exact frequencies; log(energy + 1e-6); DCT-II with orthonormal scaling, keeping
 // `coefficients` (c0 included); the lifter 1 + (L/2) sin(pi n / L) with L = `lifter`.
 //
-// F0: aubio's pitch detector (`pitch_method`, default yinfft) over `pitch_buffer` samples,
+// F0: aubio's pitch detector (`pitch_method`, default yin, aubio's plain YIN) over `pitch_buffer` samples,
 // aligned so that its analysis window is centred on each MFCC frame's centre. Frames whose
 // confidence is below `voicing_confidence`, or whose pitch is outside [f0_min, f0_max] Hz, are
 // unvoiced and get F0 = 0.

@@ -18,28 +18,59 @@ bool in_segment(const std::vector<Segment>& segs, int take, int a, int b, bool w
 }
 }  // namespace
 
+namespace {
+// Runs of frames [start, end) of a take from which a segment may be drawn: its annotated runs
+// (paper §4.2: the validation data comes out of the annotated minutes), or the whole take when
+// `annotated_only` is false.
+std::vector<std::pair<int, int>> eligible_runs(const PreparedTake& take, bool annotated_only) {
+  std::vector<std::pair<int, int>> runs;
+  if (!annotated_only) {
+    runs.emplace_back(0, take.frames);
+    return runs;
+  }
+  int start = -1;
+  for (int f = 0; f <= take.frames; ++f) {
+    const bool annotated = f < take.frames && size_t(f) < take.phase6.size() && take.phase6[size_t(f)] != kUnannotated;
+    if (annotated && start < 0) start = f;
+    if (!annotated && start >= 0) {
+      runs.emplace_back(start, f);
+      start = -1;
+    }
+  }
+  return runs;
+}
+}  // namespace
+
 std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, int count, double seconds,
                                        std::uint64_t seed) {
   const int len = static_cast<int>(std::lround(seconds * 100.0));
-  std::vector<int> eligible;
+  bool any_annotated = false;
+  for (const PreparedTake& t : takes) any_annotated = any_annotated || t.annotated_frames() > 0;
+  // Every start position a segment may take: within one eligible run of one take.
+  struct Run {
+    int take, start, end;
+  };
+  std::vector<Run> runs;
   long total = 0;
   for (size_t t = 0; t < takes.size(); ++t) {
-    if (takes[t].frames >= len) {
-      eligible.push_back(static_cast<int>(t));
-      total += takes[t].frames - len + 1;
+    for (const auto& [a, b] : eligible_runs(takes[t], any_annotated)) {
+      if (b - a >= len) {
+        runs.push_back({static_cast<int>(t), a, b});
+        total += b - a - len + 1;
+      }
     }
   }
   std::vector<Segment> out;
-  if (eligible.empty()) return out;
+  if (runs.empty()) return out;
   std::mt19937_64 rng(seed);
   for (int attempt = 0; attempt < 1000 && int(out.size()) < count; ++attempt) {
     // A start uniform over all eligible start positions.
     long pick = static_cast<long>(rng() % static_cast<std::uint64_t>(total));
-    for (int t : eligible) {
-      const long n = takes[size_t(t)].frames - len + 1;
+    for (const Run& r : runs) {
+      const long n = r.end - r.start - len + 1;
       if (pick < n) {
-        const Segment s{t, static_cast<int>(pick), static_cast<int>(pick) + len};
-        if (!in_segment(out, t, s.start, s.end, false)) out.push_back(s);
+        const Segment s{r.take, r.start + static_cast<int>(pick), r.start + static_cast<int>(pick) + len};
+        if (!in_segment(out, r.take, s.start, s.end, false)) out.push_back(s);
         break;
       }
       pick -= n;

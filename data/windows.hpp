@@ -7,7 +7,9 @@
 //     offset; batches of B consecutive windows of one take and offset, because the continuity
 //     penalty compares neighbours in a batch;
 //   - the validation split: `count` random segments of `seconds` each, without overlap, from a
-//     seed (the paper's 13 x 30 s); a window belongs to validation when it lies inside a
+//     seed (the paper's 13 x 30 s), drawn from annotated time only (§4.2 takes them out of the
+//     226 annotated minutes; a segment never crosses an unannotated frame), or from all frames
+//     when no take is annotated at all; a window belongs to validation when it lies inside a
 //     segment, to training when it touches none, and to neither otherwise.
 #pragma once
 
@@ -40,8 +42,9 @@ struct Window {
 
 enum class Split { Train, Validation };
 
-// Random non-overlapping segments, each inside one take; fewer than `count` when the takes are
-// too short (the caller reports it).
+// Random non-overlapping segments, each inside one annotated run of one take (inside one take
+// when nothing is annotated); fewer than `count` when the annotated runs are too short (the
+// caller reports it).
 std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, int count, double seconds,
                                        std::uint64_t seed);
 

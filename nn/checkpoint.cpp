@@ -53,11 +53,15 @@ CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) 
                    (format == m.end() ? std::string("missing") : "'" + format->second + "'") + ")");
   }
   const std::string version = get(m, "format_version", path);
-  if (version != std::to_string(kCheckpointFormatVersion)) {
-    fail(path, "unknown format version '" + version + "' (this build reads version " +
+  CheckpointInfo info;
+  info.format_version = -1;
+  for (int v = kOldestCheckpointFormatVersion; v <= kCheckpointFormatVersion; ++v)
+    if (version == std::to_string(v)) info.format_version = v;
+  if (info.format_version < 0) {
+    fail(path, "unknown format version '" + version + "' (this build reads versions " +
+                   std::to_string(kOldestCheckpointFormatVersion) + " to " +
                    std::to_string(kCheckpointFormatVersion) + ")");
   }
-  CheckpointInfo info;
   info.config = get(m, "config", path);
   info.stage = get(m, "stage", path);
   const std::string step = get(m, "step", path);
@@ -136,6 +140,11 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Networ
       held += (held.empty() ? "" : ", ") + n;
     }
     if (!listed) fail(path, "holds no " + net->name() + " (it holds: " + held + ")");
+    if (info.format_version < 2 && net->name() == "minibatch_discriminator") {
+      fail(path, "format version " + std::to_string(info.format_version) +
+                     " holds a minibatch discriminator without the second feed-forward layer that "
+                     "version 2 added (paper Figure 6 b); train or init it again");
+    }
     std::set<std::string> expected;
     for (const Entry& e : entries(*net)) {
       expected.insert(e.name);

@@ -3,7 +3,9 @@
 // "phase_classifier.bilstm.weight_hh_l0_reverse", "generator.bn.running_mean", ...), in F32,
 // and string metadata:
 //   format          "gesturecl-checkpoint"
-//   format_version  "1" (kCheckpointFormatVersion)
+//   format_version  "2" (kCheckpointFormatVersion); version 1 files (before the minibatch
+//                   discriminator got its second feed-forward layer) still load every network
+//                   but the minibatch discriminator, which is refused with that reason
 //   networks        the saved networks' names, comma-separated
 //   config          the configuration the networks were built from (TOML text)
 //   stage, step     the training stage and its step
@@ -27,9 +29,11 @@
 
 namespace gesturecl::nn {
 
-constexpr int kCheckpointFormatVersion = 1;
+constexpr int kCheckpointFormatVersion = 2;
+constexpr int kOldestCheckpointFormatVersion = 1;
 
 struct CheckpointInfo {
+  int format_version = kCheckpointFormatVersion;  // filled by load/read; save writes the current
   std::string config;             // TOML text
   std::string stage;              // e.g. "pretrain_generator"
   long step = 0;

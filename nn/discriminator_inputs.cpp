@@ -5,7 +5,7 @@
 namespace gesturecl::nn {
 
 DiscriminatorInputs::DiscriminatorInputs(Context& ctx, const std::vector<int>& arm_columns,
-                                         int joint_values, int speech_features)
+                                         int joint_values, int speech_features, bool classifier_pitch)
     : ctx_(ctx),
       seq_(ctx),
       arm_(ctx, arm_columns),
@@ -13,6 +13,7 @@ DiscriminatorInputs::DiscriminatorInputs(Context& ctx, const std::vector<int>& a
       A_(static_cast<int>(arm_columns.size())),
       J_(joint_values),
       S_(speech_features),
+      pitch_(classifier_pitch),
       arm_values_(ctx, 1), offsets_(ctx, 1), f0_(ctx, 1), d_offsets_(ctx, 1), d_arm_(ctx, 1) {}
 
 void DiscriminatorInputs::f0(const Buffer<float>& s, int R) {
@@ -46,6 +47,10 @@ void DiscriminatorInputs::displacement_backward(Buffer<float>& dy, const Buffer<
 
 void DiscriminatorInputs::classifier(Buffer<float>& out, const Buffer<float>& y,
                                      const Buffer<float>& s, int T, int B) {
+  if (!pitch_) {
+    displacement(out, y, T, B);
+    return;
+  }
   const int R = T * B;
   ensure_size(ctx_, offsets_, size_t(R) * A_);
   displacement(offsets_, y, T, B);
@@ -55,6 +60,10 @@ void DiscriminatorInputs::classifier(Buffer<float>& out, const Buffer<float>& y,
 
 void DiscriminatorInputs::classifier_backward(Buffer<float>& dy, const Buffer<float>& dout, int T,
                                               int B) {
+  if (!pitch_) {
+    displacement_backward(dy, dout, T, B);
+    return;
+  }
   const int R = T * B;
   ensure_size(ctx_, d_offsets_, size_t(R) * A_);
   seq_.concat_backward(&d_offsets_, nullptr, dout, A_, 1, R);

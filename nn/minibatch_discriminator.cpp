@@ -12,17 +12,18 @@ MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const MinibatchDisc
                                                int frames)
     : Discriminator("minibatch_discriminator", kRngBase),
       minibatch(ctx, "minibatch_discriminator.minibatch", frames * c.features, c.kernels, c.dims),
-      fc_hidden(ctx, "minibatch_discriminator.fc_hidden", frames * c.features + c.kernels, c.dense,
-                Activation::Relu),
+      fc_in(ctx, "minibatch_discriminator.fc_in", frames * c.features + c.kernels, c.dense,
+            Activation::Relu),
       drop(ctx),
-      fc_out(ctx, "minibatch_discriminator.fc_out", c.dense, 1, Activation::Linear),
+      fc_hidden(ctx, "minibatch_discriminator.fc_hidden", c.dense, c.hidden, Activation::Relu),
+      fc_out(ctx, "minibatch_discriminator.fc_out", c.hidden, 1, Activation::Linear),
       ctx_(ctx),
       seq_(ctx),
       ops_(ctx),
       config_(c),
       frames_(frames),
-      rows_(ctx, 1), m_(ctx, 1), a1_(ctx, 1), logits_(ctx, 1),
-      da1d_(ctx, 1), dm_(ctx, 1), drows_(ctx, 1), dx_tmp_(ctx, 1) {
+      rows_(ctx, 1), m_(ctx, 1), a1_(ctx, 1), a2_(ctx, 1), logits_(ctx, 1),
+      da2_(ctx, 1), da1d_(ctx, 1), dm_(ctx, 1), drows_(ctx, 1), dx_tmp_(ctx, 1) {
   drop.p = c.dropout;
 }
 
@@ -32,25 +33,31 @@ void MinibatchDiscriminator::forward(const Buffer<float>& x, int T, int B, bool 
                        " frames, given " + std::to_string(T));
   }
   B_ = B;
-  const int A = minibatch.in_features(), W = minibatch.out_features(), D = config_.dense;
+  const int A = minibatch.in_features(), W = minibatch.out_features(), D = config_.dense,
+            H = config_.hidden;
   ensure_size(ctx_, rows_, size_t(B) * A);
   ensure_size(ctx_, m_, size_t(B) * W);
   ensure_size(ctx_, a1_, size_t(B) * D);
+  ensure_size(ctx_, a2_, size_t(B) * H);
   ensure_size(ctx_, logits_, size_t(B));
   seq_.swap_leading_axes(rows_, x, T, B, config_.features);
   minibatch.forward(rows_, B, m_);
-  fc_hidden.forward(m_, B, a1_);
+  fc_in.forward(m_, B, a1_);
   const Buffer<float>& a1d = drop.forward(a1_, B * D, train, site_key(key, 0));
-  fc_out.forward(a1d, B, logits_);
+  fc_hidden.forward(a1d, B, a2_);
+  fc_out.forward(a2_, B, logits_);
 }
 
 void MinibatchDiscriminator::backward(const Buffer<float>& dlogits, Buffer<float>* dx,
                                       bool accumulate_dx) {
-  const int A = minibatch.in_features(), W = minibatch.out_features(), D = config_.dense;
+  const int A = minibatch.in_features(), W = minibatch.out_features(), D = config_.dense,
+            H = config_.hidden;
+  ensure_size(ctx_, da2_, size_t(B_) * H);
   ensure_size(ctx_, da1d_, size_t(B_) * D);
   ensure_size(ctx_, dm_, size_t(B_) * W);
-  fc_out.backward(dlogits, &da1d_);
-  fc_hidden.backward(drop.backward(da1d_), &dm_);
+  fc_out.backward(dlogits, &da2_);
+  fc_hidden.backward(da2_, &da1d_);
+  fc_in.backward(drop.backward(da1d_), &dm_);
   if (dx == nullptr) {
     minibatch.backward(dm_, nullptr);
     return;
@@ -70,6 +77,7 @@ void MinibatchDiscriminator::backward(const Buffer<float>& dlogits, Buffer<float
 std::vector<Param*> MinibatchDiscriminator::params() {
   std::vector<Param*> all;
   append(all, minibatch.params());
+  append(all, fc_in.params());
   append(all, fc_hidden.params());
   append(all, fc_out.params());
   return all;
@@ -77,6 +85,7 @@ std::vector<Param*> MinibatchDiscriminator::params() {
 
 void MinibatchDiscriminator::init(std::uint64_t seed) {
   init_layer(minibatch, seed);
+  init_layer(fc_in, seed);
   init_layer(fc_hidden, seed);
   init_layer(fc_out, seed);
 }

@@ -22,12 +22,14 @@ struct GeneratorConfig {
 };
 
 struct PhaseClassifierConfig {
-  int inputs = 49;     // x, y, z offsets of the 16 arm and hand joints + F0
-  int dense = 128;     // Dense(128, linear)
-  int lstm = 128;
-  int bilstm = 128;    // per direction
+  int inputs = 49;     // x, y, z offsets of the 16 arm and hand joints (+ F0 when pitch)
+  bool pitch = true;   // F0 as the last input (Table 2); false: the 48 offsets alone (Table 3)
+  // Figure 4, which gives the layer sizes and rates, is lost from the text: not in the paper.
+  int dense = 128;     // Dense(128, linear); not in the paper
+  int lstm = 128;      // not in the paper
+  int bilstm = 128;    // per direction; not in the paper
   int classes = 4;     // 4 or 6 (§4.1)
-  float dropout = 0.2f;  // after each layer; the rate is in the lost Figure 4: not in the paper
+  float dropout = 0.2f;  // after each layer (§4.2); the rate: not in the paper
 };
 
 struct PhaseDiscriminatorConfig {
@@ -53,8 +55,9 @@ struct MinibatchDiscriminatorConfig {
   int features = 63;   // per frame; the input is all T frames flattened
   int kernels = 300;   // eq. 2: K kernels of C dimensions
   int dims = 5;        // not in the paper (Salimans et al. use 5 in their code)
-  int dense = 256;
+  int dense = 256;     // the input transformation, relu; not in the paper (Figure 6 a's size)
   float dropout = 0.5f;  // not in the paper (Figure 6 b is lost; Figure 6 a's rate)
+  int hidden = 256;    // the second feed-forward layer, relu; not in the paper
 };
 
 struct NetworksConfig {

@@ -15,12 +15,17 @@ usage (Debian's PyTorch: run with /usr/bin/python3):
       runs every network of CHECKPOINT on INPUTS["<network>.x"] and compares with
       OUTPUTS["<network>.out"] (gesturecl's outputs on the same input, in inference mode;
       the phase classifier's output is its class probabilities); exits 1 on a mismatch
-      |ours - torch| > A + R |torch|
+      |ours - torch| > A + R |torch|. When INPUTS also holds "motion" (T, B, 63), "speech"
+      (T, B, 27) and "arm_columns", the classifier's input is built here from them as
+      gesturecl builds it (frame offsets of the arm columns, then F0 when the checkpoint's
+      config says [phase_classifier] pitch = true, the default) and its probabilities are
+      compared with OUTPUTS["phase_classifier.from_motion"]
 In Python: `networks = load_networks(path)` gives {name: module}, in float64 and eval mode.
 """
 import argparse
 import os
 import sys
+import tomllib
 
 import torch
 from torch import nn
@@ -132,19 +137,46 @@ class MinibatchDiscrimination(nn.Module):
 
 
 class MinibatchDiscriminator(nn.Module):
-    """All frames flattened -> minibatch discrimination -> Dense(relu) -> Dense(1)."""
+    """All frames flattened -> minibatch discrimination -> Dense(relu) -> (dropout) ->
+    Dense(relu) -> Dense(1) (Figure 6 b's caption)."""
 
     def __init__(self, sd):
         super().__init__()
         self.minibatch = MinibatchDiscrimination(*sd["minibatch.weight"].shape)
-        hidden, wide = sd["fc_hidden.weight"].shape
-        self.fc_hidden = nn.Linear(wide, hidden)
+        dense, wide = sd["fc_in.weight"].shape
+        hidden = sd["fc_hidden.weight"].shape[0]
+        self.fc_in = nn.Linear(wide, dense)
+        self.fc_hidden = nn.Linear(dense, hidden)
         self.fc_out = nn.Linear(hidden, 1)
 
     def forward(self, x):
         T, B, F = x.shape
         rows = x.permute(1, 0, 2).reshape(B, T * F)
-        return self.fc_out(torch.relu(self.fc_hidden(self.minibatch(rows)))).squeeze(1)
+        a = torch.relu(self.fc_in(self.minibatch(rows)))
+        return self.fc_out(torch.relu(self.fc_hidden(a))).squeeze(1)
+
+
+def frame_offsets(x):
+    """Per frame, frame t minus frame t - 1 along time (dim 0); the first frame 0."""
+    out = torch.zeros_like(x)
+    out[1:] = x[1:] - x[:-1]
+    return out
+
+
+def classifier_inputs(motion, speech, arm_columns, pitch=True):
+    """The phase classifier's input from motion (T, B, 63) and speech (T, B, 27, F0 last):
+    the offsets of the arm columns (48), then F0 when pitch (paper §4.2, Tables 2 and 3)."""
+    offsets = frame_offsets(motion[:, :, arm_columns])
+    return torch.cat([offsets, speech[:, :, -1:]], dim=2) if pitch else offsets
+
+
+def classifier_pitch(config_text):
+    """[phase_classifier] pitch of a checkpoint's stored config (default true)."""
+    try:
+        config = tomllib.loads(config_text)
+    except tomllib.TOMLDecodeError:
+        return True
+    return bool(config.get("phase_classifier", {}).get("pitch", True))
 
 
 CLASSES = {
@@ -157,13 +189,19 @@ CLASSES = {
 }
 
 
-def load_networks(path):
-    """{name: module} for every network of a gesturecl checkpoint, float64, eval mode."""
+FORMAT_VERSION = "2"
+
+
+def load_networks(path, with_metadata=False):
+    """{name: module} for every network of a gesturecl checkpoint, float64, eval mode (and the
+    metadata when asked)."""
     tensors, metadata = safetensors_io.load_with_metadata(path)
     if metadata.get("format") != "gesturecl-checkpoint":
         raise ValueError(f"{path}: not a gesturecl checkpoint")
-    if metadata.get("format_version") != "1":
-        raise ValueError(f"{path}: unknown format version {metadata.get('format_version')!r}")
+    if metadata.get("format_version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: format version {metadata.get('format_version')!r}; this script reads "
+                         f"version {FORMAT_VERSION} (version 1 had a minibatch discriminator without its "
+                         f"second feed-forward layer)")
     out = {}
     for name in metadata["networks"].split(","):
         prefix = name + "."
@@ -174,7 +212,7 @@ def load_networks(path):
                 sd[key] = torch.tensor(0)
         module.load_state_dict(sd, strict=True)
         out[name] = module.eval()
-    return out
+    return (out, metadata) if with_metadata else out
 
 
 def summary(path):
@@ -185,8 +223,17 @@ def summary(path):
             print(f"  {child_name}: {child}")
 
 
+def _check(label, got, want, abs_tol, rel_tol):
+    got = got.reshape(want.shape)
+    err = (got - want).abs()
+    bad = err > abs_tol + rel_tol * want.abs()
+    print(f"{label}: {want.numel()} values, largest |ours - torch| {err.max().item():.3g}, "
+          f"{int(bad.sum())} outside {abs_tol} + {rel_tol}|torch|")
+    return bool(bad.any())
+
+
 def compare(path, inputs_path, outputs_path, abs_tol, rel_tol):
-    networks = load_networks(path)
+    networks, metadata = load_networks(path, with_metadata=True)
     inputs = safetensors_io.load(inputs_path)
     ours = safetensors_io.load(outputs_path)
     failed = False
@@ -195,12 +242,15 @@ def compare(path, inputs_path, outputs_path, abs_tol, rel_tol):
             continue
         with torch.no_grad():
             want = module(inputs[name + ".x"])
-        got = ours[name + ".out"].reshape(want.shape)
-        err = (got - want).abs()
-        bad = err > abs_tol + rel_tol * want.abs()
-        print(f"{name}: {want.numel()} values, largest |ours - torch| {err.max().item():.3g}, "
-              f"{int(bad.sum())} outside {abs_tol} + {rel_tol}|torch|")
-        failed = failed or bool(bad.any())
+        failed = _check(name, ours[name + ".out"], want, abs_tol, rel_tol) or failed
+    if "motion" in inputs and "phase_classifier" in networks:
+        pitch = classifier_pitch(metadata.get("config", ""))
+        columns = inputs["arm_columns"].long()
+        x = classifier_inputs(inputs["motion"], inputs["speech"], columns, pitch)
+        with torch.no_grad():
+            want = networks["phase_classifier"](x)
+        label = f"phase_classifier from motion (pitch {'on' if pitch else 'off'}, {x.shape[2]} inputs)"
+        failed = _check(label, ours["phase_classifier.from_motion"], want, abs_tol, rel_tol) or failed
     return 1 if failed else 0
 
 

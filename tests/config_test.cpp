@@ -3,6 +3,10 @@
 // line and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <map>
+
 #include "train/config.hpp"
 #include "tests/test_files.hpp"
 
@@ -19,14 +23,14 @@ std::string describe(const train::Config& c) {
     << g.joints << " " << g.dropout_pretrain << " " << g.dropout_adversarial << " " << g.gru_dropout_pretrain
     << " " << g.gru_dropout_adversarial << " " << g.gru_recurrent_dropout << " | ";
   const auto& p = n.phase_classifier;
-  s << p.inputs << " " << p.dense << " " << p.lstm << " " << p.bilstm << " " << p.classes << " " << p.dropout << " | ";
+  s << p.inputs << " " << p.pitch << " " << p.dense << " " << p.lstm << " " << p.bilstm << " " << p.classes << " " << p.dropout << " | ";
   const auto& d = n.phase_discriminator;
   s << d.dense << " " << d.bilstm << " " << d.dropout << " " << d.rnn_dropout << " " << d.rnn_recurrent_dropout << " | ";
   for (const auto* m : {&n.motion_discriminator, &n.displacement_discriminator})
     s << m->inputs << " " << m->dense << " " << m->lstm << " " << m->dropout << " " << m->rnn_dropout << " "
       << m->rnn_recurrent_dropout << " | ";
   const auto& b = n.minibatch_discriminator;
-  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout << " | ";
+  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout << " " << b.hidden << " | ";
   const auto& f = c.features;
   s << f.sample_rate << " " << f.window << " " << f.hop << " " << f.preemphasis << " " << f.fft_size << " "
     << f.mel_filters << " " << f.coefficients << " " << f.lifter << " " << f.mel_low << " " << f.mel_high << " "
@@ -81,7 +85,54 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[skeleton]\nfinger_pairs = [[\"left_thumb_tip\"]]\n", "finger_pairs: each entry must be [fingertip, wrist]");
   expect_error("[generator]\nspeech_features = 30\n", "[motion_discriminator] inputs (3 x [generator] joints + speech_features) is 90, but must be 93");
   expect_error("[features]\npreemphasis = 1.5\n", "preemphasis must be in [0.000000, 1.000000], got 1.5");
+  expect_error("[phase_classifier]\npitch = false\n",
+               "[phase_classifier] inputs (3 x [skeleton] arm_joints; pitch = false) is 49, but must be 48");
+  expect_error("[phase_classifier]\npitch = 1\n", "[phase_classifier] pitch must be true or false");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
+}
+
+// Table 3: the classifier without pitch takes the 48 offsets alone.
+TEST(Config, ClassifierWithoutPitch) {
+  const train::Config c = train::parse_config("[phase_classifier]\npitch = false\ninputs = 48\n", "x.toml");
+  EXPECT_FALSE(c.networks.phase_classifier.pitch);
+  EXPECT_EQ(c.networks.phase_classifier.inputs, 48);
+  EXPECT_TRUE(train::default_config().networks.phase_classifier.pitch);
+}
+
+// Every value the paper does not give says so in configs/paper.toml, and the README's list of
+// choices names each one. The keys below are those our reading of the paper finds no source for
+// (Figure 4 and Figure 6 b are lost from its text; §3.1 gives only the window, hop and counts).
+TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
+  const std::vector<std::string> guessed = {
+      "[model] seed", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier",
+      "[features] sample_rate", "[features] preemphasis", "[features] fft_size", "[features] mel_filters",
+      "[features] lifter", "[features] mel_low", "[features] mel_high", "[features] pitch_method",
+      "[features] pitch_buffer", "[features] voicing_confidence", "[features] f0_min", "[features] f0_max",
+      "[generator] gru_recurrent_dropout", "[phase_classifier] dense", "[phase_classifier] lstm",
+      "[phase_classifier] bilstm", "[phase_classifier] dropout", "[minibatch_discriminator] dims",
+      "[minibatch_discriminator] dense", "[minibatch_discriminator] dropout", "[minibatch_discriminator] hidden"};
+  std::ifstream in(GESTURECL_SOURCE_DIR "/configs/paper.toml");
+  std::map<std::string, std::string> comment;  // "[table] key" -> its line's comment
+  std::string table, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("[", 0) == 0) table = line.substr(0, line.find(']') + 1);
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos || line[0] == ' ' || line[0] == '#') continue;
+    const auto hash = line.find('#');
+    comment[table + " " + line.substr(0, line.find_first_of(" =", 0))] = hash == std::string::npos ? "" : line.substr(hash);
+  }
+  std::ifstream readme_in(GESTURECL_SOURCE_DIR "/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(readme_in)), std::istreambuf_iterator<char>());
+  for (const std::string& key : guessed) {
+    ASSERT_TRUE(comment.count(key)) << key << " is not in configs/paper.toml";
+    EXPECT_NE(comment[key].find("not in the paper"), std::string::npos) << key << ": " << comment[key];
+    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key << " is missing from the README's choices";
+  }
+  for (const auto& [key, text] : comment) {
+    if (text.find("not in the paper") == std::string::npos) continue;
+    EXPECT_NE(std::find(guessed.begin(), guessed.end(), key), guessed.end())
+        << key << " is marked \"not in the paper\" but is not in this test's list";
+  }
 }
 
 }  // namespace

@@ -216,11 +216,45 @@ TEST(Windows, ValidationSegmentsAndNormalisationFromTrainingFramesOnly) {
   // Only 2 segments of 30 s fit in two 40 s takes.
   EXPECT_LE(data::choose_validation({synthetic_take(0, 4000), synthetic_take(1, 4000)}, 13, 30.0, 1).size(), 2u);
 
+  // Every frame of these takes is annotated; with nothing annotated anywhere, segments come from
+  // all frames as well.
+  std::vector<data::PreparedTake> bare = {synthetic_take(0, 60000)};
+  bare[0].phase6.assign(60000, data::kUnannotated);
+  bare[0].phase4.assign(60000, data::kUnannotated);
+  EXPECT_EQ(data::choose_validation(bare, 13, 30.0, 7).size(), 13u);
+
   // Normalisation: motion value 0 of take frames f is -f; over training frames only.
   const std::vector<data::PreparedTake> one = {synthetic_take(0, 100)};
   const data::Normalisation z = data::compute_normalisation(one, {{0, 50, 100}});
   EXPECT_NEAR(z.motion_mean[0], -24.5, 1e-4);  // the mean of -0 .. -49
   EXPECT_NEAR(z.motion_std[0], std::sqrt((50.0 * 50.0 - 1) / 12.0), 1e-3);
+}
+
+// Paper §4.2: the validation segments come out of the annotated minutes. A corpus of an
+// unannotated take, an annotated one, and one annotated in two runs with a gap: every segment
+// lies in annotated time, none crosses the gap, and the unannotated take gives none.
+TEST(Windows, ValidationSegmentsComeFromAnnotatedTimeOnly) {
+  std::vector<data::PreparedTake> takes = {synthetic_take(0, 60000), synthetic_take(1, 20000),
+                                           synthetic_take(2, 9000)};
+  takes[0].phase6.assign(60000, data::kUnannotated);
+  takes[0].phase4.assign(60000, data::kUnannotated);
+  // Take 2: frames [4000, 5000) unannotated; runs [0, 4000) and [5000, 9000) hold one 30 s
+  // segment each.
+  for (int f = 4000; f < 5000; ++f) takes[2].phase6[size_t(f)] = takes[2].phase4[size_t(f)] = data::kUnannotated;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto segs = data::choose_validation(takes, 13, 30.0, seed);
+    ASSERT_FALSE(segs.empty());
+    for (const auto& s : segs) {
+      EXPECT_NE(s.take, 0) << "seed " << seed << ": a segment on the unannotated take";
+      for (int f = s.start; f < s.end; ++f) {
+        ASSERT_NE(takes[size_t(s.take)].phase6[size_t(f)], data::kUnannotated)
+            << "seed " << seed << ": segment [" << s.start << ", " << s.end << ") of take " << s.take
+            << " crosses unannotated frame " << f;
+      }
+    }
+  }
+  // 6 segments fit in take 1's 200 s and 2 in take 2's runs: at most 8, fewer than 13.
+  EXPECT_LE(data::choose_validation(takes, 13, 30.0, 3).size(), 8u);
 }
 
 }  // namespace

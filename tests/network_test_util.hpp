@@ -36,6 +36,7 @@ inline nn::NetworksConfig tiny_config(int frames = 6) {
   c.minibatch_discriminator.kernels = 4;
   c.minibatch_discriminator.dims = 3;
   c.minibatch_discriminator.dense = 6;
+  c.minibatch_discriminator.hidden = 5;
   return c;
 }
 

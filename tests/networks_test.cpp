@@ -67,6 +67,14 @@ TEST_P(NetworkTest, BackwardMatchesFiniteDifferences) {
   nn::Networks nets(ctx, tiny_config(kT));
   nets.init(7);
   NetCase nc = find_case(nets, GetParam());
+  // Keras' zero bias puts the minibatch discriminator's fc_hidden relu exactly on its kink for a
+  // row whose input is all zero (fc_in's relu, then dropout, can zero a whole row of a narrow
+  // layer), where a central difference sees half the slope and the analytic gradient none. A
+  // random bias moves those pre-activations off the kink.
+  if (GetParam() == "minibatch_discriminator") {
+    nn::Param& b = nets.minibatch_discriminator.fc_hidden.bias;
+    b.value.upload(to_float(random_values(b.count(), 40, -0.2, 0.2)));
+  }
   const auto x = random_values(size_t(kT) * kB * nc.in_features, 1);
   const auto R = random_values(nc.out_count, 2);
   Buffer<float> xd(ctx, to_float(x)), r(ctx, to_float(R)), dx(ctx, x.size());
@@ -181,7 +189,7 @@ nn::NetworksConfig smoke_config(int T) {
   c.phase_discriminator.dense = c.phase_discriminator.bilstm = 16;
   c.motion_discriminator.dense = c.motion_discriminator.lstm = 16;
   c.displacement_discriminator.dense = c.displacement_discriminator.lstm = 16;
-  c.minibatch_discriminator.dense = 16;
+  c.minibatch_discriminator.dense = c.minibatch_discriminator.hidden = 16;
   return c;
 }
 TEST_P(NetworkTest, FiftyTrainingStepsLowerTheLoss) {
@@ -261,8 +269,12 @@ class AdversarialChain : public ::testing::TestWithParam<std::string> {};
 TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   Context& ctx = test_context();
   nn::NetworksConfig config = tiny_config(kT);
+  // "phase_discriminator_without_pitch": the classifier of Table 3, offsets only.
+  const bool pitch = GetParam() != "phase_discriminator_without_pitch";
+  const std::string which = pitch ? GetParam() : "phase_discriminator";
   config.generator.joints = data::kModelJoints;
-  config.phase_classifier.inputs = 3 * data::kArmJoints + 1;
+  config.phase_classifier.pitch = pitch;
+  config.phase_classifier.inputs = 3 * data::kArmJoints + (pitch ? 1 : 0);
   config.motion_discriminator.inputs = 3 * data::kModelJoints + config.generator.speech_features;
   config.displacement_discriminator.inputs = 3 * data::kArmJoints;
   config.minibatch_discriminator.features = 3 * data::kModelJoints;
@@ -271,11 +283,12 @@ TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   auto& g = nets.generator;
   auto& cls = nets.phase_classifier;
   const int S = g.input_features(), J = g.output_features(), C = cls.classes(), R = kT * kB;
-  nn::DiscriminatorInputs inputs(ctx, data::arm_joint_columns(), J, S);
-  nn::Discriminator* d = GetParam() == "phase_discriminator" ? (nn::Discriminator*)&nets.phase_discriminator
-                         : GetParam() == "motion_discriminator" ? (nn::Discriminator*)&nets.motion_discriminator
-                         : GetParam() == "displacement_discriminator" ? (nn::Discriminator*)&nets.displacement_discriminator
-                                                                       : (nn::Discriminator*)&nets.minibatch_discriminator;
+  nn::DiscriminatorInputs inputs(ctx, data::arm_joint_columns(), J, S, pitch);
+  ASSERT_EQ(inputs.classifier_features(), cls.input_features());
+  nn::Discriminator* d = which == "phase_discriminator" ? (nn::Discriminator*)&nets.phase_discriminator
+                         : which == "motion_discriminator" ? (nn::Discriminator*)&nets.motion_discriminator
+                         : which == "displacement_discriminator" ? (nn::Discriminator*)&nets.displacement_discriminator
+                                                                   : (nn::Discriminator*)&nets.minibatch_discriminator;
   Buffer<float> speech(ctx, to_float(random_values(size_t(R) * S, 1)));
   const auto Rw = random_values(kB, 2);
   Buffer<float> r(ctx, to_float(Rw));
@@ -287,13 +300,13 @@ TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
     g.forward(speech, kT, kB, true, key);
     const Buffer<float>& y = g.output();
     const Buffer<float>* x = &d_in;
-    if (GetParam() == "phase_discriminator") {
+    if (which == "phase_discriminator") {
       inputs.classifier(c_in, y, speech, kT, kB);
       cls.forward(c_in, kT, kB, false);
       inputs.phase(d_in, cls.probabilities(), C, speech, kT, kB);
-    } else if (GetParam() == "motion_discriminator") {
+    } else if (which == "motion_discriminator") {
       inputs.motion(d_in, y, speech, kT, kB);
-    } else if (GetParam() == "displacement_discriminator") {
+    } else if (which == "displacement_discriminator") {
       inputs.displacement(d_in, y, kT, kB);
     } else {
       x = &y;
@@ -307,15 +320,15 @@ TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   nn::GradTools(ctx).zero(g.params());
   loss();
   nn::TensorOps(ctx).fill(dy, R * J, 0.0f);
-  if (GetParam() == "minibatch_discriminator") {
+  if (which == "minibatch_discriminator") {
     d->backward(r, &dy);
   } else {
     d->backward(r, &dd_in);
-    if (GetParam() == "phase_discriminator") {
+    if (which == "phase_discriminator") {
       inputs.phase_backward(dprob, dd_in, C, kT, kB);
       cls.backward_probabilities(dprob, &dc_in);
       inputs.classifier_backward(dy, dc_in, kT, kB);
-    } else if (GetParam() == "motion_discriminator") {
+    } else if (which == "motion_discriminator") {
       inputs.motion_backward(dy, dd_in, kT, kB);
     } else {
       inputs.displacement_backward(dy, dd_in, kT, kB);
@@ -351,8 +364,9 @@ TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Discriminators, AdversarialChain,
-                         ::testing::Values("phase_discriminator", "motion_discriminator",
-                                           "displacement_discriminator", "minibatch_discriminator"),
+                         ::testing::Values("phase_discriminator", "phase_discriminator_without_pitch",
+                                           "motion_discriminator", "displacement_discriminator",
+                                           "minibatch_discriminator"),
                          [](const auto& info) { return std::string(info.param); });
 
 // ---- Keras initialisation ------------------------------------------------------------------
@@ -421,6 +435,19 @@ TEST(Networks, PaperSizes) {
   EXPECT_EQ(nets.motion_discriminator.input_features(), 90);
   EXPECT_EQ(nets.displacement_discriminator.input_features(), 48);
   EXPECT_EQ(nets.minibatch_discriminator.minibatch.weight.shape, (std::vector<int>{6300, 300, 5}));
+  // Figure 6 b's caption: minibatch layer -> input transformation -> dropout -> another
+  // feed-forward transformation -> sigmoid output.
+  std::vector<std::string> names;
+  for (nn::Param* p : nets.minibatch_discriminator.params()) names.push_back(p->name);
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "minibatch_discriminator.minibatch.weight", "minibatch_discriminator.fc_in.weight",
+                       "minibatch_discriminator.fc_in.bias", "minibatch_discriminator.fc_hidden.weight",
+                       "minibatch_discriminator.fc_hidden.bias", "minibatch_discriminator.fc_out.weight",
+                       "minibatch_discriminator.fc_out.bias"}));
+  EXPECT_EQ(nets.minibatch_discriminator.fc_in.weight.shape, (std::vector<int>{256, 6300 + 300}));
+  EXPECT_EQ(nets.minibatch_discriminator.fc_hidden.weight.shape, (std::vector<int>{256, 256}));
+  EXPECT_EQ(nets.minibatch_discriminator.parameter_count(),
+            size_t(6300 * 300 * 5 + (6600 * 256 + 256) + (256 * 256 + 256) + 257));
   // Dense 27x256 + BN 2x256 + GRU 3x256x(256+256) + 2x3x256 + Dense 256x63 + 63.
   EXPECT_EQ(nets.generator.parameter_count(),
             size_t(27 * 256 + 256 + 2 * 256 + 3 * 256 * 512 + 2 * 3 * 256 + 256 * 63 + 63));
@@ -432,6 +459,34 @@ TEST(Networks, PaperSizes) {
   EXPECT_FLOAT_EQ(nets.generator.gru.dropout.input, 0.5f);
   EXPECT_FLOAT_EQ(nets.phase_discriminator.bilstm.forward_direction().dropout.recurrent, 0.3f);
   EXPECT_FLOAT_EQ(nets.motion_discriminator.lstm.dropout.recurrent, 0.1f);
+}
+
+// [phase_classifier] pitch (Table 3): without pitch the classifier takes the 48 offsets alone,
+// and its input is exactly the with-pitch input less the F0 column.
+TEST(Networks, ClassifierInputWithAndWithoutPitch) {
+  Context& ctx = test_context();
+  const int T = 4, B = 3, J = 3 * data::kModelJoints, S = 27, R = T * B;
+  nn::DiscriminatorInputs with(ctx, data::arm_joint_columns(), J, S, true);
+  nn::DiscriminatorInputs without(ctx, data::arm_joint_columns(), J, S, false);
+  ASSERT_EQ(with.classifier_features(), 49);
+  ASSERT_EQ(without.classifier_features(), 48);
+  Buffer<float> y(ctx, to_float(random_values(size_t(R) * J, 3)));
+  const std::vector<float> sv = to_float(random_values(size_t(R) * S, 4));
+  Buffer<float> s(ctx, sv);
+  Buffer<float> a(ctx, size_t(R) * 49), b(ctx, size_t(R) * 48);
+  with.classifier(a, y, s, T, B);
+  without.classifier(b, y, s, T, B);
+  const auto av = a.download(), bv = b.download();
+  for (int r = 0; r < R; ++r) {
+    for (int k = 0; k < 48; ++k) ASSERT_EQ(bv[size_t(r) * 48 + k], av[size_t(r) * 49 + k]) << r << "," << k;
+    EXPECT_EQ(av[size_t(r) * 49 + 48], sv[size_t(r) * S + S - 1]) << "F0 last, row " << r;
+  }
+  nn::NetworksConfig config;
+  config.phase_classifier.pitch = false;
+  config.phase_classifier.inputs = 48;
+  nn::PhaseClassifier cls(ctx, config.phase_classifier);
+  EXPECT_EQ(cls.input_features(), 48);
+  EXPECT_EQ(cls.fc_in.weight.shape, (std::vector<int>{128, 48}));
 }
 
 // ---- checkpoint refusals ---------------------------------------------------------------------
@@ -500,8 +555,27 @@ TEST_F(CheckpointRefusal, UnexpectedTensor) {
 }
 
 TEST_F(CheckpointRefusal, UnknownFormatVersion) {
-  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "2"; });
-  expect_refused("unknown format version '2'");
+  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "3"; });
+  expect_refused("unknown format version '3'");
+}
+
+// A version-1 file (before the minibatch discriminator's second feed-forward layer): its other
+// networks, unchanged since, still load; its minibatch discriminator is refused with the reason.
+TEST_F(CheckpointRefusal, VersionOneLoadsAllButTheMinibatchDiscriminator) {
+  nn::save_checkpoint(path, nets.all(), checkpoint_info("cfg", "s", 1));
+  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "1"; });
+  EXPECT_EQ(nn::read_checkpoint_info(path).format_version, 1);
+  nn::load_checkpoint(path, {&other.generator});
+  EXPECT_EQ(other.generator.gru.weight_hh.value.download(), nets.generator.gru.weight_hh.value.download());
+  before = snapshot();
+  try {
+    nn::load_checkpoint(path, {&other.phase_classifier, &other.minibatch_discriminator});
+    ADD_FAILURE() << "loaded a version-1 minibatch discriminator";
+  } catch (const nn::CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("format version 1 holds a minibatch discriminator without the second "
+                                         "feed-forward layer"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(snapshot(), before) << "a refused checkpoint changed a network";
 }
 
 TEST_F(CheckpointRefusal, NotAGestureclFile) {

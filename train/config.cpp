@@ -110,6 +110,14 @@ class Keys {
     };
     return *this;
   }
+  Keys& boolean(const char* key, bool& field) {
+    setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
+      const auto b = v.value_exact<bool>();
+      if (!b) self.fail(v, std::string(key) + " must be true or false");
+      field = *b;
+    };
+    return *this;
+  }
   Keys& seed(const char* key, std::uint64_t& field) {
     setters_[key] = [key, &field](const Keys& self, const toml::node& v) {
       const auto i = v.value_exact<std::int64_t>();
@@ -188,7 +196,7 @@ Config parse_config(const std::string& text, const std::string& source) {
   {
     auto& p = n.phase_classifier;
     Keys k(source, "phase_classifier");
-    k.positive("inputs", p.inputs).positive("dense", p.dense).positive("lstm", p.lstm)
+    k.positive("inputs", p.inputs).boolean("pitch", p.pitch).positive("dense", p.dense).positive("lstm", p.lstm)
         .positive("bilstm", p.bilstm).positive("classes", p.classes).probability("dropout", p.dropout);
     tables.emplace("phase_classifier", k);
   }
@@ -206,7 +214,7 @@ Config parse_config(const std::string& text, const std::string& source) {
     auto& m = n.minibatch_discriminator;
     Keys k(source, "minibatch_discriminator");
     k.positive("features", m.features).positive("kernels", m.kernels).positive("dims", m.dims)
-        .positive("dense", m.dense).probability("dropout", m.dropout);
+        .positive("dense", m.dense).probability("dropout", m.dropout).positive("hidden", m.hidden);
     tables.emplace("minibatch_discriminator", k);
   }
 
@@ -255,7 +263,9 @@ Config parse_config(const std::string& text, const std::string& source) {
       throw ConfigError(source + ": " + what + " is " + std::to_string(have) + ", but must be " + std::to_string(want));
     }
   };
-  agree(n.phase_classifier.inputs, arm + 1, "[phase_classifier] inputs (3 x [skeleton] arm_joints + F0)");
+  agree(n.phase_classifier.inputs, arm + (n.phase_classifier.pitch ? 1 : 0),
+        n.phase_classifier.pitch ? "[phase_classifier] inputs (3 x [skeleton] arm_joints + F0)"
+                                 : "[phase_classifier] inputs (3 x [skeleton] arm_joints; pitch = false)");
   agree(n.displacement_discriminator.inputs, arm, "[displacement_discriminator] inputs (3 x [skeleton] arm_joints)");
   agree(n.motion_discriminator.inputs, joints + n.generator.speech_features,
         "[motion_discriminator] inputs (3 x [generator] joints + speech_features)");

@@ -172,10 +172,14 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   if (c.takes.empty()) throw data::DataError(data_dir + ": no take could be prepared");
   c.validation = data::choose_validation(c.takes, config.data.validation_segments, config.data.validation_seconds,
                                          config.seed);
+  bool annotated = false;
+  for (const data::PreparedTake& t : c.takes) annotated = annotated || t.annotated_frames() > 0;
   if (int(c.validation.size()) < config.data.validation_segments) {
     report("validation: " + std::to_string(c.validation.size()) + " of " + std::to_string(config.data.validation_segments) +
-           " segments of " + std::to_string(config.data.validation_seconds) + " s fit in the takes");
+           " segments of " + std::to_string(config.data.validation_seconds) + " s fit in the " +
+           (annotated ? "annotated time of the takes" : "takes"));
   }
+  if (!annotated) report("validation: no take is annotated, so the segments come from all frames");
   c.normalisation = data::compute_normalisation(c.takes, c.validation);
   write_cache(cache_dir, c);
   return c;
