@@ -17,16 +17,19 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job as far as it exists: a 2-minute synthetic corpus, prepared for training, and the
-# six networks initialised and inspected (training comes with its issue). Files go to $(DEMO).
+# The main job as far as it exists: a 10-minute synthetic corpus, prepared for training, the
+# paper's whole five-stage schedule on it at the demo sizes (configs/demo.toml), and the final
+# model inspected (generate, eval and view come with their issue). Files go to $(DEMO); the
+# run folder is made anew each time.
 DEMO ?= $(BUILD)/demo
 demo: build
 	$(BUILD)/gesturecl devices
 	$(BUILD)/gesturecl smoke
-	$(BUILD)/gesturecl synth -o $(DEMO)/corpus --minutes 2 --seed 1
-	$(BUILD)/gesturecl prepare $(DEMO)/corpus -o $(DEMO)/cache --joint-map synthetic
-	$(BUILD)/gesturecl init -o $(DEMO)/init.safetensors --dataset $(DEMO)/cache
-	$(BUILD)/gesturecl inspect $(DEMO)/init.safetensors
+	$(BUILD)/gesturecl synth -o $(DEMO)/corpus --minutes 10 --seed 1
+	$(BUILD)/gesturecl prepare $(DEMO)/corpus -o $(DEMO)/cache -c configs/demo.toml --joint-map synthetic
+	rm -rf $(DEMO)/run
+	$(BUILD)/gesturecl train $(DEMO)/cache -o $(DEMO)/run -c configs/demo.toml
+	$(BUILD)/gesturecl inspect $(DEMO)/run/model.safetensors
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -6,7 +6,8 @@ add_executable(gesturecl
     main.cpp
     prepare_command.cpp
     smoke_command.cpp
-    synth_command.cpp)
+    synth_command.cpp
+    train_command.cpp)
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gesturecl PRIVATE gesturecl::train CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)

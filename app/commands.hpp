@@ -36,6 +36,16 @@ int run_prepare(const std::string& data_dir, const std::string& cache_dir, const
 // `gesturecl synth`: the synthetic speech-gesture corpus.
 int run_synth(const std::string& dir, double minutes, std::uint64_t seed, double take_seconds);
 
+// `gesturecl train`: the paper's training schedule over a prepared dataset, into a run folder.
+struct TrainArgs {
+  std::string cache, run_dir, config;
+  std::string stages;   // comma-separated subset of the five stages; empty: all
+  std::string without;  // comma-separated discriminators to drop from eq. 3
+  bool mse_only = false;
+  bool resume = false;
+};
+int run_train(const GlobalOptions& global, const TrainArgs& args);
+
 // `gesturecl inspect`: a checkpoint's metadata, networks, layers and parameter counts.
 int run_inspect(const std::string& path, bool print_config);
 

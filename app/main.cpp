@@ -85,6 +85,20 @@ int main(int argc, char** argv) {
   synth->add_option("--take-seconds", synth_take, "length of a take in seconds (default 60)")
       ->check(CLI::Range(5.0, 3600.0));
 
+  CLI::App* train = cli.add_subcommand(
+      "train", "Train the model on a prepared dataset with the paper's schedule: classifier, generator "
+               "pretraining, phase and motion discriminator pretraining, adversarial training");
+  app::TrainArgs train_args;
+  train->add_option("cache", train_args.cache, "a prepared dataset (gesturecl prepare)")->required()->check(CLI::ExistingDirectory);
+  train->add_option("-o,--output", train_args.run_dir, "run folder to write (checkpoints, history, metrics, model)")->required();
+  train->add_option("-c,--config", train_args.config, "TOML config (default: the built-in paper settings)")->check(CLI::ExistingFile);
+  train->add_option("--stages", train_args.stages, "comma-separated stages to run, in schedule order: classifier, "
+                                                   "pretrain, phase_pretrain, motion_pretrain, adversarial (default all)");
+  train->add_option("--without", train_args.without, "comma-separated discriminators to drop from eq. 3 (phase, motion, "
+                                                     "minibatch, displacement); the other weights renormalise");
+  train->add_flag("--mse-only", train_args.mse_only, "stop after generator pretraining; its generator is the final model");
+  train->add_flag("--resume", train_args.resume, "continue from the run folder's last checkpoint (same config)");
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -95,6 +109,7 @@ int main(int argc, char** argv) {
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
+    if (*train) return app::run_train(global, train_args);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;

@@ -80,3 +80,17 @@ __kernel void swap_leading_axes(__global float* out, __global const float* x, co
   if (f >= F || j >= D1 || i >= D0) return;
   out[(j * D0 + i) * F + f] = x[(i * D1 + j) * F + f];
 }
+
+// out[r, c] = x[r, c] * scale[c] (added when accumulate != 0) for x (R, F): de-normalising
+// motion by its per-feature deviation (the finger penalty of eq. 5 is a distance in the
+// skeleton's units), and the backward of that map (dx = dy * scale).
+__kernel void scale_columns(__global float* out, __global const float* x,
+                            __global const float* scale, const int R, const int F,
+                            const int accumulate) {
+  const int c = get_global_id(0);
+  const int r = get_global_id(1);
+  if (c >= F || r >= R) return;
+  const float v = x[r * F + c] * scale[c];
+  if (accumulate) out[r * F + c] += v;
+  else out[r * F + c] = v;
+}

@@ -73,6 +73,7 @@ CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) 
     fail(path, "metadata 'step' is not an integer: '" + step + "'");
   }
   info.normalisation = get(m, "normalisation", path);
+  if (auto ts = m.find("train_state"); ts != m.end()) info.train_state = ts->second;
   std::stringstream names(get(m, "networks", path));
   for (std::string n; std::getline(names, n, ',');) info.networks.push_back(n);
   auto order = m.find("layer_order");
@@ -84,7 +85,7 @@ CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) 
 }
 
 void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
-                     const CheckpointInfo& info) {
+                     const CheckpointInfo& info, const std::vector<StateTensor>& extra) {
   TensorFile file;
   std::string names, layers;
   std::set<std::string> seen;
@@ -100,6 +101,12 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
       file.tensors[e.name] = Tensor{e.shape, std::vector<double>(v.begin(), v.begin() + n), "F32"};
     }
   }
+  for (const StateTensor& e : extra) {
+    const std::vector<float> v = e.buffer->download();
+    size_t n = 1;
+    for (int d : e.shape) n *= size_t(d);
+    file.tensors[e.name] = Tensor{{e.shape.begin(), e.shape.end()}, std::vector<double>(v.begin(), v.begin() + n), "F32"};
+  }
   file.metadata = {{"format", kFormat},
                    {"format_version", std::to_string(kCheckpointFormatVersion)},
                    {"networks", names},
@@ -107,7 +114,8 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
                    {"stage", info.stage},
                    {"step", std::to_string(info.step)},
                    {"normalisation", info.normalisation},
-                   {"layer_order", layers}};
+                   {"layer_order", layers},
+                   {"train_state", info.train_state}};
   write_safetensors(path, file);
 }
 
@@ -121,7 +129,8 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
   return checkpoint_info(file, path);
 }
 
-CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks) {
+CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks,
+                               const std::vector<StateTensor>& extra) {
   TensorFile file;
   try {
     file = read_safetensors(path);
@@ -163,6 +172,16 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Networ
                        " as configured (a checkpoint of another configuration?)");
       }
     }
+  }
+  for (const StateTensor& s : extra) {
+    const Entry e{s.name, {s.shape.begin(), s.shape.end()}, s.buffer};
+    auto it = file.tensors.find(e.name);
+    if (it == file.tensors.end()) fail(path, "missing tensor '" + e.name + "'");
+    if (it->second.shape != e.shape) {
+      fail(path, "tensor '" + e.name + "' has shape " + shape_text(it->second.shape) + ", the run needs " +
+                     shape_text(e.shape));
+    }
+    plan.emplace_back(e, &it->second);
   }
   // Then load.
   for (const auto& [e, t] : plan) {

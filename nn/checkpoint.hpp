@@ -11,6 +11,10 @@
 //   stage, step     the training stage and its step
 //   normalisation   the feature normalisation statistics (JSON text; "{}" when none)
 //   layer_order     "<network>.<layer>" names in forward order, comma-separated (for inspect)
+//   train_state     what a resumed training run needs beyond the tensors (JSON text; "{}" when
+//                   none; optional): counters, the history index, the stage's progress
+// Beside the networks a checkpoint may hold extra tensors (optimizer state, "optim.<...>"),
+// saved and loaded by name with the same all-or-nothing checks.
 // Saving is atomic (temporary file + rename). Loading checks everything before it changes
 // anything: the format and its version, and, for every requested network, that each of its
 // tensors is present with its shape and that the file holds no other tensor under its name.
@@ -38,6 +42,7 @@ struct CheckpointInfo {
   std::string stage;              // e.g. "pretrain_generator"
   long step = 0;
   std::string normalisation = "{}";  // JSON text
+  std::string train_state = "{}";    // JSON text
   std::vector<std::string> networks;     // filled by load/read; ignored by save
   std::vector<std::string> layer_order;  // likewise
 };
@@ -48,9 +53,10 @@ class CheckpointError : public std::runtime_error {
 };
 
 void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
-                     const CheckpointInfo& info);
-// Loads the listed networks (all or nothing) and returns the metadata.
-CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks);
+                     const CheckpointInfo& info, const std::vector<StateTensor>& extra = {});
+// Loads the listed networks and extra tensors (all or nothing) and returns the metadata.
+CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks,
+                               const std::vector<StateTensor>& extra = {});
 // The metadata alone (checks the format and version).
 CheckpointInfo read_checkpoint_info(const std::string& path);
 // The metadata of a file already read (path names it in errors).

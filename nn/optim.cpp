@@ -39,7 +39,7 @@ void GradTools::clip_global_norm(const std::vector<Param*>& params, float max_no
 }
 
 RmsProp::RmsProp(Context& ctx, std::vector<Param*> params, float lr_, float rho, float eps)
-    : lr(lr_), params_(std::move(params)), rho_(rho), eps_(eps),
+    : Optimizer(lr_), params_(std::move(params)), rho_(rho), eps_(eps),
       step_(ctx, {"optim.cl"}, "rmsprop_step"), v_(zeros_like(ctx, params_)) {}
 
 void RmsProp::step() {
@@ -49,8 +49,24 @@ void RmsProp::step() {
   }
 }
 
+std::vector<StateTensor> RmsProp::state(const std::string& prefix) {
+  std::vector<StateTensor> out;
+  for (std::size_t k = 0; k < params_.size(); ++k)
+    out.push_back({prefix + "." + params_[k]->name + ".v", params_[k]->shape, &v_[k]});
+  return out;
+}
+
+std::vector<StateTensor> Adam::state(const std::string& prefix) {
+  std::vector<StateTensor> out;
+  for (std::size_t k = 0; k < params_.size(); ++k) {
+    out.push_back({prefix + "." + params_[k]->name + ".m", params_[k]->shape, &m_[k]});
+    out.push_back({prefix + "." + params_[k]->name + ".v", params_[k]->shape, &v_[k]});
+  }
+  return out;
+}
+
 Adam::Adam(Context& ctx, std::vector<Param*> params, float lr_, float beta1, float beta2, float eps)
-    : lr(lr_), params_(std::move(params)), b1_(beta1), b2_(beta2), eps_(eps),
+    : Optimizer(lr_), params_(std::move(params)), b1_(beta1), b2_(beta2), eps_(eps),
       step_(ctx, {"optim.cl"}, "adam_step"), m_(zeros_like(ctx, params_)), v_(zeros_like(ctx, params_)) {}
 
 void Adam::step() {

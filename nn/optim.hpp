@@ -30,13 +30,28 @@ class GradTools {
   Buffer<float> sums_, scale_, norm_sq_;
 };
 
+// What the training stages need of an optimizer: a step over its parameters' gradients, its
+// learning rate, and its state as named tensors (what a checkpoint keeps so that a resumed run
+// continues bit for bit), with a step counter where the update depends on it.
+class Optimizer {
+ public:
+  explicit Optimizer(float lr_) : lr(lr_) {}
+  virtual ~Optimizer() = default;
+  virtual void step() = 0;
+  virtual std::vector<StateTensor> state(const std::string& prefix) = 0;
+  virtual int steps() const { return 0; }
+  virtual void set_steps(int) {}
+  float lr;
+};
+
 // v = rho v + (1 - rho) g^2;  p -= lr g / (sqrt(v) + eps). Keras defaults.
-class RmsProp {
+class RmsProp : public Optimizer {
  public:
   RmsProp(Context& ctx, std::vector<Param*> params, float lr = 1e-3f, float rho = 0.9f,
           float eps = 1e-7f);
-  void step();
-  float lr;
+  void step() override;
+  // The mean squares v, one tensor per parameter, named "<prefix>.<param>.v".
+  std::vector<StateTensor> state(const std::string& prefix) override;
 
  private:
   std::vector<Param*> params_;
@@ -47,13 +62,15 @@ class RmsProp {
 
 // m = b1 m + (1 - b1) g; v = b2 v + (1 - b2) g^2; p -= lr m_hat / (sqrt(v_hat) + eps), with the
 // bias corrections of step t = 1, 2, ... (Kingma & Ba; PyTorch's form). eps defaults to Keras'.
-class Adam {
+class Adam : public Optimizer {
  public:
   Adam(Context& ctx, std::vector<Param*> params, float lr = 1e-3f, float beta1 = 0.9f,
        float beta2 = 0.999f, float eps = 1e-7f);
-  void step();
-  float lr;
-  int steps() const { return t_; }
+  void step() override;
+  int steps() const override { return t_; }
+  void set_steps(int t) override { t_ = t; }  // on resume, with state()
+  // The moments m and v, "<prefix>.<param>.m" / ".v".
+  std::vector<StateTensor> state(const std::string& prefix) override;
 
  private:
   std::vector<Param*> params_;

@@ -10,7 +10,13 @@ SequenceOps::SequenceOps(Context& ctx)
       scatter_(ctx, {"sequence.cl"}, "scatter_columns"),
       reverse_(ctx, {"sequence.cl"}, "reverse_time"),
       select_backward_(ctx, {"sequence.cl"}, "select_step_backward"),
-      swap_(ctx, {"sequence.cl"}, "swap_leading_axes") {}
+      swap_(ctx, {"sequence.cl"}, "swap_leading_axes"),
+      scale_(ctx, {"sequence.cl"}, "scale_columns") {}
+
+void SequenceOps::scale_columns(Buffer<float>& out, const Buffer<float>& x, const Buffer<float>& scale,
+                                int R, int F, bool accumulate) {
+  scale_.args(out, x, scale, R, F, accumulate ? 1 : 0).launch(Range(F, R), Range(std::min(F, 64), 1));
+}
 
 void SequenceOps::swap_leading_axes(Buffer<float>& out, const Buffer<float>& x, int D0, int D1,
                                     int F) {

@@ -40,9 +40,13 @@ class SequenceOps {
   void concat_backward(Buffer<float>* da, Buffer<float>* db, const Buffer<float>& dout, int F_a,
                        int F_b, int R, bool accumulate = false);
 
+  // out (R, F) = x (R, F) * scale (F) per column, written or added; its own backward.
+  void scale_columns(Buffer<float>& out, const Buffer<float>& x, const Buffer<float>& scale, int R,
+                     int F, bool accumulate = false);
+
  private:
   TensorOps ops_;
-  Kernel offsets_, offsets_backward_, gather_, scatter_, reverse_, select_backward_, swap_;
+  Kernel offsets_, offsets_backward_, gather_, scatter_, reverse_, select_backward_, swap_, scale_;
 };
 
 }  // namespace gesturecl::nn

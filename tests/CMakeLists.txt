@@ -57,6 +57,8 @@ gesturecl_add_test(optim_test SOURCES optim_test.cpp LABELS kernels)
 gesturecl_add_test(networks_test SOURCES networks_test.cpp LABELS networks)
 gesturecl_add_test(config_test SOURCES config_test.cpp LABELS networks)
 target_link_libraries(config_test PRIVATE gesturecl::train)
+gesturecl_add_test(train_test SOURCES train_test.cpp LABELS train)
+target_link_libraries(train_test PRIVATE gesturecl::train)
 gesturecl_add_test(networks_torch_test SOURCES networks_torch_test.cpp LABELS "networks;torch")
 gesturecl_add_test(features_test SOURCES features_test.cpp LABELS data)
 target_link_libraries(features_test PRIVATE gesturecl::data PkgConfig::SNDFILE)
@@ -98,3 +100,9 @@ gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.
 add_test(NAME cli_checkpoint_commands
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TIMEOUT 300)
+
+# `gesturecl train` through the command: SIGKILL partway + --resume gives the bits of an
+# uninterrupted run; the command's refusals.
+add_test(NAME train_resume_after_kill
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/resume_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEOUT 600)

@@ -39,6 +39,17 @@ std::string describe(const train::Config& c) {
   const auto& dc = c.data;
   s << dc.joint_map << " " << dc.length_tolerance << " " << dc.validation_segments << " " << dc.validation_seconds << " '"
     << dc.annotation_tier << "' |";
+  const auto& t = c.train;
+  s << t.batch << " " << t.log_every << " " << t.checkpoint_every << " " << t.classifier.steps << " "
+    << t.classifier.learning_rate << " " << t.classifier.class_weights << " " << t.classifier.validate_every << " "
+    << t.pretrain.steps << " " << t.pretrain.learning_rate << " " << t.pretrain.history_every << " "
+    << t.phase_pretrain.learning_rate << " " << t.phase_pretrain.accuracy << " " << t.phase_pretrain.streak << " "
+    << t.phase_pretrain.max_steps << " " << t.motion_pretrain.steps << " " << t.motion_pretrain.discriminator_learning_rate
+    << " " << t.motion_pretrain.generator_learning_rate << " ";
+  const auto& a = t.adversarial;
+  s << a.steps << " " << a.generator_learning_rate << " " << a.discriminator_learning_rate << " " << a.weight_phase << " "
+    << a.weight_motion << " " << a.weight_minibatch << " " << a.weight_displacement << " " << a.objective_every << " "
+    << a.mse_weight << " " << a.continuity_weight << " " << a.finger_weight << " |";
   for (int j : c.skeleton.arm_joints) s << " " << j;
   s << " |";
   for (int j : c.skeleton.finger_pairs) s << " " << j;
@@ -88,7 +99,21 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[phase_classifier]\npitch = false\n",
                "[phase_classifier] inputs (3 x [skeleton] arm_joints; pitch = false) is 49, but must be 48");
   expect_error("[phase_classifier]\npitch = 1\n", "[phase_classifier] pitch must be true or false");
+  expect_error("[train.pretraining]\nsteps = 3\n", "unknown table [train.pretraining]");
+  expect_error("[train.adversarial]\nweight_phase = 0\nweight_motion = 0\nweight_minibatch = 0\nweight_displacement = 0\n",
+               "the four discriminator weights add up to 0");
+  expect_error("[train]\nbatch = 0\n", "[train] batch must be in [1, 1000000]");
+  expect_error("[train.classifier]\nclass_weights = \"inverse\"\n", "class_weights must be one of none, balanced");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
+}
+
+TEST(Config, TrainTablesOverrideTheirKeys) {
+  const train::Config c = train::parse_config("[train]\nbatch = 8\n[train.adversarial]\nsteps = 7\n", "x.toml");
+  EXPECT_EQ(c.train.batch, 8);
+  EXPECT_EQ(c.train.adversarial.steps, 7);
+  EXPECT_EQ(c.train.pretrain.steps, train::default_config().train.pretrain.steps);
+  // configs/demo.toml is a valid config.
+  EXPECT_NO_THROW(train::load_config(GESTURECL_SOURCE_DIR "/configs/demo.toml"));
 }
 
 // Table 3: the classifier without pitch takes the 48 offsets alone.
@@ -110,7 +135,15 @@ TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
       "[features] pitch_buffer", "[features] voicing_confidence", "[features] f0_min", "[features] f0_max",
       "[generator] gru_recurrent_dropout", "[phase_classifier] dense", "[phase_classifier] lstm",
       "[phase_classifier] bilstm", "[phase_classifier] dropout", "[minibatch_discriminator] dims",
-      "[minibatch_discriminator] dense", "[minibatch_discriminator] dropout", "[minibatch_discriminator] hidden"};
+      "[minibatch_discriminator] dense", "[minibatch_discriminator] dropout", "[minibatch_discriminator] hidden",
+      "[train] batch", "[train] log_every", "[train] checkpoint_every", "[train.classifier] steps",
+      "[train.classifier] learning_rate", "[train.classifier] class_weights", "[train.classifier] validate_every",
+      "[train.pretrain] steps", "[train.pretrain] learning_rate", "[train.pretrain] history_every",
+      "[train.phase_pretrain] learning_rate", "[train.phase_pretrain] max_steps", "[train.motion_pretrain] steps",
+      "[train.motion_pretrain] discriminator_learning_rate", "[train.motion_pretrain] generator_learning_rate",
+      "[train.adversarial] steps", "[train.adversarial] generator_learning_rate",
+      "[train.adversarial] discriminator_learning_rate", "[train.adversarial] mse_weight",
+      "[train.adversarial] continuity_weight", "[train.adversarial] finger_weight"};
   std::ifstream in(GESTURECL_SOURCE_DIR "/configs/paper.toml");
   std::map<std::string, std::string> comment;  // "[table] key" -> its line's comment
   std::string table, line;

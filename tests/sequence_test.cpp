@@ -135,6 +135,25 @@ TEST_P(SequenceTest, SwapLeadingAxesForwardAndBackward) {
   EXPECT_TRUE(dx.guards_intact("dx"));
 }
 
+// De-normalising motion per feature (the finger penalty's units), written and accumulated.
+TEST_P(SequenceTest, ScaleColumnsWrittenAndAdded) {
+  const auto [T, B, F] = GetParam();
+  const int R = T * B;
+  const auto x = random_values(size_t(R) * F, 22), scale = random_values(size_t(F), 23, 0.5, 2.0);
+  const auto base = random_values(x.size(), 24);
+  GuardedBuffer x_dev(ctx, x), out(ctx, x.size()), acc(ctx, base);
+  Buffer<float> scale_dev(ctx, to_float(scale));
+  ops.scale_columns(*out, *x_dev, scale_dev, R, F);
+  ops.scale_columns(*acc, *x_dev, scale_dev, R, F, true);
+  const auto want = reference::scale_columns(R, F, scale, x);
+  std::vector<double> want_acc(want.size());
+  for (size_t i = 0; i < want.size(); ++i) want_acc[i] = double(float(base[i])) + want[i];
+  EXPECT_TRUE(all_close("scale", out.download(), want, {1e-7, 1e-6}));  // one float product
+  EXPECT_TRUE(all_close("scale added", acc.download(), want_acc, {1e-6, 1e-6}));  // and one sum
+  EXPECT_TRUE(out.guards_intact("out"));
+  EXPECT_TRUE(acc.guards_intact("acc"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, SequenceTest,
                          ::testing::Values(std::tuple{1, 1, 1}, std::tuple{3, 7, 3},
                                            std::tuple{33, 3, 7}, std::tuple{100, 64, 48}),

@@ -1,6 +1,16 @@
 add_library(gesturecl_train STATIC
     config.cpp
-    dataset_cache.cpp)
+    dataset_cache.cpp
+    batches.cpp
+    metrics.cpp
+    steps.cpp
+    run_dir.cpp
+    schedule.cpp
+    classifier.cpp
+    pretrain.cpp
+    phase_pretrain.cpp
+    motion_pretrain.cpp
+    adversarial.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
 target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json gesturecl::warnings)

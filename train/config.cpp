@@ -246,7 +246,60 @@ Config parse_config(const std::string& text, const std::string& source) {
     tables.emplace("skeleton", k);
   }
 
+  {
+    auto& t = c.train;
+    Keys k(source, "train");
+    k.positive("batch", t.batch).positive("log_every", t.log_every).positive("checkpoint_every", t.checkpoint_every);
+    tables.emplace("train", k);
+    Keys kc(source, "train.classifier");
+    kc.nonnegative("steps", t.classifier.steps).number("learning_rate", t.classifier.learning_rate, 1e-9, 10.0)
+        .choice("class_weights", t.classifier.class_weights, {"none", "balanced"})
+        .positive("validate_every", t.classifier.validate_every);
+    tables.emplace("train.classifier", kc);
+    Keys kp(source, "train.pretrain");
+    kp.nonnegative("steps", t.pretrain.steps).number("learning_rate", t.pretrain.learning_rate, 1e-9, 10.0)
+        .positive("history_every", t.pretrain.history_every);
+    tables.emplace("train.pretrain", kp);
+    Keys kf(source, "train.phase_pretrain");
+    kf.number("learning_rate", t.phase_pretrain.learning_rate, 1e-9, 10.0)
+        .number("accuracy", t.phase_pretrain.accuracy, 0.0, 1.0).positive("streak", t.phase_pretrain.streak)
+        .nonnegative("max_steps", t.phase_pretrain.max_steps);
+    tables.emplace("train.phase_pretrain", kf);
+    Keys km(source, "train.motion_pretrain");
+    km.nonnegative("steps", t.motion_pretrain.steps)
+        .number("discriminator_learning_rate", t.motion_pretrain.discriminator_learning_rate, 1e-9, 10.0)
+        .number("generator_learning_rate", t.motion_pretrain.generator_learning_rate, 1e-9, 10.0);
+    tables.emplace("train.motion_pretrain", km);
+    auto& a = t.adversarial;
+    Keys ka(source, "train.adversarial");
+    ka.nonnegative("steps", a.steps).number("generator_learning_rate", a.generator_learning_rate, 1e-9, 10.0)
+        .number("discriminator_learning_rate", a.discriminator_learning_rate, 1e-9, 10.0)
+        .number("weight_phase", a.weight_phase, 0.0, 1e6).number("weight_motion", a.weight_motion, 0.0, 1e6)
+        .number("weight_minibatch", a.weight_minibatch, 0.0, 1e6)
+        .number("weight_displacement", a.weight_displacement, 0.0, 1e6)
+        .positive("objective_every", a.objective_every).number("mse_weight", a.mse_weight, 0.0, 1e6)
+        .number("continuity_weight", a.continuity_weight, 0.0, 1e6).number("finger_weight", a.finger_weight, 0.0, 1e6);
+    tables.emplace("train.adversarial", ka);
+  }
+
   for (auto&& [k, v] : root) {
+    if (k.str() == "train" && v.is_table()) {
+      // [train] holds its own keys and the stage tables [train.classifier], ...
+      toml::table own;
+      for (auto&& [sk, sv] : *v.as_table()) {
+        if (!sv.is_table()) {
+          own.insert(sk, sv);
+          continue;
+        }
+        auto sub = tables.find("train." + std::string(sk.str()));
+        if (sub == tables.end()) {
+          throw ConfigError(where(source, sk.source()) + ": unknown table [train." + std::string(sk.str()) + "]");
+        }
+        sub->second.apply(*sv.as_table());
+      }
+      tables.at("train").apply(own);
+      continue;
+    }
     auto it = tables.find(std::string(k.str()));
     if (it == tables.end()) {
       throw ConfigError(where(source, k.source()) + ": unknown table [" + std::string(k.str()) + "]");
@@ -273,6 +326,10 @@ Config parse_config(const std::string& text, const std::string& source) {
   if (n.generator.joints != data::kModelJoints) {
     throw ConfigError(source + ": [generator] joints must be " + std::to_string(data::kModelJoints) +
                       " (the model joints the data pipeline produces), got " + std::to_string(n.generator.joints));
+  }
+  const auto& adv = c.train.adversarial;
+  if (adv.weight_phase + adv.weight_motion + adv.weight_minibatch + adv.weight_displacement <= 0) {
+    throw ConfigError(source + ": [train.adversarial] the four discriminator weights add up to 0 (eq. 3 needs one)");
   }
   if (n.phase_classifier.classes != 4 && n.phase_classifier.classes != 6) {
     throw ConfigError(source + ": [phase_classifier] classes must be 4 or 6 (paper §4.1), got " +

@@ -31,8 +31,56 @@ struct SkeletonConfig {
   std::vector<int> finger_pairs = data::finger_wrist_pairs();  // (tip, wrist) flattened
 };
 
+// [train] and its sub-tables: every number of the schedule (train/schedule.hpp). The paper gives
+// the schedule's structure (§4.2, §5.2, §6.1, §6.2, §7) and a few numbers (the 70 % accuracy
+// over 3 batches, the 2:4:4:1 weights, one objective step per two adversarial steps, RMSprop in
+// adversarial training); the rest is ours, marked "not in the paper" in configs/paper.toml.
+struct ClassifierTrainConfig {     // [train.classifier], §4.2
+  int steps = 3000;
+  float learning_rate = 1e-3f;     // Adam
+  std::string class_weights = "none";  // "none" or "balanced" (inverse frequency in training)
+  int validate_every = 250;        // steps between validation F1 (model selection)
+};
+struct PretrainConfig {            // [train.pretrain], §5.2
+  int steps = 4000;
+  float learning_rate = 1e-3f;     // Adam
+  int history_every = 250;         // a generator snapshot every N steps: h0 .. hK
+};
+struct PhasePretrainConfig {       // [train.phase_pretrain], §6.1
+  float learning_rate = 1e-4f;     // RMSprop
+  float accuracy = 0.7f;           // the paper's 70 %
+  int streak = 3;                  // the paper's three batches in a row
+  int max_steps = 4000;            // the stage ends with a warning when it gets here
+};
+struct MotionPretrainConfig {      // [train.motion_pretrain], §6.2
+  int steps = 1000;
+  float discriminator_learning_rate = 1e-4f;  // RMSprop
+  float generator_learning_rate = 1e-4f;      // RMSprop, the fresh generator
+};
+struct AdversarialConfig {         // [train.adversarial], §7
+  int steps = 4000;
+  float generator_learning_rate = 5e-5f;      // RMSprop
+  float discriminator_learning_rate = 1e-4f;  // RMSprop
+  float weight_phase = 2, weight_motion = 4, weight_minibatch = 4, weight_displacement = 1;  // eq. 3
+  int objective_every = 2;         // one objective step per two adversarial steps (§7.2)
+  float mse_weight = 1.0f;         // the objective step: MSE (eq. 1) ...
+  float continuity_weight = 1.0f;  // ... + continuity (eq. 4) ...
+  float finger_weight = 0.01f;     // ... + fingers (eq. 5, on positions in the skeleton's units)
+};
+struct TrainConfig {               // [train]
+  int batch = 32;                  // B consecutive windows of one take and offset
+  int log_every = 50;              // a progress line (and a host read of the losses) every N steps
+  int checkpoint_every = 500;      // a resumable checkpoint every N steps of a stage
+  ClassifierTrainConfig classifier;
+  PretrainConfig pretrain;
+  PhasePretrainConfig phase_pretrain;
+  MotionPretrainConfig motion_pretrain;
+  AdversarialConfig adversarial;
+};
+
 struct Config {
   nn::NetworksConfig networks;
+  TrainConfig train;
   SkeletonConfig skeleton;
   data::FeatureConfig features;
   DataConfig data;

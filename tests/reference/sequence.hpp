@@ -68,4 +68,12 @@ inline std::vector<double> swap_leading_axes(int D0, int D1, int F, const std::v
   return out;
 }
 
+// out[r, c] = x[r, c] * scale[c]; linear, so its backward is the same map of dy.
+inline std::vector<double> scale_columns(int R, int F, const std::vector<double>& scale, const std::vector<double>& x) {
+  std::vector<double> out(size_t(R) * F);
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < F; ++c) out[size_t(r) * F + c] = x[size_t(r) * F + c] * scale[size_t(c)];
+  return out;
+}
+
 }  // namespace gesturecl::reference

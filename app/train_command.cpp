@@ -1,0 +1,82 @@
+// `gesturecl train CACHE -o RUN_DIR [-c CONFIG] [--stages LIST] [--without LIST] [--mse-only]
+// [--resume]`: the paper's training schedule (train/schedule.hpp) over a prepared dataset.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "backend/context.hpp"
+#include "train/config.hpp"
+#include "train/schedule.hpp"
+
+namespace gesturecl::app {
+
+namespace {
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+}  // namespace
+
+int run_train(const GlobalOptions& global, const TrainArgs& args) {
+  namespace fs = std::filesystem;
+  if (args.run_dir.empty()) throw std::runtime_error("-o: the run folder is empty ('')");
+  train::Config config = args.config.empty() ? train::default_config() : train::load_config(args.config);
+  train::TrainOptions options;
+  options.resume = args.resume;
+  options.mse_only = args.mse_only;
+  if (!args.stages.empty()) {
+    options.stages.clear();
+    for (const std::string& s : split_list(args.stages)) {
+      bool known = false;
+      for (const std::string& k : train::kStages) known = known || k == s;
+      if (!known) throw std::runtime_error("--stages: unknown stage '" + s + "' (the stages: classifier, pretrain, "
+                                           "phase_pretrain, motion_pretrain, adversarial)");
+      options.stages.push_back(s);
+    }
+  }
+  for (const std::string& w : split_list(args.without)) {
+    bool known = false;
+    for (int k = 0; k < train::kAdversaries; ++k) {
+      if (w == train::adversary_name(train::Adversary(k))) {
+        options.active[size_t(k)] = false;
+        known = true;
+      }
+    }
+    if (!known) throw std::runtime_error("--without: unknown discriminator '" + w + "' (phase, motion, minibatch, displacement)");
+  }
+  // Refuse before any work what would fail later: no discriminator left, a cache of another
+  // layout, a run folder of another config on --resume.
+  if (!options.mse_only) train::adversarial_weights(config.train.adversarial, options.active);
+  train::DatasetCache cache = train::read_cache(args.cache);
+  if (cache.normalisation.speech_mean.size() != size_t(config.networks.generator.speech_features) ||
+      cache.normalisation.motion_mean.size() != size_t(3 * config.networks.generator.joints)) {
+    throw std::runtime_error(args.cache + ": the cache has " + std::to_string(cache.normalisation.speech_mean.size()) +
+                             " speech and " + std::to_string(cache.normalisation.motion_mean.size()) +
+                             " motion features, the config " + std::to_string(config.networks.generator.speech_features) +
+                             " and " + std::to_string(3 * config.networks.generator.joints));
+  }
+  const std::string resolved = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
+  const fs::path stored = fs::path(args.run_dir) / "config.toml";
+  if (args.resume && fs::exists(stored)) {
+    std::ifstream in(stored);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (text.str() != resolved) {
+      throw std::runtime_error(stored.string() + ": the run folder was made with another config; --resume needs the "
+                               "same one (or use a new folder)");
+    }
+  }
+  Context ctx(select_device_from_env(global.device));
+  std::cout << "train: " << args.cache << " (" << cache.takes.size() << " takes) -> " << args.run_dir << " on "
+            << ctx.device().device_name << ", config " << config.source << "\n";
+  train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options);
+  run_schedule(run);
+  return 0;
+}
+
+}  // namespace gesturecl::app

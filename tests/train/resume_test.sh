@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# `gesturecl train` end to end through the command: a run killed with SIGKILL partway (in
+# generator pretraining, then again in adversarial training) and resumed with --resume ends
+# with the same bits in every stage result and the final model as an uninterrupted run of the
+# same config; and the command's refusals (an unknown stage or discriminator, --resume with
+# another config, a cache that does not exist).
+#   tests/train/resume_test.sh path/to/gesturecl
+set -euo pipefail
+exe=$1
+dir=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+command -v espeak-ng >/dev/null || { echo "SKIP: espeak-ng is not installed"; exit 0; }
+
+cat > "$dir/tiny.toml" <<'TOML'
+[data]
+validation_segments = 1
+validation_seconds = 10.0
+[model]
+frames = 20
+[generator]
+dense = 16
+gru = 16
+[phase_classifier]
+dense = 8
+lstm = 8
+bilstm = 8
+[phase_discriminator]
+dense = 8
+bilstm = 8
+[motion_discriminator]
+dense = 8
+lstm = 8
+[displacement_discriminator]
+dense = 8
+lstm = 8
+[minibatch_discriminator]
+kernels = 6
+dense = 8
+hidden = 8
+[train]
+batch = 4
+log_every = 100
+checkpoint_every = 25
+[train.classifier]
+steps = 50
+validate_every = 25
+[train.pretrain]
+steps = 600
+history_every = 100
+[train.phase_pretrain]
+max_steps = 40
+[train.motion_pretrain]
+steps = 30
+[train.adversarial]
+steps = 400
+TOML
+"$exe" synth -o "$dir/corpus" --minutes 1 --seed 3 --take-seconds 60 >/dev/null
+"$exe" prepare "$dir/corpus" -o "$dir/cache" -c "$dir/tiny.toml" --joint-map synthetic >/dev/null
+
+"$exe" train "$dir/cache" -o "$dir/whole" -c "$dir/tiny.toml" > "$dir/whole.log"
+
+# Kill when the metrics log shows `stage` at step >= `at` (past a periodic checkpoint).
+kill_at() {
+  local stage=$1 at=$2 pid=$3
+  for _ in $(seq 1 600); do
+    if grep -q "\"stage\":\"$stage\"" "$dir/cut/metrics.jsonl" 2>/dev/null; then
+      last=$(grep "\"stage\":\"$stage\"" "$dir/cut/metrics.jsonl" | tail -1 | sed -E 's/.*"step":([0-9]+).*/\1/')
+      if [[ $last -ge $at ]]; then kill -9 "$pid"; wait "$pid" 2>/dev/null || true; return 0; fi
+    fi
+    kill -0 "$pid" 2>/dev/null || fail "the run ended before it could be killed in $stage"
+    sleep 0.05
+  done
+  fail "the run never reached $stage step $at"
+}
+"$exe" train "$dir/cache" -o "$dir/cut" -c "$dir/tiny.toml" > "$dir/cut1.log" 2>&1 &
+kill_at pretrain 130 $!
+[[ -e "$dir/cut/resume.safetensors" ]] || fail "no periodic checkpoint after the kill"
+[[ ! -e "$dir/cut/model.safetensors" ]] || fail "a model after a kill in pretraining"
+"$exe" train "$dir/cache" -o "$dir/cut" -c "$dir/tiny.toml" --resume > "$dir/cut2.log" 2>&1 &
+kill_at adversarial 120 $!
+grep -q "\[classifier\] done before" "$dir/cut2.log" || fail "the resumed run redid the classifier"
+grep -q "\[pretrain\] resuming at step" "$dir/cut2.log" || fail "the resumed run did not continue pretraining"
+"$exe" train "$dir/cache" -o "$dir/cut" -c "$dir/tiny.toml" --resume > "$dir/cut3.log"
+grep -q "\[adversarial\] resuming at step" "$dir/cut3.log" || fail "the second resume did not continue adversarial training"
+for f in classifier pretrain phase_pretrain motion_pretrain adversarial model history/h_0003 history/h_0006; do
+  cmp -s "$dir/whole/$f.safetensors" "$dir/cut/$f.safetensors" || fail "$f.safetensors differs after kill + resume"
+done
+# The metrics log of the resumed run has each step once.
+n=$(grep -c '"stage":"adversarial","step"' "$dir/cut/metrics.jsonl" || true)
+[[ $n == 400 ]] || fail "metrics.jsonl holds $n adversarial steps, not 400"
+
+expect_error() {
+  local want=$1; shift
+  if out=$("$exe" "$@" 2>&1); then fail "accepted: $*"; fi
+  [[ $out == *"$want"* ]] || fail "'$*' said: $out (wanted: $want)"
+}
+expect_error "unknown stage 'pretraining'" train "$dir/cache" -o "$dir/x" -c "$dir/tiny.toml" --stages pretraining
+expect_error "unknown discriminator 'realism'" train "$dir/cache" -o "$dir/x" -c "$dir/tiny.toml" --without realism
+expect_error "no discriminator with a weight above 0" train "$dir/cache" -o "$dir/x" -c "$dir/tiny.toml" --without phase,motion,minibatch,displacement
+sed 's/steps = 400/steps = 401/' "$dir/tiny.toml" > "$dir/other.toml"
+expect_error "made with another config" train "$dir/cache" -o "$dir/cut" -c "$dir/other.toml" --resume
+expect_error "pretrain.safetensors: missing" train "$dir/cache" -o "$dir/fresh" -c "$dir/tiny.toml" --stages adversarial
+echo "resume_test: all checks passed"

@@ -1,0 +1,101 @@
+// Stage 5 (paper §7.1, §7.2): the generator from the end of pretraining, with the adversarial
+// dropout rates, against the four discriminators — phase and motion continued from stages 3
+// and 4, displacement and minibatch fresh — with RMSprop everywhere. Per step: generate; each
+// active discriminator on real (1) and generated (0) windows; one generator step on eq. 3
+// (weights 2:4:4:1 over the active ones; the phase path through the frozen classifier); and
+// after every second step one objective step (MSE + continuity + fingers).
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "nn/checkpoint.hpp"
+#include "train/schedule.hpp"
+
+namespace gesturecl::train {
+
+void run_adversarial(TrainRun& run) {
+  const std::string stage = "adversarial";
+  const AdversarialConfig& c = run.config.train.adversarial;
+  const auto& active = run.options.active;
+  nn::Networks& n = run.nets;
+  run.require("pretrain", {&n.generator});
+  if (active[size_t(Adversary::Phase)]) {
+    run.require("classifier", {&n.phase_classifier});
+    run.require("phase_pretrain", {&n.phase_discriminator});
+  } else if (run.stage_done("classifier")) {
+    run.require("classifier", {&n.phase_classifier});
+  }
+  if (active[size_t(Adversary::Motion)]) run.require("motion_pretrain", {&n.motion_discriminator});
+  n.generator.set_stage(true);
+  const auto weights = adversarial_weights(c, active);
+
+  nn::RmsProp gopt(run.ctx, n.generator.params(), c.generator_learning_rate);
+  std::vector<std::unique_ptr<nn::RmsProp>> dopt(kAdversaries);
+  std::vector<nn::StateTensor> extra = gopt.state("optim.generator");
+  for (int k = 0; k < kAdversaries; ++k) {
+    if (!active[size_t(k)]) continue;
+    nn::Discriminator& d = run.steps.discriminator(static_cast<Adversary>(k));
+    dopt[size_t(k)] = std::make_unique<nn::RmsProp>(run.ctx, d.params(), c.discriminator_learning_rate);
+    for (const nn::StateTensor& t : dopt[size_t(k)]->state("optim." + d.name())) extra.push_back(t);
+  }
+  const long first = run.resume_point(stage, n.all(), extra, nullptr);
+  BatchOrder order(run.train_batches.size(), run.config.seed, 5);
+  DeviceBatch b(run.ctx);
+  Progress progress(stage, c.steps, first, run.config.train.log_every);
+  std::cout << "[" << stage << "] " << c.steps << " steps; eq. 3 weights";
+  for (int k = 0; k < kAdversaries; ++k) std::cout << " " << adversary_name(Adversary(k)) << " " << weights[size_t(k)];
+  std::cout << "; an objective step every " << c.objective_every << "\n";
+
+  std::vector<std::pair<int, std::string>> watched = {{kMseLoss, "objective MSE"}};
+  for (int k = 0; k < kAdversaries; ++k) {
+    if (!active[size_t(k)]) continue;
+    const std::string name = adversary_name(Adversary(k));
+    watched.push_back({kDiscLossReal + 2 * k, name + " discriminator's BCE (real)"});
+    watched.push_back({kDiscLossFake + 2 * k, name + " discriminator's BCE (generated)"});
+    watched.push_back({kGenLossPer + k, "generator's BCE through the " + name + " discriminator"});
+  }
+  for (long s = first; s < c.steps; ++s) {
+    run.load_batch(order, run.train_batches, s, b, n.phase_classifier.classes());
+    const nn::RngKey key{run.config.seed, std::uint32_t(s), 500000u};
+    run.steps.generate(n.generator, b, key);
+    for (int k = 0; k < kAdversaries; ++k)
+      if (active[size_t(k)]) run.steps.discriminator_step(Adversary(k), *dopt[size_t(k)], b, key);
+    run.steps.generator_step(n.generator, gopt, b, weights, key);
+    const bool objective = (s + 1) % c.objective_every == 0;
+    if (objective) run.steps.objective_step(n.generator, gopt, b, {run.config.seed, std::uint32_t(s), 550000u});
+    const std::vector<float> v = run.read_checked(stage, s, watched);
+    nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"lr_g", gopt.lr}, {"lr_d", c.discriminator_learning_rate},
+                           {"wall_s", progress.seconds()}};
+    double g_loss = 0;
+    std::ostringstream nums;
+    nums.precision(3);
+    for (int k = 0; k < kAdversaries; ++k) {
+      if (!active[size_t(k)]) continue;
+      const std::string name = adversary_name(Adversary(k));
+      g_loss += double(weights[size_t(k)]) * v[size_t(kGenLossPer + k)];
+      line[name] = {{"loss_real", v[size_t(kDiscLossReal + 2 * k)]}, {"loss_fake", v[size_t(kDiscLossFake + 2 * k)]},
+                    {"acc_real", v[size_t(kDiscAccReal + 2 * k)]}, {"acc_fake", v[size_t(kDiscAccFake + 2 * k)]},
+                    {"generator_loss", v[size_t(kGenLossPer + k)]}};
+      nums << "  " << name << " " << v[size_t(kDiscAccReal + 2 * k)] << "/" << v[size_t(kDiscAccFake + 2 * k)];
+    }
+    line["generator_loss"] = g_loss;
+    if (objective) {
+      line["mse"] = v[kMseLoss];
+      line["continuity"] = v[kContinuityLoss];
+      line["finger"] = v[kFingerLoss];
+    }
+    run.dir.log(line);
+    if (progress.due(s)) {
+      std::ostringstream head;
+      head.precision(3);
+      head << "G " << g_loss << "  MSE " << v[kMseLoss] << "  D acc real/gen" << nums.str();
+      progress.line(s, head.str());
+    }
+    if ((s + 1) % run.config.train.checkpoint_every == 0 && s + 1 < c.steps) {
+      run.save_resume(stage, s + 1, n.all(), extra, nlohmann::json::object());
+    }
+  }
+  run.finish_stage(stage, n.all());
+}
+
+}  // namespace gesturecl::train

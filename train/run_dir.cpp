@@ -1,0 +1,115 @@
+#include "train/run_dir.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace gesturecl::train {
+
+namespace fs = std::filesystem;
+
+RunDir::RunDir(const std::string& path) : path_(path) {
+  if (path.empty()) throw std::runtime_error("the run folder is empty ('')");
+  std::error_code ec;
+  fs::create_directories(fs::path(path) / "history", ec);
+  if (ec) throw std::runtime_error(path + ": cannot create the run folder (" + ec.message() + ")");
+  const std::string probe = file(".write_test");
+  {
+    std::ofstream out(probe);
+    if (!out || !(out << "ok") || !out.flush()) throw std::runtime_error(path + ": the run folder is not writable");
+  }
+  fs::remove(probe, ec);
+  log_.open(file("metrics.jsonl"), std::ios::app);
+  if (!log_) throw std::runtime_error(file("metrics.jsonl") + ": cannot open the metrics log");
+}
+
+std::string RunDir::file(const std::string& name) const { return (fs::path(path_) / name).string(); }
+
+std::string RunDir::stage_result(const std::string& stage) const { return file(stage + ".safetensors"); }
+
+std::string RunDir::history(int k) const {
+  char name[64];
+  std::snprintf(name, sizeof name, "history/h_%04d.safetensors", k);
+  return file(name);
+}
+
+int RunDir::history_count() const {
+  int k = 0;
+  while (fs::exists(history(k))) ++k;
+  return k;
+}
+
+void RunDir::write_text(const std::string& name, const std::string& text) const {
+  const std::string target = file(name), tmp = target + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out || !(out << text) || !out.flush()) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(target + ": cannot write (disk full or not writable?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) throw std::runtime_error(target + ": cannot write (" + ec.message() + ")");
+}
+
+std::string RunDir::read_text(const std::string& name) const {
+  std::ifstream in(file(name), std::ios::binary);
+  if (!in) return "";
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void RunDir::log(const nlohmann::json& line) {
+  log_ << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  log_.flush();
+  if (!log_) throw std::runtime_error(file("metrics.jsonl") + ": cannot append (disk full?)");
+}
+
+void RunDir::truncate_log(const std::string& stage, long step) {
+  log_.close();
+  std::vector<std::string> keep;
+  {
+    std::ifstream in(file("metrics.jsonl"));
+    for (std::string l; std::getline(in, l);) {
+      try {
+        const auto j = nlohmann::json::parse(l);
+        if (j.value("stage", "") == stage && j.value("step", -1L) > step) continue;
+      } catch (const std::exception&) {
+        continue;  // a line torn by a kill
+      }
+      keep.push_back(l);
+    }
+  }
+  std::string text;
+  for (const std::string& l : keep) text += l + "\n";
+  write_text("metrics.jsonl", text);
+  log_.open(file("metrics.jsonl"), std::ios::app);
+}
+
+Progress::Progress(std::string stage, long total, long first, int every)
+    : stage_(std::move(stage)), total_(total), first_(first), every_(every), start_(std::chrono::steady_clock::now()) {}
+
+bool Progress::due(long step) const { return (step + 1) % every_ == 0 || step + 1 == total_; }
+
+double Progress::seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void Progress::line(long step, const std::string& numbers) {
+  const double s = seconds();
+  const double rate = double(step + 1 - first_) / std::max(s, 1e-9);
+  const double eta = double(total_ - step - 1) / std::max(rate, 1e-9);
+  char head[160];
+  std::snprintf(head, sizeof head, "[%s] step %ld/%ld  ", stage_.c_str(), step + 1, total_);
+  char tail[96];
+  std::snprintf(tail, sizeof tail, "  %.2f steps/s  ETA %.0f s", rate, eta);
+  std::cout << head << numbers << tail << std::endl;
+}
+
+}  // namespace gesturecl::train

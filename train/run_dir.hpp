@@ -1,0 +1,69 @@
+// The files of a training run (`gesturecl train CACHE -o RUN_DIR`):
+//   config.toml                 the config used, resolved (the file's text, or the defaults')
+//   classifier.safetensors      stage 1: the phase classifier (best validation F1), frozen after
+//   pretrain.safetensors        stage 2: the generator after MSE pretraining
+//   history/h_NNNN.safetensors  stage 2: the training history h0 (initial) .. hK (final), §6.1
+//   phase_pretrain.safetensors  stage 3: the phase discriminator
+//   motion_pretrain.safetensors stage 4: the motion discriminator
+//   adversarial.safetensors     stage 5: all six networks after adversarial training
+//   model.safetensors           the final model: generator + frozen classifier + normalisation
+//                               (what `generate` reads); metadata stage "adversarial" or "mse_only"
+//   resume.safetensors          the last periodic checkpoint of the running stage: its networks,
+//                               optimizer state and counters (train_state); removed when the
+//                               stage has written its result
+//   metrics.jsonl               one JSON object per step: stage, step, losses, accuracies,
+//                               learning rates, wall time
+// Every file is written atomically (a temporary file, then a rename), so a kill at any moment
+// leaves each file either as it was or complete.
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace gesturecl::train {
+
+class RunDir {
+ public:
+  // Creates the folder (and history/); throws naming it when that or a test write fails.
+  explicit RunDir(const std::string& path);
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const;      // path/name
+  std::string stage_result(const std::string& stage) const;  // path/STAGE.safetensors
+  std::string history(int k) const;                     // path/history/h_NNNN.safetensors
+  int history_count() const;                            // h_0000 .. consecutive ones present
+  std::string resume() const { return file("resume.safetensors"); }
+  std::string model() const { return file("model.safetensors"); }
+
+  // Writes text to path/name atomically.
+  void write_text(const std::string& name, const std::string& text) const;
+  std::string read_text(const std::string& name) const;  // "" when absent
+
+  // metrics.jsonl: append one object (flushed). On resume from a checkpoint taken after `step`
+  // steps, lines of `stage` beyond that step (written after it, before the kill) are dropped.
+  void log(const nlohmann::json& line);
+  void truncate_log(const std::string& stage, long step);
+
+ private:
+  std::string path_;
+  std::ofstream log_;
+};
+
+// A progress line at most every `every` steps: stage, step/total, the given numbers, steps/s, ETA.
+class Progress {
+ public:
+  Progress(std::string stage, long total, long first, int every);
+  bool due(long step) const;  // whether step's line is printed (every N, and the last)
+  void line(long step, const std::string& numbers);
+  double seconds() const;     // since the stage started (this process)
+
+ private:
+  std::string stage_;
+  long total_, first_;
+  int every_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace gesturecl::train

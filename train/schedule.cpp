@@ -1,0 +1,143 @@
+#include "train/schedule.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "nn/checkpoint.hpp"
+
+namespace gesturecl::train {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kStages = {"classifier", "pretrain", "phase_pretrain", "motion_pretrain",
+                                          "adversarial"};
+
+TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, const std::string& run_dir,
+                   const TrainOptions& options_)
+    : ctx(ctx_),
+      config(config_),
+      cache(std::move(cache_)),
+      dir(run_dir),
+      options(options_),
+      nets(ctx_, config_.networks),
+      steps(ctx_, nets, config_, cache.normalisation),
+      T(config_.networks.frames),
+      B(config_.train.batch) {
+  nets.init(config.seed);
+  train_batches = training_batches(cache.takes, cache.validation, B, T, false);
+  classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
+  validation = validation_batches(cache.takes, cache.validation, B, T);
+  if (train_batches.empty()) {
+    throw std::runtime_error("the dataset has no run of " + std::to_string(B) + " consecutive " +
+                             std::to_string(T) + "-frame windows of one take and offset outside validation "
+                             "([train] batch " + std::to_string(B) + " is too large for its takes)");
+  }
+}
+
+void TrainRun::load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes) {
+  data::WindowOptions o;
+  o.frames = T;
+  b.upload(ctx, data::fill_batch(list[order.at(step)], cache.takes, cache.normalisation, classes, o));
+}
+
+nn::CheckpointInfo TrainRun::info(const std::string& stage, long step) const {
+  nn::CheckpointInfo i;
+  i.config = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
+  i.stage = stage;
+  i.step = step;
+  i.normalisation = normalisation_json(cache.normalisation);
+  return i;
+}
+
+std::vector<float> TrainRun::read_checked(const std::string& stage, long step,
+                                          const std::vector<std::pair<int, std::string>>& watched) {
+  std::vector<float> v = steps.read_values();
+  for (const auto& [slot, name] : watched) {
+    if (!std::isfinite(v[size_t(slot)])) {
+      throw std::runtime_error("stage " + stage + ", step " + std::to_string(step + 1) + ": the " + name +
+                               " is " + std::to_string(v[size_t(slot)]) + "; stopped (the last checkpoint, " +
+                               dir.resume() + " or the last stage result, is kept)");
+    }
+  }
+  return v;
+}
+
+bool TrainRun::stage_done(const std::string& stage) const { return fs::exists(dir.stage_result(stage)); }
+
+void TrainRun::require(const std::string& stage, const std::vector<nn::Network*>& networks) {
+  if (!stage_done(stage)) {
+    throw std::runtime_error(dir.stage_result(stage) + ": missing; stage " + stage +
+                             " has not run in this folder (run it first, e.g. --stages " + stage + ")");
+  }
+  nn::load_checkpoint(dir.stage_result(stage), networks);
+}
+
+long TrainRun::resume_point(const std::string& stage, const std::vector<nn::Network*>& networks,
+                            const std::vector<nn::StateTensor>& extra, nlohmann::json* state) {
+  if (!options.resume || !fs::exists(dir.resume())) return 0;
+  const nn::CheckpointInfo head = nn::read_checkpoint_info(dir.resume());
+  if (head.stage != stage) return 0;
+  const nn::CheckpointInfo got = nn::load_checkpoint(dir.resume(), networks, extra);
+  if (state) *state = nlohmann::json::parse(got.train_state);
+  dir.truncate_log(stage, got.step);
+  std::cout << "[" << stage << "] resuming at step " << got.step + 1 << " from " << dir.resume() << "\n";
+  return got.step;
+}
+
+void TrainRun::save_resume(const std::string& stage, long next_step, const std::vector<nn::Network*>& networks,
+                           const std::vector<nn::StateTensor>& extra, const nlohmann::json& state) {
+  nn::CheckpointInfo i = info(stage, next_step);
+  i.train_state = state.dump();
+  nn::save_checkpoint(dir.resume(), networks, i, extra);
+}
+
+void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks) {
+  nn::save_checkpoint(dir.stage_result(stage), networks, info(stage, 0));
+  std::error_code ec;
+  fs::remove(dir.resume(), ec);
+}
+
+namespace {
+bool selected(const TrainOptions& o, const std::string& stage) {
+  for (const std::string& s : o.stages)
+    if (s == stage) return true;
+  return false;
+}
+}  // namespace
+
+void run_schedule(TrainRun& run) {
+  run.dir.write_text("config.toml", run.config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n"
+                                                            : run.config.text);
+  const std::vector<void (*)(TrainRun&)> stage_fns = {run_classifier, run_pretrain, run_phase_pretrain,
+                                                      run_motion_pretrain, run_adversarial};
+  for (size_t i = 0; i < kStages.size(); ++i) {
+    const std::string& stage = kStages[i];
+    if (!selected(run.options, stage)) continue;
+    if (run.options.mse_only && (stage == "phase_pretrain" || stage == "motion_pretrain" || stage == "adversarial"))
+      continue;
+    if (run.options.resume && run.stage_done(stage)) {
+      std::cout << "[" << stage << "] done before (" << run.dir.stage_result(stage) << "), skipped\n";
+      continue;
+    }
+    if (stage == "phase_pretrain" && !run.options.active[size_t(Adversary::Phase)]) continue;
+    if (stage == "motion_pretrain" && !run.options.active[size_t(Adversary::Motion)]) continue;
+    stage_fns[i](run);
+  }
+  // The final model: the generator of the last generator stage and the frozen classifier.
+  const bool final_adversarial = !run.options.mse_only && run.stage_done("adversarial") && selected(run.options, "adversarial");
+  const bool final_mse = run.options.mse_only && run.stage_done("pretrain");
+  if (final_adversarial || final_mse) {
+    const std::string from = final_adversarial ? "adversarial" : "pretrain";
+    nn::load_checkpoint(run.dir.stage_result(from), {&run.nets.generator});
+    std::vector<nn::Network*> nets = {&run.nets.generator};
+    if (run.stage_done("classifier")) {
+      nn::load_checkpoint(run.dir.stage_result("classifier"), {&run.nets.phase_classifier});
+      nets.push_back(&run.nets.phase_classifier);
+    }
+    nn::save_checkpoint(run.dir.model(), nets, run.info(final_adversarial ? "adversarial" : "mse_only", 0));
+    std::cout << "model: " << run.dir.model() << " (generator from " << from << ")\n";
+  }
+}
+
+}  // namespace gesturecl::train

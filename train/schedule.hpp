@@ -1,0 +1,84 @@
+// The paper's training schedule (§4.2, §5.2, §6.1, §6.2, §7), stage by stage, over a prepared
+// dataset, into a run folder (train/run_dir.hpp). Each stage is one file:
+//   train/classifier.cpp       1 classifier        phase classifier on annotated windows, then frozen
+//   train/pretrain.cpp         2 pretrain          generator MSE pretraining, the training history
+//   train/phase_pretrain.cpp   3 phase_pretrain    phase discriminator against the history (§6.1)
+//   train/motion_pretrain.cpp  4 motion_pretrain   motion discriminator in a plain GAN (§6.2)
+//   train/adversarial.cpp      5 adversarial       eq. 3 with the objective step every second step
+// A later stage reads the earlier stages' results from the run folder and refuses clearly when
+// one is missing. Every stage checkpoints periodically and resumes (--resume) from the last
+// checkpoint bit for bit: the dropout keys are (seed, step), the batch order is a function of
+// (seed, stage, step), and the checkpoint holds the networks, the optimizer state and the
+// counters.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "nn/checkpoint.hpp"
+#include "nn/networks.hpp"
+#include "train/dataset_cache.hpp"
+#include "train/metrics.hpp"
+#include "train/run_dir.hpp"
+#include "train/steps.hpp"
+
+namespace gesturecl::train {
+
+extern const std::vector<std::string> kStages;  // the five, in order
+
+struct TrainOptions {
+  std::vector<std::string> stages = kStages;  // a subset, run in schedule order
+  std::array<bool, kAdversaries> active = {true, true, true, true};  // --without
+  bool mse_only = false;  // stop after pretraining; the pretrained generator is the final model
+  bool resume = false;
+};
+
+// Everything the stages share.
+struct TrainRun {
+  TrainRun(Context& ctx, const Config& config, DatasetCache cache, const std::string& run_dir,
+           const TrainOptions& options);
+
+  Context& ctx;
+  const Config& config;
+  DatasetCache cache;
+  RunDir dir;
+  TrainOptions options;
+  nn::Networks nets;
+  Steps steps;
+  int T, B;
+  BatchList train_batches, classifier_batches, validation;
+
+  // The batch of step `step` of a stage drawn from `list` into the device.
+  void load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes);
+  // Checkpoint metadata with this run's config and normalisation.
+  nn::CheckpointInfo info(const std::string& stage, long step) const;
+  // Reads values(); throws naming the stage, step and loss when a listed slot is not finite.
+  std::vector<float> read_checked(const std::string& stage, long step,
+                                  const std::vector<std::pair<int, std::string>>& watched);
+  // Loads a stage's result into networks; a clear error when the stage has not run.
+  void require(const std::string& stage, const std::vector<nn::Network*>& networks);
+  // The resume checkpoint of `stage` when --resume and one exists: loads it and returns the
+  // step to continue from (and its train_state), else 0.
+  long resume_point(const std::string& stage, const std::vector<nn::Network*>& networks,
+                    const std::vector<nn::StateTensor>& extra, nlohmann::json* state);
+  void save_resume(const std::string& stage, long next_step, const std::vector<nn::Network*>& networks,
+                   const std::vector<nn::StateTensor>& extra, const nlohmann::json& state);
+  void finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks);
+  bool stage_done(const std::string& stage) const;  // its result file exists
+};
+
+// Runs the selected stages in order, then writes model.safetensors when the generator is final.
+void run_schedule(TrainRun& run);
+
+void run_classifier(TrainRun& run);
+void run_pretrain(TrainRun& run);
+void run_phase_pretrain(TrainRun& run);
+void run_motion_pretrain(TrainRun& run);
+void run_adversarial(TrainRun& run);
+
+// The classifier's validation score (Table 2), in inference mode.
+Confusion evaluate_classifier(TrainRun& run);
+
+}  // namespace gesturecl::train

@@ -1,0 +1,114 @@
+// The training steps of the paper's schedule, each one function that `gesturecl train`
+// (train/schedule.hpp), the benchmarks and the PyTorch comparison all call. A step takes the
+// networks, an optimizer, a batch on the device and an RNG key (the dropout masks), enqueues
+// forward, backward and update, and writes its losses and accuracies into slots of a device
+// buffer, values(); nothing is read back to the host (the caller reads values() when it logs or
+// when a number must decide something, as the history rule of §6.1).
+//
+//   classifier_step      §4.2  per-frame softmax cross-entropy on the annotated frames
+//   mse_step             §5.2  MSE (eq. 1) of the generator's motion against the real motion
+//   discriminator_step   §6    one discriminator on real windows (target 1), then on generated
+//                              ones (target 0), in separate batches, one update after each
+//   generator_step       §7.1  eq. 3: the weighted mean of the active discriminators' BCE of the
+//                              generated motion against target 1 (the phase path through the
+//                              frozen classifier), one generator update
+//   objective_step       §7.2  MSE + continuity (eq. 4) + fingers (eq. 5), one update
+//
+// The generated motion of discriminator_step and generator_step is the generator's output of
+// the last generate() call, which runs the generator in training mode (its dropout) so that
+// generator_step can back-propagate into it. The frozen classifier runs in inference mode and
+// passes gradients through; its weights are never updated here.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "nn/discriminator_inputs.hpp"
+#include "nn/loss.hpp"
+#include "nn/networks.hpp"
+#include "nn/optim.hpp"
+#include "nn/reduce.hpp"
+#include "train/batches.hpp"
+#include "train/config.hpp"
+
+namespace gesturecl::train {
+
+// The four discriminators of eq. 3, in the paper's order.
+enum class Adversary { Phase = 0, Motion = 1, Minibatch = 2, Displacement = 3 };
+constexpr int kAdversaries = 4;
+const char* adversary_name(Adversary a);  // "phase", "motion", "minibatch", "displacement"
+
+// eq. 3's weights w_p, w_r, w_m, w_d, each divided by their sum; a discriminator left out
+// (--without) has weight 0 and the others renormalise, as eq. 3's denominator implies.
+std::array<float, kAdversaries> adversarial_weights(const AdversarialConfig& c,
+                                                    const std::array<bool, kAdversaries>& active);
+
+// Slots of values().
+enum Slot : int {
+  kClassifierLoss = 0,
+  kMseLoss,             // mse_step and the objective step's MSE
+  kContinuityLoss,
+  kFingerLoss,
+  kDiscLossReal,        // + 2 * adversary: BCE on real, BCE on fake
+  kDiscLossFake = kDiscLossReal + 1,
+  kDiscAccReal = kDiscLossReal + 2 * kAdversaries,  // + 2 * adversary: accuracy real, fake
+  kDiscAccFake = kDiscAccReal + 1,
+  kGenLossPer = kDiscAccReal + 2 * kAdversaries,    // + adversary: BCE of the generated vs 1
+                                                    // (eq. 3's loss: their weighted sum)
+  kSlots = kGenLossPer + kAdversaries
+};
+inline int disc_slot(Slot base, Adversary a) { return base + 2 * int(a); }
+
+class Steps {
+ public:
+  // norm: the dataset's normalisation (the finger penalty de-normalises by its deviations).
+  Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm);
+
+  // §4.2. class_weights (C) may be null.
+  void classifier_step(nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
+                       const Buffer<float>* class_weights);
+  // §5.2, for any generator (the schedule's, or §6.2's fresh one).
+  void mse_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key);
+
+  // g forward in training mode on the batch's speech: the generated motion of the next steps.
+  void generate(nn::Generator& g, const DeviceBatch& b, nn::RngKey key, bool train = true);
+  const Buffer<float>& generated() const;
+
+  // The input of a discriminator for motion y (T, B, 63) (the phase path through the frozen
+  // classifier), written into a workspace and returned.
+  const Buffer<float>& adversary_input(Adversary a, const Buffer<float>& y, const DeviceBatch& b);
+  nn::Discriminator& discriminator(Adversary a);
+  // The frozen classifier on motion y (T, B, 63) in inference mode: its probabilities (T, B, C).
+  const Buffer<float>& classify(const Buffer<float>& y, const DeviceBatch& b);
+
+  // One discriminator: real windows (target 1), then the last generated ones (target 0).
+  void discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key);
+  // eq. 3 through the active discriminators (weight > 0), into generator g, one update.
+  void generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b,
+                      const std::array<float, kAdversaries>& weights, nn::RngKey key);
+  // §7.2: MSE + continuity + fingers with the config's weights, one update.
+  void objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key);
+
+  // Losses and accuracies by Slot, on the device.
+  const Buffer<float>& values() const { return values_; }
+  std::vector<float> read_values() const { return values_.download(); }
+
+ private:
+  Context& ctx_;
+  nn::Networks& nets_;
+  const Config& config_;
+  nn::Loss loss_;
+  nn::Reduce reduce_;
+  nn::GradTools grads_;
+  nn::TensorOps ops_;
+  nn::SequenceOps seq_;
+  nn::DiscriminatorInputs inputs_;
+  nn::Generator* last_generator_ = nullptr;
+  Buffer<float> values_;
+  Buffer<float> motion_std_;
+  Buffer<int> finger_pairs_;
+  Buffer<float> c_in_, dc_in_, dprob_, d_in_, dd_in_, dlogits_, dy_, dclass_;
+  Buffer<float> scaled_fake_, scaled_real_, d_scaled_;
+};
+
+}  // namespace gesturecl::train
