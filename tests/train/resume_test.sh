@@ -63,7 +63,7 @@ TOML
 # Kill when the metrics log shows `stage` at step >= `at` (past a periodic checkpoint).
 kill_at() {
   local stage=$1 at=$2 pid=$3
-  for _ in $(seq 1 600); do
+  for _ in $(seq 1 3000); do  # up to 150 s: CI machines are loaded
     if grep -q "\"stage\":\"$stage\"" "$dir/cut/metrics.jsonl" 2>/dev/null; then
       last=$(grep "\"stage\":\"$stage\"" "$dir/cut/metrics.jsonl" | tail -1 | sed -E 's/.*"step":([0-9]+).*/\1/')
       if [[ $last -ge $at ]]; then kill -9 "$pid"; wait "$pid" 2>/dev/null || true; return 0; fi
