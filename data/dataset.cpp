@@ -4,10 +4,36 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 
 namespace gesturecl::data {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The head's median distance from the (locked) hips says whether the map's scale gives cm.
+void check_centimetres(const std::vector<float>& joints, const JointMap& map, const std::string& path) {
+  const int head = model_joint("head");
+  const size_t frames = joints.size() / (size_t(kModelJoints) * 3);
+  if (frames == 0) return;
+  std::vector<double> d(frames);
+  for (size_t f = 0; f < frames; ++f) {
+    const float* p = &joints[(f * kModelJoints + size_t(head)) * 3];
+    d[f] = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+  }
+  std::nth_element(d.begin(), d.begin() + long(frames / 2), d.end());
+  const double median = d[frames / 2];
+  if (median < 20.0 || median > 250.0) {
+    std::ostringstream s;
+    s << path << ": the head is " << median << " cm from the hips after the joint map '" << map.name << "' ("
+      << map.source << ") scales by " << map.scale
+      << "; a person's is 40 to 90 cm, so the map's scale does not turn this file's units into centimetres";
+    throw DataError(s.str());
+  }
+}
+
+}  // namespace
 
 int PreparedTake::annotated_frames() const {
   return static_cast<int>(std::count_if(phase6.begin(), phase6.end(), [](int c) { return c >= 0; }));
@@ -37,10 +63,32 @@ std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* u
   return takes;
 }
 
+std::string narrowband_problem(const std::string& path, int source_rate, const FeatureConfig& c) {
+  const double band = source_rate / 2.0;
+  if (band >= c.mel_high) return "";
+  // Filters whose centre lies above the recording's band see only resampling's empty spectrum.
+  const auto mel = [](double f) { return 2595.0 * std::log10(1.0 + f / 700.0); };
+  const double lo = mel(c.mel_low), hi = mel(c.mel_high), top = mel(band);
+  int empty = 0;
+  for (int m = 0; m < c.mel_filters; ++m)
+    empty += lo + (hi - lo) * (m + 1) / (c.mel_filters + 1) > top;
+  std::ostringstream s;
+  s << path << ": recorded at " << source_rate << " Hz, so it holds nothing above " << band << " Hz; " << empty
+    << " of the " << c.mel_filters << " mel filters (up to " << c.mel_high
+    << " Hz) lie above that and read only the log floor, so its MFCCs are unlike those of wide-band speech";
+  return s.str();
+}
+
 PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
   PreparedTake p;
   p.name = take.name;
-  const Audio audio = load_speech(take.audio, o.features.sample_rate);
+  const Audio source = read_audio(take.audio);
+  const std::string narrow = narrowband_problem(take.audio, source.sample_rate, o.features);
+  if (!narrow.empty()) {
+    if (!o.allow_narrowband) throw DataError(narrow + " (set [data] allow_narrowband = true to use it anyway)");
+    p.warnings.push_back(narrow);
+  }
+  const Audio audio = resample(source, o.features.sample_rate);
   const SpeechFeatures f = extract_features(audio, o.features, take.audio);
   p.audio_seconds = audio.seconds();
 
@@ -49,8 +97,10 @@ PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
   io.root = o.joint_map.root;
   MotionClip clip = import_motion(take.motion, io);
   p.motion_seconds = clip.frames / clip.fps;
+  hold_leading_frames(clip, o.joint_map.hold_frames, take.motion);
   clip = resample_motion(clip, f.fps);
   const std::vector<float> joints = apply_joint_map(clip, o.joint_map, take.motion);
+  check_centimetres(joints, o.joint_map, take.motion);
 
   if (std::abs(p.audio_seconds - p.motion_seconds) > o.length_tolerance) {
     throw DataError(take.motion + ": the motion lasts " + std::to_string(p.motion_seconds) + " s, the audio (" +

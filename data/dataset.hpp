@@ -29,6 +29,7 @@ struct PrepareOptions {
   JointMap joint_map;
   double length_tolerance = 0.5;  // seconds
   std::string annotation_tier;    // ELAN tier / ANVIL track; empty: auto
+  bool allow_narrowband = false;  // accept audio whose band ends below mel_high (with a warning)
 };
 
 struct PreparedTake {
@@ -38,10 +39,16 @@ struct PreparedTake {
   std::vector<float> motion;      // (frames, 63)
   std::vector<int> phase6, phase4;  // (frames), kUnannotated without annotation
   double audio_seconds = 0, motion_seconds = 0;
+  std::vector<std::string> warnings;  // accepted, but worth a line in the report
   int annotated_frames() const;
 };
 
-// Throws DataError naming the take's file, the place and the problem.
+// Throws DataError naming the take's file, the place and the problem. Audio recorded at a rate
+// whose band ends below [features] mel_high is refused (its top mel filters would read only the
+// log floor) unless allow_narrowband, then warned. The motion, in centimetres after the joint
+// map's scale, must put the head 20 to 250 cm from the hips (the median over frames); outside
+// that the map's scale is wrong for the file.
+std::string narrowband_problem(const std::string& path, int source_rate, const FeatureConfig& features);
 PreparedTake prepare_take(const Take& take, const PrepareOptions& options);
 
 }  // namespace gesturecl::data

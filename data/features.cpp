@@ -3,6 +3,7 @@
 #include <aubio/aubio.h>
 #include <fftw3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -46,9 +47,11 @@ void check(const FeatureConfig& c, const std::string& source) {
 
 }  // namespace
 
+int analysis_frames(long samples, const FeatureConfig& c) { return samples > 0 ? int(1 + (samples - 1) / c.hop) : 0; }
+
 std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& c, int& frames) {
   const int N = static_cast<int>(samples.size());
-  frames = N >= c.window ? 1 + (N - c.window) / c.hop : 0;
+  frames = analysis_frames(N, c);
   const int bins = c.fft_size / 2 + 1, M = c.mel_filters, K = c.coefficients;
   const std::vector<double> fbank = mel_filterbank(c);
   std::vector<double> window(size_t(c.window));
@@ -66,11 +69,12 @@ std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& 
   std::vector<float> out(size_t(frames) * K);
   std::vector<double> mel(static_cast<size_t>(M));
   for (int t = 0; t < frames; ++t) {
-    const int start = t * c.hop;
+    const int start = t * c.hop - c.window / 2;  // centred on t * hop; zeros outside the signal
     for (int n = 0; n < c.fft_size; ++n) {
       if (n >= c.window) { in[n] = 0.0f; continue; }
       const int i = start + n;
-      const double pre = samples[i] - (i > 0 ? c.preemphasis * samples[i - 1] : 0.0f);
+      // Pre-emphasis over the signal (y[0] = x[0]); zeros outside it.
+      const double pre = (i < 0 || i >= N) ? 0.0 : samples[size_t(i)] - (i > 0 ? c.preemphasis * samples[size_t(i) - 1] : 0.0f);
       in[n] = static_cast<float>(pre * window[n]);
     }
     fftwf_execute(plan);
@@ -99,17 +103,18 @@ std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig&
   // function compares the first half of that buffer with its shifts, so its estimate belongs to
   // about the buffer's first half: centre (k+1)*hop - 3*buffer/4 (measured: with buffer/2 as
   // the centre, a frequency step showed 1.5 frames early against RAPT). Prepending P zeros and
-  // dropping the first m results centres call m + i on frame i's centre i*hop + window/2:
-  // P = (m+1)*hop - 3*buffer/4 - window/2 >= 0.
+  // dropping the first m results centres call m + i on frame i's centre i*hop:
+  // P = (m+1)*hop - 3*buffer/4 >= 0.
   int m = 0;
-  while ((m + 1) * c.hop - 3 * c.pitch_buffer / 4 - c.window / 2 < 0) ++m;
-  const int P = (m + 1) * c.hop - 3 * c.pitch_buffer / 4 - c.window / 2;
+  while ((m + 1) * c.hop - 3 * c.pitch_buffer / 4 < 0) ++m;
+  const int P = (m + 1) * c.hop - 3 * c.pitch_buffer / 4;
   std::unique_ptr<aubio_pitch_t, void (*)(aubio_pitch_t*)> det(
       new_aubio_pitch(c.pitch_method.c_str(), uint_t(c.pitch_buffer), uint_t(c.hop), uint_t(c.sample_rate)),
       del_aubio_pitch);
   if (!det) throw DataError("aubio: cannot create the pitch detector '" + c.pitch_method + "'");
   aubio_pitch_set_unit(det.get(), "Hz");
-  aubio_pitch_set_silence(det.get(), -60.0f);
+  aubio_pitch_set_silence(det.get(), c.pitch_silence);
+  if (c.pitch_tolerance > 0) aubio_pitch_set_tolerance(det.get(), c.pitch_tolerance);
   std::unique_ptr<fvec_t, void (*)(fvec_t*)> in(new_fvec(uint_t(c.hop)), del_fvec), out(new_fvec(1), del_fvec);
   std::vector<float> f0(size_t(frames), 0.0f);
   const long total = long(frames + m) * c.hop;
@@ -127,6 +132,40 @@ std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig&
   return f0;
 }
 
+void clean_pitch(std::vector<float>& f0, const FeatureConfig& c) {
+  const size_t T = f0.size();
+  // Voiced runs [begin, end).
+  std::vector<std::pair<size_t, size_t>> runs;
+  for (size_t t = 0; t < T;) {
+    if (f0[t] <= 0) { ++t; continue; }
+    size_t e = t;
+    while (e < T && f0[e] > 0) ++e;
+    runs.emplace_back(t, e);
+    t = e;
+  }
+  std::vector<float> window;
+  for (const auto& [b, e] : runs) {
+    if (e - b < size_t(std::max(1, c.min_voiced_frames))) {
+      std::fill(f0.begin() + long(b), f0.begin() + long(e), 0.0f);
+      continue;
+    }
+    if (c.octave_window <= 0) continue;
+    const std::vector<float> raw(f0.begin() + long(b), f0.begin() + long(e));  // medians of the uncorrected run
+    for (size_t t = b; t < e; ++t) {
+      const size_t lo = t >= b + size_t(c.octave_window) ? t - size_t(c.octave_window) : b;
+      const size_t hi = std::min(e, t + size_t(c.octave_window) + 1);
+      window.assign(raw.begin() + long(lo - b), raw.begin() + long(hi - b));
+      std::nth_element(window.begin(), window.begin() + long(window.size() / 2), window.end());
+      const double median = window[window.size() / 2];
+      const double off = std::log2(raw[t - b] / median);
+      if (std::abs(off) <= c.octave_threshold) continue;
+      const double moved = off > 0 ? raw[t - b] / 2.0 : raw[t - b] * 2.0;
+      if (std::abs(std::log2(moved / median)) < std::abs(off) && moved >= c.f0_min && moved <= c.f0_max)
+        f0[t] = static_cast<float>(moved);
+    }
+  }
+}
+
 SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& c, const std::string& source) {
   check(c, source);
   if (audio.sample_rate != c.sample_rate) {
@@ -136,12 +175,13 @@ SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& c, cons
   SpeechFeatures f;
   f.mfcc = c.coefficients;
   f.fps = float(c.sample_rate) / c.hop;
-  const std::vector<float> cep = mfcc(audio.samples, c, f.frames);
-  if (f.frames == 0) {
+  if (audio.samples.size() < size_t(c.window)) {
     throw DataError(source + ": " + std::to_string(audio.samples.size()) +
                     " samples, shorter than one analysis window (" + std::to_string(c.window) + ")");
   }
-  const std::vector<float> f0 = pitch(audio.samples, c, f.frames);
+  const std::vector<float> cep = mfcc(audio.samples, c, f.frames);
+  std::vector<float> f0 = pitch(audio.samples, c, f.frames);
+  clean_pitch(f0, c);
   f.values.resize(size_t(f.frames) * (f.mfcc + 1));
   for (int t = 0; t < f.frames; ++t) {
     for (int k = 0; k < f.mfcc; ++k) f.values[size_t(t) * (f.mfcc + 1) + k] = cep[size_t(t) * f.mfcc + k];

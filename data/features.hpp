@@ -2,17 +2,22 @@
 // hop, 20 ms window) from 16 kHz mono audio (data/audio.hpp).
 //
 // MFCC (HTK-style, written out here; the FFT is FFTW3's): pre-emphasis y[n] = x[n] - 0.97 x[n-1]
-// over the whole signal; frames of `window` samples every `hop`, frame i covering
-// [i*hop, i*hop + window); a symmetric Hamming window; the power spectrum |X_k|^2 of an
+// over the whole signal; frames of `window` samples every `hop`, frame i centred on sample
+// i*hop, covering [i*hop - window/2, i*hop + window/2) with zeros outside the signal (so speech
+// row i and motion row i describe the same instant, i*hop / sample_rate); a symmetric Hamming window; the power spectrum |X_k|^2 of an
 // `fft_size`-point real FFT (zero-padded); `mel_filters` triangular filters equally spaced on
 // the HTK mel scale 2595 log10(1 + f/700) between `mel_low` and `mel_high` Hz, evaluated at the
 // bins' exact frequencies; log(energy + 1e-6); DCT-II with orthonormal scaling, keeping
 // `coefficients` (c0 included); the lifter 1 + (L/2) sin(pi n / L) with L = `lifter`.
 //
-// F0: aubio's pitch detector (`pitch_method`, default yin, aubio's plain YIN) over `pitch_buffer` samples,
-// aligned so that its analysis window is centred on each MFCC frame's centre. Frames whose
-// confidence is below `voicing_confidence`, or whose pitch is outside [f0_min, f0_max] Hz, are
-// unvoiced and get F0 = 0.
+// F0: aubio's pitch detector (`pitch_method`, default yin, aubio's plain YIN, with threshold
+// `pitch_tolerance`) over `pitch_buffer` samples, aligned so that its analysis window is centred
+// on each MFCC frame's centre. Frames whose confidence is below `voicing_confidence`, quieter
+// than `pitch_silence` dB, or whose pitch is outside [f0_min, f0_max] Hz, are unvoiced and get
+// F0 = 0. Then clean_pitch(): voiced runs shorter than `min_voiced_frames` become unvoiced, and
+// a frame more than `octave_threshold` octaves from the median of its voiced run (within
+// `octave_window` frames each side) is halved or doubled when that brings it closer: YIN's
+// octave errors. The defaults are measured against Praat and SPTK's RAPT (README, "Pitch").
 #pragma once
 
 #include <string>
@@ -35,9 +40,14 @@ struct FeatureConfig {
   float mel_high = 8000.0f;
   std::string pitch_method = "yin";
   int pitch_buffer = 1024;  // samples: 64 ms, two periods of 31 Hz
-  float voicing_confidence = 0.7f;
+  float pitch_tolerance = 0.15f;  // aubio's yin/yinfast/yinfft threshold; 0: aubio's default
+  float pitch_silence = -60.0f;   // dB: quieter buffers are unvoiced
+  float voicing_confidence = 0.5f;
   float f0_min = 60.0f;
   float f0_max = 500.0f;
+  int min_voiced_frames = 3;        // shorter voiced runs become unvoiced (1: keep all)
+  int octave_window = 25;           // frames each side for the octave check (0: off)
+  float octave_threshold = 0.7f;    // octaves from the run's median beyond which F0 is halved/doubled
 };
 
 struct SpeechFeatures {
@@ -53,8 +63,13 @@ struct SpeechFeatures {
 SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& config,
                                 const std::string& source = "audio");
 
-// The pieces, for tests.
+// Frames of a signal of `samples` samples: frame t is centred on sample t * hop (time t * hop /
+// sample_rate, where motion frame t is), for every centre inside the signal.
+int analysis_frames(long samples, const FeatureConfig& config);
+
+// The pieces, for tests. pitch() is the raw detector; clean_pitch() the post-processing above.
 std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& config, int& frames);
 std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig& config, int frames);
+void clean_pitch(std::vector<float>& f0, const FeatureConfig& config);
 
 }  // namespace gesturecl::data

@@ -18,7 +18,9 @@ struct JointMap {
   std::string name;    // "cmu"
   std::string source;  // the file it came from (for errors)
   std::string root;    // the root joint, locked at the origin (§3.1)
-  double scale = 1.0;  // positions are multiplied by it (to centimetres, say)
+  double scale = 1.0;  // positions are multiplied by it to give centimetres (every map's unit)
+  int hold_frames = 0; // the take's first frames are replaced by the pose of frame hold_frames
+                       // (CMU's conversions start with a T-pose frame)
   std::array<std::vector<std::string>, kModelJoints> joints;  // candidates per model joint
 };
 

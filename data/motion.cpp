@@ -120,6 +120,18 @@ MotionClip resample_motion(const MotionClip& clip, double fps) {
   return out;
 }
 
+void hold_leading_frames(MotionClip& clip, int n, const std::string& path) {
+  if (n <= 0) return;
+  if (clip.frames <= n) {
+    throw DataError(path + ": " + std::to_string(clip.frames) + " frames, but the joint map replaces the first " +
+                    std::to_string(n) + " by the pose after them");
+  }
+  const size_t stride = size_t(clip.joints()) * 3;
+  for (int f = 0; f < n; ++f)
+    std::copy(clip.positions.begin() + long(size_t(n) * stride), clip.positions.begin() + long(size_t(n + 1) * stride),
+              clip.positions.begin() + long(size_t(f) * stride));
+}
+
 MotionClip subsample_motion(const MotionClip& clip, int step, int offset) {
   if (step <= 0 || offset < 0 || offset >= step) throw DataError("subsample: need 0 <= offset < step");
   MotionClip out;

@@ -45,6 +45,10 @@ MotionClip import_motion(const std::string& path, const ImportOptions& options =
 
 // Linear interpolation of the positions to `fps` (frame i at time i / fps, as long as the clip).
 MotionClip resample_motion(const MotionClip& clip, double fps);
+// Frames [0, n) take the pose of frame n, so a take's leading T-pose frame (CMU's conversions
+// start with one) is gone while every frame keeps its time. Throws when the clip has <= n frames.
+void hold_leading_frames(MotionClip& clip, int n, const std::string& path);
+
 // The frames offset, offset + step, offset + 2 step, ...: 20 fps from 100 fps with step 5 and
 // offsets 0..4 (§3.1).
 MotionClip subsample_motion(const MotionClip& clip, int step, int offset);

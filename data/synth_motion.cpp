@@ -260,15 +260,17 @@ BvhMotion synthetic_skeleton() {
 }
 
 std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c, std::vector<bool>* active_out) {
-  // F0 alone (the MFCCs are not needed here), on the feature frames.
-  const int F = a.samples.size() >= size_t(c.window) ? 1 + static_cast<int>((a.samples.size() - c.window) / c.hop) : 0;
-  const std::vector<float> f0 = pitch(a.samples, c, F);
+  // F0 alone (the MFCCs are not needed here), on the feature frames (frame i centred on i * hop).
+  const int F = a.samples.size() >= size_t(c.window) ? analysis_frames(long(a.samples.size()), c) : 0;
+  std::vector<float> f0 = pitch(a.samples, c, F);
+  clean_pitch(f0, c);
   std::vector<double> energy(static_cast<size_t>(F));
   double top = -200;
   for (int i = 0; i < F; ++i) {
     double e = 0;
     for (int n = 0; n < c.window; ++n) {
-      const double v = a.samples[size_t(i) * c.hop + n];
+      const long k = long(i) * c.hop - c.window / 2 + n;
+      const double v = k >= 0 && k < long(a.samples.size()) ? a.samples[size_t(k)] : 0.0;
       e += v * v;
     }
     energy[size_t(i)] = 10 * std::log10(e / c.window + 1e-12);

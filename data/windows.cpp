@@ -62,8 +62,12 @@ std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, i
   }
   std::vector<Segment> out;
   if (runs.empty()) return out;
+  // Validation never takes more than half of the frames: training keeps the rest.
+  long all_frames = 0;
+  for (const PreparedTake& t : takes) all_frames += t.frames;
+  const int most = static_cast<int>(std::min<long>(count, all_frames / 2 / len));
   std::mt19937_64 rng(seed);
-  for (int attempt = 0; attempt < 1000 && int(out.size()) < count; ++attempt) {
+  for (int attempt = 0; attempt < 1000 && int(out.size()) < most; ++attempt) {
     // A start uniform over all eligible start positions.
     long pick = static_cast<long>(rng() % static_cast<std::uint64_t>(total));
     for (const Run& r : runs) {

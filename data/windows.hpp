@@ -43,8 +43,8 @@ struct Window {
 enum class Split { Train, Validation };
 
 // Random non-overlapping segments, each inside one annotated run of one take (inside one take
-// when nothing is annotated); fewer than `count` when the annotated runs are too short (the
-// caller reports it).
+// when nothing is annotated); fewer than `count` when the annotated runs are too short, or when
+// more would take over half of all frames from training (the caller reports it).
 std::vector<Segment> choose_validation(const std::vector<PreparedTake>& takes, int count, double seconds,
                                        std::uint64_t seed);
 

@@ -19,9 +19,10 @@ packages=(
   libsndfile1-dev libsamplerate0-dev libfftw3-dev libaubio-dev libassimp-dev libpugixml-dev
   # the speech of the synthetic corpus (gesturecl synth)
   espeak-ng
-  # real recordings and motion capture for the data tests, and their independent references
-  # (SPTK's RAPT for F0, torchaudio for MFCCs)
-  pocketsphinx-testdata assimp-testmodels sptk python3-torchaudio
+  # real recordings and motion capture for the data tests (alsa-utils: its spoken speaker-test
+  # clips, a female voice), and their independent references (SPTK's RAPT and Praat for F0,
+  # torchaudio for MFCCs)
+  pocketsphinx-testdata alsa-utils assimp-testmodels sptk praat python3-torchaudio
   # the numeric peer of the conformance tests: PyTorch (CPU, float64), run with /usr/bin/python3
   python3 python3-torch python3-numpy
   # tests and benchmarks

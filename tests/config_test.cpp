@@ -129,10 +129,12 @@ TEST(Config, ClassifierWithoutPitch) {
 // (Figure 4 and Figure 6 b are lost from its text; §3.1 gives only the window, hop and counts).
 TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
   const std::vector<std::string> guessed = {
-      "[model] seed", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier",
+      "[model] seed", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier", "[data] allow_narrowband",
       "[features] sample_rate", "[features] preemphasis", "[features] fft_size", "[features] mel_filters",
       "[features] lifter", "[features] mel_low", "[features] mel_high", "[features] pitch_method",
-      "[features] pitch_buffer", "[features] voicing_confidence", "[features] f0_min", "[features] f0_max",
+      "[features] pitch_buffer", "[features] pitch_tolerance", "[features] pitch_silence",
+      "[features] voicing_confidence", "[features] f0_min", "[features] f0_max", "[features] min_voiced_frames",
+      "[features] octave_window", "[features] octave_threshold",
       "[generator] gru_recurrent_dropout", "[phase_classifier] dense", "[phase_classifier] lstm",
       "[phase_classifier] bilstm", "[phase_classifier] dropout", "[minibatch_discriminator] dims",
       "[minibatch_discriminator] dense", "[minibatch_discriminator] dropout", "[minibatch_discriminator] hidden",

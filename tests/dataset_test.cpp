@@ -133,6 +133,140 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
   EXPECT_EQ(r.normalisation.motion_std, c.normalisation.motion_std);
   ASSERT_EQ(r.validation.size(), c.validation.size());
   EXPECT_EQ(r.validation[0].start, c.validation[0].start);
+  EXPECT_EQ(r.joint_map.name, "cmu") << "the cache records the map that gave its centimetres";
+  EXPECT_DOUBLE_EQ(r.joint_map.scale, map.scale);
+  EXPECT_EQ(r.joint_map.hold_frames, 1);
+  std::ifstream index(cache_dir / "dataset.json");
+  const std::string text((std::istreambuf_iterator<char>(index)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"motion_unit\": \"cm\""), std::string::npos);
+
+  // A cache of format version 1 (speech rows 10 ms late, CMU motion in its own units) is refused.
+  std::ofstream(cache_dir / "dataset.json") << "{\"format\": \"gesturecl-dataset\", \"format_version\": 1}";
+  testing::expect_refusal<data::DataError>([&] { train::read_cache(cache_dir.string()); },
+                                           {(cache_dir / "dataset.json").string(), "format version 1",
+                                            "run gesturecl prepare again"});
+}
+
+// CMU's conversions start every take with a T-pose frame; the map's hold_frames = 1 replaces it,
+// so no joint of a prepared 01_01 take moves more than 15 cm between 10 ms frames (150 m/s would
+// be needed otherwise; the T-pose frame made the fingertips jump about 70 cm).
+TEST_F(DatasetTest, CmuTakesStartWithoutTheirTPose) {
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
+  const double seconds = wav_seconds(kSpeech + "0870.wav");
+  fs::copy_file(kSpeech + "0870.wav", take("cmu", ".wav"));
+  write_cmu_cut(fk, 0, int(std::lround(seconds * 120.0)), take("cmu", ".bvh"));
+  data::PrepareOptions o;
+  o.joint_map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  const auto largest_jump = [&](int* at) {
+    const data::PreparedTake p = data::prepare_take({"cmu", take("cmu", ".wav"), take("cmu", ".bvh"), ""}, o);
+    double worst = 0;
+    for (int t = 1; t < p.frames; ++t)
+      for (int j = 0; j < data::kModelJoints; ++j) {
+        double d2 = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = p.motion[(size_t(t) * data::kModelJoints + size_t(j)) * 3 + size_t(c)] -
+                           p.motion[(size_t(t - 1) * data::kModelJoints + size_t(j)) * 3 + size_t(c)];
+          d2 += d * d;
+        }
+        if (std::sqrt(d2) > worst) { worst = std::sqrt(d2); *at = t; }
+      }
+    return worst;
+  };
+  int at = -1;
+  const double held = largest_jump(&at);
+  std::cout << "largest jump between 10 ms frames: " << held << " cm (row " << at << ")";
+  EXPECT_LT(held, 15.0);
+  o.joint_map.hold_frames = 0;
+  const double raw = largest_jump(&at);
+  std::cout << "; with the T-pose frame kept: " << raw << " cm (row " << at << ")\n";
+  EXPECT_GT(raw, 50.0) << "the file does start with a T-pose";
+}
+
+// Narrow-band audio: an 8 kHz copy of a real take holds nothing above 4 kHz, so its top mel
+// filters read only the log floor after resampling to 16 kHz. prepare refuses it, naming the
+// file, its rate and the effect, unless [data] allow_narrowband, and then warns.
+TEST_F(DatasetTest, NarrowBandAudioIsRefusedUnlessAllowed) {
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
+  const data::Audio wide = data::read_audio(kSpeech + "0870.wav");
+  const data::Audio narrow = data::resample(wide, 8000);
+  SF_INFO info{};
+  info.channels = 1;
+  info.samplerate = 8000;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(take("phone", ".wav").c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr);
+  sf_writef_float(f, narrow.samples.data(), sf_count_t(narrow.samples.size()));
+  sf_close(f);
+  write_cmu_cut(fk, 0, int(std::lround(wide.seconds() * 120.0)), take("phone", ".bvh"));
+  data::PrepareOptions o;
+  o.joint_map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  const data::Take t{"phone", take("phone", ".wav"), take("phone", ".bvh"), ""};
+  testing::expect_refusal<data::DataError>([&] { data::prepare_take(t, o); },
+                                           {take("phone", ".wav"), "recorded at 8000 Hz", "nothing above 4000 Hz",
+                                            "6 of the 26 mel filters", "allow_narrowband"});
+  o.allow_narrowband = true;
+  const data::PreparedTake p = data::prepare_take(t, o);
+  ASSERT_EQ(p.warnings.size(), 1u);
+  EXPECT_NE(p.warnings[0].find("recorded at 8000 Hz"), std::string::npos) << p.warnings[0];
+  // What it does: the MFCCs of the narrow-band copy against the wide-band original.
+  const data::PreparedTake w = data::prepare_take({"wide", kSpeech + "0870.wav", take("phone", ".bvh"), ""}, o);
+  EXPECT_TRUE(w.warnings.empty());
+  double lowest = 1;
+  for (int k = 1; k < 26; ++k) {
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    const int n = std::min(p.frames, w.frames);
+    for (int r = 0; r < n; ++r) {
+      const double x = p.speech[size_t(r) * 27 + size_t(k)], y = w.speech[size_t(r) * 27 + size_t(k)];
+      sx += x; sy += y; sxx += x * x; syy += y * y; sxy += x * y;
+    }
+    const double cov = sxy / n - sx / n * sy / n;
+    lowest = std::min(lowest, cov / std::sqrt((sxx / n - sx / n * sx / n) * (syy / n - sy / n * sy / n)));
+  }
+  std::cout << "lowest MFCC correlation, 8 kHz copy vs 16 kHz original: " << lowest << "\n";
+  EXPECT_LT(lowest, 0.9) << "the narrow band does change the features";
+}
+
+// Speech row t and motion row t describe the same instant, t * 10 ms: a take whose tone starts
+// at 1.5 s and whose left wrist moves at 1.5 s has its first loud speech row (c0 past halfway
+// from silence to the tone) and its first moved motion row both at 150. Before the speech
+// frames were centred on t * hop, the speech onset showed at row 149.
+TEST(Dataset, SpeechAndMotionRowsDescribeTheSameInstant) {
+  testing::ScratchDir dir("gesturecl_align");
+  const int rate = 16000;
+  std::vector<float> audio(size_t(3 * rate), 0.0f);
+  for (size_t i = size_t(1.5 * rate); i < audio.size(); ++i) audio[i] = 0.3f * float(std::sin(2 * M_PI * 200.0 * double(i) / rate));
+  SF_INFO info{};
+  info.channels = 1;
+  info.samplerate = rate;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+  SNDFILE* f = sf_open(dir.file("t.wav").c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr);
+  sf_writef_float(f, audio.data(), sf_count_t(audio.size()));
+  sf_close(f);
+
+  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  std::vector<std::string> names = {map.root};
+  for (const auto& candidates : map.joints) names.push_back(candidates.front());
+  const int frames = 360, wrist = 1 + data::model_joint("left_wrist");  // 3 s at 120 fps
+  std::vector<float> positions(size_t(frames) * names.size() * 3, 0.0f);
+  const size_t head = 1 + size_t(data::model_joint("head"));
+  for (int t = 0; t < frames; ++t) positions[(size_t(t) * names.size() + head) * 3 + 1] = 60.0f;  // 60 cm up
+  for (int t = 180; t < frames; ++t) positions[(size_t(t) * names.size() + size_t(wrist)) * 3] = 10.0f;  // from 1.5 s
+  data::write_bvh(dir.file("t.bvh"), data::positions_as_bvh(names, positions, frames, 120.0));
+
+  data::PrepareOptions o;
+  o.joint_map = map;
+  const data::PreparedTake p = data::prepare_take({"t", dir.file("t.wav"), dir.file("t.bvh"), ""}, o);
+  ASSERT_GT(p.frames, 200);
+  const auto c0 = [&](int t) { return p.speech[size_t(t) * 27]; };
+  const float half = 0.5f * (c0(50) + c0(250));
+  int speech_onset = -1, motion_onset = -1;
+  for (int t = 0; t < p.frames && speech_onset < 0; ++t)
+    if (c0(t) > half) speech_onset = t;
+  for (int t = 0; t < p.frames && motion_onset < 0; ++t)
+    if (p.motion[(size_t(t) * data::kModelJoints + size_t(wrist - 1)) * 3] > 5.0f) motion_onset = t;
+  EXPECT_EQ(motion_onset, 150);
+  EXPECT_EQ(speech_onset, 150);
 }
 
 // Synthetic takes with known values: frame f of take k has speech feature j = 1000k + f + j and
@@ -218,9 +352,9 @@ TEST(Windows, ValidationSegmentsAndNormalisationFromTrainingFramesOnly) {
 
   // Every frame of these takes is annotated; with nothing annotated anywhere, segments come from
   // all frames as well.
-  std::vector<data::PreparedTake> bare = {synthetic_take(0, 60000)};
-  bare[0].phase6.assign(60000, data::kUnannotated);
-  bare[0].phase4.assign(60000, data::kUnannotated);
+  std::vector<data::PreparedTake> bare = {synthetic_take(0, 80000)};  // 13 segments are under half of it
+  bare[0].phase6.assign(80000, data::kUnannotated);
+  bare[0].phase4.assign(80000, data::kUnannotated);
   EXPECT_EQ(data::choose_validation(bare, 13, 30.0, 7).size(), 13u);
 
   // Normalisation: motion value 0 of take frames f is -f; over training frames only.
@@ -255,6 +389,15 @@ TEST(Windows, ValidationSegmentsComeFromAnnotatedTimeOnly) {
   }
   // 6 segments fit in take 1's 200 s and 2 in take 2's runs: at most 8, fewer than 13.
   EXPECT_LE(data::choose_validation(takes, 13, 30.0, 3).size(), 8u);
+}
+
+// Validation never takes more than half of all frames: two 30 s takes give one 30 s segment, not
+// two that would leave training nothing.
+TEST(Windows, ValidationLeavesHalfTheFramesToTraining) {
+  const std::vector<data::PreparedTake> takes = {synthetic_take(0, 3000), synthetic_take(1, 3000)};
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) EXPECT_EQ(data::choose_validation(takes, 13, 30.0, seed).size(), 1u);
+  const std::vector<data::PreparedTake> one = {synthetic_take(0, 3000)};
+  EXPECT_TRUE(data::choose_validation(one, 13, 30.0, 1).empty());
 }
 
 }  // namespace

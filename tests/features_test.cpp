@@ -1,8 +1,10 @@
 // Audio input and speech features (data/audio.hpp, data/features.hpp) on real speech: the
 // LibriVox recordings of Debian's pocketsphinx-testdata. MFCCs against torchaudio configured
 // identically (tests/data/torchaudio_mfcc.py; correlation >= 0.99 per coefficient); F0 against
-// SPTK's RAPT (`sptk pitch -a 0`; within 5 % on >= 90 % of the frames both call voiced). And
-// the audio reader's handling of stereo, resampling and bad files. The same MFCC and F0 checks
+// SPTK's RAPT (`sptk pitch -a 0`; within 5 % on >= 90 % of the frames both call voiced), and
+// against Praat beside RAPT on all of pocketsphinx-testdata's and alsa-utils' speech (issue 13's
+// targets); the rows' timing on pitch steps; the octave clean-up. And the audio reader's
+// handling of stereo, resampling and bad files. The same MFCC and F0 checks
 // run on a generated take of the synthetic corpus (tests/synthetic_corpus.hpp). Skipped, with the reason,
 // where a reference tool or the recordings are missing.
 #include <gtest/gtest.h>
@@ -115,6 +117,67 @@ TEST(Features, MfccMatchesTorchaudio) {
   }
 }
 
+// Real speech of several speakers for the F0 references: the LibriVox reader and the "cards"
+// speaker of pocketsphinx-testdata, its four headerless 16-bit 16 kHz recordings, and the female
+// voice of alsa-utils' speaker-test clips (48 kHz, resampled). Returns (name, audio at 16 kHz).
+std::vector<std::pair<std::string, Audio>> real_speech() {
+  std::vector<std::pair<std::string, Audio>> out;
+  const auto add_dir = [&](const std::string& dir, const std::string& prefix) {
+    if (!fs::is_directory(dir)) return;
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".wav" && e.path().stem().string().rfind(prefix, 0) == 0) files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    for (const std::string& f : files) out.emplace_back(f, data::load_speech(f, 16000));
+  };
+  add_dir(kLibrivox, "");
+  add_dir("/usr/share/pocketsphinx/test/data/cards", "");
+  for (const char* raw : {"goforward.raw", "numbers.raw", "something.raw", "tidigits/dhd.2934z.raw"}) {
+    const std::string path = std::string("/usr/share/pocketsphinx/test/data/") + raw;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) continue;
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), {});
+    Audio a;
+    a.sample_rate = 16000;
+    for (size_t i = 0; i + 1 < bytes.size(); i += 2) {
+      const int16_t v = int16_t(uint16_t(uint8_t(bytes[i])) | uint16_t(uint8_t(bytes[i + 1])) << 8);
+      a.samples.push_back(v / 32768.0f);
+    }
+    out.emplace_back(path, a);
+  }
+  for (const char* side : {"Front", "Rear", "Side"}) add_dir("/usr/share/sounds/alsa", side);
+  return out;
+}
+
+// RAPT (`sptk pitch -a 0`) over 16-bit sample values. Its row t is centred at (t + 1) * hop,
+// one frame after ours (measured against Praat: voicing agreement 96.3 % so aligned, 95.3 %
+// at t * hop), so the result is shifted to our rows.
+std::vector<float> rapt_f0(const TempDir& dir, const Audio& a, const FeatureConfig& c) {
+  std::vector<float> scaled(a.samples);
+  for (float& v : scaled) v *= 32768.0f;
+  write_f32(dir.file("x.f32"), scaled);
+  const std::string cmd = "sptk pitch -a 0 -s " + std::to_string(c.sample_rate / 1000) + " -p " + std::to_string(c.hop) +
+                          " -L " + std::to_string(int(c.f0_min)) + " -H " + std::to_string(int(c.f0_max)) +
+                          " -o 1 < " + dir.file("x.f32") + " > " + dir.file("p.f32");
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::vector<float> rapt = read_f32(dir.file("p.f32"));
+  rapt.insert(rapt.begin(), 0.0f);
+  return rapt;
+}
+
+// Praat's pitch at t * 10 ms (tests/data/praat_pitch.praat).
+std::vector<float> praat_f0(const TempDir& dir, const Audio& a, const FeatureConfig& c) {
+  write_wav(dir.file("x.wav"), a.samples, 1, a.sample_rate);
+  const std::string cmd = "praat_nogui --run " GESTURECL_SOURCE_DIR "/tests/data/praat_pitch.praat " + dir.file("x.wav") +
+                          " " + dir.file("praat.txt") + " " + std::to_string(int(c.f0_min)) + " " +
+                          std::to_string(int(c.f0_max)) + " </dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::vector<float> v;
+  std::ifstream in(dir.file("praat.txt"));
+  for (float x; in >> x;) v.push_back(x);
+  return v;
+}
+
 TEST(Features, F0MatchesSptkRapt) {
   if (recordings().empty()) GTEST_SKIP() << kLibrivox << " is missing (Debian pocketsphinx-testdata)";
   if (!has("command -v sptk")) GTEST_SKIP() << "SPTK is not installed (Debian sptk)";
@@ -124,16 +187,7 @@ TEST(Features, F0MatchesSptkRapt) {
     SCOPED_TRACE(wav);
     const Audio a = data::load_speech(wav, c.sample_rate);
     const data::SpeechFeatures f = data::extract_features(a, c, wav);
-    // RAPT wants 16-bit sample values; its frame t is centred where ours is (checked on a
-    // frequency step: both switch between the same frames).
-    std::vector<float> scaled(a.samples);
-    for (float& v : scaled) v *= 32768.0f;
-    write_f32(dir.file("x.f32"), scaled);
-    const std::string cmd = "sptk pitch -a 0 -s " + std::to_string(c.sample_rate / 1000) + " -p " +
-                            std::to_string(c.hop) + " -L " + std::to_string(int(c.f0_min)) + " -H " +
-                            std::to_string(int(c.f0_max)) + " -o 1 < " + dir.file("x.f32") + " > " + dir.file("p.f32");
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    const std::vector<float> rapt = read_f32(dir.file("p.f32"));
+    const std::vector<float> rapt = rapt_f0(dir, a, c);
     int both = 0, close = 0, ours_voiced = 0, rapt_voiced = 0;
     for (int t = 0; t < f.frames && t < int(rapt.size()); ++t) {
       const double o = f.f0(t), r = rapt[size_t(t)];
@@ -151,13 +205,77 @@ TEST(Features, F0MatchesSptkRapt) {
   }
 }
 
+// Issue 13's target, on real speech of several speakers (male and female): against Praat, our
+// gross F0 error rate (more than 20 % off) on the frames all three call voiced is within 1.5x
+// RAPT's on the same frames, and our voiced/unvoiced decisions agree with Praat's on >= 93 %
+// of the frames. aubio's plain YIN with its old settings (confidence 0.7, no clean-up) gave
+// 0.38 % (10 frames) against RAPT's 0.00 %, and 90.2 % agreement.
+TEST(Features, F0AgreesWithPraatAsWellAsRaptDoes) {
+  if (!has("command -v sptk")) GTEST_SKIP() << "SPTK is not installed (Debian sptk)";
+  if (!has("command -v praat_nogui")) GTEST_SKIP() << "Praat is not installed (Debian praat)";
+  const auto speech = real_speech();
+  if (speech.size() < 10) GTEST_SKIP() << "the recordings of pocketsphinx-testdata and alsa-utils are missing";
+  TempDir dir("gesturecl_features");
+  const FeatureConfig c;
+  long frames = 0, all3 = 0, ours_gross = 0, rapt_gross = 0, ours_agree = 0, rapt_agree = 0;
+  for (const auto& [name, a] : speech) {
+    SCOPED_TRACE(name);
+    const data::SpeechFeatures f = data::extract_features(a, c, name);
+    const std::vector<float> rapt = rapt_f0(dir, a, c), praat = praat_f0(dir, a, c);
+    const int T = std::min({f.frames, int(rapt.size()), int(praat.size())});
+    ASSERT_GT(T, f.frames - 3) << "the references cover the recording";
+    for (int t = 0; t < T; ++t) {
+      const double o = f.f0(t), r = rapt[size_t(t)], p = praat[size_t(t)];
+      ++frames;
+      ours_agree += (o > 0) == (p > 0);
+      rapt_agree += (r > 0) == (p > 0);
+      if (o > 0 && r > 0 && p > 0) {
+        ++all3;
+        ours_gross += std::abs(o - p) > 0.2 * p;
+        rapt_gross += std::abs(r - p) > 0.2 * p;
+      }
+    }
+  }
+  std::cout << speech.size() << " recordings, " << frames << " frames, " << all3 << " voiced by all three: gross error "
+            << "against Praat ours " << ours_gross << " (" << 100.0 * ours_gross / all3 << " %), RAPT " << rapt_gross
+            << " (" << 100.0 * rapt_gross / all3 << " %); voicing agreement with Praat ours "
+            << 100.0 * ours_agree / frames << " %, RAPT " << 100.0 * rapt_agree / frames << " %\n";
+  ASSERT_GT(all3, 1000);
+  EXPECT_LE(double(ours_gross), 1.5 * double(rapt_gross) + (rapt_gross == 0 ? 1.0 : 0.0))
+      << "gross errors against Praat: ours " << ours_gross << ", RAPT's " << rapt_gross
+      << " (with RAPT at none, one frame is the resolution)";
+  EXPECT_GE(double(ours_agree) / frames, 0.93);
+}
+
+// clean_pitch: a doubled stretch inside a voiced run comes back to the run's octave, a genuine
+// glide and a short stretch at the same octave are kept, and too-short voiced runs go.
+TEST(Features, CleanPitchFixesOctaveJumpsAndDropsBlips) {
+  FeatureConfig c;
+  std::vector<float> f0(120, 0.0f);
+  for (int t = 10; t < 70; ++t) f0[size_t(t)] = 100.0f + 0.5f * (t - 10);  // a glide 100 -> 130 Hz
+  for (int t = 30; t < 40; ++t) f0[size_t(t)] *= 2.0f;                     // 100 ms an octave up
+  f0[80] = f0[81] = 150.0f;                                                // a 20 ms blip
+  for (int t = 90; t < 110; ++t) f0[size_t(t)] = 200.0f;                   // a run of its own
+  std::vector<float> fixed = f0;
+  data::clean_pitch(fixed, c);
+  for (int t = 10; t < 70; ++t) EXPECT_NEAR(fixed[size_t(t)], 100.0f + 0.5f * (t - 10), 1e-3) << "frame " << t;
+  EXPECT_EQ(fixed[80], 0.0f);
+  EXPECT_EQ(fixed[81], 0.0f);
+  for (int t = 90; t < 110; ++t) EXPECT_EQ(fixed[size_t(t)], 200.0f) << "a separate run keeps its own octave";
+  c.octave_window = 0;
+  c.min_voiced_frames = 1;
+  std::vector<float> untouched = f0;
+  data::clean_pitch(untouched, c);
+  EXPECT_EQ(untouched, f0) << "both switched off";
+}
+
 TEST(Features, FrameCountsAndLayout) {
   Audio a;
   a.sample_rate = 16000;
   a.samples.resize(16000);  // 1 s of a 200 Hz tone
   for (size_t i = 0; i < a.samples.size(); ++i) a.samples[i] = 0.3f * std::sin(2 * M_PI * 200 * i / 16000.0);
   const data::SpeechFeatures f = data::extract_features(a, FeatureConfig{});
-  EXPECT_EQ(f.frames, 1 + (16000 - 320) / 160);
+  EXPECT_EQ(f.frames, 1 + (16000 - 1) / 160) << "a frame centred on every 10 ms inside the signal";
   EXPECT_EQ(f.mfcc, 26);
   EXPECT_EQ(f.values.size(), size_t(f.frames) * 27);
   EXPECT_FLOAT_EQ(f.fps, 100.0f);
@@ -174,6 +292,35 @@ TEST(Features, FrameCountsAndLayout) {
   Audio wrong_rate = a;
   wrong_rate.sample_rate = 44100;
   EXPECT_THROW(data::extract_features(wrong_rate, FeatureConfig{}), data::DataError);
+}
+
+// F0 row t belongs to the instant t * hop as the MFCC rows do. YIN reacts to a rise in pitch
+// late and to a fall early (it takes the first period that fits), so the test finds, for a
+// step up (200 -> 300 Hz) and a step down (300 -> 200 Hz), the step time at which row 150 flips
+// to the new pitch, and expects their mean within 5 ms of row 150's instant, 1.5 s. Measured:
+// 1.4935 s and 1.5105 s, mean 1.502 s; before the frames were centred on t * hop, 1.512 s.
+TEST(Features, F0RowsAreCentredOnTheirInstant) {
+  const auto row150_reads_new = [](double from, double to, int step_sample) {
+    Audio a;
+    a.sample_rate = 16000;
+    a.samples.resize(28000);
+    double phase = 0;
+    for (size_t i = 0; i < a.samples.size(); ++i) {
+      phase += 2 * M_PI * (int(i) < step_sample ? from : to) / 16000.0;
+      a.samples[i] = 0.3f * float(std::sin(phase));
+    }
+    const float f0 = data::extract_features(a, FeatureConfig{}).f0(150);
+    return std::abs(f0 - to) < std::abs(f0 - from);
+  };
+  const auto flip_time = [&](double from, double to) {
+    // The latest step (in 0.5 ms steps) that row 150 still sees as the new pitch.
+    for (int s = 1540 * 16; s >= 1460 * 16; s -= 8)
+      if (row150_reads_new(from, to, s)) return s / 16000.0;
+    return 0.0;
+  };
+  const double up = flip_time(200, 300), down = flip_time(300, 200);
+  std::cout << "row 150 flips for a step up at " << up << " s, down at " << down << " s\n";
+  EXPECT_NEAR(0.5 * (up + down), 1.5, 0.005);
 }
 
 TEST(Audio, StereoIsMixedAndResampled) {

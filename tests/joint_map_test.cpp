@@ -45,11 +45,31 @@ TEST(JointMap, CmuMapOnRealMotionCapture) {
   };
   const int wrist = 7, thumb = 8, index = 9, pinky = 12, head = 4, spine = 0;
   for (int f : {0, clip.frames / 2, clip.frames - 1}) {
-    EXPECT_EQ(joint(f, wrist), clip.at(f, clip.skeleton.find("LeftHand")));
+    const auto hand = clip.at(f, clip.skeleton.find("LeftHand"));
+    for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(joint(f, wrist)[size_t(c)], float(hand[size_t(c)] * map.scale));
     EXPECT_EQ(joint(f, index), joint(f, pinky)) << "the four finger tips share the finger chain's end";
     EXPECT_NE(joint(f, thumb), joint(f, index));
     EXPECT_GT(joint(f, head)[1], joint(f, spine)[1]) << "the head is above the spine (y up)";
   }
+}
+
+// Every map gives centimetres: CMU's unit is 1/0.45 inch, so 01_01's femur (LeftUpLeg to LeftLeg,
+// 7.158 units in the file) is 40.4 cm, where a scale of 1 left it at 7.2.
+TEST(JointMap, CmuMapGivesCentimetres) {
+  if (!fs::exists(kCmu)) GTEST_SKIP() << kCmu << " is missing (Debian assimp-testmodels)";
+  const data::JointMap map = train::load_joint_map(kMaps + "cmu.toml");
+  const data::MotionClip clip = data::import_motion(kCmu, {});
+  const int hip = clip.skeleton.find("LeftUpLeg"), knee = clip.skeleton.find("LeftLeg");
+  ASSERT_GE(hip, 0);
+  ASSERT_GE(knee, 0);
+  for (int f : {1, clip.frames / 2}) {
+    const auto a = clip.at(f, hip), b = clip.at(f, knee);
+    const double units = std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+    EXPECT_NEAR(units, 7.158, 0.01) << "the file's femur";
+    EXPECT_NEAR(units * map.scale, 40.4, 0.1) << "the femur in cm";
+  }
+  EXPECT_EQ(map.hold_frames, 1) << "the T-pose frame";
+  EXPECT_EQ(train::load_joint_map(kMaps + "synthetic.toml").scale, 1.0) << "gesturecl synth writes cm";
 }
 
 TEST(JointMap, MissingJointIsRefusedWithFileMapAndJoint) {

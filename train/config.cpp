@@ -226,8 +226,11 @@ Config parse_config(const std::string& text, const std::string& source) {
         .positive("mel_filters", f.mel_filters).positive("coefficients", f.coefficients)
         .positive("lifter", f.lifter).number("mel_low", f.mel_low, 0.0, 1e6)
         .number("mel_high", f.mel_high, 0.0, 1e6).choice("pitch_method", f.pitch_method, {"yin", "yinfft", "yinfast", "mcomb", "fcomb", "schmitt", "specacf"})
-        .positive("pitch_buffer", f.pitch_buffer).number("voicing_confidence", f.voicing_confidence, 0.0, 1.0)
-        .number("f0_min", f.f0_min, 1.0, 1e5).number("f0_max", f.f0_max, 1.0, 1e5);
+        .positive("pitch_buffer", f.pitch_buffer).number("pitch_tolerance", f.pitch_tolerance, 0.0, 1.0)
+        .number("pitch_silence", f.pitch_silence, -200.0, 0.0).number("voicing_confidence", f.voicing_confidence, 0.0, 1.0)
+        .number("f0_min", f.f0_min, 1.0, 1e5).number("f0_max", f.f0_max, 1.0, 1e5)
+        .positive("min_voiced_frames", f.min_voiced_frames).nonnegative("octave_window", f.octave_window)
+        .number("octave_threshold", f.octave_threshold, 0.1, 10.0);
     tables.emplace("features", k);
   }
 
@@ -236,7 +239,8 @@ Config parse_config(const std::string& text, const std::string& source) {
     Keys k(source, "data");
     k.text("joint_map", d.joint_map).number("length_tolerance", d.length_tolerance, 0.0, 3600.0)
         .nonnegative("validation_segments", d.validation_segments)
-        .number("validation_seconds", d.validation_seconds, 1.0, 36000.0).text("annotation_tier", d.annotation_tier);
+        .number("validation_seconds", d.validation_seconds, 1.0, 36000.0).text("annotation_tier", d.annotation_tier)
+        .boolean("allow_narrowband", d.allow_narrowband);
     tables.emplace("data", k);
   }
 
@@ -363,6 +367,10 @@ data::JointMap load_joint_map(const std::string& path) {
       const auto d = v.value<double>();
       if (!d || !(*d > 0)) throw ConfigError(where(path, v.source()) + ": scale must be a positive number");
       map.scale = *d;
+    } else if (key == "hold_frames") {
+      const auto i = v.value_exact<std::int64_t>();
+      if (!i || *i < 0 || *i > 1000) throw ConfigError(where(path, v.source()) + ": hold_frames must be an integer in [0, 1000]");
+      map.hold_frames = static_cast<int>(*i);
     } else if (key == "joints" && v.is_table()) {
       for (auto&& [jk, jv] : *v.as_table()) {
         const std::string joint(jk.str());

@@ -22,6 +22,7 @@ struct DataConfig {
   int validation_segments = 13;         // §4.2: 13 random 30 s segments without overlap
   float validation_seconds = 30.0f;
   std::string annotation_tier;          // ELAN tier / ANVIL track; empty: auto
+  bool allow_narrowband = false;        // accept audio recorded below 2 x [features] mel_high (warned)
 };
 
 // [skeleton]: which of the 21 model joints feed the phase classifier and the displacement

@@ -92,8 +92,11 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
   for (const auto& t : c.takes) takes.push_back({{"name", t.name}, {"frames", t.frames}, {"annotated_frames", t.annotated_frames()}});
   for (const auto& s : c.validation) segments.push_back({{"take", c.takes[size_t(s.take)].name}, {"start", s.start}, {"end", s.end}});
   const json index = {{"format", "gesturecl-dataset"},
-                      {"format_version", 1},
+                      {"format_version", kDatasetFormatVersion},
                       {"fps", 100},
+                      {"motion_unit", "cm"},
+                      {"joint_map", {{"name", c.joint_map.name}, {"source", c.joint_map.source}, {"scale", c.joint_map.scale},
+                                     {"hold_frames", c.joint_map.hold_frames}}},
                       {"takes", takes},
                       {"skipped", c.skipped},
                       {"validation", segments},
@@ -112,11 +115,24 @@ DatasetCache read_cache(const std::string& dir) {
   } catch (const json::exception& e) {
     throw data::DataError(path + ": not valid JSON: " + e.what());
   }
-  if (index.value("format", "") != "gesturecl-dataset" || index.value("format_version", 0) != 1) {
-    throw data::DataError(path + ": not a gesturecl dataset of format version 1");
+  if (index.value("format", "") != "gesturecl-dataset") throw data::DataError(path + ": not a gesturecl dataset");
+  const int version = index.value("format_version", 0);
+  if (version == 1) {
+    throw data::DataError(path + ": a dataset of format version 1, prepared before speech rows were centred on their "
+                          "instant and before every joint map gave centimetres; run gesturecl prepare again");
+  }
+  if (version != kDatasetFormatVersion) {
+    throw data::DataError(path + ": dataset format version " + std::to_string(version) + "; this gesturecl reads version " +
+                          std::to_string(kDatasetFormatVersion));
   }
   DatasetCache c;
   try {
+    if (index.at("motion_unit") != "cm") throw data::DataError(path + ": motion_unit must be \"cm\"");
+    const auto& m = index.at("joint_map");
+    c.joint_map.name = m.at("name");
+    c.joint_map.source = m.at("source");
+    c.joint_map.scale = m.at("scale");
+    c.joint_map.hold_frames = m.at("hold_frames");
     std::map<std::string, int> by_name;
     for (const auto& t : index.at("takes")) {
       const std::string name = t.at("name");
@@ -142,6 +158,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired);
   DatasetCache c;
   c.config = config.text;
+  c.joint_map = map;
   for (const std::string& u : unpaired) {
     c.skipped.push_back(u);
     report("skipped " + u);
@@ -152,6 +169,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   o.joint_map = map;
   o.length_tolerance = config.data.length_tolerance;
   o.annotation_tier = config.data.annotation_tier;
+  o.allow_narrowband = config.data.allow_narrowband;
   for (size_t i = 0; i < takes.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string counter = "[" + std::to_string(i + 1) + "/" + std::to_string(takes.size()) + "] ";
@@ -163,6 +181,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
       line << counter << p.name << ": " << std::fixed << std::setprecision(1) << p.frames / 100.0 << " s, "
            << p.frames << " frames at 100 fps, " << p.annotated_frames() << " annotated (" << secs << " s)";
       report(line.str());
+      for (const std::string& w : p.warnings) report(counter + "warning: " + w);
       c.takes.push_back(std::move(p));
     } catch (const std::exception& e) {
       c.skipped.push_back(takes[i].name + ": " + e.what());

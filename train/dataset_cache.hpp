@@ -4,7 +4,8 @@
 //                                  metadata: the source files, fps, frames
 //   CACHE/dataset.json             the takes, the skipped ones with why, the validation segments
 //                                  (take, start and end frame at 100 fps), the normalisation
-//                                  (from the training frames only), the config text
+//                                  (from the training frames only), the config text, the
+//                                  motion's unit (cm) and the joint map that gave it
 // Every file is written atomically (temporary file + rename).
 #pragma once
 
@@ -17,12 +18,16 @@
 
 namespace gesturecl::train {
 
+// Version 2: speech rows centred on t * 10 ms, motion in centimetres, the joint map recorded.
+constexpr int kDatasetFormatVersion = 2;
+
 struct DatasetCache {
   std::vector<data::PreparedTake> takes;
   std::vector<std::string> skipped;  // "NAME: why"
   std::vector<data::Segment> validation;
   data::Normalisation normalisation;
   std::string config;
+  data::JointMap joint_map;  // name, source, scale and hold_frames (its candidates are not kept)
 };
 
 // The normalisation as JSON text (also what checkpoints keep in their metadata).
