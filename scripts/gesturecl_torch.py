@@ -20,6 +20,12 @@ usage (Debian's PyTorch: run with /usr/bin/python3):
       gesturecl builds it (frame offsets of the arm columns, then F0 when the checkpoint's
       config says [phase_classifier] pitch = true, the default) and its probabilities are
       compared with OUTPUTS["phase_classifier.from_motion"]
+  gesturecl_torch.py steps CHECKPOINT BATCH OURS [--abs A] [--rel R]
+      one training step of every kind of train/steps.hpp from CHECKPOINT on BATCH (speech,
+      motion, labels, motion_std, arm_columns, finger_pairs, eq. 3's weights; metadata lr and
+      the objective's weights), each under plain SGD, every dropout off; compares the gradient
+      at every update and every loss with OURS ("<step>.<update>.<network>.<param>",
+      "<step>.values" by train/steps.hpp's Slot); exits 1 on a mismatch
 In Python: `networks = load_networks(path)` gives {name: module}, in float64 and eval mode.
 """
 import argparse
@@ -254,6 +260,162 @@ def compare(path, inputs_path, outputs_path, abs_tol, rel_tol):
     return 1 if failed else 0
 
 
+# train/steps.hpp's Slot.
+SLOT_CLASSIFIER, SLOT_MSE, SLOT_CONTINUITY, SLOT_FINGER = 0, 1, 2, 3
+SLOT_DISC_LOSS, SLOT_DISC_ACC, SLOT_GEN_LOSS = 4, 12, 20
+ADVERSARIES = ["phase", "motion", "minibatch", "displacement"]
+DISCRIMINATOR = {"phase": "phase_discriminator", "motion": "motion_discriminator",
+                 "minibatch": "minibatch_discriminator", "displacement": "displacement_discriminator"}
+
+
+class StepTwin:
+    """train/steps.hpp in PyTorch: each step from fresh copies of the checkpoint's networks."""
+
+    def __init__(self, checkpoint, batch_path):
+        self.checkpoint = checkpoint
+        batch = safetensors_io.load_with_metadata(batch_path)
+        self.batch, meta = batch
+        self.lr = float(meta["lr"])
+        self.w_mse, self.w_cont, self.w_finger = (float(meta[k]) for k in
+                                                  ("mse_weight", "continuity_weight", "finger_weight"))
+        self.speech, self.motion = self.batch["speech"], self.batch["motion"]
+        self.labels = self.batch["labels"].long()
+        self.columns = self.batch["arm_columns"].long()
+        self.pairs = self.batch["finger_pairs"].long().reshape(-1, 2)
+        self.std = self.batch["motion_std"]
+        self.weights = self.batch["weights"]
+        _, metadata = load_networks(checkpoint, with_metadata=True)
+        self.pitch = classifier_pitch(metadata.get("config", ""))
+
+    def fresh(self):
+        nets = load_networks(self.checkpoint)
+        for name, module in nets.items():
+            # The step's own training mode; the frozen classifier is set per use.
+            module.train(name != "phase_classifier")
+        return nets
+
+    def sgd(self, module, loss, tag, call, name, grads):
+        module.zero_grad()
+        loss.backward()
+        with torch.no_grad():
+            for pname, p in module.named_parameters():
+                grads[f"{tag}.{call}.{name}.{pname}"] = p.grad.detach().clone()
+                p -= self.lr * p.grad
+
+    def adversary_input(self, nets, adversary, y):
+        if adversary == "minibatch":
+            return y
+        if adversary == "motion":
+            return torch.cat([y, self.speech], dim=2)
+        if adversary == "displacement":
+            return frame_offsets(y[:, :, self.columns])
+        classifier = nets["phase_classifier"].eval()  # frozen: inference mode, gradients pass
+        p = classifier(classifier_inputs(y, self.speech, self.columns, self.pitch))
+        return torch.cat([p, self.speech[:, :, -1:]], dim=2)
+
+    def continuity(self, y):
+        if y.shape[1] < 2:
+            return y.sum() * 0
+        return ((y[0, 1:] - y[-1, :-1]) ** 2).mean()
+
+    def finger(self, y):
+        fake, real = y * self.std, self.motion * self.std
+        tips, wrists = self.pairs[:, 0], self.pairs[:, 1]
+        def offsets(x):
+            x = x.reshape(x.shape[0], x.shape[1], -1, 3)
+            return x[:, :, tips] - x[:, :, wrists]
+        return ((offsets(fake) - offsets(real)) ** 2).mean()
+
+    def run(self):
+        """{gradient name: tensor} and {step: {slot: value}} of every step."""
+        bce = nn.functional.binary_cross_entropy_with_logits
+        grads, values = {}, {}
+        # Classifier (§4.2): training mode, cross-entropy over the annotated frames.
+        nets = self.fresh()
+        cls = nets["phase_classifier"].train()
+        logits = cls.logits(classifier_inputs(self.motion, self.speech, self.columns, self.pitch))
+        loss = nn.functional.cross_entropy(logits.reshape(-1, logits.shape[2]), self.labels.reshape(-1),
+                                           ignore_index=-1)
+        self.sgd(cls, loss, "classifier", 0, "phase_classifier", grads)
+        values["classifier"] = {SLOT_CLASSIFIER: loss.item()}
+        # MSE (§5.2, eq. 1).
+        nets = self.fresh()
+        g = nets["generator"]
+        loss = ((g(self.speech) - self.motion) ** 2).mean()
+        self.sgd(g, loss, "mse", 0, "generator", grads)
+        values["mse"] = {SLOT_MSE: loss.item()}
+        # Each discriminator (§6): real windows against 1, one update; generated ones against 0.
+        for k, adversary in enumerate(ADVERSARIES):
+            nets = self.fresh()
+            tag, name = f"disc_{adversary}", DISCRIMINATOR[adversary]
+            d = nets[name]
+            with torch.no_grad():
+                y = nets["generator"](self.speech)
+            v = {}
+            for fake, (x_motion, target) in enumerate([(self.motion, 1.0), (y, 0.0)]):
+                with torch.no_grad():
+                    x = self.adversary_input(nets, adversary, x_motion)
+                logits = d(x)
+                loss = bce(logits, torch.full_like(logits, target))
+                v[SLOT_DISC_LOSS + 2 * k + fake] = loss.item()
+                v[SLOT_DISC_ACC + 2 * k + fake] = ((logits > 0) == (target > 0.5)).double().mean().item()
+                self.sgd(d, loss, tag, fake, name, grads)
+            values[tag] = v
+        # eq. 3: the generator against all four, through the frozen classifier.
+        nets = self.fresh()
+        g = nets["generator"]
+        y = g(self.speech)
+        total, v = 0, {}
+        for k, adversary in enumerate(ADVERSARIES):
+            logits = nets[DISCRIMINATOR[adversary]](self.adversary_input(nets, adversary, y))
+            loss = bce(logits, torch.ones_like(logits))
+            v[SLOT_GEN_LOSS + k] = loss.item()
+            total = total + self.weights[k] * loss
+        self.sgd(g, total, "generator", 0, "generator", grads)
+        values["generator"] = v
+        # §7.2: MSE + continuity (eq. 4) + fingers (eq. 5, on de-normalised positions).
+        nets = self.fresh()
+        g = nets["generator"]
+        y = g(self.speech)
+        mse, cont, fing = ((y - self.motion) ** 2).mean(), self.continuity(y), self.finger(y)
+        self.sgd(g, self.w_mse * mse + self.w_cont * cont + self.w_finger * fing, "objective", 0, "generator", grads)
+        values["objective"] = {SLOT_MSE: mse.item(), SLOT_CONTINUITY: cont.item(), SLOT_FINGER: fing.item()}
+        return grads, values
+
+
+def steps(checkpoint, batch_path, ours_path, abs_tol, rel_tol):
+    grads, values = StepTwin(checkpoint, batch_path).run()
+    ours = safetensors_io.load(ours_path)
+    failed = False
+    for tag, slots in values.items():
+        got = ours[f"{tag}.values"]
+        for slot, want in slots.items():
+            failed = _check(f"{tag} value[{slot}]", got[slot:slot + 1], torch.tensor([want], dtype=torch.float64),
+                            abs_tol, rel_tol) or failed
+    missing = [k for k in grads if k not in ours]
+    extra = [k for k in ours if not k.endswith(".values") and k not in grads]
+    for k in missing:
+        print(f"{k}: PyTorch has this gradient, gesturecl did not record it")
+    for k in extra:
+        print(f"{k}: gesturecl recorded this gradient, PyTorch has no such parameter")
+    worst = {}
+    for k, want in grads.items():
+        if k in ours:
+            got = ours[k].reshape(want.shape)
+            bad = (got - want).abs() > abs_tol + rel_tol * want.abs()
+            step = k.split(".")[0]
+            err = (got - want).abs().max().item()
+            if bad.any():
+                print(f"{k}: {int(bad.sum())} of {want.numel()} outside {abs_tol} + {rel_tol}|torch|, largest "
+                      f"|ours - torch| {err:.3g}")
+                failed = True
+            worst[step] = max(worst.get(step, 0.0), err)
+    for step, err in worst.items():
+        n = sum(1 for k in grads if k.startswith(step + "."))
+        print(f"{step}: {n} gradients, largest |ours - torch| {err:.3g}")
+    return 1 if failed or missing or extra else 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -265,7 +427,15 @@ def main():
     c.add_argument("outputs")
     c.add_argument("--abs", type=float, default=1e-4)
     c.add_argument("--rel", type=float, default=1e-3)
+    t = sub.add_parser("steps")
+    t.add_argument("checkpoint")
+    t.add_argument("batch")
+    t.add_argument("ours")
+    t.add_argument("--abs", type=float, default=1e-5)
+    t.add_argument("--rel", type=float, default=1e-3)
     args = parser.parse_args()
+    if args.command == "steps":
+        return steps(args.checkpoint, args.batch, args.ours, args.abs, args.rel)
     if args.command == "summary":
         summary(args.checkpoint)
         return 0
