@@ -1,5 +1,6 @@
 #include "nn/safetensors.hpp"
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -48,8 +49,9 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
 
   const std::string tmp = path + ".tmp";
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    if (!out) throw std::runtime_error(tmp + ": cannot open for writing (" + std::strerror(errno) + ")");
     const std::uint64_t n = text.size();
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(n >> (8 * i));
@@ -65,7 +67,14 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
       }
     }
     out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
+    if (!out) {
+      // A full disk (or a file-size limit): say why, and leave no partial file; the file at
+      // path, if any, is untouched.
+      const std::string why = errno != 0 ? std::strerror(errno) : "unknown error";
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": cannot write (" + why + "); the previous file, if any, is kept");
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

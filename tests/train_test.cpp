@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "nn/checkpoint.hpp"
 #include "nn/safetensors.hpp"
@@ -92,33 +93,7 @@ TEST(BatchOrder, APermutationPerEpochFromTheSeedAlone) {
   EXPECT_TRUE(differs) << "another seed, another order";
 }
 
-// A tiny config: every stage a few dozen steps on a 2-minute corpus.
-const char* kTinyConfig = R"(
-[data]
-validation_segments = 1
-validation_seconds = 10.0
-[model]
-frames = 20
-[generator]
-dense = 16
-gru = 16
-[phase_classifier]
-dense = 8
-lstm = 8
-bilstm = 8
-[phase_discriminator]
-dense = 8
-bilstm = 8
-[motion_discriminator]
-dense = 8
-lstm = 8
-[displacement_discriminator]
-dense = 8
-lstm = 8
-[minibatch_discriminator]
-kernels = 6
-dense = 8
-hidden = 8
+const char* kTinyTrain = R"(
 [train]
 batch = 4
 log_every = 1000
@@ -139,6 +114,15 @@ steps = 20
 steps = 20
 )";
 
+// A tiny config: the shared tiny networks (tests/train/tiny_networks.toml) and every stage a few
+// dozen steps on a 2-minute corpus.
+std::string tiny_config() {
+  std::ifstream in(GESTURECL_SOURCE_DIR "/tests/train/tiny_networks.toml");
+  std::ostringstream text;
+  text << in.rdbuf() << kTinyTrain;
+  return text.str();
+}
+
 class TrainRunTest : public ::testing::Test {
  protected:
   // A 2-minute synthetic corpus in two takes, prepared with the tiny config, once per process.
@@ -153,7 +137,7 @@ class TrainRunTest : public ::testing::Test {
     so.seed = 5;
     so.take_seconds = 60;
     data::synthesize_corpus(corpus_->file("corpus"), so, [](const std::string&) {});
-    const train::Config c = train::parse_config(kTinyConfig, GESTURECL_SOURCE_DIR "/configs/tiny.toml");
+    const train::Config c = train::parse_config(tiny_config(), "tiny.toml");
     cache_ = corpus_->file("cache");
     train::prepare_dataset(corpus_->file("corpus"), cache_, c,
                            train::load_joint_map(train::joint_map_path(c, "synthetic")), [](const std::string&) {});
@@ -162,7 +146,7 @@ class TrainRunTest : public ::testing::Test {
   void SetUp() override {
     if (!skip_.empty()) GTEST_SKIP() << skip_;
   }
-  train::Config config() const { return train::parse_config(kTinyConfig, "tiny.toml"); }
+  train::Config config() const { return train::parse_config(tiny_config(), "tiny.toml"); }
   static std::vector<float> values(const std::string& path, const std::string& tensor) {
     const nn::TensorFile f = nn::read_safetensors(path);
     const auto& v = f.tensors.at(tensor).values;

@@ -13,11 +13,26 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kStages = {"classifier", "pretrain", "phase_pretrain", "motion_pretrain",
                                           "adversarial"};
 
+namespace {
+
+// The cache, once it is known to hold training batches: checked before the run folder exists,
+// so that a refused run leaves nothing behind.
+DatasetCache with_training_batches(DatasetCache cache, int B, int T) {
+  if (training_batches(cache.takes, cache.validation, B, T, false).empty()) {
+    throw std::runtime_error("the dataset has no run of " + std::to_string(B) + " consecutive " +
+                             std::to_string(T) + "-frame windows of one take and offset outside validation "
+                             "([train] batch " + std::to_string(B) + " is too large for its takes)");
+  }
+  return cache;
+}
+
+}  // namespace
+
 TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, const std::string& run_dir,
                    const TrainOptions& options_)
     : ctx(ctx_),
       config(config_),
-      cache(std::move(cache_)),
+      cache(with_training_batches(std::move(cache_), config_.train.batch, config_.networks.frames)),
       dir(run_dir),
       options(options_),
       nets(ctx_, config_.networks),
@@ -28,11 +43,6 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
   train_batches = training_batches(cache.takes, cache.validation, B, T, false);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
   validation = validation_batches(cache.takes, cache.validation, B, T);
-  if (train_batches.empty()) {
-    throw std::runtime_error("the dataset has no run of " + std::to_string(B) + " consecutive " +
-                             std::to_string(T) + "-frame windows of one take and offset outside validation "
-                             "([train] batch " + std::to_string(B) + " is too large for its takes)");
-  }
 }
 
 void TrainRun::load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes) {

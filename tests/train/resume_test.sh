@@ -3,7 +3,8 @@
 # generator pretraining, then again in adversarial training) and resumed with --resume ends
 # with the same bits in every stage result and the final model as an uninterrupted run of the
 # same config; and the command's refusals (an unknown stage or discriminator, --resume with
-# another config, a cache that does not exist).
+# another config, a missing stage result, a batch too large for the takes, which leaves no run
+# folder behind); and --mse-only, whose final model is the pretrained generator.
 #   tests/train/resume_test.sh path/to/gesturecl
 set -euo pipefail
 exe=$1
@@ -12,32 +13,7 @@ trap 'kill -9 $(jobs -p) 2>/dev/null || true; rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 command -v espeak-ng >/dev/null || { echo "SKIP: espeak-ng is not installed"; exit 0; }
 
-cat > "$dir/tiny.toml" <<'TOML'
-[data]
-validation_segments = 1
-validation_seconds = 10.0
-[model]
-frames = 20
-[generator]
-dense = 16
-gru = 16
-[phase_classifier]
-dense = 8
-lstm = 8
-bilstm = 8
-[phase_discriminator]
-dense = 8
-bilstm = 8
-[motion_discriminator]
-dense = 8
-lstm = 8
-[displacement_discriminator]
-dense = 8
-lstm = 8
-[minibatch_discriminator]
-kernels = 6
-dense = 8
-hidden = 8
+{ cat "$(dirname "$0")/tiny_networks.toml"; cat <<'TOML'
 [train]
 batch = 4
 log_every = 100
@@ -55,6 +31,7 @@ steps = 30
 [train.adversarial]
 steps = 400
 TOML
+} > "$dir/tiny.toml"
 "$exe" synth -o "$dir/corpus" --minutes 1 --seed 3 --take-seconds 60 >/dev/null
 "$exe" prepare "$dir/corpus" -o "$dir/cache" -c "$dir/tiny.toml" --joint-map synthetic >/dev/null
 
@@ -101,4 +78,39 @@ expect_error "no discriminator with a weight above 0" train "$dir/cache" -o "$di
 sed 's/steps = 400/steps = 401/' "$dir/tiny.toml" > "$dir/other.toml"
 expect_error "made with another config" train "$dir/cache" -o "$dir/cut" -c "$dir/other.toml" --resume
 expect_error "pretrain.safetensors: missing" train "$dir/cache" -o "$dir/fresh" -c "$dir/tiny.toml" --stages adversarial
+# A refused run leaves no run folder behind.
+sed 's/^batch = 4$/batch = 4000/' "$dir/tiny.toml" > "$dir/huge.toml"
+expect_error "is too large for its takes" train "$dir/cache" -o "$dir/refused" -c "$dir/huge.toml"
+[[ ! -e "$dir/refused" ]] || fail "a refused run left $dir/refused behind"
+
+# --mse-only: the pretrained generator is the final model, and the later stages do not run.
+"$exe" train "$dir/cache" -o "$dir/mse" -c "$dir/tiny.toml" --mse-only > "$dir/mse.log"
+[[ -e "$dir/mse/model.safetensors" && -e "$dir/mse/pretrain.safetensors" ]] || fail "--mse-only wrote no model"
+[[ ! -e "$dir/mse/phase_pretrain.safetensors" && ! -e "$dir/mse/adversarial.safetensors" ]] || fail "--mse-only ran later stages"
+"$exe" inspect "$dir/mse/model.safetensors" | grep -q "stage mse_only" || fail "--mse-only's model is not the pretrained one: $("$exe" inspect "$dir/mse/model.safetensors")"
+cmp -s "$dir/whole/pretrain.safetensors" "$dir/mse/pretrain.safetensors" || fail "--mse-only's pretraining differs from the full run's"
+# A full disk at checkpoint time, on a tmpfs holding the classifier's run folder and 12 KiB more
+# (root only; skipped otherwise): the first checkpoint of pretraining (18 KiB) does not fit. The
+# run stops with one line naming the file and the problem, keeps the classifier's result as it
+# was, and leaves no partial file.
+"$exe" train "$dir/cache" -o "$dir/cls" -c "$dir/tiny.toml" --stages classifier > /dev/null
+mkdir -p "$dir/small"
+kib=$(( $(du -sk "$dir/cls" | cut -f1) + 12 ))
+if mount -t tmpfs -o size=${kib}k tmpfs "$dir/small" 2>/dev/null; then
+  trap 'kill -9 $(jobs -p) 2>/dev/null || true; umount "$dir/small" 2>/dev/null || true; rm -rf "$dir"' EXIT
+  cp -r "$dir/cls" "$dir/small/run"
+  if out=$("$exe" train "$dir/cache" -o "$dir/small/run" -c "$dir/tiny.toml" --stages pretrain 2>&1); then
+    fail "pretraining on a full disk succeeded"
+  fi
+  # Whichever file fills the disk (a checkpoint, or the metrics log it appends to) is named.
+  [[ $out == *"gesturecl: error: $dir/small/run/"*".safetensors: cannot write (No space left on device)"* ||
+     $out == *"gesturecl: error: $dir/small/run/metrics.jsonl: cannot append (disk full?)"* ]] ||
+    fail "on a full disk it said: $out"
+  cmp -s "$dir/cls/classifier.safetensors" "$dir/small/run/classifier.safetensors" ||
+    fail "the full disk cost the classifier's result"
+  [[ -z $(find "$dir/small" -name '*.tmp') ]] || fail "a partial file was left: $(find "$dir/small" -name '*.tmp')"
+  umount "$dir/small"
+else
+  echo "resume_test: full-disk check skipped (mounting a tmpfs needs root)"
+fi
 echo "resume_test: all checks passed"
