@@ -47,6 +47,14 @@ struct TrainArgs {
 int run_train(const GlobalOptions& global, const TrainArgs& args);
 
 // `gesturecl inspect`: a checkpoint's metadata, networks, layers and parameter counts.
+// gesturecl generate MODEL SPEECH -o OUT
+struct GenerateArgs {
+  std::string model, speech, output, format;
+  int fps = 100;
+  bool allow_narrowband = false;
+};
+int run_generate(const GlobalOptions& global, const GenerateArgs& args);
+
 int run_inspect(const std::string& path, bool print_config);
 
 }  // namespace gesturecl::app

@@ -99,6 +99,22 @@ int main(int argc, char** argv) {
   train->add_flag("--mse-only", train_args.mse_only, "stop after generator pretraining; its generator is the final model");
   train->add_flag("--resume", train_args.resume, "continue from the run folder's last checkpoint (same config)");
 
+  CLI::App* generate = cli.add_subcommand(
+      "generate", "Generate gesture motion for a speech recording with a trained model: joint positions "
+                  "(cm) at 100 or 20 fps as BVH, CSV, JSON or NPY");
+  app::GenerateArgs gen_args;
+  generate->add_option("model", gen_args.model, "a run's model.safetensors, or the run folder")->required()
+      ->check(CLI::ExistingPath);
+  generate->add_option("speech", gen_args.speech, "speech: WAV or FLAC, any rate and channel count, any length")
+      ->required()->check(CLI::ExistingFile);
+  generate->add_option("-o,--output", gen_args.output, "motion file to write")->required();
+  generate->add_option("--format", gen_args.format, "bvh, csv, json or npy (default: the output's extension)")
+      ->check(CLI::IsMember({"bvh", "csv", "json", "npy"}));
+  generate->add_option("--fps", gen_args.fps, "100 (the five 20 fps offsets interleaved, §3.1) or 20 (default 100)")
+      ->check(CLI::IsMember({100, 20}));
+  generate->add_flag("--allow-narrowband", gen_args.allow_narrowband,
+                     "accept speech recorded below 16 kHz (its top mel filters are empty; warned)");
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -107,6 +123,7 @@ int main(int argc, char** argv) {
     if (*bench) return app::run_bench(global, bench_short, bench_args);
     if (*init) return app::run_init(global, init_output, init_config, init_seed, init_dataset);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
+    if (*generate) return app::run_generate(global, gen_args);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
     if (*train) return app::run_train(global, train_args);

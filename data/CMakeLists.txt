@@ -13,6 +13,7 @@ add_library(gesturecl_data STATIC
     bvh.cpp
     dataset.cpp
     motion.cpp
+    motion_export.cpp
     phases.cpp
     synth_corpus.cpp
     synth_motion.cpp

@@ -173,10 +173,10 @@ Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTak
       const int f = w.offset + o.step * (w.start + t);
       const size_t row = size_t(t) * B + b;
       for (int k = 0; k < kSpeech; ++k) {
-        out.speech[row * kSpeech + k] = (take.speech[size_t(f) * kSpeech + k] - z.speech_mean[size_t(k)]) / z.speech_std[size_t(k)];
+        out.speech[row * kSpeech + k] = z.speech(take.speech[size_t(f) * kSpeech + k], int(k));
       }
       for (int k = 0; k < kMotion; ++k) {
-        out.motion[row * kMotion + k] = (take.motion[size_t(f) * kMotion + k] - z.motion_mean[size_t(k)]) / z.motion_std[size_t(k)];
+        out.motion[row * kMotion + k] = z.motion(take.motion[size_t(f) * kMotion + k], int(k));
       }
       out.labels[row] = labels[size_t(f)];
     }

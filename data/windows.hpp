@@ -23,6 +23,10 @@ namespace gesturecl::data {
 struct Normalisation {
   std::vector<float> speech_mean, speech_std;  // 27
   std::vector<float> motion_mean, motion_std;  // 63
+  // Feature k of a frame to the model's scale and back: what training and generation share.
+  float speech(float v, int k) const { return (v - speech_mean[size_t(k)]) / speech_std[size_t(k)]; }
+  float motion(float v, int k) const { return (v - motion_mean[size_t(k)]) / motion_std[size_t(k)]; }
+  float motion_value(float z, int k) const { return z * motion_std[size_t(k)] + motion_mean[size_t(k)]; }
 };
 
 struct Segment {

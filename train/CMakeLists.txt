@@ -10,7 +10,8 @@ add_library(gesturecl_train STATIC
     pretrain.cpp
     phase_pretrain.cpp
     motion_pretrain.cpp
-    adversarial.cpp)
+    adversarial.cpp
+    generate.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
 target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json gesturecl::warnings)

@@ -53,6 +53,23 @@ std::string normalisation_json(const data::Normalisation& z) {
       .dump();
 }
 
+data::Normalisation parse_normalisation(const std::string& text, const std::string& source) {
+  if (text.empty() || text == "{}") throw data::DataError(source + ": holds no normalisation");
+  try {
+    const json z = json::parse(text);
+    data::Normalisation n{z.at("speech_mean"), z.at("speech_std"), z.at("motion_mean"), z.at("motion_std")};
+    if (n.speech_std.size() != n.speech_mean.size() || n.motion_std.size() != n.motion_mean.size())
+      throw data::DataError(source + ": the normalisation's means and deviations differ in count");
+    for (float s : n.speech_std)
+      if (!(s > 0)) throw data::DataError(source + ": a speech deviation of the normalisation is not positive");
+    for (float s : n.motion_std)
+      if (!(s > 0)) throw data::DataError(source + ": a motion deviation of the normalisation is not positive");
+    return n;
+  } catch (const json::exception& e) {
+    throw data::DataError(source + ": unreadable normalisation: " + e.what());
+  }
+}
+
 void write_take(const std::string& path, const data::PreparedTake& t, const data::Take& source) {
   nn::TensorFile f;
   const long n = t.frames;

@@ -30,8 +30,10 @@ struct DatasetCache {
   data::JointMap joint_map;  // name, source, scale and hold_frames (its candidates are not kept)
 };
 
-// The normalisation as JSON text (also what checkpoints keep in their metadata).
+// The normalisation as JSON text (also what checkpoints keep in their metadata), and back
+// (throws naming `source` when the text is not one).
 std::string normalisation_json(const data::Normalisation& z);
+data::Normalisation parse_normalisation(const std::string& text, const std::string& source);
 
 void write_take(const std::string& path, const data::PreparedTake& take, const data::Take& source);
 data::PreparedTake read_take(const std::string& path);

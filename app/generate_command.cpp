@@ -1,0 +1,36 @@
+// `gesturecl generate MODEL SPEECH -o OUT [--format F] [--fps 100|20] [--allow-narrowband]`:
+// a trained model's motion for a speech recording (train/generate.hpp), written in one of the
+// formats of data/motion_export.hpp, with the speech length, the frames and the real-time factor.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "data/model_skeleton.hpp"
+#include "data/motion_export.hpp"
+#include "train/generate.hpp"
+
+namespace gesturecl::app {
+
+int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
+  const data::MotionFormat format = data::motion_format(args.format, args.output);
+  Context ctx(select_device_from_env(global.device));
+  const auto t0 = std::chrono::steady_clock::now();
+  train::Model model = train::load_model(ctx, args.model);
+  train::GenerateOptions o;
+  o.fps = args.fps;
+  o.allow_narrowband = args.allow_narrowband;
+  const train::Generated g = train::generate_motion(ctx, model, args.speech, o);
+  for (const std::string& w : g.warnings) std::cerr << "gesturecl: warning: " << w << "\n";
+  std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  data::write_motion(args.output, format, names, g.positions, g.frames, g.fps);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << std::fixed << std::setprecision(2) << "generate: " << args.speech << ": " << g.speech_seconds
+            << " s of speech -> " << g.frames << " frames at " << int(g.fps) << " fps ("
+            << data::motion_format_name(format) << ", cm) -> " << args.output << " in " << secs
+            << " s on " << ctx.device().device_name << ", real-time factor " << std::setprecision(4)
+            << secs / g.speech_seconds << "\n";
+  return 0;
+}
+
+}  // namespace gesturecl::app

@@ -1,0 +1,27 @@
+// Joint positions to files (what `gesturecl generate` writes), every file written atomically:
+//   bvh   a point skeleton (data/bvh.hpp positions_as_bvh): a root "Origin" at 0 and one child
+//         per joint with position channels, so any BVH player (Blender, assimp, ours) shows
+//         each joint exactly at its position
+//   csv   a header "frame,time,<joint>_x,<joint>_y,<joint>_z,...", one row per frame
+//   json  {"fps", "frames", "unit", "joints": [names], "positions": [[x, y, z, ...] per frame]}
+//   npy   NumPy's format, a structured array of `frames` records: "time" (float32 seconds,
+//         which gives the frame rate) and per joint a field of its name holding (x, y, z)
+//         as float32 (np.load(path)["left_wrist"] -> (frames, 3))
+// Positions are (frames, joints, 3), in `unit` (the model's centimetres).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gesturecl::data {
+
+enum class MotionFormat { Bvh, Csv, Json, Npy };
+
+// "bvh", "csv", "json", "npy"; empty: from the path's extension. Throws naming what it got.
+MotionFormat motion_format(const std::string& name, const std::string& path);
+const char* motion_format_name(MotionFormat f);
+
+void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,
+                  const std::vector<float>& positions, int frames, double fps, const std::string& unit = "cm");
+
+}  // namespace gesturecl::data

@@ -1,0 +1,223 @@
+// Generation (train/generate.hpp, data/motion_export.hpp, `gesturecl generate`): a small model
+// saved as a run would save it generates from real speech (pocketsphinx-testdata's LibriVox
+// recordings); the output is the generator's, run offset by offset by hand, interleaved and
+// de-normalised; a 10-minute recording works and its first 50 s equal a 50 s prefix's (no
+// windows, so no seams); every format reads back (BVH through assimp); bad input is refused
+// with the file and the problem.
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "data/features.hpp"
+#include "data/model_skeleton.hpp"
+#include "data/motion.hpp"
+#include "data/motion_export.hpp"
+#include "nn/checkpoint.hpp"
+#include "tests/network_test_util.hpp"
+#include "tests/test_context.hpp"
+#include "tests/test_data.hpp"
+#include "tests/test_files.hpp"
+#include "train/dataset_cache.hpp"
+#include "train/generate.hpp"
+
+namespace gesturecl {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace testing;
+const std::string kSpeech = "/usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-";
+
+const char* kConfig = R"(
+[model]
+frames = 20
+[generator]
+dense = 16
+gru = 12
+)";
+
+data::Normalisation some_normalisation() {
+  data::Normalisation z;
+  z.speech_mean = to_float(random_values(27, 1, -5.0, 5.0));
+  z.speech_std = to_float(random_values(27, 2, 0.5, 20.0));
+  z.motion_mean = to_float(random_values(63, 3, -30.0, 30.0));
+  z.motion_std = to_float(random_values(63, 4, 1.0, 10.0));
+  return z;
+}
+
+// A model file as `gesturecl train` writes one: networks, config and normalisation.
+void save_model(const std::string& path, const std::string& normalisation, bool with_generator = true) {
+  const train::Config c = train::parse_config(kConfig, "generate_test.toml");
+  nn::Networks nets(test_context(), c.networks);
+  nets.init(7);
+  nn::CheckpointInfo info = checkpoint_info(kConfig, "adversarial", 0);
+  info.normalisation = normalisation;
+  if (with_generator) {
+    nn::save_checkpoint(path, {&nets.generator, &nets.phase_classifier}, info);
+  } else {
+    nn::save_checkpoint(path, {&nets.phase_classifier}, info);
+  }
+}
+
+void write_wav(const std::string& path, const std::vector<float>& samples, int rate) {
+  SF_INFO info{};
+  info.channels = 1;
+  info.samplerate = rate;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr);
+  sf_writef_float(f, samples.data(), sf_count_t(samples.size()));
+  sf_close(f);
+}
+
+class GenerateTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kSpeech + "0870.wav")) GTEST_SKIP() << "needs pocketsphinx-testdata";
+    save_model(model_path(), train::normalisation_json(some_normalisation()));
+  }
+  std::string model_path() const { return dir.file("model.safetensors"); }
+  ScratchDir dir{"gesturecl_generate"};
+};
+
+TEST_F(GenerateTest, TheGeneratorsMotionOffsetByOffsetDenormalised) {
+  Context& ctx = test_context();
+  train::Model m = train::load_model(ctx, dir.path().string());  // the run folder works too
+  const std::string wav = kSpeech + "0870.wav";
+  const train::Generated g100 = train::generate_motion(ctx, m, wav, {});
+  train::GenerateOptions o20;
+  o20.fps = 20;
+  const train::Generated g20 = train::generate_motion(ctx, m, wav, o20);
+
+  // By hand: the features, each offset k alone as a batch of one, de-normalised.
+  const data::SpeechFeatures f = data::extract_features(data::load_speech(wav, 16000), m.config.features, wav);
+  const int T = f.frames / 5, S = 27, J = 63;
+  ASSERT_EQ(g100.frames, 5 * T);
+  ASSERT_EQ(g20.frames, T);
+  EXPECT_EQ(g100.fps, 100);
+  EXPECT_NEAR(g100.speech_seconds, 7.1, 0.05);
+  const data::Normalisation z = some_normalisation();
+  double worst = 0;
+  for (int k = 0; k < 5; ++k) {
+    std::vector<float> x(size_t(T) * S);
+    for (int t = 0; t < T; ++t)
+      for (int j = 0; j < S; ++j) x[size_t(t) * S + j] = (f.at(5 * t + k, j) - z.speech_mean[size_t(j)]) / z.speech_std[size_t(j)];
+    m.generator->forward(Buffer<float>(ctx, x), T, 1, false);
+    const std::vector<float> y = m.generator->output().download();
+    for (int t = 0; t < T; ++t)
+      for (int j = 0; j < J; ++j) {
+        const double want = double(y[size_t(t) * J + j]) * z.motion_std[size_t(j)] + z.motion_mean[size_t(j)];
+        worst = std::max(worst, std::abs(g100.positions[size_t(5 * t + k) * J + j] - want));
+        if (k == 0) worst = std::max(worst, std::abs(g20.positions[size_t(t) * J + j] - want));
+      }
+  }
+  EXPECT_LT(worst, 1e-3) << "cm: frame 5t + k is offset k's frame t";
+}
+
+// A 10-minute recording in one pass; its first 50 s are those of a 50 s recording (up to the
+// features' last frames before the cut, which see the cut), since nothing is windowed.
+TEST_F(GenerateTest, TenMinutesInOnePassWithoutSeams) {
+  Context& ctx = test_context();
+  train::Model m = train::load_model(ctx, model_path());
+  std::vector<float> clip = data::load_speech(kSpeech + "0870.wav", 16000).samples, ten;
+  while (ten.size() < size_t(600 * 16000)) ten.insert(ten.end(), clip.begin(), clip.end());
+  ten.resize(size_t(600 * 16000));
+  write_wav(dir.file("ten.wav"), ten, 16000);
+  write_wav(dir.file("fifty.wav"), std::vector<float>(ten.begin(), ten.begin() + 50 * 16000), 16000);
+  const train::Generated a = train::generate_motion(ctx, m, dir.file("ten.wav"), {});
+  const train::Generated b = train::generate_motion(ctx, m, dir.file("fifty.wav"), {});
+  EXPECT_EQ(a.frames, 60000);
+  EXPECT_EQ(b.frames, 5000);
+  double worst = 0;
+  for (size_t i = 0; i < size_t(4900) * 63; ++i) worst = std::max(worst, double(std::abs(a.positions[i] - b.positions[i])));
+  EXPECT_LT(worst, 1e-3) << "cm over the first 49 s";
+  for (float v : a.positions) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST_F(GenerateTest, EveryFormatReadsBack) {
+  Context& ctx = test_context();
+  train::Model m = train::load_model(ctx, model_path());
+  const train::Generated g = train::generate_motion(ctx, m, kSpeech + "0880.wav", {});
+  const std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  // BVH, through assimp and our forward kinematics: each joint where it was written.
+  data::write_motion(dir.file("g.bvh"), data::motion_format("", "g.bvh"), names, g.positions, g.frames, g.fps);
+  const data::MotionClip clip = data::import_motion(dir.file("g.bvh"));
+  ASSERT_EQ(clip.frames, g.frames);
+  EXPECT_NEAR(clip.fps, 100.0, 1e-4);  // the Frame Time as assimp reads it (float)
+  double worst = 0;
+  for (int f = 0; f < g.frames; f += 7)
+    for (int j = 0; j < 21; ++j) {
+      const auto p = clip.at(f, clip.skeleton.find(names[size_t(j)]));
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(p[size_t(c)] - g.positions[(size_t(f) * 21 + j) * 3 + c])));
+    }
+  EXPECT_LT(worst, 1e-3) << "cm";
+  // JSON: frame rate, unit, joint names, values.
+  data::write_motion(dir.file("g.json"), data::MotionFormat::Json, names, g.positions, g.frames, g.fps);
+  std::ifstream jin(dir.file("g.json"));
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  EXPECT_EQ(j.at("fps").get<double>(), 100.0);
+  EXPECT_EQ(j.at("unit"), "cm");
+  EXPECT_EQ(j.at("joints").size(), 21u);
+  EXPECT_EQ(j.at("joints")[7], "left_wrist");
+  ASSERT_EQ(j.at("positions").size(), size_t(g.frames));
+  EXPECT_NEAR(j.at("positions")[10][5].get<double>(), g.positions[10 * 63 + 5], 1e-5);
+  // CSV: the header names x, y, z of each joint; row f holds frame f at time f / fps.
+  data::write_motion(dir.file("g.csv"), data::MotionFormat::Csv, names, g.positions, g.frames, g.fps);
+  std::ifstream cin(dir.file("g.csv"));
+  std::string header, row;
+  std::getline(cin, header);
+  EXPECT_EQ(header.rfind("frame,time,spine_x,spine_y,spine_z,spine1_x", 0), 0u) << header;
+  for (int f = 0; f <= 3; ++f) std::getline(cin, row);
+  EXPECT_EQ(row.rfind("3,0.03,", 0), 0u) << row;
+  // NPY: numpy reads the records (joint names as fields, time in seconds), where it is present.
+  data::write_motion(dir.file("g.npy"), data::MotionFormat::Npy, names, g.positions, g.frames, g.fps);
+  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0) {
+    const std::string cmd = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" + dir.file("g.npy") +
+                            "'); assert a.shape == (" + std::to_string(g.frames) + ",), a.shape; "
+                            "assert abs(a['time'][1] - 0.01) < 1e-7; "
+                            "assert abs(a['left_wrist'][10][2] - (" + std::to_string(g.positions[(10 * 21 + 7) * 3 + 2]) +
+                            ")) < 1e-4; assert len(a.dtype.names) == 22\"";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  EXPECT_THROW(data::motion_format("", "g.fbx"), data::DataError);
+}
+
+TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {
+  Context& ctx = test_context();
+  train::Model m = train::load_model(ctx, model_path());
+  const auto refused = [&](const std::string& speech, std::initializer_list<std::string> parts) {
+    expect_refusal<std::exception>([&] { train::generate_motion(ctx, m, speech, {}); }, parts);
+  };
+  { std::ofstream(dir.file("text.wav")) << "not audio"; }
+  refused(dir.file("text.wav"), {dir.file("text.wav"), "cannot read as audio"});
+  write_wav(dir.file("short.wav"), std::vector<float>(1600, 0.1f), 16000);
+  refused(dir.file("short.wav"), {dir.file("short.wav"), "0.1", "at least 1 s"});
+  write_wav(dir.file("silent.wav"), std::vector<float>(32000, 0.0f), 16000);
+  refused(dir.file("silent.wav"), {dir.file("silent.wav"), "silent"});
+  const data::Audio phone = data::resample(data::load_speech(kSpeech + "0870.wav", 16000), 8000);
+  write_wav(dir.file("phone.wav"), phone.samples, 8000);
+  refused(dir.file("phone.wav"), {dir.file("phone.wav"), "8000 Hz", "--allow-narrowband"});
+  train::GenerateOptions allow;
+  allow.allow_narrowband = true;
+  EXPECT_EQ(train::generate_motion(ctx, m, dir.file("phone.wav"), allow).warnings.size(), 1u);
+
+  // Models: no generator, no normalisation, a normalisation of another size, no file.
+  const auto bad_model = [&](const std::string& path, std::initializer_list<std::string> parts) {
+    expect_refusal<std::exception>([&] { train::load_model(ctx, path); }, parts);
+  };
+  save_model(dir.file("nogen.safetensors"), train::normalisation_json(some_normalisation()), false);
+  bad_model(dir.file("nogen.safetensors"), {"nogen.safetensors", "generator"});
+  save_model(dir.file("nonorm.safetensors"), "{}");
+  bad_model(dir.file("nonorm.safetensors"), {dir.file("nonorm.safetensors"), "holds no normalisation"});
+  data::Normalisation small = some_normalisation();
+  small.speech_mean.resize(26);
+  small.speech_std.resize(26);
+  save_model(dir.file("other.safetensors"), train::normalisation_json(small));
+  bad_model(dir.file("other.safetensors"), {dir.file("other.safetensors"), "26 speech", "its generator 27"});
+  bad_model(dir.file("none.safetensors"), {dir.file("none.safetensors"), "no such model"});
+}
+
+}  // namespace
+}  // namespace gesturecl
