@@ -1,6 +1,7 @@
 add_executable(gesturecl
     bench_command.cpp
     devices_command.cpp
+    eval_command.cpp
     generate_command.cpp
     init_command.cpp
     inspect_command.cpp

@@ -55,6 +55,12 @@ struct GenerateArgs {
 };
 int run_generate(const GlobalOptions& global, const GenerateArgs& args);
 
+// gesturecl eval RUN_DIR
+struct EvalArgs {
+  std::string run_dir, cache, split = "validation", json;
+};
+int run_eval(const GlobalOptions& global, const EvalArgs& args);
+
 int run_inspect(const std::string& path, bool print_config);
 
 }  // namespace gesturecl::app

@@ -115,6 +115,18 @@ int main(int argc, char** argv) {
   generate->add_flag("--allow-narrowband", gen_args.allow_narrowband,
                      "accept speech recorded below 16 kHz (its top mel filters are empty; warned)");
 
+  CLI::App* eval = cli.add_subcommand(
+      "eval", "Measure a finished run on held-out data: classifier F1 (Table 2), discriminator accuracies, "
+              "generated vs real motion (spread, velocity and acceleration histograms, jerk, eq. 4 and 5 on "
+              "held-out data), phase structure, a kinematic Fréchet distance");
+  app::EvalArgs eval_args;
+  eval->add_option("run_dir", eval_args.run_dir, "a run folder of gesturecl train")->required()->check(CLI::ExistingDirectory);
+  eval->add_option("--data", eval_args.cache, "the prepared dataset (default: the one the run was trained on)")
+      ->check(CLI::ExistingDirectory);
+  eval->add_option("--split", eval_args.split, "validation (default: the held-out segments) or all")
+      ->check(CLI::IsMember({"validation", "all"}));
+  eval->add_option("--json", eval_args.json, "also write the report as JSON here");
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -124,6 +136,7 @@ int main(int argc, char** argv) {
     if (*init) return app::run_init(global, init_output, init_config, init_seed, init_dataset);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*generate) return app::run_generate(global, gen_args);
+    if (*eval) return app::run_eval(global, eval_args);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
     if (*train) return app::run_train(global, train_args);

@@ -75,6 +75,7 @@ int run_train(const GlobalOptions& global, const TrainArgs& args) {
   std::cout << "train: " << args.cache << " (" << cache.takes.size() << " takes) -> " << args.run_dir << " on "
             << ctx.device().device_name << ", config " << config.source << "\n";
   train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options);
+  run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default
   run_schedule(run);
   return 0;
 }

@@ -11,8 +11,10 @@ add_library(gesturecl_train STATIC
     phase_pretrain.cpp
     motion_pretrain.cpp
     adversarial.cpp
-    generate.cpp)
+    generate.cpp
+    motion_metrics.cpp
+    evaluate.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json gesturecl::warnings)
+target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
 target_compile_definitions(gesturecl_train PRIVATE GESTURECL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")

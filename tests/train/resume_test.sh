@@ -78,6 +78,25 @@ expect_error "no discriminator with a weight above 0" train "$dir/cache" -o "$di
 sed 's/steps = 400/steps = 401/' "$dir/tiny.toml" > "$dir/other.toml"
 expect_error "made with another config" train "$dir/cache" -o "$dir/cut" -c "$dir/other.toml" --resume
 expect_error "pretrain.safetensors: missing" train "$dir/cache" -o "$dir/fresh" -c "$dir/tiny.toml" --stages adversarial
+# eval on the finished run: its tables, and a JSON report with every section.
+"$exe" eval "$dir/whole" --json "$dir/eval.json" > "$dir/eval.log"
+grep -q "Overall" "$dir/eval.log" || fail "eval printed no classifier table: $(cat "$dir/eval.log")"
+grep -q "kinematic Fréchet distance" "$dir/eval.log" || fail "eval printed no Fréchet distance"
+/usr/bin/python3 - "$dir/eval.json" <<'PY' || fail "eval's JSON report is incomplete"
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+assert r["split"] == "validation" and r["windows"] > 0
+assert 0 <= r["classifier"]["weighted_f1"] <= 1 and len(r["classifier"]["per_class"]) == 4
+assert set(r["discriminators"]) == {"phase", "motion", "minibatch", "displacement"}
+m = r["motion"]
+for k in ("spread_ratio_arms", "finger_error_cm2"):
+    assert math.isfinite(m[k]) and m[k] >= 0, k
+assert 0 <= m["wrist_speed_cm_s"]["hellinger"] <= 1
+assert 0 <= r["phases"]["share_distance"] <= 1 and r["frechet"]["distance"] >= 0
+PY
+mkdir -p "$dir/empty_run"
+expect_error "model.safetensors: missing" eval "$dir/empty_run" --data "$dir/cache"
+
 # A refused run leaves no run folder behind.
 sed 's/^batch = 4$/batch = 4000/' "$dir/tiny.toml" > "$dir/huge.toml"
 expect_error "is too large for its takes" train "$dir/cache" -o "$dir/refused" -c "$dir/huge.toml"

@@ -1,0 +1,64 @@
+// Measures of generated against real motion (what `gesturecl eval` reports beside the paper's
+// classifier F1 and discriminator accuracies). Pure host arithmetic on windows of joint
+// positions in cm: `Windows` is (windows, T, joints * 3) at `fps`, real and generated windows
+// paired by index. Each measure states its unit.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace gesturecl::train {
+
+struct Windows {
+  int count = 0, T = 0, values = 0;  // values: joints * 3
+  double fps = 20;
+  std::vector<float> x;              // (count, T, values)
+  float at(int w, int t, int v) const { return x[(std::size_t(w) * T + t) * values + v]; }
+};
+
+// Per joint: the positional spread, sqrt(var x + var y + var z) over every frame (cm).
+std::vector<double> joint_spread(const Windows& w);
+
+// Speeds |p_t - p_{t-1}| * fps (cm/s), accelerations |p_t - 2 p_{t-1} + p_{t-2}| * fps^2 (cm/s^2)
+// and jerks |third difference| * fps^3 (cm/s^3) of one joint, within windows.
+std::vector<double> joint_speeds(const Windows& w, int joint);
+std::vector<double> joint_accelerations(const Windows& w, int joint);
+std::vector<double> joint_jerks(const Windows& w, int joint);
+
+// Normalised histogram of values over `bins` equal bins of [0, top] (values above top land in
+// the last bin).
+std::vector<double> histogram(const std::vector<double>& values, int bins, double top);
+// Hellinger distance of two normalised histograms: sqrt(1 - sum_i sqrt(p_i q_i)), in [0, 1].
+double hellinger(const std::vector<double>& p, const std::vector<double>& q);
+
+// eq. 4 on held-out motion: the mean squared jump (cm^2) between the last frame of window i-1
+// and the first of window i over the pairs flagged consecutive (consecutive[i] for i >= 1).
+double continuity_jump(const Windows& w, const std::vector<bool>& consecutive);
+
+// eq. 5 on held-out motion: the mean over frames, (tip, wrist) pairs and coordinates of the
+// squared difference of generated and real fingertip-minus-wrist offsets (cm^2).
+double finger_error(const Windows& generated, const Windows& real, const std::vector<int>& pairs);
+
+// Phase structure of per-frame labels (windows, T), classes C: the share of frames per class,
+// the mean duration of a run of one class (seconds, runs cut at window ends), and the
+// transition matrix between different consecutive labels (row-normalised; a row without
+// transitions is 0).
+struct PhaseStructure {
+  std::vector<double> share, mean_seconds;
+  std::vector<double> transitions;  // (C, C)
+};
+PhaseStructure phase_structure(const std::vector<int>& labels, int windows, int T, int C, double fps);
+// Total variation distance of the shares, and the mean absolute difference of the transitions.
+double share_distance(const PhaseStructure& a, const PhaseStructure& b);
+double transition_distance(const PhaseStructure& a, const PhaseStructure& b);
+
+// The Fréchet distance between Gaussians fitted to two sets of feature rows (n, d):
+// |mu_a - mu_b|^2 + tr(S_a + S_b - 2 (S_a^1/2 S_b S_a^1/2)^1/2).
+double frechet_distance(const std::vector<double>& a, const std::vector<double>& b, int d);
+// The kinematic features of the Fréchet distance of `gesturecl eval`: per frame (from the
+// second of each window) the positions and velocities (cm/s) of the given joints, each divided
+// by the real motion's deviation of that feature (so that cm and cm/s weigh alike).
+void kinematic_features(const Windows& real, const Windows& generated, const std::vector<int>& joints,
+                        std::vector<double>& real_rows, std::vector<double>& generated_rows, int& d);
+
+}  // namespace gesturecl::train
