@@ -20,8 +20,8 @@ build: configure
 # The main job as far as it exists: a 10-minute synthetic corpus, prepared for training, the
 # paper's whole five-stage schedule on it at the demo sizes (configs/demo.toml), the final
 # model inspected, and its motion generated for a synthetic take (speech the corpus' voice) and
-# for a real recording (LibriVox, from pocketsphinx-testdata) as BVH and CSV (eval and view
-# come with their issue). Files go to $(DEMO); the run folder is made anew each time.
+# for a real recording (LibriVox, from pocketsphinx-testdata) as BVH and CSV, and the run
+# evaluated on its held-out windows (the plots and the viewer come with their issue). Files go to $(DEMO); the run folder is made anew each time.
 DEMO ?= $(BUILD)/demo
 demo: build
 	$(BUILD)/gesturecl devices
@@ -33,7 +33,8 @@ demo: build
 	$(BUILD)/gesturecl inspect $(DEMO)/run/model.safetensors
 	$(BUILD)/gesturecl generate $(DEMO)/run $(DEMO)/corpus/synth_010.wav -o $(DEMO)/synth_010_generated.bvh
 	$(BUILD)/gesturecl generate $(DEMO)/run /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav -o $(DEMO)/librivox_0870_generated.csv
-	@echo "demo: the run in $(DEMO)/run, generated motion in $(DEMO)/synth_010_generated.bvh and $(DEMO)/librivox_0870_generated.csv"
+	$(BUILD)/gesturecl eval $(DEMO)/run --json $(DEMO)/eval.json
+	@echo "demo: the run in $(DEMO)/run, generated motion in $(DEMO)/synth_010_generated.bvh and $(DEMO)/librivox_0870_generated.csv, the evaluation in $(DEMO)/eval.json"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
