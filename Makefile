@@ -17,11 +17,13 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-# The main job as far as it exists: a 10-minute synthetic corpus, prepared for training, the
-# paper's whole five-stage schedule on it at the demo sizes (configs/demo.toml), the final
-# model inspected, and its motion generated for a synthetic take (speech the corpus' voice) and
-# for a real recording (LibriVox, from pocketsphinx-testdata) as BVH and CSV, and the run
-# evaluated on its held-out windows (the plots and the viewer come with their issue). Files go to $(DEMO); the run folder is made anew each time.
+# The main job as far as it exists: a 10-minute synthetic corpus, prepared for training; the
+# paper's whole five-stage schedule on it at the demo sizes (configs/demo.toml); the final
+# model inspected; its motion generated for a synthetic take (the corpus' voice) as BVH and for
+# a real recording (LibriVox, from pocketsphinx-testdata) as CSV; the run evaluated on its
+# held-out windows; and a page that plays the generated motion beside the take's motion capture
+# with its speech (the plots come with their issue). Files go to $(DEMO); the run folder is
+# made anew each time.
 DEMO ?= $(BUILD)/demo
 demo: build
 	$(BUILD)/gesturecl devices
@@ -34,7 +36,8 @@ demo: build
 	$(BUILD)/gesturecl generate $(DEMO)/run $(DEMO)/corpus/synth_010.wav -o $(DEMO)/synth_010_generated.bvh
 	$(BUILD)/gesturecl generate $(DEMO)/run /usr/share/pocketsphinx/test/data/librivox/sense_and_sensibility_01_austen_64kb-0870.wav -o $(DEMO)/librivox_0870_generated.csv
 	$(BUILD)/gesturecl eval $(DEMO)/run --json $(DEMO)/eval.json
-	@echo "demo: the run in $(DEMO)/run, generated motion in $(DEMO)/synth_010_generated.bvh and $(DEMO)/librivox_0870_generated.csv, the evaluation in $(DEMO)/eval.json"
+	$(BUILD)/gesturecl view $(DEMO)/synth_010_generated.bvh $(DEMO)/corpus/synth_010.bvh --audio $(DEMO)/corpus/synth_010.wav --phases $(DEMO)/corpus/synth_010.tsv --joint-map synthetic -o $(DEMO)/synth_010.html
+	@echo "demo: the run in $(DEMO)/run, generated motion in $(DEMO)/synth_010_generated.bvh and $(DEMO)/librivox_0870_generated.csv, the evaluation in $(DEMO)/eval.json, generated beside real motion with its speech in $(DEMO)/synth_010.html (open it in a browser)"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -9,7 +9,15 @@ add_executable(gesturecl
     prepare_command.cpp
     smoke_command.cpp
     synth_command.cpp
-    train_command.cpp)
+    train_command.cpp
+    view_command.cpp)
+# The viewer page (app/viewer.html), embedded as a string; editing it reconfigures.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/viewer.html" GESTURECL_VIEWER_HTML)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/viewer_html.hpp"
+     "// Generated from app/viewer.html by app/CMakeLists.txt.\n#pragma once\n"
+     "static const char* const kViewerHtml = R\"GESTURECL_VIEWER(${GESTURECL_VIEWER_HTML})GESTURECL_VIEWER\";\n")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viewer.html")
+target_include_directories(gesturecl PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gesturecl PRIVATE gesturecl::train CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)

@@ -61,6 +61,13 @@ struct EvalArgs {
 };
 int run_eval(const GlobalOptions& global, const EvalArgs& args);
 
+// gesturecl view MOTION... -o PAGE
+struct ViewArgs {
+  std::vector<std::string> motions;
+  std::string audio, phases, joint_map, output;
+};
+int run_view(const ViewArgs& args);
+
 int run_inspect(const std::string& path, bool print_config);
 
 }  // namespace gesturecl::app

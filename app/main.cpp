@@ -127,6 +127,19 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"validation", "all"}));
   eval->add_option("--json", eval_args.json, "also write the report as JSON here");
 
+  CLI::App* view = cli.add_subcommand(
+      "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, "
+              "inlined), in sync with the speech, with play/pause, a timeline and the current phase label");
+  app::ViewArgs view_args;
+  view->add_option("motions", view_args.motions, "motion files (BVH, FBX): generated ones as they are, others "
+                                                 "through the joint map")->required()->check(CLI::ExistingFile);
+  view->add_option("--audio", view_args.audio, "the speech to play with them (WAV, FLAC)")->check(CLI::ExistingFile);
+  view->add_option("--phases", view_args.phases, "phase annotation (TSV, ELAN .eaf, ANVIL) whose label is shown")
+      ->check(CLI::ExistingFile);
+  view->add_option("--joint-map", view_args.joint_map, "joint map for files without the model's joint names "
+                                                       "(default: the config's [data] joint_map)");
+  view->add_option("-o,--output", view_args.output, "the HTML page to write")->required();
+
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
   try {
@@ -137,6 +150,7 @@ int main(int argc, char** argv) {
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*generate) return app::run_generate(global, gen_args);
     if (*eval) return app::run_eval(global, eval_args);
+    if (*view) return app::run_view(view_args);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
     if (*train) return app::run_train(global, train_args);

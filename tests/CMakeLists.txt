@@ -112,3 +112,7 @@ set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TI
 add_test(NAME train_resume_after_kill
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/resume_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEOUT 600)
+# The viewer page in headless Chromium (skipped with a message where Chromium is missing).
+add_test(NAME view_page_in_chromium
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(view_page_in_chromium PROPERTIES LABELS "app" TIMEOUT 300)

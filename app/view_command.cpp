@@ -1,0 +1,161 @@
+// `gesturecl view MOTION [MORE ...] [--audio SPEECH] [--phases FILE] [--joint-map MAP] -o PAGE`:
+// one self-contained HTML page (app/viewer.html, three.js from Debian's libjs-three inlined)
+// that plays the motions side by side as the model's 21-joint skeleton, in sync with the
+// speech, with play/pause, a timeline and the current phase label. A motion file whose
+// skeleton has the 21 model joints by name (what `gesturecl generate` writes) is shown as it
+// is; any other is mapped like `prepare` maps it (the joint map, the root locked, in cm).
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "data/joint_map.hpp"
+#include "data/model_skeleton.hpp"
+#include "data/motion.hpp"
+#include "data/phases.hpp"
+#include "train/config.hpp"
+#include "viewer_html.hpp"
+
+namespace gesturecl::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned a = uint8_t(bytes[i]), b = i + 1 < bytes.size() ? uint8_t(bytes[i + 1]) : 0,
+                   c = i + 2 < bytes.size() ? uint8_t(bytes[i + 2]) : 0;
+    const unsigned v = (a << 16) | (b << 8) | c;
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// The motion as the 21 model joints (frames, 63) in cm, and its frame rate.
+std::vector<float> model_motion(const std::string& path, const std::string& map_name, double& fps, int& frames) {
+  data::MotionClip clip = data::import_motion(path);
+  bool model_named = true;
+  for (const char* n : data::model_joint_names()) model_named = model_named && clip.skeleton.find(n) >= 0;
+  data::JointMap map;
+  if (model_named) {
+    map.name = "model joints";
+    map.source = "(the file's own names)";
+    for (int m = 0; m < data::kModelJoints; ++m) map.joints[size_t(m)] = {data::model_joint_names()[size_t(m)]};
+  } else {
+    const train::Config config = train::default_config();
+    map = train::load_joint_map(train::joint_map_path(config, map_name.empty() ? config.data.joint_map : map_name));
+    data::ImportOptions io;
+    io.lock_root = true;
+    io.root = map.root;
+    clip = data::import_motion(path, io);
+    data::hold_leading_frames(clip, map.hold_frames, path);
+  }
+  fps = clip.fps;
+  frames = clip.frames;
+  return data::apply_joint_map(clip, map, path);
+}
+
+// The model skeleton's bones as (parent, child) model joints; -1: the locked root at the origin.
+std::vector<std::pair<int, int>> model_bones() {
+  const auto j = [](const char* n) { return data::model_joint(n); };
+  std::vector<std::pair<int, int>> b = {{-1, j("spine")}, {j("spine"), j("spine1")}, {j("spine1"), j("spine2")},
+                                        {j("spine2"), j("neck")}, {j("neck"), j("head")}};
+  for (const std::string side : {"left", "right"}) {
+    const auto s = [&](const std::string& n) { return data::model_joint(side + "_" + n); };
+    b.push_back({j("spine2"), s("shoulder")});
+    b.push_back({s("shoulder"), s("elbow")});
+    b.push_back({s("elbow"), s("wrist")});
+    for (const char* tip : {"thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip"}) b.push_back({s("wrist"), s(tip)});
+  }
+  return b;
+}
+
+void replace(std::string& text, const std::string& placeholder, const std::string& with) {
+  const size_t at = text.find(placeholder);
+  if (at == std::string::npos) throw std::logic_error("viewer.html lacks " + placeholder);
+  text.replace(at, placeholder.size(), with);
+}
+
+}  // namespace
+
+int run_view(const ViewArgs& args) {
+  const char* env = std::getenv("GESTURECL_THREE_JS");
+  const std::string three_path = env && *env ? env : "/usr/share/javascript/three/three.min.js";
+  if (!fs::exists(three_path)) {
+    throw std::runtime_error(three_path + ": three.js is missing (Debian's libjs-three; scripts/install-deps.sh installs "
+                             "it, or set GESTURECL_THREE_JS)");
+  }
+  std::ostringstream data;
+  data << std::fixed << std::setprecision(2) << "{\"joints\": [";
+  for (int m = 0; m < data::kModelJoints; ++m) data << (m ? ", " : "") << "\"" << data::model_joint_names()[size_t(m)] << "\"";
+  data << "],\n\"bones\": [";
+  const auto bones = model_bones();
+  for (size_t k = 0; k < bones.size(); ++k) data << (k ? ", " : "") << "[" << bones[k].first << ", " << bones[k].second << "]";
+  data << "],\n\"motions\": [";
+  for (size_t i = 0; i < args.motions.size(); ++i) {
+    double fps = 0;
+    int frames = 0;
+    const std::vector<float> p = model_motion(args.motions[i], args.joint_map, fps, frames);
+    data << (i ? ",\n" : "") << "{\"name\": \"" << fs::path(args.motions[i]).filename().string() << "\", \"fps\": "
+         << std::setprecision(6) << fps << std::setprecision(2) << ", \"frames\": " << frames << ", \"positions\": [";
+    for (size_t k = 0; k < p.size(); ++k) data << (k ? "," : "") << p[k];
+    data << "]}";
+    std::cout << "view: " << args.motions[i] << ": " << frames << " frames at " << fps << " fps\n";
+  }
+  data << "],\n\"audio\": ";
+  if (!args.audio.empty()) {
+    const data::Audio a = data::read_audio(args.audio);  // checks that it is audio, and its length
+    const std::string ext = fs::path(args.audio).extension().string();
+    data << "{\"seconds\": " << a.seconds() << ", \"uri\": \"data:audio/" << (ext == ".flac" ? "flac" : "wav")
+         << ";base64," << base64(read_bytes(args.audio)) << "\"}";
+  } else {
+    data << "null";
+  }
+  data << ",\n\"phases\": ";
+  if (!args.phases.empty()) {
+    data << "[";
+    const auto segments = data::read_phases(args.phases);
+    for (size_t k = 0; k < segments.size(); ++k)
+      data << (k ? ", " : "") << "{\"start\": " << std::setprecision(4) << segments[k].start << ", \"end\": "
+           << segments[k].end << ", \"label\": \"" << data::phase_name(segments[k].phase) << "\"}";
+    data << "]";
+  } else {
+    data << "null";
+  }
+  data << "}";
+  std::string page = kViewerHtml;
+  replace(page, "/*THREE_JS*/", read_bytes(three_path));
+  replace(page, "/*GESTURECL_DATA*/", data.str());
+  const std::string tmp = args.output + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << page;
+    if (!out.flush()) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(args.output + ": cannot write");
+    }
+  }
+  fs::rename(tmp, args.output);
+  std::cout << "view: " << args.motions.size() << " motion(s)" << (args.audio.empty() ? "" : " with audio") << " -> "
+            << args.output << " (" << page.size() / 1024 << " KiB; open it in a browser)\n";
+  return 0;
+}
+
+}  // namespace gesturecl::app
