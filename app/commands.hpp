@@ -57,7 +57,7 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args);
 
 // gesturecl eval RUN_DIR
 struct EvalArgs {
-  std::string run_dir, cache, split = "validation", json;
+  std::string run_dir, cache, split = "validation", json, plots;
 };
 int run_eval(const GlobalOptions& global, const EvalArgs& args);
 

@@ -1,5 +1,7 @@
 // `gesturecl eval RUN_DIR [--data CACHE] [--split validation|all] [--json OUT]`: a finished run
 // measured on held-out data (train/evaluate.hpp): the tables on stdout, the report as JSON.
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
@@ -7,6 +9,8 @@
 #include "train/evaluate.hpp"
 
 namespace gesturecl::app {
+
+namespace fs = std::filesystem;
 
 int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (args.split != "validation" && args.split != "all")
@@ -18,15 +22,30 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   std::string text;
   const nlohmann::json report = train::evaluate_run(ctx, args.run_dir, o, text);
   std::cout << text;
-  if (!args.json.empty()) {
-    const std::string tmp = args.json + ".tmp";
+  std::string json_path = args.json;
+  if (json_path.empty() && !args.plots.empty()) json_path = (fs::path(args.plots) / "eval.json").string();
+  if (!args.plots.empty()) fs::create_directories(args.plots);
+  if (!json_path.empty()) {
+    const std::string tmp = json_path + ".tmp";
     {
       std::ofstream out(tmp);
       out << report.dump(2) << "\n";
-      if (!out.flush()) throw std::runtime_error(args.json + ": cannot write");
+      if (!out.flush()) throw std::runtime_error(json_path + ": cannot write");
     }
-    if (std::rename(tmp.c_str(), args.json.c_str()) != 0) throw std::runtime_error(args.json + ": cannot write");
-    std::cout << "eval: the report -> " << args.json << "\n";
+    if (std::rename(tmp.c_str(), json_path.c_str()) != 0) throw std::runtime_error(json_path + ": cannot write");
+    std::cout << "eval: the report -> " << json_path << "\n";
+  }
+  if (!args.plots.empty()) {
+    const std::string script = std::string(GESTURECL_SCRIPTS_DIR) + "/plots.py";
+    const auto run = [&](const std::string& what, const std::string& input, const std::string& png) {
+      const std::string out = (fs::path(args.plots) / png).string();
+      const std::string cmd = "/usr/bin/python3 '" + script + "' " + what + " '" + input + "' '" + out + "'";
+      if (std::system(cmd.c_str()) != 0) {
+        throw std::runtime_error(out + ": drawing failed (" + cmd + "); the plots need Debian's python3-matplotlib");
+      }
+    };
+    run("curves", args.run_dir, "training_curves.png");
+    run("histograms", json_path, "velocity_histograms.png");
   }
   return 0;
 }

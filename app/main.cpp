@@ -126,6 +126,8 @@ int main(int argc, char** argv) {
   eval->add_option("--split", eval_args.split, "validation (default: the held-out segments) or all")
       ->check(CLI::IsMember({"validation", "all"}));
   eval->add_option("--json", eval_args.json, "also write the report as JSON here");
+  eval->add_option("--plots", eval_args.plots, "also draw the training curves and the velocity histograms as PNGs "
+                                               "into this folder (matplotlib, scripts/plots.py)");
 
   CLI::App* view = cli.add_subcommand(
       "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, "

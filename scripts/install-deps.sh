@@ -25,8 +25,9 @@ packages=(
   pocketsphinx-testdata alsa-utils assimp-testmodels sptk praat python3-torchaudio
   # the numeric peer of the conformance tests: PyTorch (CPU, float64), run with /usr/bin/python3
   python3 python3-torch python3-numpy
-  # the viewer page (gesturecl view): three.js to inline, and headless Chromium for its test
-  libjs-three chromium
+  # the viewer page (gesturecl view): three.js to inline, and headless Chromium for its test;
+  # the plots (scripts/plots.py)
+  libjs-three chromium python3-matplotlib
   # tests and benchmarks
   googletest libgtest-dev libbenchmark-dev
   # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)

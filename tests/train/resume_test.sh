@@ -94,6 +94,20 @@ for k in ("spread_ratio_arms", "finger_error_cm2"):
 assert 0 <= m["wrist_speed_cm_s"]["hellinger"] <= 1
 assert 0 <= r["phases"]["share_distance"] <= 1 and r["frechet"]["distance"] >= 0
 PY
+# The pictures (matplotlib): eval's training curves and velocity histograms, and Fig. 1's panels
+# of a take against the run's motion generated for it.
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  "$exe" eval "$dir/whole" --plots "$dir/plots" > /dev/null
+  "$exe" generate "$dir/whole" "$dir/corpus/synth_001.wav" -o "$dir/g20.csv" --fps 20 > /dev/null
+  /usr/bin/python3 "$(dirname "$0")/../../scripts/plots.py" fig1 "$dir/cache/takes/synth_001.safetensors" \
+    "$dir/plots/fig1.png" whole="$dir/g20.csv" > /dev/null
+  for png in training_curves velocity_histograms fig1; do
+    [[ $(head -c 8 "$dir/plots/$png.png" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$png.png is not a PNG"
+    [[ $(stat -c %s "$dir/plots/$png.png") -gt 10000 ]] || fail "$png.png is nearly empty"
+  done
+else
+  echo "resume_test: plots skipped (python3-matplotlib is not installed)"
+fi
 mkdir -p "$dir/empty_run"
 expect_error "model.safetensors: missing" eval "$dir/empty_run" --data "$dir/cache"
 
