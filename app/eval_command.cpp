@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "data/atomic_file.hpp"
 #include "train/evaluate.hpp"
 
 namespace gesturecl::app {
@@ -26,13 +27,7 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (json_path.empty() && !args.plots.empty()) json_path = (fs::path(args.plots) / "eval.json").string();
   if (!args.plots.empty()) fs::create_directories(args.plots);
   if (!json_path.empty()) {
-    const std::string tmp = json_path + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << report.dump(2) << "\n";
-      if (!out.flush()) throw std::runtime_error(json_path + ": cannot write");
-    }
-    if (std::rename(tmp.c_str(), json_path.c_str()) != 0) throw std::runtime_error(json_path + ": cannot write");
+    data::write_file_atomic(json_path, report.dump(2) + "\n");
     std::cout << "eval: the report -> " << json_path << "\n";
   }
   if (!args.plots.empty()) {

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "data/atomic_file.hpp"
 #include "data/joint_map.hpp"
 #include "data/model_skeleton.hpp"
 #include "data/motion.hpp"
@@ -143,16 +144,7 @@ int run_view(const ViewArgs& args) {
   std::string page = kViewerHtml;
   replace(page, "/*THREE_JS*/", read_bytes(three_path));
   replace(page, "/*GESTURECL_DATA*/", data.str());
-  const std::string tmp = args.output + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << page;
-    if (!out.flush()) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(args.output + ": cannot write");
-    }
-  }
-  fs::rename(tmp, args.output);
+  data::write_file_atomic(args.output, page);
   std::cout << "view: " << args.motions.size() << " motion(s)" << (args.audio.empty() ? "" : " with audio") << " -> "
             << args.output << " (" << page.size() / 1024 << " KiB; open it in a browser)\n";
   return 0;

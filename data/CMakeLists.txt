@@ -7,6 +7,7 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET GLOBAL assimp)
 find_package(pugixml REQUIRED)
 
 add_library(gesturecl_data STATIC
+    atomic_file.cpp
     audio.cpp
     features.cpp
     joint_map.cpp

@@ -1,5 +1,7 @@
 #include "data/bvh.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -84,16 +86,7 @@ void write_bvh(const std::string& path, const BvhMotion& m) {
     }
     out << "\n";
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!file) throw DataError(tmp + ": cannot open for writing");
-    file << out.str();
-    if (!file) throw DataError(tmp + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw DataError(path + ": cannot rename " + tmp + " over it: " + ec.message());
+  write_file_atomic(path, out.str());
 }
 
 BvhMotion positions_as_bvh(const std::vector<std::string>& names, const std::vector<float>& positions,

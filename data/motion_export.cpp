@@ -6,33 +6,13 @@
 #include <iomanip>
 #include <sstream>
 
+#include "data/atomic_file.hpp"
 #include "data/audio.hpp"  // DataError
 #include "data/bvh.hpp"
 
 namespace gesturecl::data {
 
 namespace {
-
-void write_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw DataError(tmp + ": cannot open for writing");
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw DataError(path + ": cannot write (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw DataError(path + ": cannot rename " + tmp + " over it: " + ec.message());
-  }
-}
 
 std::string csv(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps) {
   std::ostringstream o;
@@ -122,9 +102,9 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
                     std::to_string(joints.size()) + " joints");
   switch (format) {
     case MotionFormat::Bvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
-    case MotionFormat::Csv: write_atomic(path, csv(joints, positions, frames, fps)); return;
-    case MotionFormat::Json: write_atomic(path, json(joints, positions, frames, fps, unit)); return;
-    case MotionFormat::Npy: write_atomic(path, npy(joints, positions, frames, fps)); return;
+    case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps)); return;
+    case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, unit)); return;
+    case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "train/dataset_cache.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -30,19 +32,6 @@ const nn::Tensor& need(const nn::TensorFile& f, const std::string& name, const s
   if (it == f.tensors.end()) throw data::DataError(path + ": missing tensor '" + name + "'");
   if (it->second.shape != shape) throw data::DataError(path + ": tensor '" + name + "' has the wrong shape");
   return it->second;
-}
-
-void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    if (!o) throw data::DataError(tmp + ": cannot open for writing");
-    o << text;
-    if (!o) throw data::DataError(tmp + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw data::DataError(path + ": cannot rename " + tmp + " over it: " + ec.message());
 }
 
 }  // namespace
@@ -119,7 +108,7 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
                       {"validation", segments},
                       {"normalisation", json::parse(normalisation_json(c.normalisation))},
                       {"config", c.config}};
-  write_text_atomic((fs::path(dir) / "dataset.json").string(), index.dump(2) + "\n");
+  data::write_file_atomic((fs::path(dir) / "dataset.json").string(), index.dump(2) + "\n");
 }
 
 DatasetCache read_cache(const std::string& dir) {

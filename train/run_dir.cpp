@@ -1,5 +1,7 @@
 #include "train/run_dir.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -43,18 +45,7 @@ int RunDir::history_count() const {
 }
 
 void RunDir::write_text(const std::string& name, const std::string& text) const {
-  const std::string target = file(name), tmp = target + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out || !(out << text) || !out.flush()) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(target + ": cannot write (disk full or not writable?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) throw std::runtime_error(target + ": cannot write (" + ec.message() + ")");
+  data::write_file_atomic(file(name), text);
 }
 
 std::string RunDir::read_text(const std::string& name) const {
