@@ -166,8 +166,12 @@ DeviceInfo select_device(const std::string& selection) {
   }
   const std::string needle = lower(selection);
   for (const DeviceInfo& info : devices) {
+    // The names, and the version strings, where drivers name themselves ("OpenCL 3.0 PoCL 3.1",
+    // "OpenCL 3.0 CUDA"): PoCL's platform is called "Portable Computing Language".
     if (lower(info.platform_name).find(needle) != std::string::npos ||
-        lower(info.device_name).find(needle) != std::string::npos) {
+        lower(info.device_name).find(needle) != std::string::npos ||
+        lower(info.platform_version).find(needle) != std::string::npos ||
+        lower(info.device_version).find(needle) != std::string::npos) {
       return info;
     }
   }

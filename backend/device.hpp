@@ -8,7 +8,8 @@
 // A selection string (from --device or GESTURECL_DEVICE) is one of
 //   "1"        the flat index,
 //   "0:1"      platform index : device index,
-//   "nvidia"   a case-insensitive substring of the platform or the device name (first match).
+//   "nvidia"   a case-insensitive substring of the platform or the device name, or of their
+//              version strings ("OpenCL 3.0 PoCL 3.1": "pocl") (first match).
 // An empty selection picks the default: the first GPU if there is one, else the first device.
 #pragma once
 

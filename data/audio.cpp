@@ -3,6 +3,7 @@
 #include <samplerate.h>
 #include <sndfile.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -12,10 +13,14 @@ namespace {
 
 // Whether libsndfile's log says the header promised more data than the file holds. libsndfile
 // then reads what is there and only logs the mismatch.
-bool log_says_truncated(SNDFILE* f) {
+bool log_says_truncated(SNDFILE* f, const std::string& path) {
   char log[4096] = {0};
   sf_command(f, SFC_GET_LOG_INFO, log, sizeof log);
-  const std::string s(log);
+  std::string s(log);
+  // The log may quote the file's name, which may hold any words: search without it.
+  for (size_t at; !path.empty() && (at = s.find(path)) != std::string::npos;) s.erase(at, path.size());
+  const std::string name = std::filesystem::path(path).filename().string();
+  for (size_t at; !name.empty() && (at = s.find(name)) != std::string::npos;) s.erase(at, name.size());
   return s.find("should be") != std::string::npos || s.find("truncated") != std::string::npos ||
          s.find("Length mismatch") != std::string::npos;
 }
@@ -32,7 +37,7 @@ Audio read_audio(const std::string& path) {
                     std::to_string(info.samplerate) + " Hz)");
   }
   if (info.frames <= 0) throw DataError(path + ": holds no audio frames");
-  if (log_says_truncated(f.get())) {
+  if (log_says_truncated(f.get(), path)) {
     throw DataError(path + ": truncated: the header's data length is larger than the file");
   }
   std::vector<float> interleaved(static_cast<size_t>(info.frames) * info.channels);
@@ -48,6 +53,10 @@ Audio read_audio(const std::string& path) {
     double s = 0;
     for (int c = 0; c < info.channels; ++c) s += interleaved[size_t(i) * info.channels + c];
     a.samples[size_t(i)] = static_cast<float>(s / info.channels);
+    if (!std::isfinite(a.samples[size_t(i)])) {
+      throw DataError(path + ": sample " + std::to_string(i) + " (at " + std::to_string(double(i) / info.samplerate) +
+                      " s) is not finite (nan or inf)");
+    }
   }
   return a;
 }

@@ -35,13 +35,14 @@ std::vector<double> mel_filterbank(const FeatureConfig& c) {
 }
 
 void check(const FeatureConfig& c, const std::string& source) {
-  if (c.window <= 0 || c.hop <= 0 || c.fft_size < c.window || c.mel_filters <= 0 ||
+  if (c.window < 16 || c.hop <= 0 || c.fft_size < c.window || c.mel_filters <= 0 ||
       c.coefficients <= 0 || c.coefficients > c.mel_filters || !(c.mel_high > c.mel_low) ||
       c.mel_high > c.sample_rate / 2.0f || c.pitch_buffer < c.window) {
     throw DataError(source + ": invalid feature settings (window " + std::to_string(c.window) +
                     ", hop " + std::to_string(c.hop) + ", fft " + std::to_string(c.fft_size) +
                     ", mel filters " + std::to_string(c.mel_filters) + ", coefficients " +
-                    std::to_string(c.coefficients) + ", pitch buffer " + std::to_string(c.pitch_buffer) + ")");
+                    std::to_string(c.coefficients) + ", pitch buffer " + std::to_string(c.pitch_buffer) +
+                    "; the window needs at least 16 samples, the FFT and the pitch buffer at least the window)");
   }
 }
 
@@ -182,6 +183,10 @@ SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& c, cons
   const std::vector<float> cep = mfcc(audio.samples, c, f.frames);
   std::vector<float> f0 = pitch(audio.samples, c, f.frames);
   clean_pitch(f0, c);
+  for (size_t i = 0; i < cep.size(); ++i)
+    if (!std::isfinite(cep[i])) {
+      throw DataError(source + ": the MFCCs of frame " + std::to_string(i / size_t(f.mfcc)) + " are not finite");
+    }
   f.values.resize(size_t(f.frames) * (f.mfcc + 1));
   for (int t = 0; t < f.frames; ++t) {
     for (int k = 0; k < f.mfcc; ++k) f.values[size_t(t) * (f.mfcc + 1) + k] = cep[size_t(t) * f.mfcc + k];

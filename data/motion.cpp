@@ -67,6 +67,10 @@ MotionClip import_motion(const std::string& path, const ImportOptions& options) 
     if (root < 0) root = 0;
   }
   const double tps = anim->mTicksPerSecond > 0 ? anim->mTicksPerSecond : 25.0;
+  // A BVH Frame Time of 0 (or absurd) gives no usable frame rate; resampling would divide by it.
+  if (!std::isfinite(tps) || tps < 1.0 || tps > 10000.0) {
+    throw DataError(path + ": a frame rate of " + std::to_string(tps) + " fps (BVH: 1 / Frame Time) is outside [1, 10000]");
+  }
   clip.fps = tps;
   clip.frames = static_cast<int>(frames);
   const int J = clip.joints();
@@ -93,6 +97,10 @@ MotionClip import_motion(const std::string& path, const ImportOptions& options) 
       out[0] = world[size_t(j)].a4;
       out[1] = world[size_t(j)].b4;
       out[2] = world[size_t(j)].c4;
+      if (!std::isfinite(out[0]) || !std::isfinite(out[1]) || !std::isfinite(out[2])) {
+        throw DataError(path + ": frame " + std::to_string(f) + ": joint '" + clip.skeleton.names[size_t(j)] +
+                        "' is not at a finite position (a nan, inf or overflowing channel value)");
+      }
     }
   }
   return clip;

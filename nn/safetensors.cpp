@@ -44,7 +44,7 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
     offset += bytes;
   }
   if (!file.metadata.empty()) header["__metadata__"] = file.metadata;
-  std::string text = header.dump();
+  std::string text = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   text.append((8 - text.size() % 8) % 8, ' ');  // keep the data 8-byte aligned
 
   const std::string tmp = path + ".tmp";

@@ -2,6 +2,8 @@
 // environment variable, and error names.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <string>
 
 #include "backend/device.hpp"
@@ -65,6 +67,23 @@ TEST(Devices, SelectByCaseInsensitiveNameSubstring) {
   for (char& c : platform_part) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const DeviceInfo by_platform = select_device(platform_part);
   EXPECT_EQ(by_platform.platform_name, devices.back().platform_name);
+}
+
+// The driver's own name, as its version strings give it: "pocl" selects PoCL, whose platform is
+// called "Portable Computing Language" (the README's example; issue 17 found it matched nothing).
+TEST(Devices, SelectByTheDriversNameInItsVersion) {
+  const auto devices = list_devices();
+  ASSERT_FALSE(devices.empty());
+  // The second word of "OpenCL 3.0 PoCL 3.1 ..." (the first after the version number).
+  std::istringstream words(devices[0].platform_version);
+  std::string opencl, number, driver;
+  words >> opencl >> number >> driver;
+  ASSERT_FALSE(driver.empty()) << devices[0].platform_version;
+  const DeviceInfo chosen = select_device(driver);
+  EXPECT_NE(chosen.platform_version.find(driver), std::string::npos) << driver << " chose " << chosen.label();
+  bool pocl = false;
+  for (const auto& d : devices) pocl = pocl || d.platform_name == "Portable Computing Language";
+  if (pocl) EXPECT_EQ(select_device("pocl").platform_name, "Portable Computing Language");
 }
 
 TEST(Devices, EmptySelectionGivesTheDefault) {

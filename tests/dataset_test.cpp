@@ -147,6 +147,25 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
                                             "run gesturecl prepare again"});
 }
 
+// A take named in Latin-1 (not UTF-8) is kept: its name in the cache has '_' for the byte that
+// JSON cannot hold, where before the whole index failed and every good take was lost (issue 17).
+TEST_F(DatasetTest, ATakeNamedInLatin1IsKept) {
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
+  const std::string name = "caf\xe9";
+  fs::copy_file(kSpeech + "0870.wav", take(name, ".wav"));
+  write_cmu_cut(fk, 0, int(std::lround(wav_seconds(kSpeech + "0870.wav") * 120.0)), take(name, ".bvh"));
+  train::Config config = train::default_config();
+  config.data.validation_segments = 0;
+  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
+      train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"), [](const std::string&) {});
+  ASSERT_EQ(c.takes.size(), 1u);
+  EXPECT_EQ(c.takes[0].name, "caf_");
+  const train::DatasetCache r = train::read_cache(cache_dir.string());
+  ASSERT_EQ(r.takes.size(), 1u);
+  EXPECT_EQ(r.takes[0].speech, c.takes[0].speech);
+  EXPECT_EQ(train::utf8_name("d\xc3\xa9j\xe0 vu"), "d\xc3\xa9j_ vu") << "valid UTF-8 stays, a stray byte goes";
+}
+
 // CMU's conversions start every take with a T-pose frame; the map's hold_frames = 1 replaces it,
 // so no joint of a prepared 01_01 take moves more than 15 cm between 10 ms frames (150 m/s would
 // be needed otherwise; the T-pose frame made the fingertips jump about 70 cm).

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 
 #include "data/features.hpp"
 #include "tests/synthetic_corpus.hpp"
@@ -368,6 +369,16 @@ TEST(Audio, BadFilesAreRefusedWithTheirName) {
   fs::resize_file(dir.file("cut.wav"), size / 2);
   expect_error(dir.file("cut.wav"), "truncated");
   EXPECT_EQ(data::read_audio(dir.file("full.wav")).samples.size(), tone.size());
+  // A valid file whose path holds the words the truncation check looks for is read.
+  fs::create_directories(dir.file("truncated, should be"));
+  fs::copy_file(dir.file("full.wav"), dir.file("truncated, should be/Length mismatch truncated.wav"));
+  EXPECT_EQ(data::read_audio(dir.file("truncated, should be/Length mismatch truncated.wav")).samples.size(), tone.size());
+  // A float WAV with a NaN sample is refused with the sample's place, not read into the features.
+  std::vector<float> bad = tone;
+  bad[1234] = std::numeric_limits<float>::quiet_NaN();
+  write_wav(dir.file("nan.wav"), bad, 1, 16000, SF_FORMAT_WAV | SF_FORMAT_FLOAT);
+  expect_error(dir.file("nan.wav"), "sample 1234");
+  expect_error(dir.file("nan.wav"), "not finite");
 }
 
 }  // namespace

@@ -225,6 +225,37 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
     std::ofstream(dir.file("cut.bvh")) << all.substr(0, all.size() / 2);
     expect_error(dir.file("cut.bvh"), "cannot import");
   }
+  // A point skeleton of 3 frames, then its Frame Time or one value made hostile.
+  const std::string good = dir.file("good.bvh");
+  data::write_bvh(good, data::positions_as_bvh({"A"}, {0, 0, 0, 1, 1, 1, 2, 2, 2}, 3, 100.0));
+  std::ifstream gin(good);
+  const std::string text((std::istreambuf_iterator<char>(gin)), {});
+  EXPECT_EQ(data::import_motion(good).frames, 3);
+  const auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(dir.file(name)) << t;
+    return dir.file(name);
+  };
+  const size_t ft = text.find("Frame Time:");
+  const std::string frame_time = text.substr(ft, text.find('\n', ft) - ft);
+  // Issue 17: a Frame Time of 0 reached a NaN index and a crash in resampling.
+  expect_error(variant("zero_rate.bvh", frame_time, "Frame Time: 0"), "frame rate");
+  expect_error(variant("slow_rate.bvh", frame_time, "Frame Time: 100000"), "outside [1, 10000]");
+  // A non-finite channel value: refused with its frame and joint, never a NaN position.
+  const size_t last = text.rfind("2 2 2");
+  ASSERT_NE(last, std::string::npos);
+  std::string nan_text = text;
+  nan_text.replace(last, 5, "2 1e999 2");
+  std::ofstream(dir.file("inf.bvh")) << nan_text;
+  try {
+    const data::MotionClip c = data::import_motion(dir.file("inf.bvh"));
+    for (float v : c.positions) EXPECT_TRUE(std::isfinite(v)) << "imported a non-finite position";
+  } catch (const data::DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("not at a finite position"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -36,6 +36,27 @@ const nn::Tensor& need(const nn::TensorFile& f, const std::string& name, const s
 
 }  // namespace
 
+// A take's name with every byte that is not part of valid UTF-8 replaced by '_': the name of
+// its cache file and its entry in dataset.json (JSON holds UTF-8 only), so that a take named in
+// Latin-1 is kept rather than failing the whole index.
+std::string utf8_name(const std::string& name) {
+  std::string out;
+  for (size_t i = 0; i < name.size();) {
+    const auto c = static_cast<unsigned char>(name[i]);
+    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = n > 0 && i + n <= name.size();
+    for (size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(name[i + k]) >> 6) == 0x2;
+    if (ok) {
+      out.append(name, i, n);
+      i += n;
+    } else {
+      out += '_';
+      ++i;
+    }
+  }
+  return out;
+}
+
 std::string normalisation_json(const data::Normalisation& z) {
   return json{{"speech_mean", z.speech_mean}, {"speech_std", z.speech_std}, {"motion_mean", z.motion_mean},
               {"motion_std", z.motion_std}}
@@ -108,7 +129,8 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
                       {"validation", segments},
                       {"normalisation", json::parse(normalisation_json(c.normalisation))},
                       {"config", c.config}};
-  data::write_file_atomic((fs::path(dir) / "dataset.json").string(), index.dump(2) + "\n");
+  data::write_file_atomic((fs::path(dir) / "dataset.json").string(),
+                          index.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 DatasetCache read_cache(const std::string& dir) {
@@ -181,6 +203,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
     const std::string counter = "[" + std::to_string(i + 1) + "/" + std::to_string(takes.size()) + "] ";
     try {
       data::PreparedTake p = data::prepare_take(takes[i], o);
+      p.name = utf8_name(p.name);
       write_take((fs::path(cache_dir) / "takes" / (p.name + ".safetensors")).string(), p, takes[i]);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::ostringstream line;

@@ -30,6 +30,9 @@ struct DatasetCache {
   data::JointMap joint_map;  // name, source, scale and hold_frames (its candidates are not kept)
 };
 
+// A name with the bytes that are not valid UTF-8 replaced by '_' (take names in the cache).
+std::string utf8_name(const std::string& name);
+
 // The normalisation as JSON text (also what checkpoints keep in their metadata), and back
 // (throws naming `source` when the text is not one).
 std::string normalisation_json(const data::Normalisation& z);
