@@ -15,15 +15,15 @@ const std::vector<std::string> kStages = {"classifier", "pretrain", "phase_pretr
 
 namespace {
 
-// The cache, once it is known to hold training batches: checked before the run folder exists,
-// so that a refused run leaves nothing behind.
-DatasetCache with_training_batches(DatasetCache cache, int B, int T) {
-  if (training_batches(cache.takes, cache.validation, B, T, false).empty()) {
+// The generator's training batches; refused when there are none.
+BatchList checked_training_batches(const DatasetCache& cache, int B, int T) {
+  BatchList batches = training_batches(cache.takes, cache.validation, B, T, false);
+  if (batches.empty()) {
     throw std::runtime_error("the dataset has no run of " + std::to_string(B) + " consecutive " +
                              std::to_string(T) + "-frame windows of one take and offset outside validation "
                              "([train] batch " + std::to_string(B) + " is too large for its takes)");
   }
-  return cache;
+  return batches;
 }
 
 }  // namespace
@@ -32,15 +32,15 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
                    const TrainOptions& options_)
     : ctx(ctx_),
       config(config_),
-      cache(with_training_batches(std::move(cache_), config_.train.batch, config_.networks.frames)),
+      cache(std::move(cache_)),
+      T(config_.networks.frames),
+      B(config_.train.batch),
+      train_batches(checked_training_batches(cache, B, T)),
       dir(run_dir),
       options(options_),
       nets(ctx_, config_.networks),
-      steps(ctx_, nets, config_, cache.normalisation),
-      T(config_.networks.frames),
-      B(config_.train.batch) {
+      steps(ctx_, nets, config_, cache.normalisation) {
   nets.init(config.seed);
-  train_batches = training_batches(cache.takes, cache.validation, B, T, false);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
   validation = validation_batches(cache.takes, cache.validation, B, T);
 }

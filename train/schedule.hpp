@@ -43,12 +43,14 @@ struct TrainRun {
   Context& ctx;
   const Config& config;
   DatasetCache cache;
+  int T, B;
+  // Built (and checked non-empty) before the run folder exists, so a refused run leaves nothing.
+  BatchList train_batches;
   RunDir dir;
   TrainOptions options;
   nn::Networks nets;
   Steps steps;
-  int T, B;
-  BatchList train_batches, classifier_batches, validation;
+  BatchList classifier_batches, validation;
 
   // The batch of step `step` of a stage drawn from `list` into the device.
   void load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes);
