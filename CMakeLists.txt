@@ -4,11 +4,23 @@ project(gesturecl VERSION 0.1.0 DESCRIPTION "Speech-driven gesture generation in
 
 option(GESTURECL_BUILD_TESTS "Build the GoogleTest suites and register them with ctest" ON)
 option(GESTURECL_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+# A sanitizer build: -DGESTURECL_SANITIZE=address,undefined builds every target (ours, the
+# tests, the benchmarks) with -fsanitize=address,undefined, and any UBSan report aborts the
+# program (-fno-sanitize-recover), so a report fails its test. OpenCL kernels are compiled by
+# the driver and are not instrumented (oclgrind checks them).
+set(GESTURECL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+# libFuzzer targets for every reader (fuzz/): needs clang (-DCMAKE_CXX_COMPILER=clang++).
+option(GESTURECL_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(GESTURECL_SANITIZE)
+  add_compile_options(-fsanitize=${GESTURECL_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${GESTURECL_SANITIZE})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(EmbedKernels)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,11 +24,11 @@ int run_smoke(const GlobalOptions& global, int count);
 // short mode or full, passing further arguments (Google Benchmark flags) through.
 int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<std::string>& extra);
 
-// `gesturecl init`: the six networks of a config, initialised from a seed (seed < 0: the
+// `gesturecl init`: the six networks of a config, initialised from a seed (none: the
 // config's), saved as a checkpoint; dataset (a prepared cache, may be empty) gives the
 // normalisation statistics.
 int run_init(const GlobalOptions& global, const std::string& output, const std::string& config_path,
-             long seed, const std::string& dataset);
+             std::optional<std::uint64_t> seed, const std::string& dataset);
 
 // `gesturecl prepare`: a dataset folder into a training cache.
 int run_prepare(const std::string& data_dir, const std::string& cache_dir, const std::string& config_path,

@@ -15,9 +15,9 @@
 namespace gesturecl::app {
 
 int run_init(const GlobalOptions& global, const std::string& output, const std::string& config_path,
-             long seed, const std::string& dataset) {
+             std::optional<std::uint64_t> seed, const std::string& dataset) {
   train::Config config = config_path.empty() ? train::default_config() : train::load_config(config_path);
-  if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
+  if (seed) config.seed = *seed;
   Context ctx(select_device_from_env(global.device));
   nn::Networks nets(ctx, config.networks);
   nets.init(config.seed);

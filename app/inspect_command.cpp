@@ -28,26 +28,42 @@ std::size_t count(const nn::Tensor& t) {
   return n;
 }
 
-// A layer's kind from its tensors ("weight", "weight_ih_l0", "running_mean", ...).
+std::string shape_text(const nn::Tensor& t) {
+  std::string s = "[";
+  for (size_t i = 0; i < t.shape.size(); ++i) s += (i ? ", " : "") + std::to_string(t.shape[i]);
+  return s + "]";
+}
+
+// A layer's kind from its tensors ("weight", "weight_ih_l0", "running_mean", ...). Shapes come
+// from a file and may be anything: a tensor of the wrong rank, or a zero dimension where the
+// kind divides by it, gives "?" with the shape instead of a description.
 std::string describe(const std::map<std::string, const nn::Tensor*>& t) {
   auto has = [&](const char* n) { return t.count(n) != 0; };
+  auto rank = [&](const char* n, size_t r) { return has(n) && t.at(n)->shape.size() == r; };
+  auto unknown = [&](const char* n) { return "? (" + std::string(n) + " has shape " + shape_text(*t.at(n)) + ")"; };
   if (has("weight_ih_l0") && has("weight_hh_l0")) {
+    if (!rank("weight_ih_l0", 2)) return unknown("weight_ih_l0");
+    if (!rank("weight_hh_l0", 2) || t.at("weight_hh_l0")->shape[1] <= 0) return unknown("weight_hh_l0");
     const long H = t.at("weight_hh_l0")->shape[1], G = t.at("weight_ih_l0")->shape[0] / H;
     const long I = t.at("weight_ih_l0")->shape[1];
     const std::string kind = G == 3 ? "GRU" : G == 4 ? "LSTM" : "RNN";
     if (has("weight_ih_l0_reverse")) return "Bi" + kind + " " + std::to_string(I) + " -> 2 x " + std::to_string(H);
     return kind + " " + std::to_string(I) + " -> " + std::to_string(H);
   }
-  if (has("running_mean")) return "BatchNorm " + std::to_string(t.at("running_mean")->shape[0]);
-  if (has("weight") && t.at("weight")->shape.size() == 3) {
+  if (has("running_mean")) {
+    if (!rank("running_mean", 1)) return unknown("running_mean");
+    return "BatchNorm " + std::to_string(t.at("running_mean")->shape[0]);
+  }
+  if (rank("weight", 3)) {
     const auto& s = t.at("weight")->shape;
     return "MinibatchDiscrimination " + std::to_string(s[0]) + " -> " + std::to_string(s[0] + s[1]) + " (" +
            std::to_string(s[1]) + " kernels x " + std::to_string(s[2]) + " dims)";
   }
-  if (has("weight") && t.at("weight")->shape.size() == 2) {
+  if (rank("weight", 2)) {
     const auto& s = t.at("weight")->shape;
     return "Dense " + std::to_string(s[1]) + " -> " + std::to_string(s[0]);
   }
+  if (has("weight")) return unknown("weight");
   return "?";
 }
 
@@ -60,7 +76,7 @@ std::string describe_normalisation(const std::string& text) {
     const auto& ss = z.at("speech_std");
     std::ostringstream out;
     out << sm.size() << " speech and " << z.at("motion_mean").size() << " motion features' means and deviations";
-    if (!sm.empty()) {
+    if (!sm.empty() && ss.size() == sm.size() && sm.back().is_number() && ss.back().is_number()) {
       out << std::fixed << std::setprecision(1) << " (F0: mean " << sm.back().get<double>() << " Hz, deviation "
           << ss.back().get<double>() << ")";
     }

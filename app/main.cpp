@@ -1,7 +1,11 @@
 // gesturecl: speech to co-speech gesture motion, trained and run with OpenCL kernels.
 // This file parses the command line and dispatches to app/*_command.cpp.
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <iostream>
+#include <new>
+#include <optional>
+#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "backend/error.hpp"
@@ -9,6 +13,34 @@
 #ifndef GESTURECL_VERSION
 #define GESTURECL_VERSION "unknown"
 #endif
+
+namespace {
+
+// A seed: a decimal integer in [0, 2^64). "-1" (which would wrap), "" (which would become 0),
+// a value past 2^64 (which would saturate), "1.5" and "0x10" are refused.
+const CLI::Validator kSeed(
+    [](std::string& text) -> std::string {
+      std::uint64_t v = 0;
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty()) return "is empty; give a decimal integer in [0, 2^64)";
+      if (ec == std::errc::result_out_of_range) return "'" + text + "' is not below 2^64";
+      if (ec != std::errc() || end != text.data() + text.size())
+        return "'" + text + "' is not a decimal integer in [0, 2^64)";
+      return "";
+    },
+    "SEED");
+
+// An output path must name something: -o '' would write into the current folder.
+const CLI::Validator kNonEmptyPath(
+    [](std::string& text) -> std::string { return text.empty() ? "is empty; give a path" : ""; }, "PATH");
+
+std::uint64_t seed_value(const std::string& text) {
+  std::uint64_t v = 0;
+  std::from_chars(text.data(), text.data() + text.size(), v);  // checked by kSeed
+  return v;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace gesturecl;
@@ -43,12 +75,12 @@ int main(int argc, char** argv) {
       "init", "Build the six networks of a config, initialise them as Keras does from a seed, "
               "and save them as a checkpoint (stage \"init\")");
   std::string init_output, init_config;
-  long init_seed = -1;
-  init->add_option("-o,--output", init_output, "checkpoint to write (.safetensors)")->required();
+  std::string init_seed;
+  init->add_option("-o,--output", init_output, "checkpoint to write (.safetensors)")->required()->check(kNonEmptyPath);
   init->add_option("-c,--config", init_config, "TOML config (default: the built-in paper settings, "
                                                "configs/paper.toml)")->check(CLI::ExistingFile);
-  init->add_option("--seed", init_seed, "initialisation seed (default: the config's [model] seed)")
-      ->check(CLI::NonNegativeNumber);
+  init->add_option("--seed", init_seed, "initialisation seed, an integer in [0, 2^64) (default: the config's [model] seed)")
+      ->check(kSeed);
   std::string init_dataset;
   init->add_option("--dataset", init_dataset, "a prepared dataset (gesturecl prepare): its normalisation "
                                               "statistics go into the checkpoint")
@@ -66,7 +98,7 @@ int main(int argc, char** argv) {
                  "folder (NAME.wav + NAME.bvh/.fbx [+ NAME.tsv/.eaf/.anvil]) into a training cache");
   std::string prepare_dir, prepare_out, prepare_config, prepare_map;
   prepare->add_option("data_dir", prepare_dir, "dataset folder")->required()->check(CLI::ExistingDirectory);
-  prepare->add_option("-o,--output", prepare_out, "cache folder to write")->required();
+  prepare->add_option("-o,--output", prepare_out, "cache folder to write")->required()->check(kNonEmptyPath);
   prepare->add_option("-c,--config", prepare_config, "TOML config (default: the built-in paper settings)")
       ->check(CLI::ExistingFile);
   prepare->add_option("--joint-map", prepare_map, "joint map: a name (configs/joint_maps/NAME.toml) or a .toml "
@@ -77,11 +109,12 @@ int main(int argc, char** argv) {
                "by its prosody): per take a WAV, a 120 fps BVH and a phase TSV");
   std::string synth_out;
   double synth_minutes = 10, synth_take = 60;
-  std::uint64_t synth_seed = 1;
-  synth->add_option("-o,--output", synth_out, "folder to write")->required();
+  std::string synth_seed = "1";
+  synth->add_option("-o,--output", synth_out, "folder to write")->required()->check(kNonEmptyPath);
   synth->add_option("--minutes", synth_minutes, "length of the corpus in minutes (default 10)")
       ->check(CLI::Range(0.05, 10000.0));
-  synth->add_option("--seed", synth_seed, "seed: the same seed and length give the same files (default 1)");
+  synth->add_option("--seed", synth_seed, "seed, an integer in [0, 2^64): the same seed and length give the same "
+                                          "files (default 1)")->check(kSeed);
   synth->add_option("--take-seconds", synth_take, "length of a take in seconds (default 60)")
       ->check(CLI::Range(5.0, 3600.0));
 
@@ -90,7 +123,7 @@ int main(int argc, char** argv) {
                "pretraining, phase and motion discriminator pretraining, adversarial training");
   app::TrainArgs train_args;
   train->add_option("cache", train_args.cache, "a prepared dataset (gesturecl prepare)")->required()->check(CLI::ExistingDirectory);
-  train->add_option("-o,--output", train_args.run_dir, "run folder to write (checkpoints, history, metrics, model)")->required();
+  train->add_option("-o,--output", train_args.run_dir, "run folder to write (checkpoints, history, metrics, model)")->required()->check(kNonEmptyPath);
   train->add_option("-c,--config", train_args.config, "TOML config (default: the built-in paper settings)")->check(CLI::ExistingFile);
   train->add_option("--stages", train_args.stages, "comma-separated stages to run, in schedule order: classifier, "
                                                    "pretrain, phase_pretrain, motion_pretrain, adversarial (default all)");
@@ -107,7 +140,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingPath);
   generate->add_option("speech", gen_args.speech, "speech: WAV or FLAC, any rate and channel count, any length")
       ->required()->check(CLI::ExistingFile);
-  generate->add_option("-o,--output", gen_args.output, "motion file to write")->required();
+  generate->add_option("-o,--output", gen_args.output, "motion file to write")->required()->check(kNonEmptyPath);
   generate->add_option("--format", gen_args.format, "bvh, csv, json or npy (default: the output's extension)")
       ->check(CLI::IsMember({"bvh", "csv", "json", "npy"}));
   generate->add_option("--fps", gen_args.fps, "100 (the five 20 fps offsets interleaved, §3.1) or 20 (default 100)")
@@ -125,9 +158,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   eval->add_option("--split", eval_args.split, "validation (default: the held-out segments) or all")
       ->check(CLI::IsMember({"validation", "all"}));
-  eval->add_option("--json", eval_args.json, "also write the report as JSON here");
+  eval->add_option("--json", eval_args.json, "also write the report as JSON here")->check(kNonEmptyPath);
   eval->add_option("--plots", eval_args.plots, "also draw the training curves and the velocity histograms as PNGs "
-                                               "into this folder (matplotlib, scripts/plots.py)");
+                                               "into this folder (matplotlib, scripts/plots.py)")->check(kNonEmptyPath);
 
   CLI::App* view = cli.add_subcommand(
       "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, "
@@ -140,7 +173,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   view->add_option("--joint-map", view_args.joint_map, "joint map for files without the model's joint names "
                                                        "(default: the config's [data] joint_map)");
-  view->add_option("-o,--output", view_args.output, "the HTML page to write")->required();
+  view->add_option("-o,--output", view_args.output, "the HTML page to write")->required()->check(kNonEmptyPath);
 
   CLI11_PARSE(cli, argc, argv);
   if (*bench) bench_args = bench->remaining();
@@ -148,16 +181,27 @@ int main(int argc, char** argv) {
     if (*devices) return app::run_devices(global);
     if (*smoke) return app::run_smoke(global, smoke_count);
     if (*bench) return app::run_bench(global, bench_short, bench_args);
-    if (*init) return app::run_init(global, init_output, init_config, init_seed, init_dataset);
+    if (*init) return app::run_init(global, init_output, init_config, init_seed.empty() ? std::optional<std::uint64_t>()
+                                                                             : seed_value(init_seed), init_dataset);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);
     if (*generate) return app::run_generate(global, gen_args);
     if (*eval) return app::run_eval(global, eval_args);
     if (*view) return app::run_view(view_args);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
-    if (*synth) return app::run_synth(synth_out, synth_minutes, synth_seed, synth_take);
+    if (*synth) return app::run_synth(synth_out, synth_minutes, seed_value(synth_seed), synth_take);
     if (*train) return app::run_train(global, train_args);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // Sizes are bounded before allocating (the readers, the config's caps against the device);
+    // what still runs out is the machine's memory.
+    std::cerr << "gesturecl: error: out of host memory (std::bad_alloc); the input or the config asks for more "
+                 "memory than this machine has\n";
+    return 1;
+  } catch (const nlohmann::json::exception& e) {
+    // Every JSON reader names its file; this is the last resort for one that does not.
+    std::cerr << "gesturecl: error: a JSON document is not what was expected (" << e.what() << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";

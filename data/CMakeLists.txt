@@ -5,6 +5,7 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET GLOBAL fftw3f)
 pkg_check_modules(AUBIO REQUIRED IMPORTED_TARGET GLOBAL aubio)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET GLOBAL assimp)
 find_package(pugixml REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(gesturecl_data STATIC
     atomic_file.cpp
@@ -24,5 +25,5 @@ add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesturecl_data
-    PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP pugixml::pugixml
+    PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP pugixml::pugixml Threads::Threads
             gesturecl::warnings)

@@ -41,7 +41,19 @@ struct ImportOptions {
   std::string root;  // the root joint's name; empty: the first node with an animated translation
 };
 
+// A BVH file (by extension) is first checked as text by check_bvh(); any file's hierarchy deeper
+// than kMaxBvhDepth is refused.
 MotionClip import_motion(const std::string& path, const ImportOptions& options = {});
+
+// Deeper than any real skeleton (CMU's is 9 levels, a hand-rigged one about 20).
+constexpr int kMaxBvhDepth = 128;
+
+// A BVH file's text against its own declarations, before assimp sees it: braces balance and
+// nest at most kMaxBvhDepth deep, OFFSETs are finite, "Frames: N" and a positive "Frame Time",
+// then at least N frame lines (further ones are ignored, as assimp does), each of exactly the
+// declared number of channels, every value a finite number. Throws DataError naming the file,
+// the line and the problem.
+void check_bvh(const std::string& path);
 
 // Linear interpolation of the positions to `fps` (frame i at time i / fps, as long as the clip).
 MotionClip resample_motion(const MotionClip& clip, double fps);

@@ -218,12 +218,13 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
   };
   expect_error(dir.file("missing.bvh"), "no such motion file");
   { std::ofstream(dir.file("text.bvh")) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n"; }
-  expect_error(dir.file("text.bvh"), "cannot import");
+  expect_error(dir.file("text.bvh"), "OFFSET needs three numbers");
   if (have_models()) {
     std::ifstream in(kModels + "01_01.bvh");
     std::string all((std::istreambuf_iterator<char>(in)), {});
     std::ofstream(dir.file("cut.bvh")) << all.substr(0, all.size() / 2);
-    expect_error(dir.file("cut.bvh"), "cannot import");
+    // Cut inside a frame line: that line is short (check_bvh names it).
+    expect_error(dir.file("cut.bvh"), "values; the hierarchy declares");
   }
   // A point skeleton of 3 frames, then its Frame Time or one value made hostile.
   const std::string good = dir.file("good.bvh");
@@ -242,7 +243,7 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
   const size_t ft = text.find("Frame Time:");
   const std::string frame_time = text.substr(ft, text.find('\n', ft) - ft);
   // Issue 17: a Frame Time of 0 reached a NaN index and a crash in resampling.
-  expect_error(variant("zero_rate.bvh", frame_time, "Frame Time: 0"), "frame rate");
+  expect_error(variant("zero_rate.bvh", frame_time, "Frame Time: 0"), "positive number of seconds");
   expect_error(variant("slow_rate.bvh", frame_time, "Frame Time: 100000"), "outside [1, 10000]");
   // A non-finite channel value: refused with its frame and joint, never a NaN position.
   const size_t last = text.rfind("2 2 2");
@@ -254,7 +255,7 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
     const data::MotionClip c = data::import_motion(dir.file("inf.bvh"));
     for (float v : c.positions) EXPECT_TRUE(std::isfinite(v)) << "imported a non-finite position";
   } catch (const data::DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("not at a finite position"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'1e999' is not a finite number"), std::string::npos) << e.what();
   }
 }
 
