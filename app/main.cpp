@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "backend/error.hpp"
+#include "data/atomic_file.hpp"
 
 #ifndef GESTURECL_VERSION
 #define GESTURECL_VERSION "unknown"
@@ -176,6 +177,8 @@ int main(int argc, char** argv) {
   view->add_option("-o,--output", view_args.output, "the HTML page to write")->required()->check(kNonEmptyPath);
 
   CLI11_PARSE(cli, argc, argv);
+  // An interrupted write leaves no PATH.tmp behind (data/atomic_file.hpp).
+  data::install_interrupt_cleanup();
   if (*bench) bench_args = bench->remaining();
   try {
     if (*devices) return app::run_devices(global);

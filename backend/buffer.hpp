@@ -3,7 +3,10 @@
 // soon as upload() returns and holds the data as soon as download() returns.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
+#include <limits>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -23,14 +26,16 @@ class Buffer {
   // on it, but compilers may merge "if (accumulate) y += v; else y = v;" into a load of y under
   // a select, which oclgrind reports as a read of uninitialised memory; zeroing also makes the
   // contents of a buffer deterministic from the start.
-  Buffer(Context& ctx, std::size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE)
-      : Buffer(ctx, std::vector<T>(count, T{}), flags) {}
+  // The zeros are written from a host block of at most 1 MiB, reused: a large buffer costs no
+  // host copy of its size.
+  Buffer(Context& ctx, std::size_t count, cl_mem_flags flags = CL_MEM_READ_WRITE) : ctx_(&ctx), count_(count) {
+    allocate(flags);
+    const std::vector<T> zeros(std::min<std::size_t>(count_, std::max<std::size_t>(1, (1u << 20) / sizeof(T))), T{});
+    for (std::size_t at = 0; at < count_; at += zeros.size()) upload(zeros.data(), std::min(zeros.size(), count_ - at), at);
+  }
   Buffer(Context& ctx, const std::vector<T>& values, cl_mem_flags flags = CL_MEM_READ_WRITE)
       : ctx_(&ctx), count_(values.size()) {
-    if (count_ == 0) throw BackendError("a device buffer needs at least one element");
-    cl_int err = CL_SUCCESS;
-    buffer_ = cl::Buffer(ctx.cl_context(), flags, bytes(), nullptr, &err);
-    cl_check(err, "clCreateBuffer", std::to_string(bytes()) + " bytes");
+    allocate(flags);
     upload(values);
   }
 
@@ -98,9 +103,24 @@ class Buffer {
     }
   }
 
+  // Checked against the device's limits (Context::reserve) before clCreateBuffer; the element
+  // count must fit the kernels' int indices.
+  void allocate(cl_mem_flags flags) {
+    if (count_ == 0) throw BackendError("a device buffer needs at least one element");
+    if (count_ > std::size_t(std::numeric_limits<int>::max())) {
+      throw BackendError("a device buffer of " + std::to_string(count_) +
+                         " elements is past the 2^31 - 1 that kernels index: the sizes asked for are too large");
+    }
+    allocation_ = ctx_->reserve(bytes());
+    cl_int err = CL_SUCCESS;
+    buffer_ = cl::Buffer(ctx_->cl_context(), flags, bytes(), nullptr, &err);
+    cl_check(err, "clCreateBuffer", std::to_string(bytes()) + " bytes");
+  }
+
   Context* ctx_ = nullptr;
   std::size_t count_ = 0;
   cl::Buffer buffer_;
+  std::shared_ptr<Context::Allocation> allocation_;  // none for a sub-buffer
 };
 
 }  // namespace gesturecl

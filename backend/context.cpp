@@ -1,5 +1,7 @@
 #include "backend/context.hpp"
 
+#include <cstdio>
+
 #include "backend/error.hpp"
 #include "backend/kernel_source.hpp"
 
@@ -64,5 +66,33 @@ const cl::Program& Context::program(const std::vector<std::string>& files,
 }
 
 void Context::finish() const { cl_check(queue_.finish(), "clFinish"); }
+
+namespace {
+std::string gib(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f GiB", double(bytes) / double(1ull << 30));
+  return text;
+}
+}  // namespace
+
+std::shared_ptr<Context::Allocation> Context::reserve(std::uint64_t bytes) {
+  if (device_.max_alloc_bytes != 0 && bytes > device_.max_alloc_bytes) {
+    throw BackendError("a device buffer of " + gib(bytes) + " is larger than " + device_.device_name +
+                       "'s largest allocation (" + gib(device_.max_alloc_bytes) +
+                       ", CL_DEVICE_MAX_MEM_ALLOC_SIZE): the sizes asked for (the config's, or the input's) are too large for "
+                       "this device");
+  }
+  const std::uint64_t live = memory_->live.fetch_add(bytes) + bytes;
+  if (device_.global_mem_bytes != 0 && live > device_.global_mem_bytes) {
+    memory_->live -= bytes;
+    throw BackendError("a device buffer of " + gib(bytes) + " would take the memory in use to " + gib(live) + ", past " +
+                       device_.device_name + "'s " + gib(device_.global_mem_bytes) +
+                       " (CL_DEVICE_GLOBAL_MEM_SIZE): the sizes asked for (the config's, or the input's) are too large "
+                       "for this device");
+  }
+  for (std::uint64_t peak = memory_->peak; live > peak && !memory_->peak.compare_exchange_weak(peak, live);) {
+  }
+  return std::make_shared<Allocation>(memory_, bytes);
+}
 
 }  // namespace gesturecl

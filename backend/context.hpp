@@ -11,6 +11,7 @@
 // assuming anything.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -55,12 +56,40 @@ class Context {
   std::uint64_t launch_count() const { return launches_; }
   void count_launch() { ++launches_; }
 
+  // Device memory held by live Buffers of this context (sub-buffers are views and count
+  // nothing), and the most it has held: the benchmarks report a step's peak.
+  std::uint64_t allocated_bytes() const { return memory_->live; }
+  std::uint64_t peak_allocated_bytes() const { return memory_->peak; }
+  void reset_peak_allocated_bytes() { memory_->peak = memory_->live.load(); }
+
+  // What a Buffer of `bytes` holds while it lives: counted here until the last copy of the
+  // token is gone. Throws BackendError, before anything is allocated, when the buffer is larger
+  // than the device's largest allocation (CL_DEVICE_MAX_MEM_ALLOC_SIZE) or would take the live
+  // total past its global memory; `what` names the buffer's purpose when known.
+  struct MemoryCounter {
+    std::atomic<std::uint64_t> live{0}, peak{0};
+  };
+  class Allocation {
+   public:
+    Allocation(std::shared_ptr<MemoryCounter> counter, std::uint64_t bytes)
+        : counter_(std::move(counter)), bytes_(bytes) {}
+    ~Allocation() { counter_->live -= bytes_; }
+    Allocation(const Allocation&) = delete;
+    Allocation& operator=(const Allocation&) = delete;
+
+   private:
+    std::shared_ptr<MemoryCounter> counter_;
+    std::uint64_t bytes_;
+  };
+  std::shared_ptr<Allocation> reserve(std::uint64_t bytes);
+
  private:
   DeviceInfo device_;
   cl::Context context_;
   cl::CommandQueue queue_;
   std::string base_options_;
   std::uint64_t launches_ = 0;
+  std::shared_ptr<MemoryCounter> memory_ = std::make_shared<MemoryCounter>();
   std::mutex mutex_;
   std::map<std::pair<std::string, std::string>, std::unique_ptr<cl::Program>> programs_;
 };

@@ -29,6 +29,7 @@ bool log_says_truncated(SNDFILE* f, const std::string& path) {
 
 Audio read_audio(const std::string& path) {
   if (!std::filesystem::exists(path)) throw DataError(path + ": no such audio file");
+  if (!std::filesystem::is_regular_file(path)) throw DataError(path + ": not a regular file");
   SF_INFO info{};
   std::unique_ptr<SNDFILE, int (*)(SNDFILE*)> f(sf_open(path.c_str(), SFM_READ, &info), sf_close);
   if (!f) throw DataError(path + ": cannot read as audio: " + sf_strerror(nullptr));
@@ -37,6 +38,20 @@ Audio read_audio(const std::string& path) {
                     std::to_string(info.samplerate) + " Hz)");
   }
   if (info.frames <= 0) throw DataError(path + ": holds no audio frames");
+  // Bounds before anything is allocated: a header's rate of a few Hz would make the resampler
+  // ask for gigabytes (and libsamplerate refuses ratios past 256 only after that).
+  if (info.samplerate < kMinSampleRate || info.samplerate > kMaxSampleRate) {
+    throw DataError(path + ": a sample rate of " + std::to_string(info.samplerate) + " Hz is outside the " +
+                    std::to_string(kMinSampleRate) + " to " + std::to_string(kMaxSampleRate) + " Hz of recorded audio");
+  }
+  if (info.channels > kMaxChannels) {
+    throw DataError(path + ": " + std::to_string(info.channels) + " channels (at most " + std::to_string(kMaxChannels) +
+                    " are read)");
+  }
+  if (double(info.frames) / info.samplerate > kMaxSeconds) {
+    throw DataError(path + ": " + std::to_string(double(info.frames) / info.samplerate / 3600) +
+                    " hours of audio; a take is at most " + std::to_string(int(kMaxSeconds / 3600)) + " hours (split it)");
+  }
   if (log_says_truncated(f.get(), path)) {
     throw DataError(path + ": truncated: the header's data length is larger than the file");
   }
@@ -63,7 +78,13 @@ Audio read_audio(const std::string& path) {
 
 Audio resample(const Audio& audio, int rate) {
   if (audio.sample_rate == rate) return audio;
+  if (audio.sample_rate <= 0 || rate <= 0) throw DataError("resampling: sample rates must be positive");
   const double ratio = double(rate) / audio.sample_rate;
+  // libsamplerate's own limit, checked before the output is allocated.
+  if (ratio > 256.0 || ratio < 1.0 / 256.0) {
+    throw DataError("resampling from " + std::to_string(audio.sample_rate) + " to " + std::to_string(rate) +
+                    " Hz: a ratio past 256 (libsamplerate's limit)");
+  }
   Audio out;
   out.sample_rate = rate;
   out.samples.resize(static_cast<size_t>(audio.samples.size() * ratio) + 16);

@@ -21,6 +21,11 @@ struct Audio {
   double seconds() const { return sample_rate ? double(samples.size()) / sample_rate : 0.0; }
 };
 
+// What read_audio accepts before it allocates anything: a rate of recorded audio, a sane channel
+// count and at most 4 hours (a take; longer recordings are split).
+constexpr int kMinSampleRate = 1000, kMaxSampleRate = 768000, kMaxChannels = 64;
+constexpr double kMaxSeconds = 4 * 3600.0;
+
 // The file's samples mixed to mono (the mean of the channels), at the file's rate.
 Audio read_audio(const std::string& path);
 // Resampled to `rate` (unchanged when it already has that rate).

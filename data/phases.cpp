@@ -100,7 +100,15 @@ std::vector<PhaseSegment> read_eaf(const std::string& path, const std::string& t
   std::map<std::string, double> slots;
   for (pugi::xml_node s : root.child("TIME_ORDER").children("TIME_SLOT")) {
     const pugi::xml_attribute v = s.attribute("TIME_VALUE");
-    if (v) slots[s.attribute("TIME_SLOT_ID").value()] = v.as_double() / 1000.0;
+    if (!v) continue;  // an unaligned slot; an annotation that uses it is refused below
+    // ELAN's schema: TIME_VALUE is a whole number of milliseconds (xsd:unsignedInt). "1.5" or
+    // "12ms" would read as 1 or 12 (pugixml's as_double stops at the first bad character).
+    const std::string text = v.value();
+    if (text.empty() || text.size() > 12 || text.find_first_not_of("0123456789") != std::string::npos) {
+      throw DataError(path + ": time slot '" + std::string(s.attribute("TIME_SLOT_ID").value()) + "': TIME_VALUE '" +
+                      text + "' is not a whole number of milliseconds");
+    }
+    slots[s.attribute("TIME_SLOT_ID").value()] = std::stod(text) / 1000.0;
   }
   std::vector<std::pair<std::string, pugi::xml_node>> tiers;
   for (pugi::xml_node t : root.children("TIER")) tiers.emplace_back(t.attribute("TIER_ID").value(), t);
@@ -180,6 +188,7 @@ int phase_class(Phase p, int classes) {
 
 std::vector<PhaseSegment> read_phases(const std::string& path, const std::string& tier) {
   if (!std::filesystem::exists(path)) throw DataError(path + ": no such annotation file");
+  if (!std::filesystem::is_regular_file(path)) throw DataError(path + ": not a regular file");
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".anvil") return read_anvil(path, tier);
   if (ext == ".eaf") return read_eaf(path, tier);

@@ -1,5 +1,7 @@
 #include "data/synth_corpus.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <sndfile.h>
 
 #include <chrono>
@@ -19,36 +21,37 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void replace(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw DataError(path + ": cannot rename " + tmp + " over it: " + ec.message());
-}
-
 void write_wav(const std::string& path, const Audio& a) {
-  const std::string tmp = path + ".tmp";
+  TempFile tmp(path + ".tmp");
   SF_INFO info{};
   info.channels = 1;
   info.samplerate = a.sample_rate;
   info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* f = sf_open(tmp.c_str(), SFM_WRITE, &info);
-  if (f == nullptr) throw DataError(tmp + ": cannot write: " + sf_strerror(nullptr));
+  SNDFILE* f = sf_open(tmp.path().c_str(), SFM_WRITE, &info);
+  if (f == nullptr) throw DataError(tmp.path() + ": cannot write: " + sf_strerror(nullptr));
   const sf_count_t n = sf_writef_float(f, a.samples.data(), sf_count_t(a.samples.size()));
   sf_close(f);
-  if (n != sf_count_t(a.samples.size())) throw DataError(tmp + ": write failed");
-  replace(tmp, path);
+  if (n != sf_count_t(a.samples.size())) throw DataError(path + ": write failed (a full disk?)");
+  tmp.commit(path);
 }
 
 void write_tsv(const std::string& path, const std::vector<PhaseSegment>& phases) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp);
-    if (!o) throw DataError(tmp + ": cannot open for writing");
-    o << "start\tend\tlabel\n" << std::fixed << std::setprecision(3);
-    for (const PhaseSegment& p : phases) o << p.start << "\t" << p.end << "\t" << phase_name(p.phase) << "\n";
-    if (!o) throw DataError(tmp + ": write failed");
+  std::ostringstream o;
+  o << "start\tend\tlabel\n" << std::fixed << std::setprecision(3);
+  for (const PhaseSegment& p : phases) o << p.start << "\t" << p.end << "\t" << phase_name(p.phase) << "\n";
+  write_file_atomic(path, o.str());
+}
+
+// A folder synth may replace: only synth_NNN.{wav,bvh,tsv} in it.
+bool is_synthetic_corpus(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() < 13 || n.compare(0, 6, "synth_") != 0) return false;
+    const std::string ext = e.path().extension().string();
+    if (ext != ".wav" && ext != ".bvh" && ext != ".tsv") return false;
   }
-  replace(tmp, path);
+  return !ec;
 }
 
 }  // namespace
@@ -56,7 +59,8 @@ void write_tsv(const std::string& path, const std::vector<PhaseSegment>& phases)
 SynthSummary synthesize_corpus(const std::string& dir, const SynthOptions& o,
                                const std::function<void(const std::string&)>& progress) {
   if (!(o.minutes > 0) || !(o.take_seconds >= 5)) throw DataError("synth: need minutes > 0 and takes of at least 5 s");
-  fs::create_directories(dir);
+  // Written as a unit: into a staging folder, renamed to dir at the end (data/atomic_file.hpp).
+  StagingDir staging(dir, is_synthetic_corpus, "synthetic corpus (synth_NNN.wav/.bvh/.tsv only)");
   const double total = o.minutes * 60.0;
   const int takes = std::max(1, static_cast<int>(std::ceil(total / o.take_seconds - 1e-9)));
   SynthSummary summary;
@@ -68,7 +72,7 @@ SynthSummary synthesize_corpus(const std::string& dir, const SynthOptions& o,
     std::mt19937_64 rng(seq);
     char name[32];
     std::snprintf(name, sizeof name, "synth_%03d", i + 1);
-    const std::string stem = (fs::path(dir) / name).string();
+    const std::string stem = (fs::path(staging.path()) / name).string();
 
     SynthSpeech speech = synthesize_speech(seconds, rng);
     speech.audio.samples.resize(size_t(seconds * speech.audio.sample_rate), 0.0f);  // the take's length exactly
@@ -90,6 +94,7 @@ SynthSummary synthesize_corpus(const std::string& dir, const SynthOptions& o,
          << strokes << " strokes (" << secs << " s)";
     progress(line.str());
   }
+  staging.commit();
   return summary;
 }
 

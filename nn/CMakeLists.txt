@@ -14,6 +14,7 @@ add_library(gesturecl_nn STATIC
     minibatch_discriminator.cpp
     motion_discriminator.cpp
     network.cpp
+    networks.cpp
     optim.cpp
     phase_classifier.cpp
     phase_discriminator.cpp
@@ -25,4 +26,4 @@ add_library(gesturecl_nn STATIC
     tensor_ops.cpp)
 add_library(gesturecl::nn ALIAS gesturecl_nn)
 target_compile_features(gesturecl_nn PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
+target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE gesturecl::data nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)

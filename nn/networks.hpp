@@ -14,9 +14,20 @@
 
 namespace gesturecl::nn {
 
+// The parameters the six networks of `config` hold, from their shapes alone (nothing is
+// allocated): what Networks checks against the device before it builds anything.
+std::uint64_t planned_parameter_count(const NetworksConfig& config);
+
+// Throws BackendError when training the networks of `config` could not fit the device: their
+// parameters with a gradient and two optimizer moments each (16 bytes a parameter) must fit
+// into half the device's global memory (the other half is left for activations). Said with the
+// numbers, before anything is allocated or initialised.
+void check_networks_fit(const Context& ctx, const NetworksConfig& config);
+
 struct Networks {
   Networks(Context& ctx, const NetworksConfig& config)
-      : generator(ctx, config.generator),
+      : fits((check_networks_fit(ctx, config), true)),
+        generator(ctx, config.generator),
         phase_classifier(ctx, config.phase_classifier),
         phase_discriminator(ctx, config.phase_discriminator, config.phase_classifier.classes),
         motion_discriminator(ctx, "motion_discriminator", config.motion_discriminator),
@@ -32,6 +43,7 @@ struct Networks {
     for (Network* n : all()) n->init(seed);
   }
 
+  bool fits;  // first: check_networks_fit runs before any network is built
   Generator generator;
   PhaseClassifier phase_classifier;
   PhaseDiscriminator phase_discriminator;

@@ -1,5 +1,7 @@
 #include "nn/safetensors.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -53,11 +55,11 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
   std::string text = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   text.append((8 - text.size() % 8) % 8, ' ');  // keep the data 8-byte aligned
 
-  const std::string tmp = path + ".tmp";
+  data::TempFile tmp(path + ".tmp");
   {
     errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing (" + std::strerror(errno) + ")");
+    std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp.path() + ": cannot open for writing (" + std::strerror(errno) + ")");
     const std::uint64_t n = text.size();
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(n >> (8 * i));
@@ -74,18 +76,13 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
     }
     out.flush();
     if (!out) {
-      // A full disk (or a file-size limit): say why, and leave no partial file; the file at
-      // path, if any, is untouched.
+      // A full disk (or a file-size limit): say why; the temporary file goes with `tmp`, and
+      // the file at path, if any, is untouched.
       const std::string why = errno != 0 ? std::strerror(errno) : "unknown error";
-      out.close();
-      std::remove(tmp.c_str());
       throw std::runtime_error(path + ": cannot write (" + why + "); the previous file, if any, is kept");
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename " + tmp + " over it");
-  }
+  tmp.commit(path);
 }
 
 TensorFile read_safetensors(const std::string& path) {

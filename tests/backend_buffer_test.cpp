@@ -1,10 +1,12 @@
 // Device buffers: round trips of 1, 7 and 1025 floats, offsets, fill, and range errors.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 #include "backend/buffer.hpp"
 #include "tests/test_context.hpp"
+#include "tests/test_files.hpp"
 
 namespace gesturecl {
 namespace {
@@ -52,4 +54,21 @@ TEST(Buffer, OutOfRangeTransfersAndEmptyBuffersAreRefused) {
 }
 
 }  // namespace
+TEST(Buffer, ABufferLargerThanTheDevicesLargestAllocationIsRefusedBeforeAllocating) {
+  Context& ctx = test_context();
+  const std::size_t count = std::size_t(std::numeric_limits<int>::max());  // 16 GiB of doubles
+  if (std::uint64_t(count) * 8 <= ctx.device().max_alloc_bytes) GTEST_SKIP() << "the device allocates 16 GiB at once";
+  const std::uint64_t before = ctx.allocated_bytes();
+  testing::expect_refusal<BackendError>([&] { Buffer<double> b(ctx, count); }, {"largest allocation", "CL_DEVICE_MAX_MEM_ALLOC_SIZE"});
+  EXPECT_EQ(ctx.allocated_bytes(), before);
+  {
+    Buffer<float> b(ctx, 1000);
+    EXPECT_EQ(ctx.allocated_bytes(), before + 4000);
+    Buffer<float> copy = b;  // a second handle to the same memory counts nothing more
+    EXPECT_EQ(ctx.allocated_bytes(), before + 4000);
+  }
+  EXPECT_EQ(ctx.allocated_bytes(), before);
+  testing::expect_refusal<BackendError>([&] { Buffer<float> b(ctx, std::size_t(1) << 31); }, {"2^31 - 1"});
+}
+
 }  // namespace gesturecl

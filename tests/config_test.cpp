@@ -85,7 +85,7 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[generatr]\n", "bad.toml:1:2: unknown table [generatr]");
   expect_error("[generator]\ndense = \"big\"\n", "bad.toml:2:9: [generator] dense must be an integer");
   expect_error("[generator]\ndense = 2.5\n", "[generator] dense must be an integer");
-  expect_error("[generator]\ndense = 0\n", "dense must be in [1, 1000000], got 0");
+  expect_error("[generator]\ndense = 0\n", "dense must be in [1, 4096], got 0");
   expect_error("[motion_discriminator]\ndropout = 1.0\n", "[motion_discriminator] dropout must be a drop probability in [0, 1)");
   expect_error("[phase_classifier]\nclasses = 5\n", "classes must be 4 or 6");
   expect_error("[generator\n", "bad.toml:1:");
@@ -102,7 +102,7 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[train.pretraining]\nsteps = 3\n", "unknown table [train.pretraining]");
   expect_error("[train.adversarial]\nweight_phase = 0\nweight_motion = 0\nweight_minibatch = 0\nweight_displacement = 0\n",
                "the four discriminator weights add up to 0");
-  expect_error("[train]\nbatch = 0\n", "[train] batch must be in [1, 1000000]");
+  expect_error("[train]\nbatch = 0\n", "[train] batch must be in [1, 4096]");
   expect_error("[train.classifier]\nclass_weights = \"inverse\"\n", "class_weights must be one of none, balanced");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
 }

@@ -215,7 +215,7 @@ TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {
   small.speech_mean.resize(26);
   small.speech_std.resize(26);
   save_model(dir.file("other.safetensors"), train::normalisation_json(small));
-  bad_model(dir.file("other.safetensors"), {dir.file("other.safetensors"), "26 speech", "its generator 27"});
+  bad_model(dir.file("other.safetensors"), {dir.file("other.safetensors"), "26 speech means, not 27"});
   bad_model(dir.file("none.safetensors"), {dir.file("none.safetensors"), "no such model"});
 }
 

@@ -7,11 +7,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "data/audio.hpp"
 #include "data/motion.hpp"
+#include "data/phases.hpp"
+#include "data/atomic_file.hpp"
 #include "nn/safetensors.hpp"
+#include "tests/synthetic_corpus.hpp"
+#include "train/config.hpp"
+#include "train/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 
 namespace gesturecl {
@@ -115,6 +121,39 @@ TEST(SafetensorsFile, AnEndlessDeviceIsRefusedAtOnce) {
   expect_refusal<std::runtime_error>([&] { nn::read_safetensors(dir.path().string()); }, {"not a regular file"});
 }
 
+// A 16-bit PCM WAV written byte by byte, so its header can say anything.
+std::string wav_bytes(uint32_t rate, uint16_t channels, uint32_t frames) {
+  auto u32 = [](uint32_t v) { return std::string{char(v), char(v >> 8), char(v >> 16), char(v >> 24)}; };
+  auto u16 = [](uint16_t v) { return std::string{char(v), char(v >> 8)}; };
+  const uint32_t data = frames * channels * 2;
+  return "RIFF" + u32(36 + data) + "WAVE" + "fmt " + u32(16) + u16(1) + u16(channels) + u32(rate) +
+         u32(rate * channels * 2) + u16(uint16_t(channels * 2)) + u16(16) + "data" + u32(data) + std::string(data, '\1');
+}
+
+TEST(WavHeader, ARateOfAFewHzIsRefusedBeforeAnythingIsAllocated) {
+  // 1 s of samples at a declared 4 Hz would be 4000 s at 16 kHz after resampling.
+  ScratchDir dir{"gesturecl_hostile_wav"};
+  const std::string path = dir.file("slow.wav");
+  write_bytes(path, wav_bytes(4, 1, 16000));
+  expect_refusal<data::DataError>([&] { data::load_speech(path); }, {path, "sample rate of 4 Hz", "outside"});
+  write_bytes(path, wav_bytes(16000, 1, 16000));
+  EXPECT_EQ(data::load_speech(path).samples.size(), 16000u);  // the same samples at a real rate
+}
+
+TEST(WavHeader, AbsurdChannelCount) {
+  ScratchDir dir{"gesturecl_hostile_wav"};
+  const std::string path = dir.file("many.wav");
+  write_bytes(path, wav_bytes(16000, 1000, 10));
+  expect_refusal<data::DataError>([&] { data::read_audio(path); }, {path, "1000 channels"});
+}
+
+TEST(Resample, RatiosPastLibsamplerateslimitAreRefusedBeforeAllocating) {
+  data::Audio a;
+  a.sample_rate = 1;
+  a.samples.assign(100000, 0.f);
+  expect_refusal<data::DataError>([&] { data::resample(a, 16000); }, {"ratio past 256"});
+}
+
 // A two-joint BVH with `frames` lines (3 + 3 channels each) after the given header counts.
 std::string bvh_text(const std::string& frame_lines, int declared_frames, const std::string& frame_time = "0.01") {
   return "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation "
@@ -198,6 +237,167 @@ TEST_F(BvhText, UnbalancedBracesAndNoMotion) {
 
 TEST(MotionFile, AnEndlessDeviceIsRefused) {
   expect_refusal<data::DataError>([] { data::import_motion("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+}
+
+std::string eaf_text(const std::string& t1, const std::string& t2) {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<ANNOTATION_DOCUMENT><TIME_ORDER><TIME_SLOT TIME_SLOT_ID="ts1" TIME_VALUE=")" + t1 +
+         R"("/><TIME_SLOT TIME_SLOT_ID="ts2" TIME_VALUE=")" + t2 + R"("/></TIME_ORDER>
+<TIER TIER_ID="phase"><ANNOTATION><ALIGNABLE_ANNOTATION ANNOTATION_ID="a1" TIME_SLOT_REF1="ts1" TIME_SLOT_REF2="ts2">
+<ANNOTATION_VALUE>stroke</ANNOTATION_VALUE></ALIGNABLE_ANNOTATION></ANNOTATION></TIER></ANNOTATION_DOCUMENT>)";
+}
+
+TEST(ElanTimes, WholeMillisecondsAreRead) {
+  ScratchDir dir{"gesturecl_hostile_eaf"};
+  write_bytes(dir.file("a.eaf"), eaf_text("500", "1250"));
+  const auto s = data::read_phases(dir.file("a.eaf"));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s[0].start, 0.5);
+  EXPECT_DOUBLE_EQ(s[0].end, 1.25);
+}
+
+TEST(ElanTimes, TimesThatAreNotWholeMillisecondsAreRefused) {
+  // pugixml's as_double read "1.5e3" as 1500, "12ms" as 12 and "abc" as 0.
+  ScratchDir dir{"gesturecl_hostile_eaf"};
+  for (const char* bad : {"1.5", "12ms", "abc", "-40", "", "1e3"}) {
+    write_bytes(dir.file("a.eaf"), eaf_text("0", bad));
+    expect_refusal<data::DataError>([&] { data::read_phases(dir.file("a.eaf")); },
+                                    {dir.file("a.eaf"), "time slot 'ts2'", "not a whole number of milliseconds"});
+  }
+}
+
+TEST(AnnotationFile, AnEndlessDeviceIsRefused) {
+  expect_refusal<data::DataError>([] { data::read_phases("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+  expect_refusal<data::DataError>([] { data::read_audio("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+}
+
+namespace fs = std::filesystem;
+
+// A cache prepared once from the synthetic corpus; each test works on a copy.
+class CacheIndex : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (testing::synthetic_corpus().empty()) return;
+    source_ = new ScratchDir("gesturecl_hostile_cache");
+    train::Config config = train::default_config();
+    config.data.validation_segments = 1;
+    config.data.validation_seconds = 2.0f;
+    const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+    train::prepare_dataset(testing::synthetic_corpus(), source_->file("cache"), config, map, [](const std::string&) {});
+  }
+  static void TearDownTestSuite() { delete source_; }
+  void SetUp() override {
+    if (source_ == nullptr) GTEST_SKIP() << "needs espeak-ng for the synthetic corpus";
+    fs::copy(source_->file("cache"), cache, fs::copy_options::recursive);
+    original = index();
+  }
+  nlohmann::json index() const { return nlohmann::json::parse(std::ifstream(cache + "/dataset.json")); }
+  // One change to the prepared index (each call starts from the original).
+  void expect_index_refused(const std::function<void(nlohmann::json&)>& change, const std::string& problem) {
+    nlohmann::json j = original;
+    change(j);
+    std::ofstream(cache + "/dataset.json") << j.dump();
+    expect_refusal<data::DataError>([&] { train::read_cache(cache); }, {cache + "/dataset.json", problem});
+  }
+  static ScratchDir* source_;
+  ScratchDir dir{"gesturecl_hostile_copy"};
+  const std::string cache = dir.file("cache");
+  nlohmann::json original;
+};
+ScratchDir* CacheIndex::source_ = nullptr;
+
+TEST_F(CacheIndex, ACopyReads) { EXPECT_EQ(train::read_cache(cache).takes.size(), 1u); }
+
+TEST_F(CacheIndex, NormalisationOfTheWrongLength) {
+  expect_index_refused([](nlohmann::json& j) { j["normalisation"]["speech_mean"].erase(0); }, "26 speech means, not 27");
+  expect_index_refused([](nlohmann::json& j) { j["normalisation"]["motion_std"].push_back(1.0); }, "64 motion deviations, not 63");
+}
+
+TEST_F(CacheIndex, ZeroNegativeOrNullDeviations) {
+  expect_index_refused([](nlohmann::json& j) { j["normalisation"]["speech_std"][3] = 0.0; }, "speech deviation 3 is 0");
+  expect_index_refused([](nlohmann::json& j) { j["normalisation"]["motion_std"][5] = -2.0; }, "motion deviation 5 is -2");
+  // What a NaN in one take made of the whole normalisation before: null.
+  expect_index_refused([](nlohmann::json& j) { j["normalisation"]["motion_mean"][0] = nullptr; }, "motion_mean[0] is null, not a number");
+}
+
+TEST_F(CacheIndex, ReversedOrOutsideValidationSegments) {
+  expect_index_refused([](nlohmann::json& j) { std::swap(j["validation"][0]["start"], j["validation"][0]["end"]); },
+                       "is not inside its");
+  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["end"] = 1 << 30; }, "is not inside its");
+  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["take"] = "nobody"; }, "names a take that is not listed");
+}
+
+TEST_F(CacheIndex, AFailedPrepareLeavesThePreviousCacheWhole) {
+  // A second prepare whose every take fails: it throws, and the previous cache is as it was,
+  // with no staging folder left beside it.
+  const std::string bad = dir.file("bad_data");
+  fs::create_directories(bad);
+  std::ofstream(bad + "/take.wav") << "not audio";
+  std::ofstream(bad + "/take.bvh") << "not motion";
+  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const std::string before = index().dump();
+  EXPECT_THROW(train::prepare_dataset(bad, cache, train::default_config(), map, [](const std::string&) {}), data::DataError);
+  EXPECT_EQ(index().dump(), before);
+  EXPECT_EQ(train::read_cache(cache).takes.size(), 1u);
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
+}
+
+TEST_F(CacheIndex, AFolderOfTheUsersIsNeverReplaced) {
+  const std::string mine = dir.file("mine");
+  fs::create_directories(mine);
+  std::ofstream(mine + "/notes.txt") << "keep me";
+  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  expect_refusal<data::DataError>(
+      [&] { train::prepare_dataset(testing::synthetic_corpus(), mine, train::default_config(), map, [](const std::string&) {}); },
+      {mine, "is not a prepared dataset", "nothing was changed"});
+  EXPECT_TRUE(fs::exists(mine + "/notes.txt"));
+}
+
+TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
+  ScratchDir dir{"gesturecl_hostile_staging"};
+  const std::string target = dir.file("out");
+  // Killed between moving the previous folder aside and renaming the new one in: the previous
+  // one comes back; a killed run's staging folder goes.
+  fs::create_directories(target + ".old-4242");
+  std::ofstream(target + ".old-4242/marker") << "previous";
+  fs::create_directories(target + ".partial-4343");
+  std::ofstream(target + ".partial-4343/half") << "half";
+  fs::create_directories(target + ".partial-mine");  // not a run's: kept
+  {
+    data::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
+    EXPECT_TRUE(fs::exists(target + "/marker"));
+    EXPECT_FALSE(fs::exists(target + ".old-4242"));
+    EXPECT_FALSE(fs::exists(target + ".partial-4343"));
+    EXPECT_TRUE(fs::exists(target + ".partial-mine"));
+    std::ofstream(staging.path() + "/new") << "new";
+    // not committed: the staging folder goes, the previous folder stays
+  }
+  EXPECT_TRUE(fs::exists(target + "/marker"));
+  EXPECT_FALSE(fs::exists(target + "/new"));
+  {
+    data::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
+    std::ofstream(staging.path() + "/new") << "new";
+    staging.commit();
+  }
+  EXPECT_TRUE(fs::exists(target + "/new"));
+  EXPECT_FALSE(fs::exists(target + "/marker"));
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir.path())) entries += e.path().filename() != "out.partial-mine";
+  EXPECT_EQ(entries, 1u) << "only the committed folder remains";
+}
+
+TEST(TempFile, AFailedOrInterruptedWriteLeavesNoTmp) {
+  ScratchDir dir{"gesturecl_hostile_tmp"};
+  const std::string path = dir.file("x.json");
+  data::write_file_atomic(path, "one");
+  {
+    data::TempFile tmp(path + ".tmp");
+    std::ofstream(tmp.path()) << "half";
+    // an exception here: the guard removes it
+  }
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(std::ifstream(path).rdbuf()), {}), "one");
 }
 
 }  // namespace

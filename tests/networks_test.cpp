@@ -4,12 +4,15 @@
 // refusal), and a 50-step training smoke test per network.
 #include <gtest/gtest.h>
 
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "nn/checkpoint.hpp"
+#include "tests/test_files.hpp"
 #include "nn/discriminator_inputs.hpp"
 #include "nn/init.hpp"
 #include "nn/loss.hpp"
@@ -422,6 +425,51 @@ TEST(NetworkInit, SameSeedSameValuesWhateverElseIsBuilt) {
   // The two directions of a BiLSTM differ (their names differ).
   EXPECT_NE(all.phase_classifier.bilstm.forward_direction().weight_hh.value.download(),
             all.phase_classifier.bilstm.reverse_direction().weight_hh.value.download());
+}
+
+// The parameter count from the shapes alone (checked against the device before anything is
+// built) is the count of the built networks, for the paper's sizes and for odd ones.
+TEST(Networks, PlannedParameterCountIsTheBuiltOne) {
+  Context& ctx = test_context();
+  nn::NetworksConfig odd;
+  odd.frames = 7;
+  odd.generator.dense = 9;
+  odd.generator.gru = 5;
+  odd.phase_classifier.dense = 3;
+  odd.phase_classifier.lstm = 6;
+  odd.phase_classifier.bilstm = 4;
+  odd.phase_classifier.classes = 6;
+  odd.phase_discriminator.dense = 11;
+  odd.phase_discriminator.bilstm = 2;
+  odd.motion_discriminator.dense = 8;
+  odd.motion_discriminator.lstm = 3;
+  odd.displacement_discriminator.dense = 5;
+  odd.displacement_discriminator.lstm = 7;
+  odd.minibatch_discriminator.kernels = 4;
+  odd.minibatch_discriminator.dims = 3;
+  odd.minibatch_discriminator.dense = 10;
+  odd.minibatch_discriminator.hidden = 6;
+  for (const nn::NetworksConfig& config : {nn::NetworksConfig{}, odd}) {
+    nn::Networks nets(ctx, config);
+    std::size_t built = 0;
+    for (nn::Network* n : nets.all()) built += n->parameter_count();
+    EXPECT_EQ(nn::planned_parameter_count(config), built);
+  }
+}
+
+TEST(Networks, ConfigsTooLargeForTheDeviceAreRefusedBeforeAnythingIsBuilt) {
+  Context& ctx = test_context();
+  nn::NetworksConfig huge;
+  huge.phase_classifier.lstm = huge.phase_classifier.bilstm = 4096;
+  huge.phase_discriminator.bilstm = huge.motion_discriminator.lstm = huge.displacement_discriminator.lstm = 4096;
+  huge.minibatch_discriminator.kernels = 4096;
+  huge.minibatch_discriminator.dims = 40;
+  const std::uint64_t need = nn::planned_parameter_count(huge) * 16;
+  ASSERT_GT(need, ctx.device().global_mem_bytes / 2) << "the test's config fits this device; make it larger";
+  const std::uint64_t before = ctx.allocated_bytes();
+  testing::expect_refusal<BackendError>([&] { nn::Networks nets(ctx, huge); },
+                                        {"million parameters", "of device memory", ctx.device().device_name});
+  EXPECT_EQ(ctx.allocated_bytes(), before);
 }
 
 TEST(Networks, PaperSizes) {

@@ -1,5 +1,7 @@
 #include "train/config.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -22,6 +24,9 @@ std::string where(const std::string& source, const toml::source_region& r) {
 
 // One table's keys: each binds a name to a field with its check. (Keys are copied into a map,
 // so the setters take the Keys they run for instead of capturing `this`.)
+// The caps of the sizes that shape the networks and their activations.
+constexpr int kMaxWidth = 4096, kMaxFrames = 10000, kMaxBatch = 4096;
+
 class Keys {
  public:
   Keys(const std::string& source, const std::string& table) : source_(source), table_(table) {}
@@ -31,6 +36,20 @@ class Keys {
       const auto i = v.value_exact<std::int64_t>();
       if (!i) self.fail(v, std::string(key) + " must be an integer");
       if (*i <= 0 || *i > 1000000) self.fail(v, std::string(key) + " must be in [1, 1000000], got " + std::to_string(*i));
+      field = static_cast<int>(*i);
+    };
+    return *this;
+  }
+  // A layer's width (units, kernels, dims) or another size that sets the networks' shapes:
+  // at most `cap` (4096 for widths, 16x the paper's largest), so that no config asks for
+  // tensors the machine cannot hold before anything is allocated.
+  Keys& size(const char* key, int& field, int cap = kMaxWidth) {
+    setters_[key] = [key, &field, cap](const Keys& self, const toml::node& v) {
+      const auto i = v.value_exact<std::int64_t>();
+      if (!i) self.fail(v, std::string(key) + " must be an integer");
+      if (*i <= 0 || *i > cap) {
+        self.fail(v, std::string(key) + " must be in [1, " + std::to_string(cap) + "], got " + std::to_string(*i));
+      }
       field = static_cast<int>(*i);
     };
     return *this;
@@ -155,7 +174,7 @@ class Keys {
 
 Keys motion_keys(const std::string& source, const std::string& table, nn::MotionDiscriminatorConfig& m) {
   Keys k(source, table);
-  k.positive("inputs", m.inputs).positive("dense", m.dense).positive("lstm", m.lstm)
+  k.size("inputs", m.inputs).size("dense", m.dense).size("lstm", m.lstm)
       .probability("dropout", m.dropout).probability("rnn_dropout", m.rnn_dropout)
       .probability("rnn_recurrent_dropout", m.rnn_recurrent_dropout);
   return k;
@@ -169,6 +188,55 @@ Config default_config() {
   return c;
 }
 
+namespace {
+
+// Every size a kernel indexes must fit a 32-bit int (kernels index with int, and the networks'
+// sizes are products formed in int): the largest weight matrix of each network (a recurrent
+// layer's 4 gates x its width x the wider of its input and itself, counted generously as
+// 4 x the network's widest size squared), the minibatch discriminator's T tensor and input
+// layer, and the widest activation of a batch (batch x frames x 4 x the widest size). Each is
+// counted in 64 bits and refused past 2^31 - 1 with the sizes that make it. What does fit int
+// but not the device's memory is refused when it is allocated (backend/buffer.hpp).
+void check_tensor_sizes(const Config& c, const std::string& source) {
+  const nn::NetworksConfig& n = c.networks;
+  constexpr std::uint64_t kLimit = 2147483647;
+  const auto refuse_past = [&](std::uint64_t elements, const std::string& what) {
+    if (elements > kLimit) {
+      throw ConfigError(source + ": " + what + " would hold " + std::to_string(elements) +
+                        " elements, past the 2^31 - 1 that the kernels index; make those sizes smaller");
+    }
+  };
+  const std::uint64_t batch = std::uint64_t(std::max(c.train.batch, 1)), frames = std::uint64_t(n.frames);
+  const auto network = [&](const std::string& name, std::initializer_list<int> sizes) {
+    std::uint64_t widest = 0;
+    for (int v : sizes) widest = std::max<std::uint64_t>(widest, std::uint64_t(v));
+    refuse_past(4 * widest * widest, "[" + name + "]: a weight matrix (4 gates x " + std::to_string(widest) + "^2)");
+    refuse_past(batch * frames * 4 * widest, "[" + name + "]: an activation ([train] batch " + std::to_string(batch) +
+                                                 " x [model] frames " + std::to_string(frames) + " x 4 x " +
+                                                 std::to_string(widest) + ")");
+  };
+  const auto& g = n.generator;
+  network("generator", {g.speech_features, g.dense, g.gru, 3 * g.joints});
+  const auto& pc = n.phase_classifier;
+  network("phase_classifier", {pc.inputs, pc.dense, pc.lstm, 2 * pc.bilstm, pc.classes});
+  const auto& pd = n.phase_discriminator;
+  network("phase_discriminator", {pc.classes + 3 * g.joints, pd.dense, 2 * pd.bilstm});
+  for (const auto* m : {&n.motion_discriminator, &n.displacement_discriminator}) {
+    network(m == &n.motion_discriminator ? "motion_discriminator" : "displacement_discriminator",
+            {m->inputs, m->dense, m->lstm});
+  }
+  const auto& mb = n.minibatch_discriminator;
+  const std::uint64_t flat = std::uint64_t(mb.features) * frames;
+  refuse_past(flat * std::uint64_t(mb.kernels) * std::uint64_t(mb.dims),
+              "[minibatch_discriminator]: its tensor T (features x frames x kernels x dims)");
+  refuse_past((flat + std::uint64_t(mb.kernels)) * std::uint64_t(mb.dense),
+              "[minibatch_discriminator]: its input layer ((features x frames + kernels) x dense)");
+  refuse_past(batch * batch * std::uint64_t(mb.kernels), "[minibatch_discriminator]: its distances (batch^2 x kernels)");
+  network("minibatch_discriminator", {mb.dense, mb.hidden});
+}
+
+}  // namespace
+
 Config parse_config(const std::string& text, const std::string& source) {
   toml::table root;
   try {
@@ -181,12 +249,12 @@ Config parse_config(const std::string& text, const std::string& source) {
   c.source = source;
   nn::NetworksConfig& n = c.networks;
   std::map<std::string, Keys> tables;
-  tables.emplace("model", Keys(source, "model").positive("frames", n.frames).seed("seed", c.seed));
+  tables.emplace("model", Keys(source, "model").size("frames", n.frames, kMaxFrames).seed("seed", c.seed));
   {
     auto& g = n.generator;
     Keys k(source, "generator");
-    k.positive("speech_features", g.speech_features).positive("dense", g.dense).positive("gru", g.gru)
-        .positive("joints", g.joints).probability("dropout_pretrain", g.dropout_pretrain)
+    k.size("speech_features", g.speech_features).size("dense", g.dense).size("gru", g.gru)
+        .size("joints", g.joints).probability("dropout_pretrain", g.dropout_pretrain)
         .probability("dropout_adversarial", g.dropout_adversarial)
         .probability("gru_dropout_pretrain", g.gru_dropout_pretrain)
         .probability("gru_dropout_adversarial", g.gru_dropout_adversarial)
@@ -196,14 +264,14 @@ Config parse_config(const std::string& text, const std::string& source) {
   {
     auto& p = n.phase_classifier;
     Keys k(source, "phase_classifier");
-    k.positive("inputs", p.inputs).boolean("pitch", p.pitch).positive("dense", p.dense).positive("lstm", p.lstm)
-        .positive("bilstm", p.bilstm).positive("classes", p.classes).probability("dropout", p.dropout);
+    k.size("inputs", p.inputs).boolean("pitch", p.pitch).size("dense", p.dense).size("lstm", p.lstm)
+        .size("bilstm", p.bilstm).size("classes", p.classes).probability("dropout", p.dropout);
     tables.emplace("phase_classifier", k);
   }
   {
     auto& p = n.phase_discriminator;
     Keys k(source, "phase_discriminator");
-    k.positive("dense", p.dense).positive("bilstm", p.bilstm).probability("dropout", p.dropout)
+    k.size("dense", p.dense).size("bilstm", p.bilstm).probability("dropout", p.dropout)
         .probability("rnn_dropout", p.rnn_dropout).probability("rnn_recurrent_dropout", p.rnn_recurrent_dropout);
     tables.emplace("phase_discriminator", k);
   }
@@ -213,20 +281,20 @@ Config parse_config(const std::string& text, const std::string& source) {
   {
     auto& m = n.minibatch_discriminator;
     Keys k(source, "minibatch_discriminator");
-    k.positive("features", m.features).positive("kernels", m.kernels).positive("dims", m.dims)
-        .positive("dense", m.dense).probability("dropout", m.dropout).positive("hidden", m.hidden);
+    k.size("features", m.features).size("kernels", m.kernels).size("dims", m.dims)
+        .size("dense", m.dense).probability("dropout", m.dropout).size("hidden", m.hidden);
     tables.emplace("minibatch_discriminator", k);
   }
 
   {
     auto& f = c.features;
     Keys k(source, "features");
-    k.positive("sample_rate", f.sample_rate).positive("window", f.window).positive("hop", f.hop)
-        .number("preemphasis", f.preemphasis, 0.0, 1.0).positive("fft_size", f.fft_size)
-        .positive("mel_filters", f.mel_filters).positive("coefficients", f.coefficients)
+    k.size("sample_rate", f.sample_rate, 192000).size("window", f.window, 65536).size("hop", f.hop, 65536)
+        .number("preemphasis", f.preemphasis, 0.0, 1.0).size("fft_size", f.fft_size, 65536)
+        .size("mel_filters", f.mel_filters, 1024).size("coefficients", f.coefficients, 1024)
         .positive("lifter", f.lifter).number("mel_low", f.mel_low, 0.0, 1e6)
         .number("mel_high", f.mel_high, 0.0, 1e6).choice("pitch_method", f.pitch_method, {"yin", "yinfft", "yinfast", "mcomb", "fcomb", "schmitt", "specacf"})
-        .positive("pitch_buffer", f.pitch_buffer).number("pitch_tolerance", f.pitch_tolerance, 0.0, 1.0)
+        .size("pitch_buffer", f.pitch_buffer, 65536).number("pitch_tolerance", f.pitch_tolerance, 0.0, 1.0)
         .number("pitch_silence", f.pitch_silence, -200.0, 0.0).number("voicing_confidence", f.voicing_confidence, 0.0, 1.0)
         .number("f0_min", f.f0_min, 1.0, 1e5).number("f0_max", f.f0_max, 1.0, 1e5)
         .positive("min_voiced_frames", f.min_voiced_frames).nonnegative("octave_window", f.octave_window)
@@ -253,7 +321,7 @@ Config parse_config(const std::string& text, const std::string& source) {
   {
     auto& t = c.train;
     Keys k(source, "train");
-    k.positive("batch", t.batch).positive("log_every", t.log_every).positive("checkpoint_every", t.checkpoint_every);
+    k.size("batch", t.batch, kMaxBatch).positive("log_every", t.log_every).positive("checkpoint_every", t.checkpoint_every);
     tables.emplace("train", k);
     Keys kc(source, "train.classifier");
     kc.nonnegative("steps", t.classifier.steps).number("learning_rate", t.classifier.learning_rate, 1e-9, 10.0)
@@ -339,6 +407,7 @@ Config parse_config(const std::string& text, const std::string& source) {
     throw ConfigError(source + ": [phase_classifier] classes must be 4 or 6 (paper §4.1), got " +
                       std::to_string(n.phase_classifier.classes));
   }
+  check_tensor_sizes(c, source);
   return c;
 }
 

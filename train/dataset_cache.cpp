@@ -3,6 +3,7 @@
 #include "data/atomic_file.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "data/model_skeleton.hpp"
 #include "nn/safetensors.hpp"
 
 namespace gesturecl::train {
@@ -63,17 +65,57 @@ std::string normalisation_json(const data::Normalisation& z) {
       .dump();
 }
 
+// z[key] as floats, each checked to be a number: "normalisation.motion_mean[0] is null".
+std::vector<float> number_array(const json& z, const char* key, const std::string& source) {
+  if (!z.is_object() || !z.contains(key) || !z[key].is_array()) {
+    throw data::DataError(source + ": the normalisation has no array '" + key + "'");
+  }
+  std::vector<float> out;
+  for (const json& v : z[key]) {
+    if (!v.is_number()) {
+      throw data::DataError(source + ": the normalisation's " + key + "[" + std::to_string(out.size()) + "] is " +
+                            v.dump() + ", not a number");
+    }
+    out.push_back(v.get<float>());
+  }
+  return out;
+}
+
+data::Normalisation normalisation_from(const json& z, const std::string& source) {
+  return {number_array(z, "speech_mean", source), number_array(z, "speech_std", source),
+          number_array(z, "motion_mean", source), number_array(z, "motion_std", source)};
+}
+
+// A take's speech rows: 26 MFCC and F0 (data/dataset.hpp).
+constexpr size_t kSpeechColumns = 27;
+
+void check_normalisation(const data::Normalisation& n, const std::string& source) {
+  const auto check = [&](const std::vector<float>& v, size_t want, const char* what, bool deviation) {
+    if (v.size() != want) {
+      throw data::DataError(source + ": the normalisation has " + std::to_string(v.size()) + " " + what + "s, not " +
+                            std::to_string(want));
+    }
+    for (size_t k = 0; k < v.size(); ++k) {
+      if (!std::isfinite(v[k]) || (deviation && !(v[k] > 0))) {
+        std::ostringstream value;
+        value << v[k];
+        throw data::DataError(source + ": the normalisation's " + what + " " + std::to_string(k) + " is " + value.str() +
+                              (deviation ? " (must be finite and positive)" : " (must be finite)"));
+      }
+    }
+  };
+  check(n.speech_mean, kSpeechColumns, "speech mean", false);
+  check(n.speech_std, kSpeechColumns, "speech deviation", true);
+  check(n.motion_mean, 3 * size_t(data::kModelJoints), "motion mean", false);
+  check(n.motion_std, 3 * size_t(data::kModelJoints), "motion deviation", true);
+}
+
 data::Normalisation parse_normalisation(const std::string& text, const std::string& source) {
   if (text.empty() || text == "{}") throw data::DataError(source + ": holds no normalisation");
   try {
     const json z = json::parse(text);
-    data::Normalisation n{z.at("speech_mean"), z.at("speech_std"), z.at("motion_mean"), z.at("motion_std")};
-    if (n.speech_std.size() != n.speech_mean.size() || n.motion_std.size() != n.motion_mean.size())
-      throw data::DataError(source + ": the normalisation's means and deviations differ in count");
-    for (float s : n.speech_std)
-      if (!(s > 0)) throw data::DataError(source + ": a speech deviation of the normalisation is not positive");
-    for (float s : n.motion_std)
-      if (!(s > 0)) throw data::DataError(source + ": a motion deviation of the normalisation is not positive");
+    const data::Normalisation n = normalisation_from(z, source);
+    check_normalisation(n, source);
     return n;
   } catch (const json::exception& e) {
     throw data::DataError(source + ": unreadable normalisation: " + e.what());
@@ -167,9 +209,18 @@ DatasetCache read_cache(const std::string& dir) {
       by_name[name] = static_cast<int>(c.takes.size());
       c.takes.push_back(read_take((fs::path(dir) / "takes" / (name + ".safetensors")).string()));
     }
-    for (const auto& s : index.at("validation")) c.validation.push_back({by_name.at(s.at("take")), s.at("start"), s.at("end")});
-    const auto& z = index.at("normalisation");
-    c.normalisation = {z.at("speech_mean"), z.at("speech_std"), z.at("motion_mean"), z.at("motion_std")};
+    for (const auto& s : index.at("validation")) {
+      data::Segment seg{by_name.at(s.at("take")), s.at("start"), s.at("end")};
+      const int frames = c.takes[size_t(seg.take)].frames;
+      if (seg.start < 0 || seg.end <= seg.start || seg.end > frames) {
+        throw data::DataError(path + ": validation segment [" + std::to_string(seg.start) + ", " + std::to_string(seg.end) +
+                              ") of take '" + c.takes[size_t(seg.take)].name + "' is not inside its " +
+                              std::to_string(frames) + " frames (start < end)");
+      }
+      c.validation.push_back(seg);
+    }
+    c.normalisation = normalisation_from(index.at("normalisation"), path);
+    check_normalisation(c.normalisation, path);
     c.skipped = index.at("skipped").get<std::vector<std::string>>();
     c.config = index.value("config", "");
   } catch (const json::exception& e) {
@@ -191,7 +242,19 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
     c.skipped.push_back(u);
     report("skipped " + u);
   }
-  fs::create_directories(fs::path(cache_dir) / "takes");
+  // Written as a unit (data/atomic_file.hpp): into a staging folder beside cache_dir, renamed
+  // to it once dataset.json is written, so a kill or a full disk leaves the previous cache (or
+  // none), never an old dataset.json beside new takes. Only a folder that is a cache already
+  // (or empty) is replaced.
+  data::StagingDir staging(
+      cache_dir,
+      [](const std::string& dir) {
+        std::error_code ec;
+        return fs::exists(fs::path(dir) / "dataset.json", ec) ||
+               (fs::exists(fs::path(dir) / "takes", ec) && std::distance(fs::directory_iterator(dir, ec), {}) == 1);
+      },
+      "prepared dataset (it has no dataset.json)");
+  fs::create_directories(fs::path(staging.path()) / "takes");
   data::PrepareOptions o;
   o.features = config.features;
   o.joint_map = map;
@@ -204,7 +267,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
     try {
       data::PreparedTake p = data::prepare_take(takes[i], o);
       p.name = utf8_name(p.name);
-      write_take((fs::path(cache_dir) / "takes" / (p.name + ".safetensors")).string(), p, takes[i]);
+      write_take((fs::path(staging.path()) / "takes" / (p.name + ".safetensors")).string(), p, takes[i]);
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::ostringstream line;
       line << counter << p.name << ": " << std::fixed << std::setprecision(1) << p.frames / 100.0 << " s, "
@@ -229,7 +292,9 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   }
   if (!annotated) report("validation: no take is annotated, so the segments come from all frames");
   c.normalisation = data::compute_normalisation(c.takes, c.validation);
-  write_cache(cache_dir, c);
+  check_normalisation(c.normalisation, cache_dir + " (the normalisation of the prepared takes)");
+  write_cache(staging.path(), c);
+  staging.commit();
   return c;
 }
 

@@ -6,7 +6,9 @@
 //                                  (take, start and end frame at 100 fps), the normalisation
 //                                  (from the training frames only), the config text, the
 //                                  motion's unit (cm) and the joint map that gave it
-// Every file is written atomically (temporary file + rename).
+// The folder is written as a unit (data::StagingDir): a kill or a full disk during prepare leaves
+// the previous cache or none, never a mix. read_cache checks the index against the takes
+// (validation segments inside their takes, a finite normalisation of the right size).
 #pragma once
 
 #include <functional>
@@ -37,6 +39,9 @@ std::string utf8_name(const std::string& name);
 // (throws naming `source` when the text is not one).
 std::string normalisation_json(const data::Normalisation& z);
 data::Normalisation parse_normalisation(const std::string& text, const std::string& source);
+// 27 speech and 63 motion means and deviations, all finite, the deviations positive; throws
+// DataError naming `source` and the first value that is not.
+void check_normalisation(const data::Normalisation& n, const std::string& source);
 
 void write_take(const std::string& path, const data::PreparedTake& take, const data::Take& source);
 data::PreparedTake read_take(const std::string& path);
