@@ -41,6 +41,10 @@ std::string describe(const std::map<std::string, const nn::Tensor*>& t) {
   auto has = [&](const char* n) { return t.count(n) != 0; };
   auto rank = [&](const char* n, size_t r) { return has(n) && t.at(n)->shape.size() == r; };
   auto unknown = [&](const char* n) { return "? (" + std::string(n) + " has shape " + shape_text(*t.at(n)) + ")"; };
+  for (const auto& [part, tensor] : t) {
+    for (long d : tensor->shape)
+      if (d == 0) return "? (" + part + " has shape " + shape_text(*tensor) + ")";
+  }
   if (has("weight_ih_l0") && has("weight_hh_l0")) {
     if (!rank("weight_ih_l0", 2)) return unknown("weight_ih_l0");
     if (!rank("weight_hh_l0", 2) || t.at("weight_hh_l0")->shape[1] <= 0) return unknown("weight_hh_l0");

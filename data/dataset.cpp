@@ -111,6 +111,18 @@ PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
   const int S = f.mfcc + 1;
   p.speech.assign(f.values.begin(), f.values.begin() + long(size_t(p.frames) * S));
   p.motion.assign(joints.begin(), joints.begin() + long(size_t(p.frames) * kModelJoints * 3));
+  // The last guard before the cache: every reader checks its own output, and this checks what
+  // the pipeline made of it (a NaN here would turn the whole dataset's normalisation to null).
+  const auto finite = [&](const std::vector<float>& v, int columns, const std::string& file, const char* what) {
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) {
+        throw DataError(file + ": " + what + " " + std::to_string(i % size_t(columns)) + " of frame " +
+                        std::to_string(i / size_t(columns)) + " (100 fps) is not finite");
+      }
+    }
+  };
+  finite(p.speech, S, take.audio, "speech feature");
+  finite(p.motion, kModelJoints * 3, take.motion, "motion value");
   p.phase6.assign(size_t(p.frames), kUnannotated);
   p.phase4.assign(size_t(p.frames), kUnannotated);
   if (!take.annotation.empty()) {

@@ -59,7 +59,7 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
   {
     errno = 0;
     std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp.path() + ": cannot open for writing (" + std::strerror(errno) + ")");
+    if (!out) throw std::runtime_error(path + ": cannot write (" + std::strerror(errno) + ")");
     const std::uint64_t n = text.size();
     unsigned char len[8];
     for (int i = 0; i < 8; ++i) len[i] = static_cast<unsigned char>(n >> (8 * i));

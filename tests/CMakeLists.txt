@@ -118,3 +118,8 @@ set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEO
 add_test(NAME view_page_in_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(view_page_in_chromium PROPERTIES LABELS "app" TIMEOUT 300)
+# Every command with a table of bad inputs, and synth / prepare / init killed at random points
+# (issue 17): exit status, message, and what is left on disk.
+add_test(NAME cli_bad_input_and_interruptions
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh" $<TARGET_FILE:gesturecl> 3)
+set_tests_properties(cli_bad_input_and_interruptions PROPERTIES LABELS "app" TIMEOUT 600)

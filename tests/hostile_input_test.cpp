@@ -354,6 +354,20 @@ TEST_F(CacheIndex, AFolderOfTheUsersIsNeverReplaced) {
   EXPECT_TRUE(fs::exists(mine + "/notes.txt"));
 }
 
+TEST(JointMapFile, NonFiniteOrAbsurdScalesAreRefused) {
+  ScratchDir dir{"gesturecl_hostile_map"};
+  std::ifstream in(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("scale");
+  ASSERT_NE(at, std::string::npos);
+  const std::string before = text.substr(0, at), after = text.substr(text.find('\n', at));
+  for (const char* bad : {"inf", "nan", "-1.0", "0.0", "1e300"}) {
+    std::ofstream(dir.file("m.toml")) << before << "scale = " << bad << after;
+    expect_refusal<train::ConfigError>([&] { train::load_joint_map(dir.file("m.toml")); },
+                                       {dir.file("m.toml"), "scale must be a finite number"});
+  }
+}
+
 TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
   ScratchDir dir{"gesturecl_hostile_staging"};
   const std::string target = dir.file("out");

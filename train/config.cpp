@@ -1,6 +1,7 @@
 #include "train/config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -434,7 +435,9 @@ data::JointMap load_joint_map(const std::string& path) {
       (key == "name" ? map.name : map.root) = *t;
     } else if (key == "scale") {
       const auto d = v.value<double>();
-      if (!d || !(*d > 0)) throw ConfigError(where(path, v.source()) + ": scale must be a positive number");
+      if (!d || !std::isfinite(*d) || !(*d >= 1e-6 && *d <= 1e6)) {
+        throw ConfigError(where(path, v.source()) + ": scale must be a finite number in [1e-6, 1e6] (centimetres per file unit)");
+      }
       map.scale = *d;
     } else if (key == "hold_frames") {
       const auto i = v.value_exact<std::int64_t>();
