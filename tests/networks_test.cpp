@@ -211,18 +211,24 @@ TEST_P(NetworkTest, FiftyTrainingStepsLowerTheLoss) {
   const std::vector<double> x_real = random_values(n_in, 6, 0.0, 1.0);
   Buffer<float> real(ctx, to_float(x_real));
   Buffer<float> fake(ctx, to_float(random_values(n_in, 7, -1.0, 0.0)));
-  std::vector<double> y(nc.out_count);
-  const int F_in = nc.in_features, F_out = int(nc.out_count / (size_t(T) * B));
+  // (A discriminator has one output per sequence, not per frame: no per-frame target, and
+  // F_out would be 0; UndefinedBehaviorSanitizer caught the division by it.)
+  std::vector<double> y(discriminator ? 0 : nc.out_count);
+  const int F_in = nc.in_features, F_out = std::max(1, int(nc.out_count / (size_t(T) * B)));
   for (size_t i = 0; i < y.size(); ++i) {
     const size_t frame = i / F_out, j = i % F_out;
     y[i] = x_real[frame * F_in + j % F_in] - 0.5 * x_real[frame * F_in + (j + 1) % F_in];
   }
-  Buffer<float> target(ctx, to_float(y));
+  Buffer<float> target(ctx, discriminator ? std::vector<float>{0.0f} : to_float(y));
   std::vector<int> labels(size_t(T) * B);
-  for (size_t f = 0; f < labels.size(); ++f) {
-    labels[f] = 0;
-    for (int k = 1; k < 4; ++k)
-      if (x_real[f * F_in + k] > x_real[f * F_in + labels[f]]) labels[f] = k;
+  // The classifier's labels: the largest of each frame's first four inputs. Only the classifier
+  // needs them; for the discriminators AddressSanitizer caught this loop reading past x_real.
+  if (GetParam() == "phase_classifier") {
+    for (size_t f = 0; f < labels.size(); ++f) {
+      labels[f] = 0;
+      for (int k = 1; k < std::min(4, F_in); ++k)
+        if (x_real[f * F_in + k] > x_real[f * F_in + labels[f]]) labels[f] = k;
+    }
   }
   Buffer<int> label_dev(ctx, labels);
   auto& classifier = nets.phase_classifier;
