@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "data/atomic_file.hpp"
 #include "backend/context.hpp"
 #include "train/config.hpp"
 #include "train/schedule.hpp"
@@ -63,10 +64,7 @@ int run_train(const GlobalOptions& global, const TrainArgs& args) {
   const std::string resolved = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
   const fs::path stored = fs::path(args.run_dir) / "config.toml";
   if (args.resume && fs::exists(stored)) {
-    std::ifstream in(stored);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (text.str() != resolved) {
+    if (data::read_small_file(stored.string(), "the run's config.toml") != resolved) {
       throw std::runtime_error(stored.string() + ": the run folder was made with another config; --resume needs the "
                                "same one (or use a new folder)");
     }

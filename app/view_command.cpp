@@ -26,11 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return data::read_small_file(path, "a file to embed in the page (at most 1 GiB)", 1u << 30);
 }
 
 std::string base64(const std::string& bytes) {

@@ -91,6 +91,25 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   tmp.commit(path);
 }
 
+std::string read_small_file(const std::string& path, const std::string& what, std::uintmax_t limit) {
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw DataError(path + ": no such file (expected " + what + ")");
+  if (!fs::is_regular_file(status)) throw DataError(path + ": not a regular file (expected " + what + ")");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw DataError(path + ": cannot read its size (" + ec.message() + ")");
+  if (size > limit) {
+    throw DataError(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(limit) +
+                    " that " + what + " may have");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(path + ": cannot open for reading (expected " + what + ")");
+  std::string text(static_cast<size_t>(size), '\0');
+  in.read(text.data(), std::streamsize(size));
+  if (in.gcount() != std::streamsize(size)) throw DataError(path + ": cannot read (it changed while being read?)");
+  return text;
+}
+
 namespace {
 
 // "cache" -> does "cache.partial-123" (kind "partial") belong to it?

@@ -18,12 +18,18 @@
 //   `is_ours` says it is one of ours (or it is empty): a folder of the user's is never moved.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
 namespace gesturecl::data {
 
 void write_file_atomic(const std::string& path, const std::string& bytes);
+
+// The whole of a regular file of at most `limit` bytes (configs, indexes, pages: text a person
+// or a program wrote), read with its size checked first: a folder, a device (/dev/zero) or a
+// file past the limit is refused with DataError naming it and `what` it should have been.
+std::string read_small_file(const std::string& path, const std::string& what, std::uintmax_t limit = 64u << 20);
 
 class TempFile {
  public:

@@ -74,6 +74,7 @@ XML
   rm -rf "$tmp"
   mkdir "$seeds/done"
 fi
+export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp
 export GESTURECL_FUZZ_TAKE=$PWD/$build/take/synth_001.safetensors
 
 # One target per core at a time; each runs single-process (its executions are its own).
@@ -91,7 +92,7 @@ run_one() {
     result="FINDING (see $log and $findings/)"
   fi
   local execs
-  execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#')
+  execs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
   printf '%-12s %12s %8s  %s\n' "$t" "${execs:-0}" "$(($(date +%s) - start))" "$result" > "$build/fuzz_$t.result"
 }
 printf '%-12s %12s %8s  %s\n' target executions seconds result
@@ -99,12 +100,12 @@ running=0
 for t in $targets; do
   run_one "$t" &
   running=$((running + 1))
-  if ((running >= jobs)); then wait -n; running=$((running - 1)); fi
+  if ((running >= jobs)); then wait -n || true; running=$((running - 1)); fi
 done
-wait
+wait || true
 status=0
 for t in $targets; do
   cat "$build/fuzz_$t.result"
-  grep -q FINDING "$build/fuzz_$t.result" && status=1
+  if grep -q FINDING "$build/fuzz_$t.result"; then status=1; fi
 done
 exit $status

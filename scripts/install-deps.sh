@@ -28,8 +28,8 @@ packages=(
   # the viewer page (gesturecl view): three.js to inline, and headless Chromium for its test;
   # the plots (scripts/plots.py)
   libjs-three chromium python3-matplotlib
-  # tests and benchmarks
-  googletest libgtest-dev libbenchmark-dev
+  # tests and benchmarks; clang with its runtime for the libFuzzer targets (scripts/fuzz.sh)
+  googletest libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
   # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)
   libdnnl-dev
 )

@@ -1,5 +1,7 @@
 #include "train/config.hpp"
 
+#include "data/atomic_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -413,13 +415,15 @@ Config parse_config(const std::string& text, const std::string& source) {
 }
 
 data::JointMap load_joint_map(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the joint map");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = data::read_small_file(path, "a joint map (TOML)");
+  } catch (const data::DataError& e) {
+    throw ConfigError(e.what());
+  }
   toml::table root;
   try {
-    root = toml::parse(text.str(), path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw ConfigError(where(path, e.source()) + ": " + std::string(e.description()));
   }
@@ -492,11 +496,11 @@ std::string joint_map_path(const Config& config, const std::string& name_or_path
 }
 
 Config load_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ": cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_config(text.str(), path);
+  try {
+    return parse_config(data::read_small_file(path, "a config file (TOML)"), path);
+  } catch (const data::DataError& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 }  // namespace gesturecl::train

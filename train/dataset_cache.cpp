@@ -177,11 +177,12 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
 
 DatasetCache read_cache(const std::string& dir) {
   const std::string path = (fs::path(dir) / "dataset.json").string();
-  std::ifstream in(path);
-  if (!in) throw data::DataError(path + ": no prepared dataset here (run gesturecl prepare)");
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw data::DataError(path + ": no prepared dataset here (run gesturecl prepare)");
+  const std::string text = data::read_small_file(path, "a dataset index (dataset.json)", 1u << 30);
   json index;
   try {
-    index = json::parse(in);
+    index = json::parse(text);
   } catch (const json::exception& e) {
     throw data::DataError(path + ": not valid JSON: " + e.what());
   }

@@ -49,11 +49,9 @@ void RunDir::write_text(const std::string& name, const std::string& text) const 
 }
 
 std::string RunDir::read_text(const std::string& name) const {
-  std::ifstream in(file(name), std::ios::binary);
-  if (!in) return "";
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::error_code ec;
+  if (!std::filesystem::exists(file(name), ec)) return "";
+  return data::read_small_file(file(name), "a run folder's " + name, 1u << 30);
 }
 
 void RunDir::log(const nlohmann::json& line) {

@@ -21,7 +21,7 @@ fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 printf '[generator]\ndense = 16\ngru = 16\n[minibatch_discriminator]\nkernels = 4\n[model]\nframes = 20\n' > small.toml
 "$exe" init -o model.safetensors -c small.toml --dataset cache >/dev/null || { echo "FAIL: init fixture"; exit 1; }
 echo hello > text.txt
-mkdir empty mine
+mkdir empty mine dir_map.toml dir_cache dir_cache/dataset.json
 echo "keep me" > mine/notes.txt
 head -c 1000 model.safetensors > cut.safetensors
 # A checkpoint whose generator GRU weight has a zero dimension, and one whose is 0-D.
@@ -70,6 +70,8 @@ cases=(
   "1|mine: exists and is not a synthetic corpus|synth -o mine --minutes 0.1"
   "1|no joint map 'nosuchmap'|prepare corpus -o c3 --joint-map nosuchmap"
   "1|empty/dataset.json: no prepared dataset|train empty -o run1"
+  "1|dir_cache/dataset.json: not a regular file|train dir_cache -o run3"
+  "1|dir_map.toml: not a regular file|prepare corpus -o c4 --joint-map dir_map.toml"
   "1|speech deviation 0 is 0|train badcache -o run2 -c small.toml"
   "1|synth_001.bvh: cannot read as audio|generate model.safetensors corpus/synth_001.bvh -o g.bvh"
   "1|unknown motion format 'fbx'|generate model.safetensors corpus/synth_001.wav -o g.fbx"
