@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 #include <optional>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
@@ -201,6 +202,12 @@ int main(int argc, char** argv) {
     // what still runs out is the machine's memory.
     std::cerr << "gesturecl: error: out of host memory (std::bad_alloc); the input or the config asks for more "
                  "memory than this machine has\n";
+    return 1;
+  } catch (const std::length_error& e) {
+    // std::vector's own words ("vector::_M_default_append") name no file; every reader bounds
+    // its sizes first, so this is a last resort.
+    std::cerr << "gesturecl: error: a size taken from the input or the config is too large to allocate (" << e.what()
+              << ")\n";
     return 1;
   } catch (const nlohmann::json::exception& e) {
     // Every JSON reader names its file; this is the last resort for one that does not.
