@@ -65,6 +65,7 @@ class Buffer {
   // Writes count values at element offset `offset`.
   void upload(const T* values, std::size_t count, std::size_t offset = 0) {
     check_range(count, offset, "upload");
+    ctx_->count_host_wait();
     cl_check(ctx_->queue().enqueueWriteBuffer(buffer_, CL_TRUE, offset * sizeof(T),
                                               count * sizeof(T), values),
              "clEnqueueWriteBuffer");
@@ -75,6 +76,7 @@ class Buffer {
 
   void download(T* out, std::size_t count, std::size_t offset = 0) const {
     check_range(count, offset, "download");
+    ctx_->count_host_wait();
     cl_check(ctx_->queue().enqueueReadBuffer(buffer_, CL_TRUE, offset * sizeof(T),
                                              count * sizeof(T), out),
              "clEnqueueReadBuffer");

@@ -65,7 +65,10 @@ const cl::Program& Context::program(const std::vector<std::string>& files,
   return *programs_.emplace(std::move(key), std::move(program)).first->second;
 }
 
-void Context::finish() const { cl_check(queue_.finish(), "clFinish"); }
+void Context::finish() const {
+  count_host_wait();
+  cl_check(queue_.finish(), "clFinish");
+}
 
 namespace {
 std::string gib(std::uint64_t bytes) {

@@ -55,6 +55,10 @@ class Context {
   // benchmarks report launches per layer call.
   std::uint64_t launch_count() const { return launches_; }
   void count_launch() { ++launches_; }
+  // Times the host waited for the queue (blocking transfers, finish()): a training step should
+  // wait only where a number must reach the host. The benchmarks report it per call.
+  std::uint64_t host_wait_count() const { return host_waits_; }
+  void count_host_wait() const { ++host_waits_; }
 
   // Device memory held by live Buffers of this context (sub-buffers are views and count
   // nothing), and the most it has held: the benchmarks report a step's peak.
@@ -89,6 +93,7 @@ class Context {
   cl::CommandQueue queue_;
   std::string base_options_;
   std::uint64_t launches_ = 0;
+  mutable std::atomic<std::uint64_t> host_waits_{0};
   std::shared_ptr<MemoryCounter> memory_ = std::make_shared<MemoryCounter>();
   std::mutex mutex_;
   std::map<std::pair<std::string, std::string>, std::unique_ptr<cl::Program>> programs_;

@@ -37,7 +37,7 @@ void run_device_case(benchmark::State& state, double amount, const std::function
   Context& ctx = bench_context();
   device_seconds(work);  // warm-up: program builds, workspace allocation
   double device_total = 0.0, wall_total = 0.0;
-  const std::uint64_t launches_before = ctx.launch_count();
+  const std::uint64_t launches_before = ctx.launch_count(), waits_before = ctx.host_wait_count();
   for (auto _ : state) {
     double s = 0.0;
     wall_total += wall_seconds([&] { s = device_seconds(work); });
@@ -48,6 +48,7 @@ void run_device_case(benchmark::State& state, double amount, const std::function
   state.counters[unit] = amount * n / device_total / 1e9;
   state.counters["wall_ms"] = wall_total / n * 1e3;
   state.counters["launches"] = static_cast<double>(ctx.launch_count() - launches_before) / n;
+  state.counters["host_waits"] = static_cast<double>(ctx.host_wait_count() - waits_before) / n;
   if (peer_seconds > 0.0) {
     state.counters["peer_" + unit] = amount / peer_seconds / 1e9;
     state.counters["ratio"] = (n / device_total) / (1.0 / peer_seconds);

@@ -51,5 +51,6 @@ void register_backend_benchmarks();
 void register_gemm_benchmarks();
 void register_recurrent_benchmarks();
 void register_minibatch_benchmarks();
+void register_training_step_benchmarks();
 
 }  // namespace gesturecl::bench

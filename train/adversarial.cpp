@@ -38,6 +38,8 @@ void run_adversarial(TrainRun& run) {
     dopt[size_t(k)] = std::make_unique<nn::RmsProp>(run.ctx, d.params(), c.discriminator_learning_rate);
     for (const nn::StateTensor& t : dopt[size_t(k)]->state("optim." + d.name())) extra.push_back(t);
   }
+  std::array<nn::Optimizer*, kAdversaries> disc_opts{};
+  for (int k = 0; k < kAdversaries; ++k) disc_opts[size_t(k)] = dopt[size_t(k)].get();
   const long first = run.resume_point(stage, n.all(), extra, nullptr);
   BatchOrder order(run.train_batches.size(), run.config.seed, 5);
   DeviceBatch b(run.ctx);
@@ -56,13 +58,7 @@ void run_adversarial(TrainRun& run) {
   }
   for (long s = first; s < c.steps; ++s) {
     run.load_batch(order, run.train_batches, s, b, n.phase_classifier.classes());
-    const nn::RngKey key{run.config.seed, std::uint32_t(s), 500000u};
-    run.steps.generate(n.generator, b, key);
-    for (int k = 0; k < kAdversaries; ++k)
-      if (active[size_t(k)]) run.steps.discriminator_step(Adversary(k), *dopt[size_t(k)], b, key);
-    run.steps.generator_step(n.generator, gopt, b, weights, key);
-    const bool objective = (s + 1) % c.objective_every == 0;
-    if (objective) run.steps.objective_step(n.generator, gopt, b, {run.config.seed, std::uint32_t(s), 550000u});
+    const bool objective = run.steps.adversarial_step(n.generator, gopt, disc_opts, b, weights, s);
     const std::vector<float> v = run.read_checked(stage, s, watched);
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"lr_g", gopt.lr}, {"lr_d", c.discriminator_learning_rate},
                            {"wall_s", progress.seconds()}};

@@ -212,4 +212,17 @@ void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
   last_generator_ = &g;
 }
 
+bool Steps::adversarial_step(nn::Generator& g, nn::Optimizer& gen_opt,
+                             const std::array<nn::Optimizer*, kAdversaries>& disc_opts, const DeviceBatch& b,
+                             const std::array<float, kAdversaries>& weights, long step) {
+  const nn::RngKey key{config_.seed, std::uint32_t(step), 500000u};
+  generate(g, b, key);
+  for (int k = 0; k < kAdversaries; ++k)
+    if (disc_opts[size_t(k)] != nullptr) discriminator_step(Adversary(k), *disc_opts[size_t(k)], b, key);
+  generator_step(g, gen_opt, b, weights, key);
+  const bool objective = (step + 1) % config_.train.adversarial.objective_every == 0;
+  if (objective) objective_step(g, gen_opt, b, {config_.seed, std::uint32_t(step), 550000u});
+  return objective;
+}
+
 }  // namespace gesturecl::train

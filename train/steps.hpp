@@ -88,6 +88,13 @@ class Steps {
                       const std::array<float, kAdversaries>& weights, nn::RngKey key);
   // §7.2: MSE + continuity + fingers with the config's weights, one update.
   void objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key);
+  // One iteration of adversarial training (§7), as `gesturecl train` runs it and the
+  // benchmarks time it: generate; each active discriminator's step (disc_opts[k], null for an
+  // inactive one); the generator step on eq. 3; and, when step + 1 is a multiple of the
+  // config's objective_every, the objective step. Returns whether the objective step ran.
+  bool adversarial_step(nn::Generator& g, nn::Optimizer& gen_opt,
+                        const std::array<nn::Optimizer*, kAdversaries>& disc_opts, const DeviceBatch& b,
+                        const std::array<float, kAdversaries>& weights, long step);
 
   // Losses and accuracies by Slot, on the device.
   const Buffer<float>& values() const { return values_; }

@@ -1,0 +1,125 @@
+// Whole training steps at the paper's sizes (issue 16), timed through the very functions that
+// `gesturecl train` runs (train/steps.hpp), on a synthetic batch (normalised speech and motion
+// drawn from a unit normal, labels uniform): one classifier step (§4.2, Adam), one MSE
+// pretraining step (§5.2, Adam), and a pair of adversarial steps (§7: generate, the four
+// discriminators' steps, the generator's step on eq. 3; one objective step every second step,
+// so a pair holds exactly one), RMSprop as in training. B is the config's [train] batch (32) and
+// 64. Besides the device time, wall time and launches of every case: host_waits (blocking
+// transfers and finishes per call; a step needs none) and device_MiB (the most device memory
+// the case held: the six networks, optimizer states, workspaces and the batch).
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "bench/bench_util.hpp"
+#include "train/steps.hpp"
+
+namespace gesturecl::bench {
+
+namespace {
+
+struct StepBench {
+  StepBench(Context& ctx, int B)
+      : config(train::default_config()), nets(ctx, config.networks), batch(ctx) {
+    nets.init(1);
+    norm.speech_mean.assign(27, 0.0f);
+    norm.speech_std.assign(27, 1.0f);
+    norm.motion_mean.assign(63, 0.0f);
+    norm.motion_std.assign(63, 1.0f);
+    data::Batch b;
+    b.T = config.networks.frames;
+    b.B = B;
+    std::mt19937 rng(7);
+    std::normal_distribution<float> normal;
+    std::uniform_int_distribution<int> label(0, config.networks.phase_classifier.classes - 1);
+    b.speech.resize(size_t(b.T) * B * 27);
+    b.motion.resize(size_t(b.T) * B * 63);
+    b.labels.resize(size_t(b.T) * B);
+    for (float& v : b.speech) v = normal(rng);
+    for (float& v : b.motion) v = normal(rng);
+    for (int& v : b.labels) v = label(rng);
+    batch.upload(ctx, b);
+    steps = std::make_unique<train::Steps>(ctx, nets, config, norm);
+  }
+  train::Config config;
+  nn::Networks nets;
+  data::Normalisation norm;
+  train::DeviceBatch batch;
+  std::unique_ptr<train::Steps> steps;
+};
+
+// Builds a case (the networks, optimizers and batch, owned by the returned work), runs it as a
+// device case and adds device_MiB: the case's peak over what the context held before.
+void step_case(benchmark::State& state, const std::function<std::function<void()>(Context&, int)>& build) {
+  Context& ctx = bench_context();
+  ctx.reset_peak_allocated_bytes();
+  const std::uint64_t before = ctx.allocated_bytes();
+  const std::function<void()> work = build(ctx, int(state.range(0)));
+  run_device_case(state, 0.0, work);
+  state.counters.erase("GFLOP/s");
+  state.counters["device_MiB"] = double(ctx.peak_allocated_bytes() - before) / double(1 << 20);
+}
+
+void classifier_step_case(benchmark::State& state) {
+  step_case(state, [](Context& ctx, int B) {
+    auto s = std::make_shared<StepBench>(ctx, B);
+    auto opt = std::make_shared<nn::Adam>(ctx, s->nets.phase_classifier.params(), 1e-3f);
+    auto step = std::make_shared<std::uint32_t>(0);
+    return std::function<void()>([=] { s->steps->classifier_step(*opt, s->batch, {1, (*step)++, 0}, nullptr); });
+  });
+}
+
+void mse_step_case(benchmark::State& state) {
+  step_case(state, [](Context& ctx, int B) {
+    auto s = std::make_shared<StepBench>(ctx, B);
+    auto opt = std::make_shared<nn::Adam>(ctx, s->nets.generator.params(), 1e-3f);
+    auto step = std::make_shared<std::uint32_t>(0);
+    return std::function<void()>([=] { s->steps->mse_step(s->nets.generator, *opt, s->batch, {1, (*step)++, 0}); });
+  });
+}
+
+struct AdversarialState {
+  std::shared_ptr<StepBench> s;
+  std::unique_ptr<nn::RmsProp> gen;
+  std::array<std::unique_ptr<nn::RmsProp>, train::kAdversaries> disc;
+  std::array<nn::Optimizer*, train::kAdversaries> disc_ptrs{};
+  std::array<float, train::kAdversaries> weights{};
+  long step = 0;
+};
+
+void adversarial_pair_case(benchmark::State& state) {
+  step_case(state, [](Context& ctx, int B) {
+    auto a = std::make_shared<AdversarialState>();
+    a->s = std::make_shared<StepBench>(ctx, B);
+    const auto& c = a->s->config.train.adversarial;
+    a->s->nets.generator.set_stage(true);
+    a->gen = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
+    for (int k = 0; k < train::kAdversaries; ++k) {
+      a->disc[size_t(k)] = std::make_unique<nn::RmsProp>(
+          ctx, a->s->steps->discriminator(train::Adversary(k)).params(), c.discriminator_learning_rate);
+      a->disc_ptrs[size_t(k)] = a->disc[size_t(k)].get();
+    }
+    a->weights = train::adversarial_weights(c, {true, true, true, true});
+    return std::function<void()>([a] {
+      for (int i = 0; i < 2; ++i)
+        a->s->steps->adversarial_step(a->s->nets.generator, *a->gen, a->disc_ptrs, a->s->batch, a->weights, a->step++);
+    });
+  });
+}
+
+}  // namespace
+
+void register_training_step_benchmarks() {
+  const int iterations = short_mode() ? 2 : 10;
+  benchmark::RegisterBenchmark("train_step/classifier/paper", classifier_step_case)
+      ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(iterations);
+  benchmark::RegisterBenchmark("train_step/mse_pretrain/paper", mse_step_case)
+      ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(iterations);
+  auto* adv = benchmark::RegisterBenchmark("train_step/adversarial_pair/paper", adversarial_pair_case)
+                  ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)
+                  ->Iterations(short_mode() ? 1 : 5);
+  if (!short_mode()) adv->Arg(64);
+}
+
+}  // namespace gesturecl::bench
