@@ -26,6 +26,15 @@ usage (Debian's PyTorch: run with /usr/bin/python3):
       the objective's weights), each under plain SGD, every dropout off; compares the gradient
       at every update and every loss with OURS ("<step>.<update>.<network>.<param>",
       "<step>.values" by train/steps.hpp's Slot); exits 1 on a mismatch
+  gesturecl_torch.py time CHECKPOINT [--batch B] [--threads N] [--repeats R]
+      the PyTorch twin of the benchmarked training steps (bench/training_step_bench.cpp) in
+      float32 on N CPU threads (default 2) at the checkpoint's sizes: a classifier step and an
+      MSE step (Adam), and a pair of adversarial steps (RMSprop: generate, each discriminator
+      on real then generated windows with an update after each, the generator on eq. 3 with
+      the discriminators' weights frozen, an objective step on the second of the pair), on a
+      batch drawn from a unit normal; prints the median milliseconds of R timed repeats after
+      one warm-up. The recurrent layers' Keras-style dropout has no PyTorch counterpart, so
+      the twin's RNNs run without it (slightly less work than ours)
 In Python: `networks = load_networks(path)` gives {name: module}, in float64 and eval mode.
 """
 import argparse
@@ -416,6 +425,106 @@ def steps(checkpoint, batch_path, ours_path, abs_tol, rel_tol):
     return 1 if failed or missing or extra else 0
 
 
+class TimedTwin(StepTwin):
+    """The benchmarked steps, in float32 with real optimizers, on a random batch."""
+
+    def __init__(self, checkpoint, batch):
+        self.checkpoint = checkpoint
+        nets, metadata = load_networks(checkpoint, with_metadata=True)
+        self.pitch = classifier_pitch(metadata.get("config", ""))
+        self.nets = {name: module.float() for name, module in nets.items()}
+        classes = self.nets["phase_classifier"].fc_out.out_features
+        g = torch.Generator().manual_seed(7)
+        T = self.nets["minibatch_discriminator"].minibatch.weight.shape[0] // 63  # its flattened frames
+        self.speech = torch.randn(T, batch, 27, generator=g)
+        self.motion = torch.randn(T, batch, 63, generator=g)
+        self.labels = torch.randint(0, classes, (T, batch), generator=g)
+        self.columns = torch.arange(15, 63)  # the 16 arm and hand joints (data/model_skeleton.hpp)
+        self.pairs = torch.tensor([[w + t, w] for w in (7, 15) for t in range(1, 6)])
+        self.std = torch.ones(63)
+        self.weights = torch.tensor([2.0, 4.0, 4.0, 1.0]) / 11.0
+        self.w_mse, self.w_cont, self.w_finger = 1.0, 1.0, 0.01
+
+    def classifier_step(self, opt):
+        cls = self.nets["phase_classifier"].train()
+        logits = cls.logits(classifier_inputs(self.motion, self.speech, self.columns, self.pitch))
+        loss = nn.functional.cross_entropy(logits.reshape(-1, logits.shape[2]), self.labels.reshape(-1))
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+
+    def mse_step(self, opt):
+        g = self.nets["generator"].train()
+        loss = ((g(self.speech) - self.motion) ** 2).mean()
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+
+    def adversarial_pair(self, gen_opt, disc_opts):
+        bce = nn.functional.binary_cross_entropy_with_logits
+        nets, g = self.nets, self.nets["generator"].train()
+        for s in range(2):
+            y = g(self.speech)
+            for k, adversary in enumerate(ADVERSARIES):
+                d = nets[DISCRIMINATOR[adversary]].train()
+                for x_motion, target in ((self.motion, 1.0), (y.detach(), 0.0)):
+                    with torch.no_grad():
+                        x = self.adversary_input(nets, adversary, x_motion)
+                    logits = d(x)
+                    disc_opts[k].zero_grad()
+                    bce(logits, torch.full_like(logits, target)).backward()
+                    disc_opts[k].step()
+            discriminators = [nets[DISCRIMINATOR[a]] for a in ADVERSARIES] + [nets["phase_classifier"]]
+            for d in discriminators:
+                d.requires_grad_(False)
+            total = 0
+            for k, adversary in enumerate(ADVERSARIES):
+                logits = nets[DISCRIMINATOR[adversary]](self.adversary_input(nets, adversary, y))
+                total = total + self.weights[k] * bce(logits, torch.ones_like(logits))
+            gen_opt.zero_grad()
+            total.backward()
+            gen_opt.step()
+            for d in discriminators:
+                d.requires_grad_(True)
+            if s == 1:
+                y = g(self.speech)
+                loss = (self.w_mse * ((y - self.motion) ** 2).mean() + self.w_cont * self.continuity(y) +
+                        self.w_finger * self.finger(y))
+                gen_opt.zero_grad()
+                loss.backward()
+                gen_opt.step()
+
+
+def time_steps(checkpoint, batch, threads, repeats):
+    import statistics
+    import time
+    torch.set_num_threads(threads)
+    twin = TimedTwin(checkpoint, batch)
+    nets = twin.nets
+    cases = {
+        "classifier": (lambda opt: lambda: twin.classifier_step(opt))(
+            torch.optim.Adam(nets["phase_classifier"].parameters(), lr=1e-3)),
+        "mse_pretrain": (lambda opt: lambda: twin.mse_step(opt))(torch.optim.Adam(nets["generator"].parameters(), lr=1e-3)),
+        "adversarial_pair": (lambda g, d: lambda: twin.adversarial_pair(g, d))(
+            torch.optim.RMSprop(nets["generator"].parameters(), lr=5e-5, alpha=0.9, eps=1e-7),
+            [torch.optim.RMSprop(nets[DISCRIMINATOR[a]].parameters(), lr=1e-4, alpha=0.9, eps=1e-7)
+             for a in ADVERSARIES]),
+    }
+    print(f"PyTorch {torch.__version__}, {torch.get_num_threads()} threads, BLAS: "
+          f"{torch.__config__.show().count('BLAS_INFO') and torch.__config__.show().split('BLAS_INFO=')[1].split(',')[0]}, "
+          f"batch {batch}")
+    for name, step in cases.items():
+        step()  # warm-up
+        times = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            step()
+            times.append(time.perf_counter() - start)
+        print(f"train_step/{name}/B:{batch}  {statistics.median(times) * 1e3:.1f} ms (median of {repeats}, "
+              f"min {min(times) * 1e3:.1f})")
+    return 0
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -433,7 +542,14 @@ def main():
     t.add_argument("ours")
     t.add_argument("--abs", type=float, default=1e-5)
     t.add_argument("--rel", type=float, default=1e-3)
+    m = sub.add_parser("time")
+    m.add_argument("checkpoint")
+    m.add_argument("--batch", type=int, default=32)
+    m.add_argument("--threads", type=int, default=2)
+    m.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
+    if args.command == "time":
+        return time_steps(args.checkpoint, args.batch, args.threads, args.repeats)
     if args.command == "steps":
         return steps(args.checkpoint, args.batch, args.ours, args.abs, args.rel)
     if args.command == "summary":

@@ -320,6 +320,15 @@ TEST_F(CacheIndex, ZeroNegativeOrNullDeviations) {
   expect_index_refused([](nlohmann::json& j) { j["normalisation"]["motion_mean"][0] = nullptr; }, "motion_mean[0] is null, not a number");
 }
 
+TEST_F(CacheIndex, NumbersThatAreNotWholeOrOutOfRange) {
+  // fuzz_dataset's finding: a format_version of 2.7e83 was converted to int (undefined).
+  expect_index_refused([](nlohmann::json& j) { j["format_version"] = 2.7e83; }, "'format_version' is");
+  expect_index_refused([](nlohmann::json& j) { j["format_version"] = 2.5; }, "not a whole number");
+  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["start"] = 1e300; }, "'start' is");
+  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["end"] = 4294967296ull; }, "'end' is 4294967296");
+  expect_index_refused([](nlohmann::json& j) { j["joint_map"]["hold_frames"] = "one"; }, "'hold_frames' is \"one\"");
+}
+
 TEST_F(CacheIndex, ReversedOrOutsideValidationSegments) {
   expect_index_refused([](nlohmann::json& j) { std::swap(j["validation"][0]["start"], j["validation"][0]["end"]); },
                        "is not inside its");

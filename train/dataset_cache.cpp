@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -84,6 +86,26 @@ std::vector<float> number_array(const json& z, const char* key, const std::strin
 data::Normalisation normalisation_from(const json& z, const std::string& source) {
   return {number_array(z, "speech_mean", source), number_array(z, "speech_std", source),
           number_array(z, "motion_mean", source), number_array(z, "motion_std", source)};
+}
+
+// j[key] as an int: a JSON integer in int's range (nlohmann's get<int> of 1e83 or of 2.5 would
+// be undefined or truncated; fuzz_dataset found the first). Absent: `fallback`, or an error
+// when there is none.
+int whole_number(const json& j, const char* key, const std::string& where, std::optional<int> fallback = {}) {
+  if (!j.is_object() || !j.contains(key)) {
+    if (fallback) return *fallback;
+    throw data::DataError(where + ": has no '" + key + "'");
+  }
+  const json& v = j[key];
+  bool ok = false;
+  if (v.is_number_unsigned()) {
+    ok = v.get<unsigned long long>() <= unsigned(std::numeric_limits<int>::max());
+  } else if (v.is_number_integer()) {
+    const long long x = v.get<long long>();
+    ok = x >= std::numeric_limits<int>::min() && x <= std::numeric_limits<int>::max();
+  }
+  if (!ok) throw data::DataError(where + ": '" + key + "' is " + v.dump() + ", not a whole number in int's range");
+  return int(v.get<long long>());
 }
 
 // A take's speech rows: 26 MFCC and F0 (data/dataset.hpp).
@@ -187,7 +209,7 @@ DatasetCache read_cache(const std::string& dir) {
     throw data::DataError(path + ": not valid JSON: " + e.what());
   }
   if (index.value("format", "") != "gesturecl-dataset") throw data::DataError(path + ": not a gesturecl dataset");
-  const int version = index.value("format_version", 0);
+  const int version = whole_number(index, "format_version", path, 0);
   if (version == 1) {
     throw data::DataError(path + ": a dataset of format version 1, prepared before speech rows were centred on their "
                           "instant and before every joint map gave centimetres; run gesturecl prepare again");
@@ -203,7 +225,7 @@ DatasetCache read_cache(const std::string& dir) {
     c.joint_map.name = m.at("name");
     c.joint_map.source = m.at("source");
     c.joint_map.scale = m.at("scale");
-    c.joint_map.hold_frames = m.at("hold_frames");
+    c.joint_map.hold_frames = whole_number(m, "hold_frames", path + ": joint_map");
     std::map<std::string, int> by_name;
     for (const auto& t : index.at("takes")) {
       const std::string name = t.at("name");
@@ -211,7 +233,8 @@ DatasetCache read_cache(const std::string& dir) {
       c.takes.push_back(read_take((fs::path(dir) / "takes" / (name + ".safetensors")).string()));
     }
     for (const auto& s : index.at("validation")) {
-      data::Segment seg{by_name.at(s.at("take")), s.at("start"), s.at("end")};
+      data::Segment seg{by_name.at(s.at("take")), whole_number(s, "start", path + ": a validation segment"),
+                        whole_number(s, "end", path + ": a validation segment")};
       const int frames = c.takes[size_t(seg.take)].frames;
       if (seg.start < 0 || seg.end <= seg.start || seg.end > frames) {
         throw data::DataError(path + ": validation segment [" + std::to_string(seg.start) + ", " + std::to_string(seg.end) +
