@@ -6,7 +6,8 @@
 // so a pair holds exactly one), RMSprop as in training. B is the config's [train] batch (32) and
 // 64. Besides the device time, wall time and launches of every case: host_waits (blocking
 // transfers and finishes per call; a step needs none) and device_MiB (the most device memory
-// the case held: the six networks, optimizer states, workspaces and the batch).
+// the case held: the six networks, optimizer states, workspaces and the batch). The PyTorch
+// twin of these steps is `scripts/gesturecl_torch.py time` (README, "Results").
 #include <functional>
 #include <memory>
 #include <random>

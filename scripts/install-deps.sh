@@ -25,6 +25,9 @@ packages=(
   pocketsphinx-testdata alsa-utils assimp-testmodels sptk praat python3-torchaudio
   # the numeric peer of the conformance tests: PyTorch (CPU, float64), run with /usr/bin/python3
   python3 python3-torch python3-numpy
+  # the BLAS PyTorch runs on: OpenBLAS (3.4-5x faster than the reference BLAS for the
+  # training-step peer, bench/training_step_bench.cpp vs gesturecl_torch.py time)
+  libopenblas0-pthread
   # the viewer page (gesturecl view): three.js to inline, and headless Chromium for its test;
   # the plots (scripts/plots.py)
   libjs-three chromium python3-matplotlib
