@@ -7,6 +7,7 @@ add_library(gesturecl_backend STATIC
     error.cpp
     kernel.cpp
     kernel_source.cpp
+    profiling.cpp
     "${embedded_cpp}")
 add_library(gesturecl::backend ALIAS gesturecl_backend)
 target_compile_features(gesturecl_backend PUBLIC cxx_std_17)

@@ -22,6 +22,7 @@
 
 #include "backend/device.hpp"
 #include "backend/opencl.hpp"
+#include "backend/profiling.hpp"
 
 namespace gesturecl {
 
@@ -55,6 +56,9 @@ class Context {
   // benchmarks report launches per layer call.
   std::uint64_t launch_count() const { return launches_; }
   void count_launch() { ++launches_; }
+  // The LaunchProfile recording this context's launches, or null (backend/profiling.hpp).
+  LaunchProfile* launch_profile() const { return profile_; }
+  void set_launch_profile(LaunchProfile* profile) { profile_ = profile; }
   // Times the host waited for the queue (blocking transfers, finish()): a training step should
   // wait only where a number must reach the host. The benchmarks report it per call.
   std::uint64_t host_wait_count() const { return host_waits_; }
@@ -93,6 +97,7 @@ class Context {
   cl::CommandQueue queue_;
   std::string base_options_;
   std::uint64_t launches_ = 0;
+  LaunchProfile* profile_ = nullptr;
   mutable std::atomic<std::uint64_t> host_waits_{0};
   std::shared_ptr<MemoryCounter> memory_ = std::make_shared<MemoryCounter>();
   std::mutex mutex_;

@@ -67,6 +67,7 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
                                               nullptr, &event),
            "clEnqueueNDRangeKernel", name_);
   ctx_->count_launch();
+  if (LaunchProfile* profile = ctx_->launch_profile()) profile->record(name_, rounded, event);
   // GESTURECL_TRACE_LAUNCHES=1: name every launch and wait for it, so that a driver crash or
   // hang points at its kernel.
   static const bool trace = [] {

@@ -1,10 +1,19 @@
-// Device time of enqueued work, from OpenCL profiling events (the queue has profiling on).
+// Device time of enqueued work, from OpenCL profiling events (the queue has profiling on), and
+// a per-kernel breakdown of it (LaunchProfile).
 #pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
 
 #include "backend/error.hpp"
 #include "backend/opencl.hpp"
 
 namespace gesturecl {
+
+class Context;
 
 // Seconds between CL_PROFILING_COMMAND_START of `first` and CL_PROFILING_COMMAND_END of `last`
 // (pass the same event twice for one command). Waits for `last`.
@@ -15,5 +24,50 @@ inline double event_seconds(const cl::Event& first, const cl::Event& last) {
   cl_check(last.getProfilingInfo(CL_PROFILING_COMMAND_END, &end), "clGetEventProfilingInfo");
   return static_cast<double>(end - start) * 1e-9;
 }
+
+// Where the device time of some enqueued work goes, kernel by kernel. While a LaunchProfile
+// records (between its constructor and summary()), every Kernel::launch on its context keeps
+// the kernel's name and event. summary() waits for the queue and sums, per kernel name, the
+// launches and their device time (CL_PROFILING_COMMAND_START to _END); `span` is the first
+// launch's start to the last one's end, and span - the sum of kernel times is the time the
+// device sat between launches (the cost of launching, on an in-order queue). One recording at a
+// time per context; it only reads events, so the work runs as it would otherwise.
+class LaunchProfile {
+ public:
+  struct Kernel {
+    std::string name;
+    std::uint64_t launches = 0;
+    double seconds = 0.0;
+  };
+  struct Summary {
+    std::vector<Kernel> kernels;  // by device time, largest first
+    std::uint64_t launches = 0;
+    double kernel_seconds = 0.0;  // sum over kernels
+    double span_seconds = 0.0;    // first start to last end
+  };
+
+  // by_range: kernels are told apart by their global range too ("gemm_nn 32x4x1"), which
+  // separates the shapes of one kernel.
+  explicit LaunchProfile(Context& ctx, bool by_range = false);
+  ~LaunchProfile();
+  LaunchProfile(const LaunchProfile&) = delete;
+  LaunchProfile& operator=(const LaunchProfile&) = delete;
+
+  // Called by Kernel::launch while recording.
+  void record(const std::string& name, const std::array<std::size_t, 3>& global, const cl::Event& event);
+
+  // Stops recording (if not stopped yet) and summarises what was recorded.
+  Summary summary();
+
+ private:
+  Context& ctx_;
+  bool by_range_;
+  bool recording_ = true;
+  std::vector<std::pair<std::string, cl::Event>> launches_;
+};
+
+// The summary as a plain table, one kernel a line (name, launches, ms, share of kernel time,
+// µs per launch), then the totals and the time between launches.
+std::string format_launch_profile(const LaunchProfile::Summary& summary, std::size_t max_rows = 25);
 
 }  // namespace gesturecl

@@ -8,6 +8,7 @@ add_executable(gesturecl_bench
     backend_bench.cpp
     bench_main.cpp
     bench_util.cpp
+    dropout_bench.cpp
     gemm_bench.cpp
     recurrent_bench.cpp
     minibatch_bench.cpp

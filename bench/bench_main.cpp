@@ -1,7 +1,7 @@
 // gesturecl_bench: every benchmark of the project in one binary (also `gesturecl bench`).
-//   gesturecl_bench [--short] [Google Benchmark flags]
+//   gesturecl_bench [--short] [--kernel_profile[=range]] [Google Benchmark flags]
 // --short runs a subset with few iterations (CI; under 3 minutes on 2 cores) and does not judge
-// the figures. The device is $GESTURECL_DEVICE or the default one.
+// the figures. --kernel_profile prints each case's per-kernel breakdown (bench_util.hpp). The device is $GESTURECL_DEVICE or the default one.
 #include <cstring>
 #include <iostream>
 #include <vector>
@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--short") == 0) gesturecl::bench::set_short_mode(true);
+    else if (std::strcmp(argv[i], "--kernel_profile") == 0) gesturecl::bench::set_kernel_profile_mode(true, false);
+    else if (std::strcmp(argv[i], "--kernel_profile=range") == 0) gesturecl::bench::set_kernel_profile_mode(true, true);
     else args.push_back(argv[i]);
   }
   int n = static_cast<int>(args.size());
@@ -21,6 +23,7 @@ int main(int argc, char** argv) {
             << (gesturecl::bench::short_mode() ? " (short mode)" : "") << "\n";
   gesturecl::bench::register_backend_benchmarks();
   gesturecl::bench::register_gemm_benchmarks();
+  gesturecl::bench::register_dropout_benchmarks();
   gesturecl::bench::register_recurrent_benchmarks();
   gesturecl::bench::register_minibatch_benchmarks();
   gesturecl::bench::register_training_step_benchmarks();

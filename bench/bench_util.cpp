@@ -1,15 +1,23 @@
 #include "bench/bench_util.hpp"
 
 #include <algorithm>
+#include <iostream>
 
 namespace gesturecl::bench {
 
 namespace {
 bool g_short = false;
+bool g_profile = false, g_profile_by_range = false;
 }
 
 void set_short_mode(bool on) { g_short = on; }
 bool short_mode() { return g_short; }
+void set_kernel_profile_mode(bool on, bool by_range) {
+  g_profile = on;
+  g_profile_by_range = by_range;
+}
+bool kernel_profile_by_range() { return g_profile_by_range; }
+bool kernel_profile_mode() { return g_profile; }
 
 Context& bench_context() {
   static Context* ctx = new Context(select_device_from_env());  // never destroyed: see tests
@@ -52,6 +60,12 @@ void run_device_case(benchmark::State& state, double amount, const std::function
   if (peer_seconds > 0.0) {
     state.counters["peer_" + unit] = amount / peer_seconds / 1e9;
     state.counters["ratio"] = (n / device_total) / (1.0 / peer_seconds);
+  }
+  if (kernel_profile_mode()) {
+    LaunchProfile profile(ctx, kernel_profile_by_range());
+    work();
+    std::cerr << "kernel profile of one call of the case above:\n"
+              << format_launch_profile(profile.summary(), kernel_profile_by_range() ? 40 : 25);
   }
 }
 

@@ -24,6 +24,13 @@ Context& bench_context();
 bool short_mode();
 void set_short_mode(bool on);
 
+// --kernel_profile: after each device case, one more call of its work is recorded by a
+// LaunchProfile (backend/profiling.hpp) and its per-kernel breakdown printed to stderr;
+// --kernel_profile=range tells the launches of one kernel apart by their global range.
+bool kernel_profile_mode();
+bool kernel_profile_by_range();
+void set_kernel_profile_mode(bool on, bool by_range);
+
 // Device seconds of the commands `work` enqueues: from a marker before to a marker after
 // (OpenCL profiling), waiting for the second.
 double device_seconds(const std::function<void()>& work);
@@ -49,6 +56,7 @@ void run_device_case(benchmark::State& state, double amount, const std::function
 // Registration functions of the bench/*.cpp files (called by bench_main.cpp).
 void register_backend_benchmarks();
 void register_gemm_benchmarks();
+void register_dropout_benchmarks();
 void register_recurrent_benchmarks();
 void register_minibatch_benchmarks();
 void register_training_step_benchmarks();

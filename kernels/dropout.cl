@@ -3,13 +3,26 @@
 // A mask element is 0 with probability p and 1/(1-p) otherwise, so that the expectation of
 // x * mask is x (Keras and PyTorch semantics). Masks are drawn per (seed, step, tensor, index).
 
-// mask[i] for i < n.
+// mask[i] for i < n, sixteen values a work-item (i = 16 * id ..): the sixteen Philox counters
+// in one uint16 each word, so the rounds are explicit vector code. The values are those of
+// philox_uniform(i, ...) one at a time; the tail past the last full sixteen takes that path.
 __kernel void dropout_mask(__global float* mask, const int n, const float p, const uint seed_lo,
                            const uint seed_hi, const uint step, const uint tensor) {
-  const int i = get_global_id(0);
-  if (i >= n) return;
-  const float u = philox_uniform((uint)i, step, tensor, seed_lo, seed_hi);
-  mask[i] = u < p ? 0.0f : 1.0f / (1.0f - p);
+  const int i0 = get_global_id(0) * 16;
+  if (i0 >= n) return;
+  const float keep = 1.0f / (1.0f - p);
+  if (i0 + 16 <= n) {
+    uint16 c0 = (uint16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15) + (uint)i0;
+    uint16 c1 = 0u, c2 = step, c3 = tensor;
+    PHILOX4X32_10(c0, c1, c2, c3, seed_lo, seed_hi, 16)
+    const float16 u = convert_float16(c0 >> 8) * (1.0f / 16777216.0f);
+    vstore16(select((float16)keep, (float16)0.0f, u < p), 0, mask + i0);
+    return;
+  }
+  for (int i = i0; i < n; ++i) {
+    const float u = philox_uniform((uint)i, step, tensor, seed_lo, seed_hi);
+    mask[i] = u < p ? 0.0f : keep;
+  }
 }
 
 // The raw uniforms of dropout_mask, for tests of the generator itself.
@@ -31,12 +44,16 @@ __kernel void philox_words(__global uint* out, __global const uint* counters, co
 // y = x * mask over a sequence, x (T, B, F) and mask (B, F) the same for every time step
 // (Keras recurrent-layer dropout); y += x * mask when accumulate != 0. In place (y == x) is
 // allowed when accumulate == 0. With T = 1 it is plain element dropout and its backward.
+// Work-item (j, t): element j of step t (two dimensions, so no i % BF: with the modulo PoCL did
+// not vectorise it, and it ran at a quarter of a plain stream's bandwidth).
 __kernel void dropout_apply_seq(__global float* y, __global const float* x,
                                 __global const float* mask, const int T, const int BF,
                                 const int accumulate) {
-  const int i = get_global_id(0);
-  if (i >= T * BF) return;
-  const float v = x[i] * mask[i % BF];
+  const int j = get_global_id(0);
+  const int t = get_global_id(1);
+  if (j >= BF || t >= T) return;
+  const int i = t * BF + j;
+  const float v = x[i] * mask[j];
   if (accumulate) y[i] += v;  // an if, not ?:, so that y is not read when it is not needed
   else y[i] = v;
 }

@@ -71,3 +71,162 @@ __kernel void lstm_backward_pointwise(__global const float* G, const int g_off,
   dg[2 * H + j] = d_g * (1.0f - g_g * g_g);
   dg[3 * H + j] = d_o * o_g * (1.0f - o_g);
 }
+
+// ---- The fused step (H % 8 == 0): one launch per time step instead of GEMM + pointwise.
+//
+// lstm_gate_blocks: W_hh (4H, H) -> Wb (H, 4H), the transpose with its columns in gate blocks:
+// column (j / 8) * 32 + q * 8 + j % 8 holds gate q of hidden unit j. A 32-column tile of Wb is
+// then the four gates of eight units, which is what one work-item of lstm_forward_step needs.
+__kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, const int H) {
+  const int k = get_global_id(0);    // input unit (column of W)
+  const int row = get_global_id(1);  // q * H + j (row of W)
+  if (k >= H || row >= 4 * H) return;
+  const int q = row / H, j = row % H;
+  Wb[k * 4 * H + (j / 8) * 32 + q * 8 + j % 8] = W[row * H + k];
+}
+
+// One forward step of eight sequences b0.. and eight hidden units j0..: the recurrent product
+// hd_prev (B, H) x Wb (H, 4H) for the tile's 32 gate columns (8 x 32 register tile, as in
+// gemm.cl: two float16 accumulators per row, named so that they stay in registers), then the
+// update of lstm_forward_pointwise on float8 vectors. G_t holds the input projection (with
+// b_ih) on entry and the activated gates on exit; b_hh is added here. hd holds both the
+// previous slot (read) and this step's (written). Rows past B read row B-1 and are not stored.
+__kernel void lstm_forward_step(__global const float* Wb, __global float* G, const int g_off,
+                                __global const float* bias_hh, __global float* cs,
+                                const int c_prev_off, const int c_off, __global float* hd,
+                                const int hd_prev_off, const int hd_off,
+                                __global const float* mask_h, __global float* out,
+                                const int out_off, const int ld_out, const int B, const int H) {
+  const int jb = get_global_id(0);
+  const int b0 = get_global_id(1) * 8;
+  if (jb * 8 >= H || b0 >= B) return;
+  const int G4 = 4 * H, j0 = jb * 8;
+  __global const float* a0 = hd + hd_prev_off + min(b0 + 0, B - 1) * H;
+  __global const float* a1 = hd + hd_prev_off + min(b0 + 1, B - 1) * H;
+  __global const float* a2 = hd + hd_prev_off + min(b0 + 2, B - 1) * H;
+  __global const float* a3 = hd + hd_prev_off + min(b0 + 3, B - 1) * H;
+  __global const float* a4 = hd + hd_prev_off + min(b0 + 4, B - 1) * H;
+  __global const float* a5 = hd + hd_prev_off + min(b0 + 5, B - 1) * H;
+  __global const float* a6 = hd + hd_prev_off + min(b0 + 6, B - 1) * H;
+  __global const float* a7 = hd + hd_prev_off + min(b0 + 7, B - 1) * H;
+  // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
+  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
+  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
+  __global const float* w = Wb + jb * 32;
+  for (int k = 0; k < H; ++k) {
+    const float16 w0 = vload16(0, w + k * G4);
+    const float16 w1 = vload16(0, w + k * G4 + 16);
+#define LSTM_STEP_ROW(r)                   \
+  {                                        \
+    const float16 a = (float16)(a##r[k]);  \
+    c0##r = fma(a, w0, c0##r);             \
+    c1##r = fma(a, w1, c1##r);             \
+  }
+    LSTM_STEP_ROW(0) LSTM_STEP_ROW(1) LSTM_STEP_ROW(2) LSTM_STEP_ROW(3)
+    LSTM_STEP_ROW(4) LSTM_STEP_ROW(5) LSTM_STEP_ROW(6) LSTM_STEP_ROW(7)
+#undef LSTM_STEP_ROW
+  }
+  const float8 bi = vload8(0, bias_hh + j0), bf = vload8(0, bias_hh + H + j0);
+  const float8 bg = vload8(0, bias_hh + 2 * H + j0), bo = vload8(0, bias_hh + 3 * H + j0);
+  // Pre-activations into G_t first (the accumulators die here), then the update of
+  // lstm_forward_pointwise from G_t, on float8 vectors.
+#define LSTM_STEP_STORE(r)                                                       \
+  if (b0 + r < B) {                                                              \
+    __global float* g = G + g_off + (b0 + r) * G4 + j0;                          \
+    vstore8(c0##r.lo + vload8(0, g) + bi, 0, g);                                 \
+    vstore8(c0##r.hi + vload8(0, g + H) + bf, 0, g + H);                         \
+    vstore8(c1##r.lo + vload8(0, g + 2 * H) + bg, 0, g + 2 * H);                 \
+    vstore8(c1##r.hi + vload8(0, g + 3 * H) + bo, 0, g + 3 * H);                 \
+  }
+  LSTM_STEP_STORE(0) LSTM_STEP_STORE(1) LSTM_STEP_STORE(2) LSTM_STEP_STORE(3)
+  LSTM_STEP_STORE(4) LSTM_STEP_STORE(5) LSTM_STEP_STORE(6) LSTM_STEP_STORE(7)
+#undef LSTM_STEP_STORE
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    __global float* g = G + g_off + b * G4 + j0;
+    const float8 i_g = (1.0f / (1.0f + exp(-vload8(0, g))));
+    const float8 f_g = (1.0f / (1.0f + exp(-vload8(0, g + H))));
+    const float8 g_g = tanh(vload8(0, g + 2 * H));
+    const float8 o_g = (1.0f / (1.0f + exp(-vload8(0, g + 3 * H))));
+    vstore8(i_g, 0, g);
+    vstore8(f_g, 0, g + H);
+    vstore8(g_g, 0, g + 2 * H);
+    vstore8(o_g, 0, g + 3 * H);
+    const int bj = b * H + j0;
+    const float8 c = f_g * vload8(0, cs + c_prev_off + bj) + i_g * g_g;
+    vstore8(c, 0, cs + c_off + bj);
+    const float8 h = o_g * tanh(c);
+    vstore8(h, 0, out + out_off + b * ld_out + j0);
+    vstore8(mask_h ? h * vload8(0, mask_h + bj) : h, 0, hd + hd_off + bj);
+  }
+}
+
+// One backward step of eight sequences b0.. and 32 hidden units j0.. (H % 32 == 0): first
+// dhrec = dG_next (B, 4H) x W_hh (4H, H) for the tile (the gradient through the next step's
+// recurrent product, as the GEMM of the unfused loop; skipped when has_next == 0, the last
+// time step), stored to dhrec; then lstm_backward_pointwise's update of the tile, sixteen units
+// at a time. dG_next and dG_t are different time slices of the gate-gradient buffer.
+__kernel void lstm_backward_step(__global const float* W, __global float* dG,
+                                 const int next_off, const int has_next, const int g_off,
+                                 __global const float* Gact, __global const float* cs,
+                                 const int c_prev_off, const int c_off,
+                                 __global const float* dH, const int dh_off, const int ld_dh,
+                                 __global const float* dh_extra, __global float* dhrec,
+                                 __global const float* mask_h, __global float* dc_carry,
+                                 const int B, const int H) {
+  const int j0 = get_global_id(0) * 32;
+  const int b0 = get_global_id(1) * 8;
+  if (j0 >= H || b0 >= B) return;
+  const int G4 = 4 * H;
+  if (has_next) {
+    __global const float* a0 = dG + next_off + min(b0 + 0, B - 1) * G4;
+    __global const float* a1 = dG + next_off + min(b0 + 1, B - 1) * G4;
+    __global const float* a2 = dG + next_off + min(b0 + 2, B - 1) * G4;
+    __global const float* a3 = dG + next_off + min(b0 + 3, B - 1) * G4;
+    __global const float* a4 = dG + next_off + min(b0 + 4, B - 1) * G4;
+    __global const float* a5 = dG + next_off + min(b0 + 5, B - 1) * G4;
+    __global const float* a6 = dG + next_off + min(b0 + 6, B - 1) * G4;
+    __global const float* a7 = dG + next_off + min(b0 + 7, B - 1) * G4;
+    float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
+    float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
+    for (int k = 0; k < G4; ++k) {
+      const float16 w0 = vload16(0, W + k * H + j0);
+      const float16 w1 = vload16(0, W + k * H + j0 + 16);
+#define LSTM_BACK_ROW(r)                   \
+  {                                        \
+    const float16 a = (float16)(a##r[k]);  \
+    c0##r = fma(a, w0, c0##r);             \
+    c1##r = fma(a, w1, c1##r);             \
+  }
+      LSTM_BACK_ROW(0) LSTM_BACK_ROW(1) LSTM_BACK_ROW(2) LSTM_BACK_ROW(3)
+      LSTM_BACK_ROW(4) LSTM_BACK_ROW(5) LSTM_BACK_ROW(6) LSTM_BACK_ROW(7)
+#undef LSTM_BACK_ROW
+    }
+#define LSTM_BACK_STORE(r)                                          \
+  if (b0 + r < B) {                                                 \
+    vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \
+    vstore16(c1##r, 0, dhrec + (b0 + r) * H + j0 + 16);             \
+  }
+    LSTM_BACK_STORE(0) LSTM_BACK_STORE(1) LSTM_BACK_STORE(2) LSTM_BACK_STORE(3)
+    LSTM_BACK_STORE(4) LSTM_BACK_STORE(5) LSTM_BACK_STORE(6) LSTM_BACK_STORE(7)
+#undef LSTM_BACK_STORE
+  }
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    for (int u = j0; u < j0 + 32; u += 16) {
+      const int bj = b * H + u;
+      float16 dh = dH ? vload16(0, dH + dh_off + b * ld_dh + u) : (float16)0.0f;
+      if (dh_extra) dh += vload16(0, dh_extra + bj);
+      if (has_next) dh += mask_h ? vload16(0, dhrec + bj) * vload16(0, mask_h + bj) : vload16(0, dhrec + bj);
+      __global const float* g = Gact + g_off + b * G4 + u;
+      const float16 i_g = vload16(0, g), f_g = vload16(0, g + H);
+      const float16 g_g = vload16(0, g + 2 * H), o_g = vload16(0, g + 3 * H);
+      const float16 tc = tanh(vload16(0, cs + c_off + bj));
+      const float16 dc = vload16(0, dc_carry + bj) + dh * o_g * (1.0f - tc * tc);
+      vstore16(dc * f_g, 0, dc_carry + bj);
+      __global float* dg = dG + g_off + b * G4 + u;
+      vstore16(dc * g_g * i_g * (1.0f - i_g), 0, dg);
+      vstore16(dc * vload16(0, cs + c_prev_off + bj) * f_g * (1.0f - f_g), 0, dg + H);
+      vstore16(dc * i_g * (1.0f - g_g * g_g), 0, dg + 2 * H);
+      vstore16(dh * tc * o_g * (1.0f - o_g), 0, dg + 3 * H);
+    }
+  }
+}

@@ -8,23 +8,45 @@
 #define PHILOX_W0 0x9E3779B9u
 #define PHILOX_W1 0xBB67AE85u
 
-inline uint4 philox4x32_round(uint4 c, uint2 k) {
-  const uint lo0 = PHILOX_M0 * c.x, hi0 = mul_hi(PHILOX_M0, c.x);
-  const uint lo1 = PHILOX_M1 * c.z, hi1 = mul_hi(PHILOX_M1, c.z);
-  return (uint4)(hi1 ^ c.y ^ k.x, lo1, hi0 ^ c.w ^ k.y, lo0);
-}
+// One round on the four counter words c0..c3, each a uint or a uintN (N in the suffix `V`:
+// empty for scalars, 16 for sixteen counters at once). The 32x32 -> 64-bit products give
+// mul_hi's high word and the low word together. Written on scalars and explicit vectors, not
+// uint4 and mul_hi: PoCL did not vectorise that form, and a mask cost 20-40 ns a value.
+#define PHILOX_ROUND(c0, c1, c2, c3, k0, k1, V)                                          \
+  {                                                                                      \
+    const ulong##V p0 = convert_ulong##V(c0) * (ulong)PHILOX_M0;                         \
+    const ulong##V p1 = convert_ulong##V(c2) * (ulong)PHILOX_M1;                         \
+    const uint##V n0 = convert_uint##V(p1 >> 32) ^ c1 ^ k0;                              \
+    const uint##V n2 = convert_uint##V(p0 >> 32) ^ c3 ^ k1;                              \
+    c1 = convert_uint##V(p1);                                                            \
+    c3 = convert_uint##V(p0);                                                            \
+    c0 = n0;                                                                             \
+    c2 = n2;                                                                             \
+  }
+
+// Philox-4x32-10 of counters (c0..c3) under key (key0, key1), in place: ten rounds with the
+// key bumped by the Weyl constants between them.
+#define PHILOX4X32_10(c0, c1, c2, c3, key0, key1, V)                                  \
+  {                                                                                   \
+    uint k0 = key0, k1 = key1;                                                        \
+    for (int r_ = 0; r_ < 9; ++r_) {                                                  \
+      PHILOX_ROUND(c0, c1, c2, c3, k0, k1, V)                                         \
+      k0 += PHILOX_W0;                                                                \
+      k1 += PHILOX_W1;                                                                \
+    }                                                                                 \
+    PHILOX_ROUND(c0, c1, c2, c3, k0, k1, V)                                           \
+  }
 
 inline uint4 philox4x32_10(uint4 c, uint2 k) {
-  for (int r = 0; r < 9; ++r) {
-    c = philox4x32_round(c, k);
-    k += (uint2)(PHILOX_W0, PHILOX_W1);
-  }
-  return philox4x32_round(c, k);
+  uint c0 = c.x, c1 = c.y, c2 = c.z, c3 = c.w;
+  PHILOX4X32_10(c0, c1, c2, c3, k.x, k.y, )
+  return (uint4)(c0, c1, c2, c3);
 }
 
 // A uniform float in [0, 1) for element `index` of tensor `tensor` at training step `step`:
 // counter (index, 0, step, tensor), key (seed low, seed high), 24 bits of the first word.
 inline float philox_uniform(uint index, uint step, uint tensor, uint seed_lo, uint seed_hi) {
-  const uint4 r = philox4x32_10((uint4)(index, 0u, step, tensor), (uint2)(seed_lo, seed_hi));
-  return (float)(r.x >> 8) * (1.0f / 16777216.0f);
+  uint c0 = index, c1 = 0u, c2 = step, c3 = tensor;
+  PHILOX4X32_10(c0, c1, c2, c3, seed_lo, seed_hi, )
+  return (float)(c0 >> 8) * (1.0f / 16777216.0f);
 }

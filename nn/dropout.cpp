@@ -14,12 +14,12 @@ void Dropout::mask(Buffer<float>& mask, int n, float p, RngKey key) {
   }
   mask_.args(mask, n, p, static_cast<cl_uint>(key.seed & 0xffffffffu),
              static_cast<cl_uint>(key.seed >> 32), key.step, key.tensor)
-      .launch(n, 64);
+      .launch((static_cast<std::size_t>(n) + 15) / 16, 16);  // sixteen values a work-item
 }
 
 void Dropout::apply_seq(Buffer<float>& y, const Buffer<float>& x, const Buffer<float>& mask,
                         int T, int BF, bool accumulate) {
-  apply_seq_.args(y, x, mask, T, BF, accumulate ? 1 : 0).launch(T * BF, 64);
+  apply_seq_.args(y, x, mask, T, BF, accumulate ? 1 : 0).launch(Range(BF, T), Range(64, 1));
 }
 
 DropoutLayer::DropoutLayer(Context& ctx)

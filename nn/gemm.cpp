@@ -46,6 +46,12 @@ cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatV
   return e;
 }
 
+MatView Gemm::transposed(MatView A, int rows, int cols) {
+  ensure_transposed(size_t(rows) * cols);
+  ops_.transpose(transposed_, *A.buffer, rows, cols, A.offset, A.ld);
+  return {&transposed_, 0, rows};
+}
+
 int Gemm::k_block(int N) {
   return std::clamp(kBlockFloats / std::max(N, 1), kMinKBlock, kMaxKBlock);
 }

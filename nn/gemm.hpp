@@ -35,6 +35,10 @@ class Gemm {
   // The same with the direct kernel of each form (no transpose).
   cl::Event run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                        float beta, MatView C, const Buffer<float>* bias = nullptr);
+  // The transpose of the rows x cols matrix A into the workspace, as a view (cols x rows) for
+  // NN products: two TN products with the same A (an LSTM's two weight gradients from one gate
+  // gradient) transpose it once. Valid until the next TN or NT run() or transposed() call.
+  MatView transposed(MatView A, int rows, int cols);
   // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl).
   static constexpr int kRowsPerItem = 8;
   static constexpr int kColsPerItem = 32;

@@ -6,11 +6,15 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
     : Recurrent(ctx, prefix, input_size, hidden_size, 4, reverse),
       forward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_pointwise"),
       backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise"),
+      gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks"),
+      forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step"),
+      backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step"),
       cs_(ctx, 1), hd_(ctx, 1), d_gates_(ctx, 1), dc_carry_(ctx, 1), dhrec_(ctx, 1), c_n_(ctx, 1) {}
 
 void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                    const Buffer<float>* c0, bool train, RngKey key) {
-  begin_forward(x, T, B, train, key);
+  const bool fused = fused_step && hidden_size() % 8 == 0;
+  begin_forward(x, T, B, train, key, !fused);
   const int H = H_, BH = B * H, G4 = 4 * H;
   ensure_size(ctx_, cs_, size_t(T + 1) * BH);
   ensure_size(ctx_, hd_, size_t(T + 1) * BH);
@@ -18,8 +22,23 @@ void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buff
   const Buffer<float>* mask_h = recurrent_mask();
   init_state_.args(nullptr, 0, hd_, initial_slot() * BH, cs_, initial_slot() * BH, h0, c0, mask_h, BH)
       .launch(BH, 64);
+  if (fused) {
+    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+    // One work-item per 8 units x 8 sequences, in work-groups of one: with groups of 4 down the
+    // batch (as the GEMM's), the step took 320-430 us instead of 240-300 (B 64, H 256, PoCL,
+    // 2 cores; more, smaller tasks balance the two cores better).
+    const std::size_t row_groups = (static_cast<std::size_t>(B) + 7) / 8;
+    const Range step_items(H / 8, row_groups), step_local(1, 1);
+    for (int s = 0; s < T; ++s) {
+      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+      forward_step_
+          .args(w_hh_t_, proj_, t * B * G4, bias_hh.value, cs_, prev * BH, slot * BH, hd_,
+                prev * BH, slot * BH, mask_h, *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
+          .launch(step_items, step_local);
+    }
+  }
   const Range items(H, B), local(std::min(H, 64), 1);
-  for (int s = 0; s < T; ++s) {
+  for (int s = 0; s < T && !fused; ++s) {
     const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
     gemm_.run(GemmForm::NN, B, G4, H, 1.0f, {&hd_, prev * BH, H}, {&w_hh_t_, 0, G4}, 1.0f,
               {&proj_, t * B * G4, G4}, &bias_hh.value);
@@ -42,8 +61,27 @@ void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
   else ops_.fill(dc_carry_, BH, 0.0f);
   const Buffer<float>* mask_h = recurrent_mask();
+  if (fused_step && H % 32 == 0) {
+    // One launch per step: the product through step t+1's recurrent weights and step t's
+    // update (lstm_backward_step); dhrec of the first step only when dh0 is wanted.
+    const Range items(H / 32, (static_cast<std::size_t>(B) + 7) / 8), local(1, 1);
+    for (int s = T - 1; s >= 0; --s) {
+      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+      const bool first = s == T - 1;
+      const int next_off = first ? 0 : time_of(s + 1) * B * G4;
+      backward_step_
+          .args(weight_hh.value, d_gates_, next_off, first ? 0 : 1, t * B * G4, proj_, cs_,
+                prev * BH, slot * BH, dout.buffer, t * B * dout.ld + dout.col, dout.ld,
+                first ? dh_n : nullptr, dhrec_, mask_h, dc_carry_, B, H)
+          .launch(items, local);
+    }
+    if (dh0) {
+      gemm_.run(GemmForm::NN, B, H, G4, 1.0f, {&d_gates_, time_of(0) * B * G4, G4},
+                {&weight_hh.value, 0, H}, 0.0f, {&dhrec_, 0, H});
+    }
+  }
   const Range items(H, B), local(std::min(H, 64), 1);
-  for (int s = T - 1; s >= 0; --s) {
+  for (int s = T - 1; s >= 0 && !(fused_step && H % 32 == 0); --s) {
     const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
     const bool first = s == T - 1;
     backward_pointwise_

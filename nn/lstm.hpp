@@ -2,7 +2,8 @@
 // PyTorch's gate order (i, f, g, o) and bias layout (bias_ih + bias_hh); Keras dropout
 // (nn/recurrent.hpp). Launches per forward: 2 transposes + 1 input GEMM + T x (recurrent GEMM +
 // pointwise) + 3 (initial state, final-state copies), plus 2-3 for dropout; the host never waits
-// inside the time loop.
+// inside the time loop. When H % 8 == 0 (and fused_step), each step is one launch instead of
+// two: lstm_forward_step does the recurrent product and the pointwise update of its tile.
 #pragma once
 
 #include "nn/recurrent.hpp"
@@ -28,11 +29,16 @@ class Lstm : public Recurrent {
                 Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0 = nullptr,
                 Buffer<float>* dc0 = nullptr);
 
+  // One fused launch per forward step where H % 8 == 0 (kernels/lstm.cl, lstm_forward_step)
+  // and per backward step where H % 32 == 0 (lstm_backward_step); false keeps the GEMM +
+  // pointwise pairs (tests compare the two; benchmarks measure both).
+  bool fused_step = true;
+
   // Final cell state (B, H) of the last forward.
   const Buffer<float>& c_n() const { return c_n_; }
 
  private:
-  Kernel forward_pointwise_, backward_pointwise_;
+  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, backward_step_;
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
   Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
 };

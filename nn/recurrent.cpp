@@ -37,7 +37,8 @@ Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, in
   }
 }
 
-void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key) {
+void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,
+                              bool transpose_hh) {
   if (T <= 0 || B <= 0) throw BackendError("recurrent forward: T and B must be positive");
   if (x.size() < static_cast<size_t>(T) * B * I_) {
     throw BackendError("recurrent forward: x holds " + std::to_string(x.size()) +
@@ -48,7 +49,7 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   x_ = &x;
   const int GH = G_ * H_;
   ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
-  ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
+  if (transpose_hh) ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
 
   use_input_mask_ = train && dropout.input > 0.0f;
   use_recurrent_mask_ = train && dropout.recurrent > 0.0f;
@@ -73,11 +74,18 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
 void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
                                 const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx) {
   const int GH = G_ * H_, TB = T_ * B_;
-  gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
-            {&weight_ih.grad, 0, I_});
   const int first_prev = (reverse_ ? 1 : 0) * B_ * H_;
-  gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
-            {&weight_hh.grad, 0, H_});
+  if (&d_proj == &d_rec) {  // LSTM: both weight gradients from one transpose of dG
+    const MatView dg_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);
+    gemm_.run(GemmForm::NN, GH, I_, TB, 1.0f, dg_t, {xin_, 0, I_}, 1.0f, {&weight_ih.grad, 0, I_});
+    gemm_.run(GemmForm::NN, GH, H_, TB, 1.0f, dg_t, {&hd, first_prev, H_}, 1.0f,
+              {&weight_hh.grad, 0, H_});
+  } else {
+    gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
+              {&weight_ih.grad, 0, I_});
+    gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
+              {&weight_hh.grad, 0, H_});
+  }
   if (&d_proj == &d_rec) {  // LSTM: both biases see the same gate gradients
     ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f, &bias_hh.grad);
   } else {

@@ -61,7 +61,9 @@ class Recurrent {
             bool reverse);
 
   // Transposes the weights, draws the masks, and computes proj_ = Xd W_ih^T + b_ih, (T*B, G*H).
-  void begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key);
+  // transpose_hh: write W_hh^T into w_hh_t_ (a layer with its own layout of it passes false).
+  void begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,
+                     bool transpose_hh = true);
   // Time of processing step s, and the state slots of time t (see kernels/rnn.cl).
   int time_of(int s) const { return reverse_ ? T_ - 1 - s : s; }
   int slot_of(int t) const { return reverse_ ? t : t + 1; }

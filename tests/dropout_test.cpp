@@ -68,8 +68,10 @@ TEST(Dropout, MaskIsIndependentOfWorkGroupSizeAndReproducible) {
   const nn::RngKey key{42, 9, 4};
   Kernel mask(ctx, {"philox.cl", "dropout.cl"}, "dropout_mask");
   Buffer<float> a(ctx, n), b(ctx, n), c(ctx, n);
-  mask.args(a, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(n, 1);
-  mask.args(b, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(n, 64);
+  // Sixteen values a work-item (the last one takes the scalar tail: 771 = 48 * 16 + 3).
+  const size_t items = (n + 15) / 16;
+  mask.args(a, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(items, 1);
+  mask.args(b, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(items, 16);
   nn::Dropout dropout(ctx);
   dropout.mask(c, n, 0.3f, key);
   EXPECT_EQ(a.download(), b.download());
@@ -79,6 +81,24 @@ TEST(Dropout, MaskIsIndependentOfWorkGroupSizeAndReproducible) {
   dropout.mask(other_tensor, n, 0.3f, {42, 9, 5});
   EXPECT_NE(a.download(), next_step.download());
   EXPECT_NE(a.download(), other_tensor.download());
+}
+
+// The vector path (sixteen counters in a uint16) and the scalar tail give the values of the
+// host's Philox one at a time, bit for bit: sizes below one vector, a tail, whole vectors.
+TEST(Dropout, MaskEqualsTheHostReferenceValueByValue) {
+  Context& ctx = test_context();
+  nn::Dropout dropout(ctx);
+  const std::uint64_t seed = 0xfedcba9876543210ULL;
+  const float p = 0.35f;
+  for (const int n : {1, 15, 16, 17, 1025, 4096}) {
+    Buffer<float> mask(ctx, n);
+    dropout.mask(mask, n, p, {seed, 23, 6});
+    const std::vector<float> got = mask.download();
+    for (int i = 0; i < n; ++i) {
+      const float want = reference::philox_uniform(i, 23, 6, seed) < p ? 0.0f : 1.0f / (1.0f - p);
+      ASSERT_EQ(got[i], want) << "n = " << n << ", i = " << i;
+    }
+  }
 }
 
 TEST(Dropout, DropRateAndScale) {

@@ -50,7 +50,8 @@ TEST(Lstm, ReferenceBackwardMatchesFiniteDifferences) {
 }
 
 // Runs forward (and backward) of one case on the device and the reference and compares.
-void check_lstm(const RnnCase& c, bool reverse, bool backward) {
+// fused: the layer's fused step kernels where the shape allows them (Lstm::fused_step).
+void check_lstm(const RnnCase& c, bool reverse, bool backward, bool fused = true) {
   Context& ctx = test_context();
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
@@ -58,6 +59,7 @@ void check_lstm(const RnnCase& c, bool reverse, bool backward) {
   const auto x = random_values(TBI, 12), h0 = random_values(BH, 13), c0 = random_values(BH, 14);
   nn::Lstm lstm(ctx, "lstm", s.I, s.H, reverse);
   upload_params(lstm, p);
+  lstm.fused_step = fused;
   lstm.dropout = {c.p_input, c.p_recurrent};
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
 
@@ -99,8 +101,25 @@ TEST_P(LstmSweep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true
 
 INSTANTIATE_TEST_SUITE_P(Shapes, LstmSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
 
+// Shapes of the fused step kernels (forward: H % 8 == 0; backward: H % 32 == 0), with batch
+// tails (B not a multiple of the tile's 8 rows), B = 1 and dropout; each also with the fused
+// kernels switched off, so that both paths of the layer meet the same reference.
+std::vector<RnnCase> fused_step_shapes() {
+  return {{"T5_B9_I7_H8", {5, 9, 7, 8}},
+          {"T2_B1_I3_H40", {2, 1, 3, 40}},
+          {"T4_B3_I33_H32_dropout", {4, 3, 33, 32}, 0.3f, 0.2f},
+          {"T3_B17_I5_H64", {3, 17, 5, 64}},
+          {"T6_B8_I16_H96_dropout", {6, 8, 16, 96}, 0.5f, 0.4f}};
+}
+class LstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
+TEST_P(LstmFusedStep, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
+TEST_P(LstmFusedStep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true); }
+TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
+INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
+
 class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
+TEST_P(LstmPaper, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Sizes, LstmPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
 
 TEST(Lstm, BackwardAccumulatesParameterGradients) {

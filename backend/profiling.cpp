@@ -1,0 +1,90 @@
+#include "backend/profiling.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+
+#include "backend/context.hpp"
+
+namespace gesturecl {
+
+LaunchProfile::LaunchProfile(Context& ctx, bool by_range) : ctx_(ctx), by_range_(by_range) {
+  if (ctx_.launch_profile() != nullptr) throw BackendError("a LaunchProfile is already recording on this context");
+  ctx_.set_launch_profile(this);
+}
+
+LaunchProfile::~LaunchProfile() {
+  if (recording_) ctx_.set_launch_profile(nullptr);
+}
+
+void LaunchProfile::record(const std::string& name, const std::array<std::size_t, 3>& global,
+                           const cl::Event& event) {
+  if (!by_range_) {
+    launches_.emplace_back(name, event);
+    return;
+  }
+  launches_.emplace_back(name + " " + std::to_string(global[0]) + "x" + std::to_string(global[1]) + "x" +
+                             std::to_string(global[2]),
+                         event);
+}
+
+LaunchProfile::Summary LaunchProfile::summary() {
+  if (recording_) {
+    ctx_.set_launch_profile(nullptr);
+    recording_ = false;
+  }
+  ctx_.finish();
+  Summary s;
+  std::map<std::string, Kernel> by_name;
+  cl_ulong first = ~cl_ulong{0}, last = 0;
+  for (const auto& [name, event] : launches_) {
+    cl_ulong start = 0, end = 0;
+    cl_check(event.getProfilingInfo(CL_PROFILING_COMMAND_START, &start), "clGetEventProfilingInfo");
+    cl_check(event.getProfilingInfo(CL_PROFILING_COMMAND_END, &end), "clGetEventProfilingInfo");
+    Kernel& k = by_name[name];
+    k.name = name;
+    ++k.launches;
+    k.seconds += static_cast<double>(end - start) * 1e-9;
+    first = std::min(first, start);
+    last = std::max(last, end);
+  }
+  for (auto& [name, k] : by_name) {
+    s.launches += k.launches;
+    s.kernel_seconds += k.seconds;
+    s.kernels.push_back(k);
+  }
+  std::sort(s.kernels.begin(), s.kernels.end(),
+            [](const Kernel& a, const Kernel& b) { return a.seconds > b.seconds; });
+  if (last > first) s.span_seconds = static_cast<double>(last - first) * 1e-9;
+  return s;
+}
+
+std::string format_launch_profile(const LaunchProfile::Summary& s, std::size_t max_rows) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-34s %9s %10s %7s %10s\n", "kernel", "launches", "ms", "share", "us/launch");
+  out += line;
+  std::size_t shown = 0;
+  for (const auto& k : s.kernels) {
+    if (shown++ == max_rows) {
+      std::snprintf(line, sizeof line, "  ... %zu more kernels\n", s.kernels.size() - max_rows);
+      out += line;
+      break;
+    }
+    std::snprintf(line, sizeof line, "  %-34s %9llu %10.3f %6.1f%% %10.1f\n", k.name.c_str(),
+                  static_cast<unsigned long long>(k.launches), k.seconds * 1e3,
+                  s.kernel_seconds > 0 ? 100.0 * k.seconds / s.kernel_seconds : 0.0,
+                  k.launches ? k.seconds * 1e6 / double(k.launches) : 0.0);
+    out += line;
+  }
+  const double between = std::max(0.0, s.span_seconds - s.kernel_seconds);
+  std::snprintf(line, sizeof line,
+                "  total: %llu launches, %.3f ms in kernels, %.3f ms span, %.3f ms between launches "
+                "(%.1f us per launch)\n",
+                static_cast<unsigned long long>(s.launches), s.kernel_seconds * 1e3, s.span_seconds * 1e3,
+                between * 1e3, s.launches ? between * 1e6 / double(s.launches) : 0.0);
+  out += line;
+  return out;
+}
+
+}  // namespace gesturecl
