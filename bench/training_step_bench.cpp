@@ -8,12 +8,24 @@
 // transfers and finishes per call; a step needs none) and device_MiB (the most device memory
 // the case held: the six networks, optimizer states, workspaces and the batch). The PyTorch
 // twin of these steps is `scripts/gesturecl_torch.py time` (README, "Results").
+//
+// The lower-bound peer (onednn_recurrent_ms, ratio): one call of the case is run under a
+// nn::RecurrentCallLog, and oneDNN's time for the same recurrent passes at the same shapes is
+// summed: forward_training + backward for each pass that had a backward, forward_inference for
+// the other forwards, each direction of a BiLSTM as a unidirectional LSTM. It leaves out the
+// dense layers, batch norm, minibatch discrimination, losses and optimizers (no oneDNN RNN
+// peer), so it is a floor, not a twin; ratio = that sum / our device time.
+#include <algorithm>
 #include <functional>
+#include <map>
 #include <memory>
+#include <tuple>
 #include <random>
 #include <vector>
 
 #include "bench/bench_util.hpp"
+#include "bench/onednn_peer.hpp"
+#include "nn/recurrent.hpp"
 #include "train/steps.hpp"
 
 namespace gesturecl::bench {
@@ -50,15 +62,44 @@ struct StepBench {
   std::unique_ptr<train::Steps> steps;
 };
 
+// oneDNN's seconds for the recurrent passes of one call of `work` (see the top of the file).
+double onednn_recurrent_seconds(Context& ctx, const std::function<void()>& work) {
+  if (!onednn_available()) return 0.0;
+  std::map<std::tuple<int, int, int, int, int>, std::pair<int, int>> passes;  // shape -> forwards, backwards
+  {
+    nn::RecurrentCallLog log;
+    work();
+    ctx.finish();
+    for (const nn::RecurrentCall& c : log.calls) {
+      auto& n = passes[{c.gates, c.T, c.B, c.I, c.H}];
+      (c.backward ? n.second : n.first) += 1;
+    }
+  }
+  double seconds = 0.0;
+  const int repeats = short_mode() ? 1 : 3;
+  for (const auto& [shape, n] : passes) {
+    const auto [gates, T, B, I, H] = shape;
+    const RnnKind kind = gates == 3 ? RnnKind::Gru : RnnKind::Lstm;
+    const int forward_only = std::max(0, n.first - n.second);
+    if (n.second > 0) seconds += n.second * onednn_rnn_seconds(kind, true, T, B, I, H, repeats);
+    if (forward_only > 0) seconds += forward_only * onednn_rnn_seconds(kind, false, T, B, I, H, repeats);
+  }
+  return seconds;
+}
+
 // Builds a case (the networks, optimizers and batch, owned by the returned work), runs it as a
-// device case and adds device_MiB: the case's peak over what the context held before.
+// device case and adds device_MiB: the case's peak over what the context held before; and the
+// oneDNN floor of its recurrent passes (onednn_recurrent_ms, ratio).
 void step_case(benchmark::State& state, const std::function<std::function<void()>(Context&, int)>& build) {
   Context& ctx = bench_context();
   ctx.reset_peak_allocated_bytes();
   const std::uint64_t before = ctx.allocated_bytes();
   const std::function<void()> work = build(ctx, int(state.range(0)));
-  run_device_case(state, 0.0, work);
+  const double peer = onednn_recurrent_seconds(ctx, work);
+  run_device_case(state, 0.0, work, peer);
   state.counters.erase("GFLOP/s");
+  state.counters.erase("peer_GFLOP/s");
+  if (peer > 0.0) state.counters["onednn_recurrent_ms"] = peer * 1e3;
   state.counters["device_MiB"] = double(ctx.peak_allocated_bytes() - before) / double(1 << 20);
 }
 

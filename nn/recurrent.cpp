@@ -3,10 +3,21 @@
 namespace gesturecl::nn {
 
 namespace {
+RecurrentCallLog* g_call_log = nullptr;
+
 std::string param_name(const std::string& prefix, const char* what, bool reverse) {
   return prefix + "." + what + "_l0" + (reverse ? "_reverse" : "");
 }
 }  // namespace
+
+RecurrentCallLog::RecurrentCallLog() {
+  if (g_call_log != nullptr) throw BackendError("a RecurrentCallLog is already recording");
+  g_call_log = this;
+}
+RecurrentCallLog::~RecurrentCallLog() { g_call_log = nullptr; }
+void RecurrentCallLog::record(const RecurrentCall& call) {
+  if (g_call_log != nullptr) g_call_log->calls.push_back(call);
+}
 
 Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
                      int gates, bool reverse)
@@ -47,6 +58,7 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   T_ = T;
   B_ = B;
   x_ = &x;
+  RecurrentCallLog::record({G_, T, B, I_, H_, false});
   const int GH = G_ * H_;
   ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
   if (transpose_hh) ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
@@ -74,6 +86,7 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
 void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
                                 const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx) {
   const int GH = G_ * H_, TB = T_ * B_;
+  RecurrentCallLog::record({G_, T_, B_, I_, H_, true});
   const int first_prev = (reverse_ ? 1 : 0) * B_ * H_;
   if (&d_proj == &d_rec) {  // LSTM: both weight gradients from one transpose of dG
     const MatView dg_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);

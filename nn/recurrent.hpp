@@ -37,6 +37,26 @@ struct RnnDropout {
   float recurrent = 0.0f;  // drop probability of h_{t-1}
 };
 
+// The shapes of the recurrent layers' passes while a RecurrentCallLog lives (process-wide, one
+// log at a time): one entry per forward (backward = false) and per backward of one direction.
+// The benchmarks' lower-bound peer of a whole training step sums oneDNN's time for the same
+// passes (bench/training_step_bench.cpp).
+struct RecurrentCall {
+  int gates;  // 4 LSTM, 3 GRU
+  int T, B, I, H;
+  bool backward;
+};
+class RecurrentCallLog {
+ public:
+  RecurrentCallLog();
+  ~RecurrentCallLog();
+  RecurrentCallLog(const RecurrentCallLog&) = delete;
+  RecurrentCallLog& operator=(const RecurrentCallLog&) = delete;
+  std::vector<RecurrentCall> calls;
+  // Adds the call to the live log, if there is one (the layers call it).
+  static void record(const RecurrentCall& call);
+};
+
 class Recurrent {
  public:
   int input_size() const { return I_; }

@@ -115,3 +115,46 @@ TEST(KernelSource, EmbeddedByDefaultAndFromGesturecLKernelDirWhenSet) {
 
 }  // namespace
 }  // namespace gesturecl
+
+namespace gesturecl {
+namespace {
+
+// The launch profile counts every launch made while it records, per kernel (and per global
+// range when asked), with device times that add up to no more than the span; launches before
+// and after it are not counted, and a second profile on the same context is refused.
+TEST(LaunchProfile, CountsTheLaunchesItRecordsPerKernelAndRange) {
+  Context& ctx = test_context();
+  const int n = 4096;
+  Buffer<float> x(ctx, std::vector<float>(n, 1.0f)), y(ctx, std::vector<float>(n, 0.0f));
+  Kernel axpy(ctx, {"smoke.cl"}, "smoke_axpy");
+  axpy.args(n, 2.0f, x, y).launch(n, 64);  // before: not counted
+  LaunchProfile::Summary by_name, by_range;
+  {
+    LaunchProfile profile(ctx);
+    EXPECT_THROW(LaunchProfile second(ctx), BackendError);
+    for (int i = 0; i < 3; ++i) axpy.args(n, 2.0f, x, y).launch(n, 64);
+    axpy.args(n / 2, 2.0f, x, y).launch(n / 2, 64);
+    by_name = profile.summary();
+  }
+  axpy.args(n, 2.0f, x, y).launch(n, 64);  // after: not counted
+  {
+    LaunchProfile profile(ctx, true);
+    axpy.args(n, 2.0f, x, y).launch(n, 64);
+    axpy.args(n / 2, 2.0f, x, y).launch(n / 2, 64);
+    by_range = profile.summary();
+  }
+  ASSERT_EQ(by_name.kernels.size(), 1u);
+  EXPECT_EQ(by_name.kernels[0].name, "smoke_axpy");
+  EXPECT_EQ(by_name.kernels[0].launches, 4u);
+  EXPECT_EQ(by_name.launches, 4u);
+  EXPECT_GT(by_name.kernel_seconds, 0.0);
+  EXPECT_LE(by_name.kernel_seconds, by_name.span_seconds * (1 + 1e-9));
+  ASSERT_EQ(by_range.kernels.size(), 2u);
+  EXPECT_NE(by_range.kernels[0].name, by_range.kernels[1].name);
+  EXPECT_NE(format_launch_profile(by_name).find("smoke_axpy"), std::string::npos);
+  // y was updated 1 + 4 + 1 + 2 times on its first half: the profile did not change the work.
+  EXPECT_EQ(y.download()[0], 16.0f);
+}
+
+}  // namespace
+}  // namespace gesturecl
