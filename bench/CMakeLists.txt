@@ -10,6 +10,7 @@ add_executable(gesturecl_bench
     bench_util.cpp
     dropout_bench.cpp
     gemm_bench.cpp
+    generator_bench.cpp
     recurrent_bench.cpp
     minibatch_bench.cpp
     training_step_bench.cpp

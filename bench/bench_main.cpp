@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   gesturecl::bench::register_recurrent_benchmarks();
   gesturecl::bench::register_minibatch_benchmarks();
   gesturecl::bench::register_training_step_benchmarks();
+  gesturecl::bench::register_generator_benchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -60,5 +60,6 @@ void register_dropout_benchmarks();
 void register_recurrent_benchmarks();
 void register_minibatch_benchmarks();
 void register_training_step_benchmarks();
+void register_generator_benchmarks();
 
 }  // namespace gesturecl::bench

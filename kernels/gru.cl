@@ -74,3 +74,82 @@ __kernel void gru_backward_pointwise(__global const float* XP, const int xp_off,
   dr[H + j] = da_z;
   dr[2 * H + j] = da_n * r;
 }
+
+// ---- The fused forward step (H % 16 == 0): one launch per time step instead of GEMM +
+// pointwise.
+//
+// gru_gate_blocks: W_hh (3H, H) -> Wb (H, 3H), the transpose with its columns in gate blocks:
+// column (j / 16) * 48 + q * 16 + j % 16 holds gate q of hidden unit j, so a 48-column tile is
+// the three gates of sixteen units.
+__kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const int H) {
+  const int k = get_global_id(0);    // input unit (column of W)
+  const int row = get_global_id(1);  // q * H + j (row of W)
+  if (k >= H || row >= 3 * H) return;
+  const int q = row / H, j = row % H;
+  Wb[k * 3 * H + (j / 16) * 48 + q * 16 + j % 16] = W[row * H + k];
+}
+
+// One forward step of four sequences b0.. and sixteen hidden units j0..: HR_t = hd_prev (B, H)
+// x Wb (H, 3H) + b_hh for the tile's 48 gate columns (4 rows x 3 float16 accumulators, named so
+// that they stay in registers), stored to HR_t (the backward needs it), then the update of
+// gru_forward_pointwise on float16 vectors. Four rows, not eight: at B = 1 (generation) three
+// of them are wasted, not seven. Rows past B read row B-1 and are not stored.
+__kernel void gru_forward_step(__global const float* Wb, __global float* XP, const int xp_off,
+                               __global float* HR, __global const float* bias_hh,
+                               __global float* hs, __global float* hd, const int h_prev_off,
+                               const int h_off, __global const float* mask_h,
+                               __global float* out, const int out_off, const int ld_out,
+                               const int B, const int H) {
+  const int j0 = get_global_id(0) * 16;
+  const int b0 = get_global_id(1) * 4;
+  if (j0 >= H || b0 >= B) return;
+  const int G3 = 3 * H;
+  __global const float* a0 = hd + h_prev_off + min(b0 + 0, B - 1) * H;
+  __global const float* a1 = hd + h_prev_off + min(b0 + 1, B - 1) * H;
+  __global const float* a2 = hd + h_prev_off + min(b0 + 2, B - 1) * H;
+  __global const float* a3 = hd + h_prev_off + min(b0 + 3, B - 1) * H;
+  // cq_r: gate q (r, z, n) of row r, sixteen units.
+  float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f, c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f;
+  float16 c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f, c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
+  __global const float* w = Wb + (j0 / 16) * 48;
+  for (int k = 0; k < H; ++k) {
+    const float16 w0 = vload16(0, w + k * G3);
+    const float16 w1 = vload16(0, w + k * G3 + 16);
+    const float16 w2 = vload16(0, w + k * G3 + 32);
+#define GRU_STEP_ROW(r)                   \
+  {                                       \
+    const float16 a = (float16)(a##r[k]); \
+    c0_##r = fma(a, w0, c0_##r);          \
+    c1_##r = fma(a, w1, c1_##r);          \
+    c2_##r = fma(a, w2, c2_##r);          \
+  }
+    GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
+#undef GRU_STEP_ROW
+  }
+  const float16 br = vload16(0, bias_hh + j0), bz = vload16(0, bias_hh + H + j0);
+  const float16 bn = vload16(0, bias_hh + 2 * H + j0);
+#define GRU_STEP_STORE(r)                                   \
+  if (b0 + r < B) {                                         \
+    __global float* hr = HR + xp_off + (b0 + r) * G3 + j0;  \
+    vstore16(c0_##r + br, 0, hr);                           \
+    vstore16(c1_##r + bz, 0, hr + H);                       \
+    vstore16(c2_##r + bn, 0, hr + 2 * H);                   \
+  }
+  GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
+#undef GRU_STEP_STORE
+  for (int b = b0; b < min(b0 + 4, B); ++b) {
+    __global float* x = XP + xp_off + b * G3 + j0;
+    __global const float* hr = HR + xp_off + b * G3 + j0;
+    const float16 r = 1.0f / (1.0f + exp(-(vload16(0, x) + vload16(0, hr))));
+    const float16 z = 1.0f / (1.0f + exp(-(vload16(0, x + H) + vload16(0, hr + H))));
+    const float16 n = tanh(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
+    vstore16(r, 0, x);
+    vstore16(z, 0, x + H);
+    vstore16(n, 0, x + 2 * H);
+    const int bj = b * H + j0;
+    const float16 h = (1.0f - z) * n + z * vload16(0, hs + h_prev_off + bj);
+    vstore16(h, 0, hs + h_off + bj);
+    vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
+    vstore16(h, 0, out + out_off + b * ld_out + j0);
+  }
+}

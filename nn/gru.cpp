@@ -6,12 +6,15 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
     : Recurrent(ctx, prefix, input_size, hidden_size, 3, reverse),
       forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise"),
       backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise"),
+      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks"),
+      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step"),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
       dhrec_(ctx, 1) {}
 
 void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                   bool train, RngKey key) {
-  begin_forward(x, T, B, train, key);
+  const bool fused = fused_step && hidden_size() % 16 == 0;
+  begin_forward(x, T, B, train, key, !fused);
   const int H = H_, BH = B * H, G3 = 3 * H;
   ensure_size(ctx_, hr_, size_t(T) * B * G3);
   ensure_size(ctx_, hs_, size_t(T + 1) * BH);
@@ -20,8 +23,20 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
   init_state_.args(hs_, initial_slot() * BH, hd_, initial_slot() * BH, nullptr, 0, h0, nullptr,
                    mask_h, BH)
       .launch(BH, 64);
+  if (fused) {
+    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
+    // One work-item per 16 units x 4 sequences, in work-groups of one (as the LSTM's step).
+    const Range step_items(H / 16, (static_cast<std::size_t>(B) + 3) / 4), step_local(1, 1);
+    for (int s = 0; s < T; ++s) {
+      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+      forward_step_
+          .args(w_hh_t_, proj_, t * B * G3, hr_, bias_hh.value, hs_, hd_, prev * BH, slot * BH,
+                mask_h, *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
+          .launch(step_items, step_local);
+    }
+  }
   const Range items(H, B), local(std::min(H, 64), 1);
-  for (int s = 0; s < T; ++s) {
+  for (int s = 0; s < T && !fused; ++s) {
     const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
     gemm_.run(GemmForm::NN, B, G3, H, 1.0f, {&hd_, prev * BH, H}, {&w_hh_t_, 0, G3}, 0.0f,
               {&hr_, t * B * G3, G3}, &bias_hh.value);

@@ -1,7 +1,9 @@
 // GRU layer over whole sequences in PyTorch's form (kernels/gru.cl + gemm.cl): gate order
 // r, z, n; n = tanh(W_in x + b_in + r * (W_hn h + b_hn)); h' = (1 - z) n + z h. One recurrent
 // GEMM per step. Keras dropout (nn/recurrent.hpp). Launches per forward: 2 transposes + 1 input
-// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout.
+// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout. When H % 16 == 0 (and
+// fused_step), each forward step is one launch: gru_forward_step does the recurrent product and
+// the pointwise update of its tile.
 #pragma once
 
 #include "nn/recurrent.hpp"
@@ -22,8 +24,12 @@ class Gru : public Recurrent {
   void backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
                 Buffer<float>* dh0 = nullptr);
 
+  // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step);
+  // false keeps the GEMM + pointwise pair (tests compare the two; benchmarks measure both).
+  bool fused_step = true;
+
  private:
-  Kernel forward_pointwise_, backward_pointwise_;
+  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
   Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
   Buffer<float> d_proj_, d_rec_, carry_, dhrec_;

@@ -46,7 +46,8 @@ TEST(Gru, ReferenceBackwardMatchesFiniteDifferences) {
   }
 }
 
-void check_gru(const RnnCase& c, bool reverse, bool backward) {
+// fused: the layer's fused step kernel where the shape allows it (Gru::fused_step).
+void check_gru(const RnnCase& c, bool reverse, bool backward, bool fused = true) {
   Context& ctx = test_context();
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
@@ -54,6 +55,7 @@ void check_gru(const RnnCase& c, bool reverse, bool backward) {
   const auto x = random_values(TBI, 32), h0 = random_values(BH, 33);
   nn::Gru gru(ctx, "gru", s.I, s.H, reverse);
   upload_params(gru, p);
+  gru.fused_step = fused;
   gru.dropout = {c.p_input, c.p_recurrent};
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
 
@@ -88,8 +90,23 @@ TEST_P(GruSweep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, 
 
 INSTANTIATE_TEST_SUITE_P(Shapes, GruSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
 
+// Shapes of the fused forward step (H % 16 == 0), with batch tails (B not a multiple of the
+// tile's 4 rows), B = 1 (generation) and dropout; each also with the fused kernel switched off.
+std::vector<RnnCase> fused_step_shapes() {
+  return {{"T5_B1_I7_H16", {5, 1, 7, 16}},
+          {"T4_B5_I33_H32_dropout", {4, 5, 33, 32}, 0.3f, 0.2f},
+          {"T3_B8_I5_H48", {3, 8, 5, 48}},
+          {"T6_B7_I16_H64_dropout", {6, 7, 16, 64}, 0.5f, 0.4f}};
+}
+class GruFusedStep : public ::testing::TestWithParam<RnnCase> {};
+TEST_P(GruFusedStep, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
+TEST_P(GruFusedStep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, true); }
+TEST_P(GruFusedStep, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
+INSTANTIATE_TEST_SUITE_P(Shapes, GruFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
+
 class GruPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(GruPaper, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
+TEST_P(GruPaper, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Sizes, GruPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
 
 }  // namespace
