@@ -122,6 +122,25 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
   });
 }
 
+double onednn_matmul_seconds(int form, int M, int N, int K, int repeats) {
+  engine eng(engine::kind::cpu, 0);
+  stream s(eng);
+  const memory::dims a_dims{M, K}, b_dims{K, N}, c_dims{M, N};
+  // A transposed operand is the same matrix stored the other way round: format tag ba.
+  const memory::desc a(a_dims, dt::f32, form == 1 ? tag::ba : tag::ab);
+  const memory::desc b(b_dims, dt::f32, form == 2 ? tag::ba : tag::ab);
+  const memory::desc c(c_dims, dt::f32, tag::ab);
+  const matmul::primitive_desc pd(matmul::desc(a, b, c), eng);
+  const matmul mm(pd);
+  std::unordered_map<int, memory> args{{DNNL_ARG_SRC, filled(pd.src_desc(), eng)},
+                                       {DNNL_ARG_WEIGHTS, filled(pd.weights_desc(), eng)},
+                                       {DNNL_ARG_DST, filled(pd.dst_desc(), eng)}};
+  return best_of(repeats, [&] {
+    mm.execute(s, args);
+    s.wait();
+  });
+}
+
 }  // namespace gesturecl::bench
 
 #else
@@ -129,6 +148,7 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
 namespace gesturecl::bench {
 bool onednn_available() { return false; }
 double onednn_rnn_seconds(RnnKind, bool, int, int, int, int, int) { return 0.0; }
+double onednn_matmul_seconds(int, int, int, int, int) { return 0.0; }
 }  // namespace gesturecl::bench
 
 #endif

@@ -15,4 +15,9 @@ bool onednn_available();
 // Weight reorders are done once outside the timing. 0 when oneDNN is not available.
 double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats);
 
+// Best wall seconds of oneDNN's f32 matmul C(M,N) = op(A) op(B) in the same layout as our GEMM
+// form (row-major; TN reads A stored (K, M), NT reads B stored (N, K)), after a warm-up; 0
+// when oneDNN is not available. `form`: 0 NN, 1 TN, 2 NT (nn::GemmForm's order).
+double onednn_matmul_seconds(int form, int M, int N, int K, int repeats);
+
 }  // namespace gesturecl::bench

@@ -9,12 +9,14 @@
 // the case held: the six networks, optimizer states, workspaces and the batch). The PyTorch
 // twin of these steps is `scripts/gesturecl_torch.py time` (README, "Results").
 //
-// The lower-bound peer (onednn_recurrent_ms, ratio): one call of the case is run under a
-// nn::RecurrentCallLog, and oneDNN's time for the same recurrent passes at the same shapes is
-// summed: forward_training + backward for each pass that had a backward, forward_inference for
-// the other forwards, each direction of a BiLSTM as a unidirectional LSTM. It leaves out the
-// dense layers, batch norm, minibatch discrimination, losses and optimizers (no oneDNN RNN
-// peer), so it is a floor, not a twin; ratio = that sum / our device time.
+// The lower-bound peer (onednn_recurrent_ms + onednn_gemm_ms, ratio): one call of the case is
+// run under a nn::RecurrentCallLog and a nn::GemmCallLog, and oneDNN's time for the same work
+// at the same shapes is summed: for the recurrent passes, forward_training + backward for each
+// pass that had a backward and forward_inference for the other forwards (each direction of a
+// BiLSTM as a unidirectional LSTM); for every other GEMM (dense layers, minibatch
+// discrimination's products) oneDNN's matmul in the same layout. It leaves out batch norm,
+// activations, dropout, minibatch discrimination's L1 stage, losses and optimizers (no oneDNN
+// peer here), so it is a floor, not a twin; ratio = that sum / our device time.
 #include <algorithm>
 #include <functional>
 #include <map>
@@ -62,29 +64,40 @@ struct StepBench {
   std::unique_ptr<train::Steps> steps;
 };
 
-// oneDNN's seconds for the recurrent passes of one call of `work` (see the top of the file).
-double onednn_recurrent_seconds(Context& ctx, const std::function<void()>& work) {
-  if (!onednn_available()) return 0.0;
+// The oneDNN floor of one call of `work` (see the top of the file): recurrent passes and the
+// other GEMMs, in seconds.
+struct OnednnFloor {
+  double recurrent = 0.0, gemm = 0.0;
+};
+OnednnFloor onednn_floor(Context& ctx, const std::function<void()>& work) {
+  OnednnFloor floor;
+  if (!onednn_available()) return floor;
   std::map<std::tuple<int, int, int, int, int>, std::pair<int, int>> passes;  // shape -> forwards, backwards
+  std::map<std::tuple<int, int, int, int>, int> products;                     // form, M, N, K -> calls
   {
-    nn::RecurrentCallLog log;
+    nn::RecurrentCallLog rnn_log;
+    nn::GemmCallLog gemm_log;
     work();
     ctx.finish();
-    for (const nn::RecurrentCall& c : log.calls) {
+    for (const nn::RecurrentCall& c : rnn_log.calls) {
       auto& n = passes[{c.gates, c.T, c.B, c.I, c.H}];
       (c.backward ? n.second : n.first) += 1;
     }
+    for (const nn::GemmCall& c : gemm_log.calls) ++products[{static_cast<int>(c.form), c.M, c.N, c.K}];
   }
-  double seconds = 0.0;
   const int repeats = short_mode() ? 1 : 3;
   for (const auto& [shape, n] : passes) {
     const auto [gates, T, B, I, H] = shape;
     const RnnKind kind = gates == 3 ? RnnKind::Gru : RnnKind::Lstm;
     const int forward_only = std::max(0, n.first - n.second);
-    if (n.second > 0) seconds += n.second * onednn_rnn_seconds(kind, true, T, B, I, H, repeats);
-    if (forward_only > 0) seconds += forward_only * onednn_rnn_seconds(kind, false, T, B, I, H, repeats);
+    if (n.second > 0) floor.recurrent += n.second * onednn_rnn_seconds(kind, true, T, B, I, H, repeats);
+    if (forward_only > 0) floor.recurrent += forward_only * onednn_rnn_seconds(kind, false, T, B, I, H, repeats);
   }
-  return seconds;
+  for (const auto& [shape, n] : products) {
+    const auto [form, M, N, K] = shape;
+    floor.gemm += n * onednn_matmul_seconds(form, M, N, K, repeats);
+  }
+  return floor;
 }
 
 // Builds a case (the networks, optimizers and batch, owned by the returned work), runs it as a
@@ -95,11 +108,14 @@ void step_case(benchmark::State& state, const std::function<std::function<void()
   ctx.reset_peak_allocated_bytes();
   const std::uint64_t before = ctx.allocated_bytes();
   const std::function<void()> work = build(ctx, int(state.range(0)));
-  const double peer = onednn_recurrent_seconds(ctx, work);
-  run_device_case(state, 0.0, work, peer);
+  const OnednnFloor floor = onednn_floor(ctx, work);
+  run_device_case(state, 0.0, work, floor.recurrent + floor.gemm);
   state.counters.erase("GFLOP/s");
   state.counters.erase("peer_GFLOP/s");
-  if (peer > 0.0) state.counters["onednn_recurrent_ms"] = peer * 1e3;
+  if (floor.recurrent + floor.gemm > 0.0) {
+    state.counters["onednn_recurrent_ms"] = floor.recurrent * 1e3;
+    state.counters["onednn_gemm_ms"] = floor.gemm * 1e3;
+  }
   state.counters["device_MiB"] = double(ctx.peak_allocated_bytes() - before) / double(1 << 20);
 }
 

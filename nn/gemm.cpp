@@ -5,8 +5,18 @@
 namespace gesturecl::nn {
 
 namespace {
+GemmCallLog* g_gemm_log = nullptr;
 const std::string kTileOption = "-DGEMM_TM=" + std::to_string(Gemm::kRowsPerItem);
 static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
+}
+
+GemmCallLog::GemmCallLog() {
+  if (g_gemm_log != nullptr) throw BackendError("a GemmCallLog is already recording");
+  g_gemm_log = this;
+}
+GemmCallLog::~GemmCallLog() { g_gemm_log = nullptr; }
+void GemmCallLog::record(const GemmCall& call) {
+  if (g_gemm_log != nullptr) g_gemm_log->calls.push_back(call);
 }
 
 Gemm::Gemm(Context& ctx)
@@ -19,6 +29,7 @@ Gemm::Gemm(Context& ctx)
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                     float beta, MatView C, const Buffer<float>* bias) {
+  if (logged) GemmCallLog::record({form, M, N, K});
   if (form == GemmForm::TN) {  // A stored (K, M) -> A^T (M, K)
     ensure_transposed(size_t(M) * K);
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);

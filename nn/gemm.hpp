@@ -3,6 +3,8 @@
 // step of a (T, B, F) sequence or half of a concatenated output needs no copy.
 #pragma once
 
+#include <vector>
+
 #include "backend/kernel.hpp"
 #include "nn/tensor_ops.hpp"
 
@@ -26,8 +28,28 @@ enum class GemmForm {
 // k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
 // (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
 // for tests and benchmarks; it does not split K.
+// The shapes of GEMM calls (run(), one entry per call however it is split) while a
+// GemmCallLog lives (process-wide, one log at a time), from every Gemm whose `logged` is true.
+// The recurrent layers' Gemm objects set it to false: the benchmarks' oneDNN floor of a
+// training step times those products inside oneDNN's RNN primitives instead, and the others
+// (dense layers, minibatch discrimination) with oneDNN's matmul.
+struct GemmCall {
+  GemmForm form;
+  int M, N, K;
+};
+class GemmCallLog {
+ public:
+  GemmCallLog();
+  ~GemmCallLog();
+  GemmCallLog(const GemmCallLog&) = delete;
+  GemmCallLog& operator=(const GemmCallLog&) = delete;
+  std::vector<GemmCall> calls;
+  static void record(const GemmCall& call);
+};
+
 class Gemm {
  public:
+  bool logged = true;  // recorded by a live GemmCallLog (see above)
   explicit Gemm(Context& ctx);
   // When beta == 0, C is not read. bias (N) may be null.
   cl::Event run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,

@@ -46,6 +46,7 @@ Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, in
   if (input_size <= 0 || hidden_size <= 0) {
     throw BackendError(prefix + ": input and hidden sizes must be positive");
   }
+  gemm_.logged = false;  // its products are inside the RNN passes RecurrentCallLog records
 }
 
 void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,

@@ -3,6 +3,7 @@
 // the shape sweep and the paper's sizes, with guard regions around every output.
 #include <gtest/gtest.h>
 
+#include "nn/dense.hpp"
 #include "nn/lstm.hpp"
 #include "tests/reference/lstm.hpp"
 #include "tests/rnn_test_util.hpp"
@@ -121,6 +122,43 @@ class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
 TEST_P(LstmPaper, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Sizes, LstmPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
+
+// The logs behind the benchmarks' oneDNN floor of a training step: a recurrent layer's passes
+// are recorded with their shapes, its own GEMMs are not (they are inside those passes), and a
+// dense layer's GEMMs are, one entry per run() call.
+TEST(Lstm, PassesAreLoggedWithTheirShapesAndTheirGemmsAreNot) {
+  Context& ctx = test_context();
+  const int T = 3, B = 2, I = 5, H = 8, O = 4;
+  nn::Lstm lstm(ctx, "lstm", I, H);
+  nn::Dense dense(ctx, "fc", H, O);
+  Buffer<float> x(ctx, std::vector<float>(size_t(T) * B * I, 0.1f)), out(ctx, size_t(T) * B * H);
+  Buffer<float> y(ctx, size_t(T) * B * O), dy(ctx, std::vector<float>(size_t(T) * B * O, 0.01f));
+  Buffer<float> dout(ctx, size_t(T) * B * H);
+  nn::RecurrentCallLog rnn_log;
+  nn::GemmCallLog gemm_log;
+  lstm.forward(x, T, B, {&out, H, 0}, nullptr, nullptr, false);
+  dense.forward(out, T * B, y);
+  dense.backward(dy, &dout);
+  lstm.backward({&dout, H, 0}, nullptr, nullptr, nullptr, false);
+  ctx.finish();
+  ASSERT_EQ(rnn_log.calls.size(), 2u);
+  for (const nn::RecurrentCall& c : rnn_log.calls) {
+    EXPECT_EQ(c.gates, 4);
+    EXPECT_EQ(c.T, T);
+    EXPECT_EQ(c.B, B);
+    EXPECT_EQ(c.I, I);
+    EXPECT_EQ(c.H, H);
+  }
+  EXPECT_FALSE(rnn_log.calls[0].backward);
+  EXPECT_TRUE(rnn_log.calls[1].backward);
+  // Dense: forward y = x W^T (NN on the transposed weight), backward dW (TN) and dx (NN).
+  ASSERT_EQ(gemm_log.calls.size(), 3u);
+  EXPECT_EQ(gemm_log.calls[0].M, T * B);
+  EXPECT_EQ(gemm_log.calls[0].N, O);
+  EXPECT_EQ(gemm_log.calls[0].K, H);
+  EXPECT_EQ(gemm_log.calls[1].form, nn::GemmForm::TN);
+  EXPECT_THROW(nn::GemmCallLog second, BackendError);
+}
 
 TEST(Lstm, BackwardAccumulatesParameterGradients) {
   Context& ctx = test_context();
