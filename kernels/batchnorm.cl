@@ -1,10 +1,38 @@
 // batchnorm.cl: batch normalisation per feature over all rows (rows = B*T of a (T, B, F)
-// sequence, or B of a (B, F) batch). x is (R, F), row-major. One work-item per feature loops
-// over the rows in order (deterministic); consecutive work-items are consecutive features, so
-// the row loads vectorise.
+// sequence, or B of a (B, F) batch). x is (R, F), row-major. Work-item i takes the sixteen
+// features 16i .. 16i+15 as one float16 per row (explicit vectors: PoCL did not vectorise the
+// one-feature-per-work-item form across work-items, and a 3200 x 256 batch took 10-24 ms a
+// pass); features past the last full sixteen take the same code on scalars. Each feature loops
+// over the rows in order either way, so the sums are deterministic and the same in both paths.
 //   training:  mean, var (biased) from the batch; y = gamma (x - mean) / sqrt(var + eps) + beta;
 //              running = momentum * running + (1 - momentum) * batch   (Keras' convention)
 //   inference: the running statistics instead.
+//
+// The bodies are written once over a type V (float or float16) with its load and store.
+#define BN_LOAD1(p) (*(p))
+#define BN_STORE1(v, p) (*(p) = (v))
+#define BN_LOAD16(p) vload16(0, (p))
+#define BN_STORE16(v, p) vstore16((v), 0, (p))
+
+#define BN_FORWARD_TRAIN(V, LOAD, STORE, f)                                           \
+  {                                                                                   \
+    V s = 0.0f;                                                                       \
+    for (int r = 0; r < R; ++r) s += LOAD(x + r * F + f);                             \
+    const V mean = s / R;                                                             \
+    V ss = 0.0f;                                                                      \
+    for (int r = 0; r < R; ++r) {                                                     \
+      const V d = LOAD(x + r * F + f) - mean;                                         \
+      ss += d * d;                                                                    \
+    }                                                                                 \
+    const V var = ss / R;                                                             \
+    const V inv_std = rsqrt(var + eps);                                               \
+    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
+    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
+    STORE(mean, mean_out + f);                                                        \
+    STORE(inv_std, inv_std_out + f);                                                  \
+    STORE(momentum * LOAD(running_mean + f) + (1.0f - momentum) * mean, running_mean + f); \
+    STORE(momentum * LOAD(running_var + f) + (1.0f - momentum) * var, running_var + f); \
+  }
 
 // Training forward. Writes y, the per-feature mean and 1/sqrt(var + eps) for backward, and
 // updates the running statistics.
@@ -14,25 +42,23 @@ __kernel void batchnorm_forward_train(__global float* y, __global const float* x
                                       __global float* running_mean, __global float* running_var,
                                       const int R, const int F, const float momentum,
                                       const float eps) {
-  const int f = get_global_id(0);
-  if (f >= F) return;
-  float s = 0.0f;
-  for (int r = 0; r < R; ++r) s += x[r * F + f];
-  const float mean = s / R;
-  float ss = 0.0f;
-  for (int r = 0; r < R; ++r) {
-    const float d = x[r * F + f] - mean;
-    ss += d * d;
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_FORWARD_TRAIN(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
   }
-  const float var = ss / R;
-  const float inv_std = rsqrt(var + eps);
-  const float g = gamma[f], b = beta[f];
-  for (int r = 0; r < R; ++r) y[r * F + f] = g * (x[r * F + f] - mean) * inv_std + b;
-  mean_out[f] = mean;
-  inv_std_out[f] = inv_std;
-  running_mean[f] = momentum * running_mean[f] + (1.0f - momentum) * mean;
-  running_var[f] = momentum * running_var[f] + (1.0f - momentum) * var;
+  for (int f = f0; f < F; ++f) BN_FORWARD_TRAIN(float, BN_LOAD1, BN_STORE1, f)
 }
+
+#define BN_FORWARD_INFER(V, LOAD, STORE, f)                                           \
+  {                                                                                   \
+    const V mean = LOAD(running_mean + f), inv_std = rsqrt(LOAD(running_var + f) + eps); \
+    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
+    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
+    STORE(mean, mean_out + f);                                                        \
+    STORE(inv_std, inv_std_out + f);                                                  \
+  }
 
 // Inference forward with the running statistics. Writes mean and 1/sqrt(var + eps) as used.
 __kernel void batchnorm_forward_infer(__global float* y, __global const float* x,
@@ -41,14 +67,38 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
                                       __global const float* running_mean,
                                       __global const float* running_var, const int R,
                                       const int F, const float eps) {
-  const int f = get_global_id(0);
-  if (f >= F) return;
-  const float mean = running_mean[f], inv_std = rsqrt(running_var[f] + eps);
-  const float g = gamma[f], b = beta[f];
-  for (int r = 0; r < R; ++r) y[r * F + f] = g * (x[r * F + f] - mean) * inv_std + b;
-  mean_out[f] = mean;
-  inv_std_out[f] = inv_std;
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_FORWARD_INFER(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
+  }
+  for (int f = f0; f < F; ++f) BN_FORWARD_INFER(float, BN_LOAD1, BN_STORE1, f)
 }
+
+#define BN_BACKWARD(V, LOAD, STORE, f)                                                \
+  {                                                                                   \
+    const V m = LOAD(mean + f), is = LOAD(inv_std + f), g = LOAD(gamma + f);          \
+    V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                              \
+    for (int r = 0; r < R; ++r) {                                                     \
+      const V d = LOAD(dy + r * F + f);                                               \
+      sum_dy += d;                                                                    \
+      sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                              \
+    }                                                                                 \
+    STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                \
+    STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);                                       \
+    if (dx != 0) {                                                                    \
+      if (training) {                                                                 \
+        const V k = g * is / R;                                                       \
+        for (int r = 0; r < R; ++r) {                                                 \
+          const V xhat = (LOAD(x + r * F + f) - m) * is;                              \
+          STORE(k * (R * LOAD(dy + r * F + f) - sum_dy - xhat * sum_dy_xhat), dx + r * F + f); \
+        }                                                                             \
+      } else {                                                                        \
+        for (int r = 0; r < R; ++r) STORE(g * is * LOAD(dy + r * F + f), dx + r * F + f); \
+      }                                                                               \
+    }                                                                                 \
+  }
 
 // Backward. dgamma += sum dy * xhat, dbeta += sum dy. dx: in training mode the statistics
 // depend on x,
@@ -59,25 +109,11 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
                                  __global const float* mean, __global const float* inv_std,
                                  __global float* dgamma, __global float* dbeta, const int R,
                                  const int F, const int training) {
-  const int f = get_global_id(0);
-  if (f >= F) return;
-  const float m = mean[f], is = inv_std[f], g = gamma[f];
-  float sum_dy = 0.0f, sum_dy_xhat = 0.0f;
-  for (int r = 0; r < R; ++r) {
-    const float d = dy[r * F + f];
-    sum_dy += d;
-    sum_dy_xhat += d * (x[r * F + f] - m) * is;
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_BACKWARD(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
   }
-  dgamma[f] += sum_dy_xhat;
-  dbeta[f] += sum_dy;
-  if (dx == 0) return;
-  if (training) {
-    const float k = g * is / R;
-    for (int r = 0; r < R; ++r) {
-      const float xhat = (x[r * F + f] - m) * is;
-      dx[r * F + f] = k * (R * dy[r * F + f] - sum_dy - xhat * sum_dy_xhat);
-    }
-  } else {
-    for (int r = 0; r < R; ++r) dx[r * F + f] = g * is * dy[r * F + f];
-  }
+  for (int f = f0; f < F; ++f) BN_BACKWARD(float, BN_LOAD1, BN_STORE1, f)
 }

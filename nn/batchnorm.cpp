@@ -25,7 +25,8 @@ void BatchNorm::forward(const Buffer<float>& x, int R, Buffer<float>& y, bool tr
   R_ = R;
   train_ = train;
   x_ = &x;
-  const Range items(F_), local(std::min(F_, 64));
+  // Sixteen features a work-item (kernels/batchnorm.cl), in work-groups of one.
+  const Range items((static_cast<std::size_t>(F_) + 15) / 16), local(1);
   if (train) {
     forward_train_.args(y, x, weight.value, bias.value, mean_, inv_std_, running_mean, running_var,
                         R, F_, momentum_, epsilon_)
@@ -41,7 +42,7 @@ void BatchNorm::backward(const Buffer<float>& dy, Buffer<float>* dx) {
   if (x_ == nullptr) throw BackendError("BatchNorm::backward before forward");
   backward_.args(dx, dy, *x_, weight.value, mean_, inv_std_, weight.grad, bias.grad, R_, F_,
                  train_ ? 1 : 0)
-      .launch(Range(F_), Range(std::min(F_, 64)));
+      .launch(Range((static_cast<std::size_t>(F_) + 15) / 16), Range(1));
 }
 
 }  // namespace gesturecl::nn

@@ -87,7 +87,8 @@ TEST_P(BatchNormSweep, InferenceBackwardMatchesReference) { check_batchnorm(GetP
 INSTANTIATE_TEST_SUITE_P(Shapes, BatchNormSweep,
                          ::testing::Values(BnCase{"R1_F1", 1, 1}, BnCase{"R3_F7", 3, 7},
                                            BnCase{"R33_F3", 33, 3}, BnCase{"R93_F257", 93, 257},
-                                           BnCase{"R257_F33", 257, 33},
+                                           BnCase{"R257_F33", 257, 33}, BnCase{"R5_F16", 5, 16},
+                                           BnCase{"R7_F48", 7, 48},
                                            BnCase{"paper_R6400_F256", 6400, 256}),
                          [](const auto& info) { return info.param.name; });
 
