@@ -89,11 +89,15 @@ __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const
   Wb[k * 3 * H + (j / 16) * 48 + q * 16 + j % 16] = W[row * H + k];
 }
 
-// One forward step of four sequences b0.. and sixteen hidden units j0..: HR_t = hd_prev (B, H)
-// x Wb (H, 3H) + b_hh for the tile's 48 gate columns (4 rows x 3 float16 accumulators, named so
-// that they stay in registers), stored to HR_t (the backward needs it), then the update of
-// gru_forward_pointwise on float16 vectors. Four rows, not eight: at B = 1 (generation) three
-// of them are wasted, not seven. Rows past B read row B-1 and are not stored.
+// One forward step of GRU_STEP_ROWS (4, or 1 for batches under 4) sequences b0.. and sixteen
+// hidden units j0..: HR_t = hd_prev (B, H) x Wb (H, 3H) + b_hh for the tile's 48 gate columns
+// (3 float16 accumulators per row, named so that they stay in registers), stored to HR_t (the
+// backward needs it), then the update of gru_forward_pointwise on float16 vectors. Rows past B
+// read row B-1 and are not stored; the one-row build serves B = 1 (generation), where a 4-row
+// tile computed three rows for nothing.
+#ifndef GRU_STEP_ROWS
+#define GRU_STEP_ROWS 4
+#endif
 __kernel void gru_forward_step(__global const float* Wb, __global float* XP, const int xp_off,
                                __global float* HR, __global const float* bias_hh,
                                __global float* hs, __global float* hd, const int h_prev_off,
@@ -101,16 +105,19 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
                                __global float* out, const int out_off, const int ld_out,
                                const int B, const int H) {
   const int j0 = get_global_id(0) * 16;
-  const int b0 = get_global_id(1) * 4;
+  const int b0 = get_global_id(1) * GRU_STEP_ROWS;
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
-  __global const float* a0 = hd + h_prev_off + min(b0 + 0, B - 1) * H;
+  // cq_r: gate q (r, z, n) of row r, sixteen units.
+  __global const float* a0 = hd + h_prev_off + b0 * H;
+  float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f;
+#if GRU_STEP_ROWS == 4
   __global const float* a1 = hd + h_prev_off + min(b0 + 1, B - 1) * H;
   __global const float* a2 = hd + h_prev_off + min(b0 + 2, B - 1) * H;
   __global const float* a3 = hd + h_prev_off + min(b0 + 3, B - 1) * H;
-  // cq_r: gate q (r, z, n) of row r, sixteen units.
-  float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f, c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f;
-  float16 c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f, c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
+  float16 c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f, c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f;
+  float16 c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
+#endif
   __global const float* w = Wb + (j0 / 16) * 48;
   for (int k = 0; k < H; ++k) {
     const float16 w0 = vload16(0, w + k * G3);
@@ -123,7 +130,10 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     c1_##r = fma(a, w1, c1_##r);          \
     c2_##r = fma(a, w2, c2_##r);          \
   }
-    GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
+    GRU_STEP_ROW(0)
+#if GRU_STEP_ROWS == 4
+    GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
+#endif
 #undef GRU_STEP_ROW
   }
   const float16 br = vload16(0, bias_hh + j0), bz = vload16(0, bias_hh + H + j0);
@@ -135,9 +145,12 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(c1_##r + bz, 0, hr + H);                       \
     vstore16(c2_##r + bn, 0, hr + 2 * H);                   \
   }
-  GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
+  GRU_STEP_STORE(0)
+#if GRU_STEP_ROWS == 4
+  GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
+#endif
 #undef GRU_STEP_STORE
-  for (int b = b0; b < min(b0 + 4, B); ++b) {
+  for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {
     __global float* x = XP + xp_off + b * G3 + j0;
     __global const float* hr = HR + xp_off + b * G3 + j0;
     const float16 r = 1.0f / (1.0f + exp(-(vload16(0, x) + vload16(0, hr))));
