@@ -101,31 +101,8 @@ __kernel void lstm_forward_step(__global const float* Wb, __global float* G, con
   const int b0 = get_global_id(1) * 8;
   if (jb * 8 >= H || b0 >= B) return;
   const int G4 = 4 * H, j0 = jb * 8;
-  __global const float* a0 = hd + hd_prev_off + min(b0 + 0, B - 1) * H;
-  __global const float* a1 = hd + hd_prev_off + min(b0 + 1, B - 1) * H;
-  __global const float* a2 = hd + hd_prev_off + min(b0 + 2, B - 1) * H;
-  __global const float* a3 = hd + hd_prev_off + min(b0 + 3, B - 1) * H;
-  __global const float* a4 = hd + hd_prev_off + min(b0 + 4, B - 1) * H;
-  __global const float* a5 = hd + hd_prev_off + min(b0 + 5, B - 1) * H;
-  __global const float* a6 = hd + hd_prev_off + min(b0 + 6, B - 1) * H;
-  __global const float* a7 = hd + hd_prev_off + min(b0 + 7, B - 1) * H;
   // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
-  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
-  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
-  __global const float* w = Wb + jb * 32;
-  for (int k = 0; k < H; ++k) {
-    const float16 w0 = vload16(0, w + k * G4);
-    const float16 w1 = vload16(0, w + k * G4 + 16);
-#define LSTM_STEP_ROW(r)                   \
-  {                                        \
-    const float16 a = (float16)(a##r[k]);  \
-    c0##r = fma(a, w0, c0##r);             \
-    c1##r = fma(a, w1, c1##r);             \
-  }
-    LSTM_STEP_ROW(0) LSTM_STEP_ROW(1) LSTM_STEP_ROW(2) LSTM_STEP_ROW(3)
-    LSTM_STEP_ROW(4) LSTM_STEP_ROW(5) LSTM_STEP_ROW(6) LSTM_STEP_ROW(7)
-#undef LSTM_STEP_ROW
-  }
+  RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32, G4, H)
   const float8 bi = vload8(0, bias_hh + j0), bf = vload8(0, bias_hh + H + j0);
   const float8 bg = vload8(0, bias_hh + 2 * H + j0), bo = vload8(0, bias_hh + 3 * H + j0);
   // Pre-activations into G_t first (the accumulators die here), then the update of
@@ -178,29 +155,7 @@ __kernel void lstm_backward_step(__global const float* W, __global float* dG,
   if (j0 >= H || b0 >= B) return;
   const int G4 = 4 * H;
   if (has_next) {
-    __global const float* a0 = dG + next_off + min(b0 + 0, B - 1) * G4;
-    __global const float* a1 = dG + next_off + min(b0 + 1, B - 1) * G4;
-    __global const float* a2 = dG + next_off + min(b0 + 2, B - 1) * G4;
-    __global const float* a3 = dG + next_off + min(b0 + 3, B - 1) * G4;
-    __global const float* a4 = dG + next_off + min(b0 + 4, B - 1) * G4;
-    __global const float* a5 = dG + next_off + min(b0 + 5, B - 1) * G4;
-    __global const float* a6 = dG + next_off + min(b0 + 6, B - 1) * G4;
-    __global const float* a7 = dG + next_off + min(b0 + 7, B - 1) * G4;
-    float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
-    float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
-    for (int k = 0; k < G4; ++k) {
-      const float16 w0 = vload16(0, W + k * H + j0);
-      const float16 w1 = vload16(0, W + k * H + j0 + 16);
-#define LSTM_BACK_ROW(r)                   \
-  {                                        \
-    const float16 a = (float16)(a##r[k]);  \
-    c0##r = fma(a, w0, c0##r);             \
-    c1##r = fma(a, w1, c1##r);             \
-  }
-      LSTM_BACK_ROW(0) LSTM_BACK_ROW(1) LSTM_BACK_ROW(2) LSTM_BACK_ROW(3)
-      LSTM_BACK_ROW(4) LSTM_BACK_ROW(5) LSTM_BACK_ROW(6) LSTM_BACK_ROW(7)
-#undef LSTM_BACK_ROW
-    }
+    RNN_TILE_8X32(dG + next_off, G4, b0, B, W + j0, H, G4)
 #define LSTM_BACK_STORE(r)                                          \
   if (b0 + r < B) {                                                 \
     vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \

@@ -33,3 +33,31 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
 }
 
 inline float sigmoidf(const float x) { return 1.0f / (1.0f + exp(-x)); }
+
+// The 8 x 32 register tile of the fused LSTM step kernels (lstm.cl): rows b0 .. b0+7 of A (row
+// stride lda; rows past B read row B-1) times the 32 columns W[k * ldw .. k * ldw + 31] for
+// k < K. Declares c0r (columns 0-15) and c1r (16-31) of row r, as named float16 variables so
+// that LLVM keeps them in registers (gemm.cl measured arrays at about half the speed).
+#define RNN_TILE_ROW(r)                   \
+  {                                       \
+    const float16 a = (float16)(a##r[k]); \
+    c0##r = fma(a, w0, c0##r);            \
+    c1##r = fma(a, w1, c1##r);            \
+  }
+#define RNN_TILE_8X32(A, lda, b0, B, W, ldw, K)                                                    \
+  __global const float* a0 = (A) + min((b0) + 0, (B) - 1) * (lda);                                \
+  __global const float* a1 = (A) + min((b0) + 1, (B) - 1) * (lda);                                \
+  __global const float* a2 = (A) + min((b0) + 2, (B) - 1) * (lda);                                \
+  __global const float* a3 = (A) + min((b0) + 3, (B) - 1) * (lda);                                \
+  __global const float* a4 = (A) + min((b0) + 4, (B) - 1) * (lda);                                \
+  __global const float* a5 = (A) + min((b0) + 5, (B) - 1) * (lda);                                \
+  __global const float* a6 = (A) + min((b0) + 6, (B) - 1) * (lda);                                \
+  __global const float* a7 = (A) + min((b0) + 7, (B) - 1) * (lda);                                \
+  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f; \
+  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f; \
+  for (int k = 0; k < (K); ++k) {                                                                  \
+    const float16 w0 = vload16(0, (W) + k * (ldw));                                                \
+    const float16 w1 = vload16(0, (W) + k * (ldw) + 16);                                           \
+    RNN_TILE_ROW(0) RNN_TILE_ROW(1) RNN_TILE_ROW(2) RNN_TILE_ROW(3)                                \
+    RNN_TILE_ROW(4) RNN_TILE_ROW(5) RNN_TILE_ROW(6) RNN_TILE_ROW(7)                                \
+  }

@@ -5,18 +5,8 @@
 namespace gesturecl::nn {
 
 namespace {
-GemmCallLog* g_gemm_log = nullptr;
 const std::string kTileOption = "-DGEMM_TM=" + std::to_string(Gemm::kRowsPerItem);
 static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
-}
-
-GemmCallLog::GemmCallLog() {
-  if (g_gemm_log != nullptr) throw BackendError("a GemmCallLog is already recording");
-  g_gemm_log = this;
-}
-GemmCallLog::~GemmCallLog() { g_gemm_log = nullptr; }
-void GemmCallLog::record(const GemmCall& call) {
-  if (g_gemm_log != nullptr) g_gemm_log->calls.push_back(call);
 }
 
 Gemm::Gemm(Context& ctx)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "backend/kernel.hpp"
+#include "nn/call_log.hpp"
 #include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
@@ -23,11 +24,6 @@ enum class GemmForm {
   NT,  // C(M,N) = A(M,K) B(N,K)^T
 };
 
-// TN and NT run as a transpose of the strided operand into a workspace (16 x 16 register
-// blocks) followed by NN: the direct kernels read that operand with a stride of a whole row per
-// k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
-// (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
-// for tests and benchmarks; it does not split K.
 // The shapes of GEMM calls (run(), one entry per call however it is split) while a
 // GemmCallLog lives (process-wide, one log at a time), from every Gemm whose `logged` is true.
 // The recurrent layers' Gemm objects set it to false: the benchmarks' oneDNN floor of a
@@ -37,16 +33,13 @@ struct GemmCall {
   GemmForm form;
   int M, N, K;
 };
-class GemmCallLog {
- public:
-  GemmCallLog();
-  ~GemmCallLog();
-  GemmCallLog(const GemmCallLog&) = delete;
-  GemmCallLog& operator=(const GemmCallLog&) = delete;
-  std::vector<GemmCall> calls;
-  static void record(const GemmCall& call);
-};
+using GemmCallLog = CallLog<GemmCall>;
 
+// TN and NT run as a transpose of the strided operand into a workspace (16 x 16 register
+// blocks) followed by NN: the direct kernels read that operand with a stride of a whole row per
+// k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
+// (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
+// for tests and benchmarks; it does not split K.
 class Gemm {
  public:
   bool logged = true;  // recorded by a live GemmCallLog (see above)

@@ -3,21 +3,10 @@
 namespace gesturecl::nn {
 
 namespace {
-RecurrentCallLog* g_call_log = nullptr;
-
 std::string param_name(const std::string& prefix, const char* what, bool reverse) {
   return prefix + "." + what + "_l0" + (reverse ? "_reverse" : "");
 }
 }  // namespace
-
-RecurrentCallLog::RecurrentCallLog() {
-  if (g_call_log != nullptr) throw BackendError("a RecurrentCallLog is already recording");
-  g_call_log = this;
-}
-RecurrentCallLog::~RecurrentCallLog() { g_call_log = nullptr; }
-void RecurrentCallLog::record(const RecurrentCall& call) {
-  if (g_call_log != nullptr) g_call_log->calls.push_back(call);
-}
 
 Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
                      int gates, bool reverse)

@@ -46,16 +46,7 @@ struct RecurrentCall {
   int T, B, I, H;
   bool backward;
 };
-class RecurrentCallLog {
- public:
-  RecurrentCallLog();
-  ~RecurrentCallLog();
-  RecurrentCallLog(const RecurrentCallLog&) = delete;
-  RecurrentCallLog& operator=(const RecurrentCallLog&) = delete;
-  std::vector<RecurrentCall> calls;
-  // Adds the call to the live log, if there is one (the layers call it).
-  static void record(const RecurrentCall& call);
-};
+using RecurrentCallLog = CallLog<RecurrentCall>;
 
 class Recurrent {
  public:
