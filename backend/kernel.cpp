@@ -6,6 +6,24 @@
 
 namespace gesturecl {
 
+namespace {
+
+// $GESTURECL_MAX_WORK_GROUP_SIZE: a cap on every kernel's work-group size (unset: none). Read
+// when a kernel is made, so a test can set it for the kernels it makes.
+std::size_t work_group_cap() {
+  const char* v = std::getenv("GESTURECL_MAX_WORK_GROUP_SIZE");
+  if (v == nullptr || *v == '\0') return 0;
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(v, &end, 10);
+  if (*end != '\0' || v[0] == '-' || n == 0 || n > (1ull << 20)) {
+    throw BackendError(std::string("GESTURECL_MAX_WORK_GROUP_SIZE='") + v +
+                       "': expected a whole number of work-items from 1 to 1048576");
+  }
+  return static_cast<std::size_t>(n);
+}
+
+}  // namespace
+
 Kernel::Kernel(Context& ctx, const std::vector<std::string>& files, const std::string& name,
                const std::string& extra_options)
     : Kernel(from_program(ctx, ctx.program(files, extra_options), name)) {}
@@ -20,45 +38,57 @@ Kernel Kernel::from_program(Context& ctx, const cl::Program& program, const std:
   err = k.kernel_.getWorkGroupInfo(ctx.device().device, CL_KERNEL_WORK_GROUP_SIZE,
                                    &k.max_work_group_size_);
   cl_check(err, "clGetKernelWorkGroupInfo", name);
+  k.max_work_group_size_ = std::min(k.max_work_group_size_, ctx.device().max_work_group_size);
+  if (const std::size_t cap = work_group_cap(); cap != 0) {
+    k.max_work_group_size_ = std::min(k.max_work_group_size_, cap);
+  }
+  k.max_work_group_size_ = std::max<std::size_t>(k.max_work_group_size_, 1);
   return k;
+}
+
+Range Kernel::fit_local(const Range& preferred) const {
+  if (ctx_ == nullptr) throw BackendError("fit_local of an empty Kernel object");
+  const std::vector<std::size_t>& item_limits = ctx_->device().max_work_item_sizes;
+  Range local = preferred;
+  for (std::size_t d = 0; d < local.dims; ++d) {
+    local.size[d] = std::max<std::size_t>(local.size[d], 1);
+    if (d < item_limits.size() && item_limits[d] > 0) {
+      while (local.size[d] > item_limits[d]) local.size[d] /= 2;
+    }
+  }
+  while (local.total() > max_work_group_size_) {
+    std::size_t largest = 0;
+    for (std::size_t d = 1; d < local.dims; ++d) {
+      if (local.size[d] > local.size[largest]) largest = d;
+    }
+    local.size[largest] /= 2;
+  }
+  return local;
 }
 
 cl::Event Kernel::launch(const Range& global, const Range& local) {
   if (ctx_ == nullptr) throw BackendError("launch of an empty Kernel object");
-  const DeviceInfo& dev = ctx_->device();
   const bool driver_chooses = local.size[0] == 0;
   const std::size_t dims = std::max(global.dims, driver_chooses ? std::size_t{1} : local.dims);
 
   cl::NDRange cl_global, cl_local = cl::NullRange;
   std::array<std::size_t, 3> rounded = global.size;
+  Range fitted = local;
   if (!driver_chooses) {
-    const std::size_t limit = std::min(max_work_group_size_, dev.max_work_group_size);
-    if (local.total() > limit) {
-      throw BackendError("kernel " + name_ + ": local size " + std::to_string(local.total()) +
-                         " exceeds the limit " + std::to_string(limit) +
-                         " (CL_KERNEL_WORK_GROUP_SIZE " + std::to_string(max_work_group_size_) +
-                         ", CL_DEVICE_MAX_WORK_GROUP_SIZE " +
-                         std::to_string(dev.max_work_group_size) + ") on " + dev.device_name);
-    }
+    fitted = fit_local(local);
     for (std::size_t d = 0; d < dims; ++d) {
-      if (d < dev.max_work_item_sizes.size() && local.size[d] > dev.max_work_item_sizes[d]) {
-        throw BackendError("kernel " + name_ + ": local size " + std::to_string(local.size[d]) +
-                           " in dimension " + std::to_string(d) +
-                           " exceeds CL_DEVICE_MAX_WORK_ITEM_SIZES " +
-                           std::to_string(dev.max_work_item_sizes[d]));
-      }
-      rounded[d] = (global.size[d] + local.size[d] - 1) / local.size[d] * local.size[d];
+      rounded[d] = (global.size[d] + fitted.size[d] - 1) / fitted.size[d] * fitted.size[d];
     }
   }
   if (dims == 1) {
     cl_global = cl::NDRange(rounded[0]);
-    if (!driver_chooses) cl_local = cl::NDRange(local.size[0]);
+    if (!driver_chooses) cl_local = cl::NDRange(fitted.size[0]);
   } else if (dims == 2) {
     cl_global = cl::NDRange(rounded[0], rounded[1]);
-    if (!driver_chooses) cl_local = cl::NDRange(local.size[0], local.size[1]);
+    if (!driver_chooses) cl_local = cl::NDRange(fitted.size[0], fitted.size[1]);
   } else {
     cl_global = cl::NDRange(rounded[0], rounded[1], rounded[2]);
-    if (!driver_chooses) cl_local = cl::NDRange(local.size[0], local.size[1], local.size[2]);
+    if (!driver_chooses) cl_local = cl::NDRange(fitted.size[0], fitted.size[1], fitted.size[2]);
   }
   if (global.total() == 0) throw BackendError("kernel " + name_ + ": empty global range");
 

@@ -1,9 +1,13 @@
 // A kernel of a built program, with argument setting and a checked launch.
 //
-// launch() checks the local size against the kernel's CL_KERNEL_WORK_GROUP_SIZE and the device's
-// CL_DEVICE_MAX_WORK_ITEM_SIZES before enqueueing, rounds each global size up to a multiple of
-// the local size (so kernels guard their index against the true size), and returns the event,
-// which carries profiling times because the queue has profiling on.
+// The local size a caller passes to launch() is a preference, never an assumption: no kernel
+// uses local memory, barriers or its work-group's shape, so launch() fits the preference to the
+// limits (fit_local: the kernel's CL_KERNEL_WORK_GROUP_SIZE, the device's
+// CL_DEVICE_MAX_WORK_GROUP_SIZE and CL_DEVICE_MAX_WORK_ITEM_SIZES, and the optional cap
+// $GESTURECL_MAX_WORK_GROUP_SIZE, which lets the ordinary suite run with a small limit such as
+// llvmpipe's 32). It then rounds each global size up to a multiple of the local size (so kernels
+// guard their index against the true size in every dimension) and returns the event, which
+// carries profiling times because the queue has profiling on.
 #pragma once
 
 #include <array>
@@ -39,8 +43,13 @@ class Kernel {
   static Kernel from_program(Context& ctx, const cl::Program& program, const std::string& name);
 
   const std::string& name() const { return name_; }
-  // CL_KERNEL_WORK_GROUP_SIZE: the largest local size this kernel may be launched with.
+  // The largest work-group this kernel is launched with: the least of CL_KERNEL_WORK_GROUP_SIZE,
+  // CL_DEVICE_MAX_WORK_GROUP_SIZE and $GESTURECL_MAX_WORK_GROUP_SIZE when set.
   std::size_t max_work_group_size() const { return max_work_group_size_; }
+  // The work-group launch() uses for a preferred one: while its total exceeds
+  // max_work_group_size(), or a dimension exceeds CL_DEVICE_MAX_WORK_ITEM_SIZES, the largest
+  // dimension is halved. A preference that fits is returned unchanged.
+  Range fit_local(const Range& preferred) const;
 
   // Sets arguments 0, 1, ... in order. Buffers pass their cl_mem; other values by value.
   template <typename... Args>
@@ -50,8 +59,8 @@ class Kernel {
     return *this;
   }
 
-  // Enqueues the kernel over `global` items in work-groups of `local` (rounded up, see above).
-  // A local of 0 in the first dimension lets the driver choose the work-group size.
+  // Enqueues the kernel over `global` items in work-groups of fit_local(local) (global rounded
+  // up, see above). A local of 0 in the first dimension lets the driver choose.
   cl::Event launch(const Range& global, const Range& local = Range(0));
 
  private:

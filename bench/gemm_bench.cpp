@@ -57,6 +57,9 @@ void register_gemm_benchmarks() {
       {"input_projection", nn::GemmForm::NN, 6400, 1024, 256, false},  // T*B rows
       {"weight_gradient", nn::GemmForm::TN, 1024, 256, 6400, false},   // K = T*B
       {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false},
+      // The generator's output layer, T*B rows to 63 coordinates: a column tail of 31 (gemm.cl's
+      // gathered path).
+      {"output_layer", nn::GemmForm::NN, 6400, 63, 256, true},
   };
   const char* forms[] = {"nn", "tn", "nt"};
   for (const Shape& s : shapes) {

@@ -8,19 +8,23 @@
 // added to every row when has_bias != 0. When beta == 0, C is not read (it may be uninitialised).
 //
 // Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (ng, mg) computes a
-// register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .. . When B is
-// contiguous along n (NN, TN), the tile is 2 x GEMM_TM float16 accumulators: per k two vload16
-// of B, GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs (this path needs GEMM_TM == 8).
+// register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .. : 2 x GEMM_TM
+// float16 accumulators; per k two float16 of B (vload16 when B is contiguous along n and the
+// tile is whole), GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs (GEMM_TM must be 8).
 // Explicit vectors, because PoCL's work-item-loop vectoriser reached about 19 GFLOP/s on the
 // one-column-per-work-item form; one float16 per row about 70, two about 90, and two held in
-// named registers 150-240 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B strided along n) take the
-// scalar path, one column at a time. No local memory, no barriers. Rows past M read row M-1
-// (always in bounds) and are not stored.
+// named registers 150-240 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B
+// strided along n) use the same tile with B gathered lane by lane. No local memory, no
+// barriers. Rows past M read row M-1 and columns past N read column N-1 (always in bounds);
+// neither is stored.
 
 #ifndef GEMM_TM
 #define GEMM_TM 8
 #endif
 #define GEMM_TN 32
+#if GEMM_TM != 8
+#error "gemm_tile holds 8 named rows of accumulators: GEMM_TM must be 8"
+#endif
 
 // The body the three forms share: op(A)(m, k) = A[m * a_ms + k * a_ks] and
 // op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides with a literal 1 where
@@ -34,74 +38,93 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
   const int n0 = get_global_id(0) * GEMM_TN;
   const int m0 = get_global_id(1) * GEMM_TM;
   if (n0 >= N || m0 >= M) return;
-  int a_row[GEMM_TM];
-  for (int r = 0; r < GEMM_TM; ++r) a_row[r] = min(m0 + r, M - 1) * a_ms;
+  // The 16 accumulators are named variables, not an array: LLVM then keeps them in registers.
+  // With float16 acc[8] arrays the same tile ran at 84-100 GFLOP/s, with named ones at 149-238
+  // (bench: gemm_nn, 2 cores).
+  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
+  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
+  __global const float* a0 = A + min(m0 + 0, M - 1) * a_ms;
+  __global const float* a1 = A + min(m0 + 1, M - 1) * a_ms;
+  __global const float* a2 = A + min(m0 + 2, M - 1) * a_ms;
+  __global const float* a3 = A + min(m0 + 3, M - 1) * a_ms;
+  __global const float* a4 = A + min(m0 + 4, M - 1) * a_ms;
+  __global const float* a5 = A + min(m0 + 5, M - 1) * a_ms;
+  __global const float* a6 = A + min(m0 + 6, M - 1) * a_ms;
+  __global const float* a7 = A + min(m0 + 7, M - 1) * a_ms;
+#define GEMM_ROW(r)                        \
+  {                                        \
+    const float16 a = (float16)(a##r[ka]); \
+    c0##r = fma(a, b0, c0##r);             \
+    c1##r = fma(a, b1, c1##r);             \
+  }
+#define GEMM_ROWS \
+  GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5) GEMM_ROW(6) GEMM_ROW(7)
 
-  if (b_ns == 1 && n0 + GEMM_TN <= N && GEMM_TM == 8) {
-    // The 16 accumulators are named variables, not an array: LLVM then keeps them in registers.
-    // With float16 acc[8] arrays the same tile ran at 84-100 GFLOP/s, with named ones at
-    // 149-238 (bench: gemm_nn, 2 cores).
-    float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
-    float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
-    __global const float* a0 = A + a_row[0];
-    __global const float* a1 = A + a_row[1];
-    __global const float* a2 = A + a_row[2];
-    __global const float* a3 = A + a_row[3];
-    __global const float* a4 = A + a_row[4];
-    __global const float* a5 = A + a_row[5];
-    __global const float* a6 = A + a_row[6];
-    __global const float* a7 = A + a_row[7];
+  const int full = n0 + GEMM_TN <= N;
+  if (b_ns == 1 && full) {
     for (int k = 0; k < K; ++k) {
       const float16 b0 = vload16(0, B + k * b_ks + n0);
       const float16 b1 = vload16(0, B + k * b_ks + n0 + 16);
       const int ka = k * a_ks;
-#define GEMM_ROW(r)                     \
-  {                                     \
-    const float16 a = (float16)(a##r[ka]); \
-    c0##r = fma(a, b0, c0##r);          \
-    c1##r = fma(a, b1, c1##r);          \
-  }
-      GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5) GEMM_ROW(6) GEMM_ROW(7)
-#undef GEMM_ROW
+      GEMM_ROWS
     }
-    const float16 acc0[8] = {c00, c01, c02, c03, c04, c05, c06, c07};
-    const float16 acc1[8] = {c10, c11, c12, c13, c14, c15, c16, c17};
-    for (int r = 0; r < GEMM_TM; ++r) {
-      const int m = m0 + r;
-      if (m < M) {
-        __global float* c_row = C + m * ldc + n0;
-        float16 v0 = alpha * acc0[r], v1 = alpha * acc1[r];
-        if (has_bias) {
-          v0 += vload16(0, bias + n0);
-          v1 += vload16(0, bias + n0 + 16);
-        }
-        if (beta != 0.0f) {
-          v0 += beta * vload16(0, c_row);
-          v1 += beta * vload16(0, c_row + 16);
-        }
-        vstore16(v0, 0, c_row);
-        vstore16(v1, 0, c_row + 16);
-      }
-    }
-    return;
-  }
-
-  const int n_end = min(N, n0 + GEMM_TN);
-  for (int n = n0; n < n_end; ++n) {
-    float acc[GEMM_TM];
-    for (int r = 0; r < GEMM_TM; ++r) acc[r] = 0.0f;
-    __global const float* b_col = B + n * b_ns;
+  } else {
+    // Column tails, and B strided along n (NT): the same tile with B gathered a lane at a time,
+    // columns past N clamped to N - 1 (in bounds, never stored). One loop over k with nothing
+    // nested in it, like the path above: llvmpipe ends a work-item's loops after 65,535
+    // iterations in all (tests/drivers/llvmpipe_loop_limit), which the former column-by-column
+    // loop (32 columns x K x 8 rows) passed at K of about 200.
+    const int nl = N - 1;
+#define GEMM_COL(i) const int j##i = min(n0 + i, nl) * b_ns;
+    GEMM_COL(0) GEMM_COL(1) GEMM_COL(2) GEMM_COL(3) GEMM_COL(4) GEMM_COL(5) GEMM_COL(6) GEMM_COL(7)
+    GEMM_COL(8) GEMM_COL(9) GEMM_COL(10) GEMM_COL(11) GEMM_COL(12) GEMM_COL(13) GEMM_COL(14)
+    GEMM_COL(15) GEMM_COL(16) GEMM_COL(17) GEMM_COL(18) GEMM_COL(19) GEMM_COL(20) GEMM_COL(21)
+    GEMM_COL(22) GEMM_COL(23) GEMM_COL(24) GEMM_COL(25) GEMM_COL(26) GEMM_COL(27) GEMM_COL(28)
+    GEMM_COL(29) GEMM_COL(30) GEMM_COL(31)
+#undef GEMM_COL
     for (int k = 0; k < K; ++k) {
-      const float b = b_col[k * b_ks];
-      for (int r = 0; r < GEMM_TM; ++r) acc[r] = fma(A[a_row[r] + k * a_ks], b, acc[r]);
+      __global const float* bk = B + k * b_ks;
+      const float16 b0 = (float16)(bk[j0], bk[j1], bk[j2], bk[j3], bk[j4], bk[j5], bk[j6], bk[j7],
+                                   bk[j8], bk[j9], bk[j10], bk[j11], bk[j12], bk[j13], bk[j14],
+                                   bk[j15]);
+      const float16 b1 = (float16)(bk[j16], bk[j17], bk[j18], bk[j19], bk[j20], bk[j21], bk[j22],
+                                   bk[j23], bk[j24], bk[j25], bk[j26], bk[j27], bk[j28], bk[j29],
+                                   bk[j30], bk[j31]);
+      const int ka = k * a_ks;
+      GEMM_ROWS
     }
-    for (int r = 0; r < GEMM_TM; ++r) {
-      const int m = m0 + r;
-      if (m < M) {
-        float c = alpha * acc[r];
-        if (has_bias) c += bias[n];
-        if (beta != 0.0f) c += beta * C[m * ldc + n];
-        C[m * ldc + n] = c;
+  }
+#undef GEMM_ROWS
+#undef GEMM_ROW
+
+  const float16 acc0[8] = {c00, c01, c02, c03, c04, c05, c06, c07};
+  const float16 acc1[8] = {c10, c11, c12, c13, c14, c15, c16, c17};
+  const int n_count = min(GEMM_TN, N - n0);
+  for (int r = 0; r < GEMM_TM; ++r) {
+    const int m = m0 + r;
+    if (m >= M) break;
+    __global float* c_row = C + m * ldc + n0;
+    if (full) {
+      float16 v0 = alpha * acc0[r], v1 = alpha * acc1[r];
+      if (has_bias) {
+        v0 += vload16(0, bias + n0);
+        v1 += vload16(0, bias + n0 + 16);
+      }
+      if (beta != 0.0f) {
+        v0 += beta * vload16(0, c_row);
+        v1 += beta * vload16(0, c_row + 16);
+      }
+      vstore16(v0, 0, c_row);
+      vstore16(v1, 0, c_row + 16);
+    } else {
+      float t[GEMM_TN];
+      vstore16(acc0[r], 0, t);
+      vstore16(acc1[r], 0, t + 16);
+      for (int j = 0; j < n_count; ++j) {
+        float c = alpha * t[j];
+        if (has_bias) c += bias[n0 + j];
+        if (beta != 0.0f) c += beta * c_row[j];
+        c_row[j] = c;
       }
     }
   }

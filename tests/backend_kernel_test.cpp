@@ -75,17 +75,49 @@ TEST(Kernel, UnknownKernelNameIsNamedInTheError) {
   }
 }
 
-TEST(Kernel, LocalSizeAboveTheKernelLimitIsRefusedBeforeEnqueue) {
+TEST(Kernel, LocalSizeAboveTheKernelLimitIsFittedToItAndTheResultIsUnchanged) {
   Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
-  ASSERT_GT(axpy.max_work_group_size(), 0u);
-  Buffer<float> x(test_context(), 4), y(test_context(), 4);
-  axpy.args(4, 1.0f, x, y);
-  const size_t too_big = axpy.max_work_group_size() * 2;
-  try {
-    axpy.launch(too_big, too_big);
-    FAIL() << "launch should refuse local size " << too_big;
-  } catch (const BackendError& e) {
-    EXPECT_NE(std::string(e.what()).find("CL_KERNEL_WORK_GROUP_SIZE"), std::string::npos);
+  const size_t limit = axpy.max_work_group_size();
+  ASSERT_GT(limit, 0u);
+  ASSERT_LE(limit, test_context().device().max_work_group_size);
+  const Range fitted = axpy.fit_local(Range(limit * 2));
+  EXPECT_LE(fitted.total(), limit);
+  EXPECT_GE(fitted.total(), 1u);
+  EXPECT_EQ(axpy.fit_local(Range(1)).total(), 1u);
+  // A 2-D preference shrinks its largest dimension first.
+  const Range fitted2 = axpy.fit_local(Range(limit, 4));
+  EXPECT_LE(fitted2.total(), limit);
+  EXPECT_EQ(fitted2.size[1], std::min<size_t>(4, limit));
+
+  // 37 items in work-groups of twice the limit: fitted, the global rounded up, the tail guarded.
+  const int n = 37;
+  std::vector<float> xs(n), ys(n);
+  for (int i = 0; i < n; ++i) { xs[i] = float(i); ys[i] = 1.0f; }
+  Buffer<float> x(test_context(), xs), y(test_context(), ys);
+  axpy.args(n, 2.0f, x, y).launch(n, limit * 2);
+  const std::vector<float> out = y.download();
+  for (int i = 0; i < n; ++i) EXPECT_EQ(out[i], 1.0f + 2.0f * float(i)) << "item " << i;
+}
+
+TEST(Kernel, TheWorkGroupCapFromTheEnvironmentLimitsEveryKernelMadeWhileItIsSet) {
+  {
+    ScopedEnv cap("GESTURECL_MAX_WORK_GROUP_SIZE", "8");
+    Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+    EXPECT_EQ(axpy.max_work_group_size(), 8u);
+    EXPECT_EQ(axpy.fit_local(Range(64)).total(), 8u);
+    EXPECT_EQ(axpy.fit_local(Range(16, 4)).size[0], 2u);  // 16 x 4 -> 8 x 4 -> 4 x 4 -> 2 x 4
+    EXPECT_EQ(axpy.fit_local(Range(16, 4)).size[1], 4u);
+    EXPECT_EQ(axpy.fit_local(Range(16, 4)).total(), 8u);
+  }
+  for (const char* bad : {"0", "-4", "lots", "8x"}) {
+    ScopedEnv cap("GESTURECL_MAX_WORK_GROUP_SIZE", bad);
+    try {
+      Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+      ADD_FAILURE() << "a cap of '" << bad << "' should be refused";
+    } catch (const BackendError& e) {
+      EXPECT_NE(std::string(e.what()).find("GESTURECL_MAX_WORK_GROUP_SIZE"), std::string::npos)
+          << e.what();
+    }
   }
 }
 
