@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -23,7 +24,8 @@ int run_devices(const GlobalOptions& global) {
                  "such as pocl-opencl-icd (scripts/install-deps.sh does)\n";
     return 1;
   }
-  const std::size_t default_index = default_device_index(devices);
+  const DefaultDevice choice = default_device(devices);
+  const std::size_t default_index = choice.index;
   int last_platform = -1;
   for (const DeviceInfo& d : devices) {
     if (d.platform_index != last_platform) {
@@ -44,7 +46,12 @@ int run_devices(const GlobalOptions& global) {
   // Resolve the selection the other subcommands would use, so a bad --device or
   // GESTURECL_DEVICE fails here too (with the listing in the message).
   const DeviceInfo selected = select_device_from_env(global.device);
-  std::cout << "selected: " << selected.label() << "\n";
+  std::cout << "default: [" << default_index << "], because " << choice.reason << "\n";
+  const char* env = std::getenv("GESTURECL_DEVICE");
+  const std::string why = !global.device.empty()     ? "--device " + global.device
+                          : env != nullptr && *env  ? std::string("GESTURECL_DEVICE=") + env
+                                                    : "the default";
+  std::cout << "selected: " << selected.label() << " (" << why << ")\n";
   return 0;
 }
 

@@ -21,8 +21,11 @@ int run_smoke(const GlobalOptions& global, int count) {
   }
   Buffer<float> dx(ctx, x), dy(ctx, y);
   Kernel axpy(ctx, {"smoke.cl"}, "smoke_axpy");
-  const cl::Event event = axpy.args(n, a, dx, dy).launch(n, 64);
-  const double seconds = event_seconds(event, event);
+  // The kernel's own device time where the driver's timestamps are usable, else wall time.
+  const bool timed = ctx.timestamps_usable();
+  cl::Event event;
+  const double wall = measure_seconds(ctx, [&] { event = axpy.args(n, a, dx, dy).launch(n, 64); });
+  const double seconds = timed ? event_seconds(event, event) : wall;
   const std::vector<float> got = dy.download();
 
   int wrong = 0;
@@ -35,7 +38,9 @@ int run_smoke(const GlobalOptions& global, int count) {
   }
   std::cout << "smoke: smoke_axpy on " << n << " floats on " << ctx.device().label() << ": "
             << (wrong == 0 ? "correct" : std::to_string(wrong) + " wrong values") << " ("
-            << seconds * 1e6 << " us device time)\n";
+            << seconds * 1e6
+            << (timed ? " us device time)\n"
+                      : " us wall time: the driver's profiling timestamps are unusable)\n");
   return wrong == 0 ? 0 : 1;
 }
 

@@ -1,9 +1,11 @@
 #include "backend/context.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "backend/error.hpp"
 #include "backend/kernel_source.hpp"
+#include "backend/profiling.hpp"
 
 namespace gesturecl {
 
@@ -63,6 +65,46 @@ const cl::Program& Context::program(const std::vector<std::string>& files,
   }
   auto program = std::make_unique<cl::Program>(build_source(label, source, extra_options));
   return *programs_.emplace(std::move(key), std::move(program)).first->second;
+}
+
+bool Context::timestamps_usable() {
+  if (timestamps_usable_ >= 0) return timestamps_usable_ == 1;
+  const char* ignore = std::getenv("GESTURECL_IGNORE_TIMESTAMPS");
+  if (ignore != nullptr && *ignore != '\0' && std::string(ignore) != "0") {
+    timestamps_usable_ = 0;
+    return false;
+  }
+  // Enough work per launch to take measurable time on any device.
+  const cl::Program probe = build_source("timestamp probe", R"(
+    __kernel void timestamp_probe(__global float* x) {
+      const int i = get_global_id(0);
+      float v = x[i];
+      for (int k = 0; k < 64; ++k) v = v * 0.999f + 0.5f;
+      x[i] = v;
+    })");
+  cl_int err = CL_SUCCESS;
+  cl::Kernel kernel(probe, "timestamp_probe", &err);
+  cl_check(err, "clCreateKernel", "timestamp_probe");
+  const std::size_t n = 1 << 16;
+  cl::Buffer buffer(context_, CL_MEM_READ_WRITE, n * sizeof(float), nullptr, &err);
+  cl_check(err, "clCreateBuffer", "timestamp probe");
+  cl_check(queue_.enqueueFillBuffer(buffer, 0.0f, 0, n * sizeof(float)), "clEnqueueFillBuffer");
+  cl_check(kernel.setArg(0, buffer), "clSetKernelArg", "timestamp_probe");
+  cl::Event first, second;
+  cl_check(queue_.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n), cl::NullRange,
+                                       nullptr, &first),
+           "clEnqueueNDRangeKernel", "timestamp_probe");
+  cl_check(queue_.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(n), cl::NullRange,
+                                       nullptr, &second),
+           "clEnqueueNDRangeKernel", "timestamp_probe");
+  finish();
+  cl_ulong t[4] = {0, 0, 0, 0};
+  const bool read = first.getProfilingInfo(CL_PROFILING_COMMAND_START, &t[0]) == CL_SUCCESS &&
+                    first.getProfilingInfo(CL_PROFILING_COMMAND_END, &t[1]) == CL_SUCCESS &&
+                    second.getProfilingInfo(CL_PROFILING_COMMAND_START, &t[2]) == CL_SUCCESS &&
+                    second.getProfilingInfo(CL_PROFILING_COMMAND_END, &t[3]) == CL_SUCCESS;
+  timestamps_usable_ = read && gesturecl::timestamps_usable(t[0], t[1], t[2], t[3]) ? 1 : 0;
+  return timestamps_usable_ == 1;
 }
 
 void Context::finish() const {

@@ -52,6 +52,11 @@ class Context {
   // Waits for everything enqueued so far.
   void finish() const;
 
+  // Whether this driver's profiling timestamps can time work (backend/profiling.hpp): probed
+  // once, with two launches of a tiny kernel, on the first call. False as well when
+  // $GESTURECL_IGNORE_TIMESTAMPS is set to anything but 0 (to test the wall-time fallback).
+  bool timestamps_usable();
+
   // Kernel launches enqueued through this context so far (Kernel::launch counts them): the
   // benchmarks report launches per layer call.
   std::uint64_t launch_count() const { return launches_; }
@@ -101,6 +106,7 @@ class Context {
   mutable std::atomic<std::uint64_t> host_waits_{0};
   std::shared_ptr<MemoryCounter> memory_ = std::make_shared<MemoryCounter>();
   std::mutex mutex_;
+  int timestamps_usable_ = -1;  // -1: not probed yet
   std::map<std::pair<std::string, std::string>, std::unique_ptr<cl::Program>> programs_;
 };
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <sstream>
+#include <tuple>
 
 #include "backend/error.hpp"
 
@@ -80,6 +81,7 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
   const auto double_config = device_value<CL_DEVICE_DOUBLE_FP_CONFIG, cl_device_fp_config>(device);
   const std::string extensions = device_string<CL_DEVICE_EXTENSIONS>(device);
   info.fp64 = double_config != 0 || extensions.find("cl_khr_fp64") != std::string::npos;
+  info.simulator = is_simulator(info.platform_name, info.device_name);
   return info;
 }
 
@@ -119,11 +121,70 @@ std::vector<DeviceInfo> list_devices() {
   return result;
 }
 
-std::size_t default_device_index(const std::vector<DeviceInfo>& devices) {
+bool is_simulator(const std::string& platform_name, const std::string& device_name) {
+  return lower(platform_name).find("oclgrind") != std::string::npos ||
+         lower(device_name).find("oclgrind") != std::string::npos;
+}
+
+namespace {
+
+int type_rank(const std::string& type) {
+  if (type == "GPU") return 0;
+  if (type == "accelerator") return 1;
+  if (type == "CPU") return 2;
+  return 3;
+}
+
+std::string plural(std::size_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+}  // namespace
+
+DefaultDevice default_device(const std::vector<DeviceInfo>& devices) {
+  if (devices.empty()) throw DeviceSelectionError("no OpenCL device to choose a default from");
+  std::vector<std::size_t> pool;
   for (std::size_t i = 0; i < devices.size(); ++i) {
-    if (devices[i].type == "GPU") return i;
+    if (!devices[i].simulator) pool.push_back(i);
   }
-  return 0;
+  std::string reason;
+  const std::size_t simulators = devices.size() - pool.size();
+  if (pool.empty()) {
+    for (std::size_t i = 0; i < devices.size(); ++i) pool.push_back(i);
+    reason = "only simulators are installed; ";
+  } else if (simulators > 0) {
+    reason = "skipping " + plural(simulators, "simulator") + " (chosen only when named); ";
+  }
+  // The best kind of device present.
+  int best_type = 3;
+  for (std::size_t i : pool) best_type = std::min(best_type, type_rank(devices[i].type));
+  std::vector<std::size_t> of_type;
+  for (std::size_t i : pool) {
+    if (type_rank(devices[i].type) == best_type) of_type.push_back(i);
+  }
+  const std::string type = devices[of_type[0]].type;
+  if (best_type == 1) reason += "no GPU; ";
+  if (best_type >= 2) reason += "no GPU or accelerator; ";
+  if (of_type.size() == 1) return {of_type[0], reason + "the only " + type + " device"};
+
+  reason += "of " + plural(of_type.size(), type + " device") + ", ";
+  std::vector<std::size_t> with_fp64;
+  for (std::size_t i : of_type) {
+    if (devices[i].fp64) with_fp64.push_back(i);
+  }
+  if (with_fp64.size() == 1) return {with_fp64[0], reason + "the only one with fp64"};
+  std::vector<std::size_t>& ties = with_fp64.empty() ? of_type : with_fp64;
+  if (!with_fp64.empty() && with_fp64.size() < of_type.size()) reason += "of those with fp64, ";
+  const auto key = [&](std::size_t i) {
+    return std::make_tuple(lower(devices[i].platform_name), lower(devices[i].device_name), i);
+  };
+  const std::size_t first =
+      *std::min_element(ties.begin(), ties.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  return {first, reason + "the first by platform and device name"};
+}
+
+std::size_t default_device_index(const std::vector<DeviceInfo>& devices) {
+  return default_device(devices).index;
 }
 
 std::string describe_devices(const std::vector<DeviceInfo>& devices) {
@@ -165,6 +226,7 @@ DeviceInfo select_device(const std::string& selection) {
     throw fail();
   }
   const std::string needle = lower(selection);
+  std::vector<DeviceInfo> matches;
   for (const DeviceInfo& info : devices) {
     // The names, and the version strings, where drivers name themselves ("OpenCL 3.0 PoCL 3.1",
     // "OpenCL 3.0 CUDA"): PoCL's platform is called "Portable Computing Language".
@@ -172,10 +234,12 @@ DeviceInfo select_device(const std::string& selection) {
         lower(info.device_name).find(needle) != std::string::npos ||
         lower(info.platform_version).find(needle) != std::string::npos ||
         lower(info.device_version).find(needle) != std::string::npos) {
-      return info;
+      matches.push_back(info);
     }
   }
-  throw fail();
+  if (matches.empty()) throw fail();
+  // Several matches: the one the default rule prefers, not the ICD loader's first.
+  return matches[default_device(matches).index];
 }
 
 DeviceInfo select_device_from_env(const std::string& selection) {

@@ -9,8 +9,13 @@
 //   "1"        the flat index,
 //   "0:1"      platform index : device index,
 //   "nvidia"   a case-insensitive substring of the platform or the device name, or of their
-//              version strings ("OpenCL 3.0 PoCL 3.1": "pocl") (first match).
-// An empty selection picks the default: the first GPU if there is one, else the first device.
+//              version strings ("OpenCL 3.0 PoCL 3.1": "pocl"); of several matches, the one
+//              the default rule below prefers (a simulator only when nothing else matches).
+// An empty selection picks the default (default_device): a real device before a simulator
+// (oclgrind reports itself as a GPU; it is chosen only when named), then a GPU before an
+// accelerator before a CPU, then a device with fp64 before one without, then the first by
+// platform name and device name. The ICD loader's order (the file names in its vendors folder)
+// decides nothing, so renaming .icd files does not change the default.
 #pragma once
 
 #include <cstddef>
@@ -43,6 +48,7 @@ struct DeviceInfo {
   std::vector<std::size_t> max_work_item_sizes;
   std::uint32_t mem_base_addr_align_bits = 0;  // sub-buffer origins must be multiples of this
   bool fp64 = false;  // cl_khr_fp64 or a double FP config: kernels never assume it
+  bool simulator = false;  // oclgrind: a simulator, never the default
 
   cl::Platform platform;
   cl::Device device;
@@ -61,8 +67,17 @@ DeviceInfo select_device(const std::string& selection);
 // select_device of the selection if it is not empty, else of $GESTURECL_DEVICE, else the default.
 DeviceInfo select_device_from_env(const std::string& selection = "");
 
-// Index into devices of the default choice (first GPU, else 0). devices must not be empty.
-std::size_t default_device_index(const std::vector<DeviceInfo>& devices);
+// The default choice among devices (the rule at the top of this file) and, in words, why.
+// devices must not be empty.
+struct DefaultDevice {
+  std::size_t index = 0;
+  std::string reason;  // "the only GPU", "no GPU or accelerator; of 2 CPU devices, ..."
+};
+DefaultDevice default_device(const std::vector<DeviceInfo>& devices);
+std::size_t default_device_index(const std::vector<DeviceInfo>& devices);  // default_device().index
+
+// Whether a platform or device of these names is a simulator (oclgrind).
+bool is_simulator(const std::string& platform_name, const std::string& device_name);
 
 // A human-readable listing, one line per device, for error messages.
 std::string describe_devices(const std::vector<DeviceInfo>& devices);

@@ -1,12 +1,37 @@
 #include "backend/profiling.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <map>
 
 #include "backend/context.hpp"
 
 namespace gesturecl {
+
+bool timestamps_usable(cl_ulong first_start, cl_ulong first_end, cl_ulong second_start,
+                       cl_ulong second_end) {
+  if (first_start == 0 || first_end == 0 || second_start == 0 || second_end == 0) return false;
+  if (first_end < first_start || second_end < second_start) return false;
+  if (second_start < first_end) return false;
+  return second_end > first_start;
+}
+
+double measure_seconds(Context& ctx, const std::function<void()>& work) {
+  const cl::CommandQueue& q = ctx.queue();
+  if (!ctx.timestamps_usable()) {
+    ctx.finish();
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    ctx.finish();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  cl::Event before, after;
+  cl_check(q.enqueueMarkerWithWaitList(nullptr, &before), "clEnqueueMarkerWithWaitList");
+  work();
+  cl_check(q.enqueueMarkerWithWaitList(nullptr, &after), "clEnqueueMarkerWithWaitList");
+  return event_seconds(before, after);
+}
 
 LaunchProfile::LaunchProfile(Context& ctx, bool by_range) : ctx_(ctx), by_range_(by_range) {
   if (ctx_.launch_profile() != nullptr) throw BackendError("a LaunchProfile is already recording on this context");
@@ -35,6 +60,22 @@ LaunchProfile::Summary LaunchProfile::summary() {
   }
   ctx_.finish();
   Summary s;
+  if (!ctx_.timestamps_usable()) {
+    s.timed = false;
+    std::map<std::string, Kernel> counts;
+    for (const auto& launch : launches_) {
+      Kernel& k = counts[launch.first];
+      k.name = launch.first;
+      ++k.launches;
+    }
+    for (auto& [name, k] : counts) {
+      s.launches += k.launches;
+      s.kernels.push_back(k);
+    }
+    std::sort(s.kernels.begin(), s.kernels.end(),
+              [](const Kernel& a, const Kernel& b) { return a.launches > b.launches; });
+    return s;
+  }
   std::map<std::string, Kernel> by_name;
   cl_ulong first = ~cl_ulong{0}, last = 0;
   for (const auto& [name, event] : launches_) {
@@ -62,6 +103,18 @@ LaunchProfile::Summary LaunchProfile::summary() {
 std::string format_launch_profile(const LaunchProfile::Summary& s, std::size_t max_rows) {
   std::string out;
   char line[256];
+  if (!s.timed) {
+    out += "  (the driver's profiling timestamps are unusable: launch counts only)\n";
+    std::snprintf(line, sizeof line, "  %-34s %9s\n", "kernel", "launches");
+    out += line;
+    for (std::size_t i = 0; i < s.kernels.size() && i < max_rows; ++i) {
+      std::snprintf(line, sizeof line, "  %-34s %9llu\n", s.kernels[i].name.c_str(),
+                    static_cast<unsigned long long>(s.kernels[i].launches));
+      out += line;
+    }
+    std::snprintf(line, sizeof line, "  total: %llu launches\n", static_cast<unsigned long long>(s.launches));
+    return out + line;
+  }
   std::snprintf(line, sizeof line, "  %-34s %9s %10s %7s %10s\n", "kernel", "launches", "ms", "share", "us/launch");
   out += line;
   std::size_t shown = 0;

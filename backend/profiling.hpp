@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,16 @@ namespace gesturecl {
 
 class Context;
 
+// Whether a driver's profiling timestamps can time anything: both commands of a probe (one
+// enqueued after the other on an in-order queue) have non-zero times with end >= start, the
+// second does not start before the first ends, and at least one took time. Mesa's rusticl 22.3
+// answers 0 for every timestamp. Context::timestamps_usable() runs the probe.
+bool timestamps_usable(cl_ulong first_start, cl_ulong first_end, cl_ulong second_start,
+                       cl_ulong second_end);
+
 // Seconds between CL_PROFILING_COMMAND_START of `first` and CL_PROFILING_COMMAND_END of `last`
-// (pass the same event twice for one command). Waits for `last`.
+// (pass the same event twice for one command). Waits for `last`. Meaningful only where
+// Context::timestamps_usable(); see measure_seconds for a timer that falls back to wall time.
 inline double event_seconds(const cl::Event& first, const cl::Event& last) {
   cl_check(last.wait(), "clWaitForEvents");
   cl_ulong start = 0, end = 0;
@@ -24,6 +33,11 @@ inline double event_seconds(const cl::Event& first, const cl::Event& last) {
   cl_check(last.getProfilingInfo(CL_PROFILING_COMMAND_END, &end), "clGetEventProfilingInfo");
   return static_cast<double>(end - start) * 1e-9;
 }
+
+// Seconds that `work` (which enqueues commands on ctx's queue) takes: device time between two
+// markers where the driver's timestamps are usable, else wall time from a finished queue to
+// the finish after the work (which includes the cost of enqueueing).
+double measure_seconds(Context& ctx, const std::function<void()>& work);
 
 // Where the device time of some enqueued work goes, kernel by kernel. While a LaunchProfile
 // records (between its constructor and summary()), every Kernel::launch on its context keeps
@@ -44,6 +58,7 @@ class LaunchProfile {
     std::uint64_t launches = 0;
     double kernel_seconds = 0.0;  // sum over kernels
     double span_seconds = 0.0;    // first start to last end
+    bool timed = true;  // false where the driver's timestamps are unusable: launch counts only
   };
 
   // by_range: kernels are told apart by their global range too ("gemm_nn 32x4x1"), which

@@ -19,8 +19,22 @@ int main(int argc, char** argv) {
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  std::cerr << "gesturecl_bench on " << gesturecl::bench::bench_context().device().label()
-            << (gesturecl::bench::short_mode() ? " (short mode)" : "") << "\n";
+  try {
+    gesturecl::Context& ctx = gesturecl::bench::bench_context();
+    std::cerr << "gesturecl_bench on " << ctx.device().label()
+              << (gesturecl::bench::short_mode() ? " (short mode)" : "") << "\n";
+    const bool timed = ctx.timestamps_usable();
+    benchmark::AddCustomContext("timing", timed ? "device" : "wall");
+    if (!timed) {
+      std::cerr << "note: " << ctx.device().device_name
+                << " gives unusable profiling timestamps (zero, or not in order): every time "
+                   "below, 'Time' and 'wall_ms' alike, is wall time around the work and a "
+                   "clFinish\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "gesturecl_bench: error: " << e.what() << "\n";
+    return 1;
+  }
   gesturecl::bench::register_backend_benchmarks();
   gesturecl::bench::register_gemm_benchmarks();
   gesturecl::bench::register_dropout_benchmarks();
@@ -28,7 +42,15 @@ int main(int argc, char** argv) {
   gesturecl::bench::register_minibatch_benchmarks();
   gesturecl::bench::register_training_step_benchmarks();
   gesturecl::bench::register_generator_benchmarks();
-  benchmark::RunSpecifiedBenchmarks();
+  try {
+    benchmark::RunSpecifiedBenchmarks();
+  } catch (const std::exception& e) {
+    // A case that throws (a driver error, a size the device refuses) ends the run with its
+    // message instead of std::terminate.
+    std::cerr << "gesturecl_bench: error: " << e.what() << "\n";
+    benchmark::Shutdown();
+    return 1;
+  }
   benchmark::Shutdown();
   return 0;
 }

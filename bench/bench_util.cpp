@@ -25,12 +25,7 @@ Context& bench_context() {
 }
 
 double device_seconds(const std::function<void()>& work) {
-  const cl::CommandQueue& q = bench_context().queue();
-  cl::Event before, after;
-  cl_check(q.enqueueMarkerWithWaitList(nullptr, &before), "clEnqueueMarkerWithWaitList");
-  work();
-  cl_check(q.enqueueMarkerWithWaitList(nullptr, &after), "clEnqueueMarkerWithWaitList");
-  return event_seconds(before, after);
+  return measure_seconds(bench_context(), work);
 }
 
 double best_wall_seconds(const std::function<void()>& work, int repeats) {

@@ -32,7 +32,9 @@ bool kernel_profile_by_range();
 void set_kernel_profile_mode(bool on, bool by_range);
 
 // Device seconds of the commands `work` enqueues: from a marker before to a marker after
-// (OpenCL profiling), waiting for the second.
+// (OpenCL profiling), waiting for the second; wall seconds of the work and a clFinish where the
+// driver's timestamps are unusable (measure_seconds in backend/profiling.hpp; the bench says so
+// when it starts, and in its JSON context as timing=wall).
 double device_seconds(const std::function<void()>& work);
 
 // Wall seconds of one call of `work` (which must wait for its own completion).

@@ -2,7 +2,10 @@
 // environment variable, and error names.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <string>
 
@@ -61,7 +64,9 @@ TEST(Devices, SelectByCaseInsensitiveNameSubstring) {
   std::string part = devices[0].device_name.substr(0, 6);
   for (char& c : part) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const DeviceInfo chosen = select_device(part);
-  EXPECT_TRUE(same_device(chosen, devices[0])) << part << " chose " << chosen.label();
+  std::string chosen_name = chosen.device_name + " " + chosen.platform_name;
+  for (char& c : chosen_name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  EXPECT_NE(chosen_name.find(part), std::string::npos) << part << " chose " << chosen.label();
 
   std::string platform_part = devices.back().platform_name;
   for (char& c : platform_part) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -83,12 +88,117 @@ TEST(Devices, SelectByTheDriversNameInItsVersion) {
   EXPECT_NE(chosen.platform_version.find(driver), std::string::npos) << driver << " chose " << chosen.label();
   bool pocl = false;
   for (const auto& d : devices) pocl = pocl || d.platform_name == "Portable Computing Language";
-  if (pocl) EXPECT_EQ(select_device("pocl").platform_name, "Portable Computing Language");
+  if (pocl) {
+    EXPECT_EQ(select_device("pocl").platform_name, "Portable Computing Language");
+  }
 }
 
 TEST(Devices, EmptySelectionGivesTheDefault) {
   const auto devices = list_devices();
   EXPECT_TRUE(same_device(select_device(""), devices[default_device_index(devices)]));
+}
+
+DeviceInfo fake(const std::string& platform, const std::string& name, const std::string& type,
+                bool fp64) {
+  DeviceInfo d;
+  d.platform_name = platform;
+  d.device_name = name;
+  d.type = type;
+  d.fp64 = fp64;
+  d.simulator = is_simulator(platform, name);
+  return d;
+}
+
+TEST(DefaultDevice, PrefersRealDevicesThenGpusThenFp64ThenNamesWhateverTheOrder) {
+  const DeviceInfo oclgrind = fake("Oclgrind", "Oclgrind Simulator", "GPU", true);
+  const DeviceInfo pocl = fake("Portable Computing Language", "pthread-skylake", "CPU", true);
+  const DeviceInfo rusticl = fake("rusticl", "llvmpipe (LLVM 15.0.6, 256 bits)", "CPU", false);
+  const DeviceInfo nvidia = fake("NVIDIA CUDA", "NVIDIA H100", "GPU", true);
+  EXPECT_TRUE(oclgrind.simulator);
+  EXPECT_FALSE(pocl.simulator);
+
+  // Every order of the same drivers (the ICD loader's order follows the .icd file names) gives
+  // the same choice.
+  const auto choice = [](std::vector<DeviceInfo> list) {
+    const DefaultDevice d = default_device(list);
+    return list[d.index].device_name;
+  };
+  std::vector<DeviceInfo> cpus{oclgrind, rusticl, pocl};
+  std::sort(cpus.begin(), cpus.end(), [](const DeviceInfo& a, const DeviceInfo& b) { return a.device_name < b.device_name; });
+  do {
+    EXPECT_EQ(choice(cpus), pocl.device_name);
+  } while (std::next_permutation(cpus.begin(), cpus.end(), [](const DeviceInfo& a, const DeviceInfo& b) {
+    return a.device_name < b.device_name;
+  }));
+  EXPECT_EQ(choice({rusticl, pocl, nvidia, oclgrind}), nvidia.device_name);
+  EXPECT_EQ(choice({oclgrind, rusticl}), rusticl.device_name);
+  EXPECT_EQ(choice({oclgrind}), oclgrind.device_name);  // only a simulator: it is all there is
+  // No fp64 anywhere: the first by platform and device name.
+  const DeviceInfo other = fake("Another CPU driver", "cpu", "CPU", false);
+  EXPECT_EQ(choice({rusticl, other}), other.device_name);
+  EXPECT_EQ(choice({other, rusticl}), other.device_name);
+
+  const std::vector<DeviceInfo> three{oclgrind, rusticl, pocl};
+  const std::string reason = default_device(three).reason;
+  EXPECT_NE(reason.find("simulator"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("fp64"), std::string::npos) << reason;
+}
+
+// Every selection example the README's --device row gives: an index or platform:device picks
+// that device when it exists; a name picks a device whose names or versions contain it, or
+// fails with the listing when no installed driver has it.
+TEST(Devices, EveryExampleTheReadmeGives) {
+  std::ifstream readme(std::string(GESTURECL_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(readme) << "README.md not found";
+  std::string line, row;
+  while (std::getline(readme, line)) {
+    if (line.rfind("| `--device SEL` |", 0) == 0) row = line;
+  }
+  ASSERT_FALSE(row.empty()) << "README.md has no --device row";
+  std::vector<std::string> examples;
+  for (size_t at = row.find('`', 18); at != std::string::npos; at = row.find('`', at + 1)) {
+    const size_t end = row.find('`', at + 1);
+    if (end == std::string::npos) break;
+    const std::string ex = row.substr(at + 1, end - at - 1);
+    at = end;
+    if (ex.find(' ') != std::string::npos || ex.find('$') != std::string::npos ||
+        ex == "platform:device" || ex.find('.') != std::string::npos) {
+      continue;  // prose in backticks (`gesturecl devices`, `$GESTURECL_DEVICE`, `.icd`)
+    }
+    examples.push_back(ex);
+  }
+  ASSERT_GE(examples.size(), 5u) << row;
+  const auto devices = list_devices();
+  const auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  for (const std::string& ex : examples) {
+    SCOPED_TRACE("README example --device " + ex);
+    const bool index = std::all_of(ex.begin(), ex.end(), ::isdigit);
+    const bool pair = !index && ex.find(':') != std::string::npos;
+    bool exists = false;
+    for (const DeviceInfo& d : devices) {
+      if (index) exists = exists || d.flat_index == std::stoi(ex);
+      else if (pair) exists = exists || std::to_string(d.platform_index) + ":" + std::to_string(d.device_index) == ex;
+      else exists = exists || (lower(d.platform_name + " " + d.device_name + " " + d.platform_version + " " +
+                                     d.device_version).find(lower(ex)) != std::string::npos);
+    }
+    if (!exists) {
+      EXPECT_THROW(select_device(ex), DeviceSelectionError);
+      continue;
+    }
+    const DeviceInfo chosen = select_device(ex);
+    if (index) {
+      EXPECT_EQ(chosen.flat_index, std::stoi(ex));
+    }
+    if (!index && !pair) {
+      EXPECT_NE(lower(chosen.platform_name + " " + chosen.device_name + " " + chosen.platform_version +
+                      " " + chosen.device_version).find(lower(ex)),
+                std::string::npos)
+          << chosen.label();
+    }
+  }
 }
 
 TEST(Devices, BadSelectionListsWhatExists) {

@@ -12,6 +12,7 @@
 #include "backend/buffer.hpp"
 #include "backend/kernel.hpp"
 #include "backend/kernel_source.hpp"
+#include "backend/profiling.hpp"
 #include "tests/scoped_env.hpp"
 #include "tests/test_context.hpp"
 
@@ -179,13 +180,53 @@ TEST(LaunchProfile, CountsTheLaunchesItRecordsPerKernelAndRange) {
   EXPECT_EQ(by_name.kernels[0].name, "smoke_axpy");
   EXPECT_EQ(by_name.kernels[0].launches, 4u);
   EXPECT_EQ(by_name.launches, 4u);
-  EXPECT_GT(by_name.kernel_seconds, 0.0);
-  EXPECT_LE(by_name.kernel_seconds, by_name.span_seconds * (1 + 1e-9));
+  EXPECT_EQ(by_name.timed, ctx.timestamps_usable());
+  if (by_name.timed) {
+    EXPECT_GT(by_name.kernel_seconds, 0.0);
+    EXPECT_LE(by_name.kernel_seconds, by_name.span_seconds * (1 + 1e-9));
+  } else {
+    EXPECT_EQ(by_name.kernel_seconds, 0.0);
+    EXPECT_NE(format_launch_profile(by_name).find("unusable"), std::string::npos);
+  }
   ASSERT_EQ(by_range.kernels.size(), 2u);
   EXPECT_NE(by_range.kernels[0].name, by_range.kernels[1].name);
   EXPECT_NE(format_launch_profile(by_name).find("smoke_axpy"), std::string::npos);
   // y was updated 1 + 4 + 1 + 2 times on its first half: the profile did not change the work.
   EXPECT_EQ(y.download()[0], 16.0f);
+}
+
+TEST(Timestamps, UsableOnlyWhenNonZeroOrderedAndTakingTime) {
+  EXPECT_TRUE(timestamps_usable(100, 200, 200, 300));
+  EXPECT_TRUE(timestamps_usable(100, 200, 250, 250));
+  EXPECT_FALSE(timestamps_usable(0, 0, 0, 0));          // rusticl 22.3
+  EXPECT_FALSE(timestamps_usable(0, 200, 250, 300));    // one zero
+  EXPECT_FALSE(timestamps_usable(100, 90, 200, 300));   // ends before it starts
+  EXPECT_FALSE(timestamps_usable(100, 200, 150, 300));  // the second starts before the first ends
+  EXPECT_FALSE(timestamps_usable(100, 100, 100, 100));  // no time at all
+}
+
+TEST(Timestamps, TheTimerFallsBackToWallTimeWhenTheyAreUnusable) {
+  Context& shared = test_context();
+  const int n = 1 << 16;
+  Buffer<float> x(shared, std::vector<float>(n, 1.0f)), y(shared, std::vector<float>(n, 0.0f));
+  Kernel axpy(shared, {"smoke.cl"}, "smoke_axpy");
+  const double seconds = measure_seconds(shared, [&] { axpy.args(n, 2.0f, x, y).launch(n, 64); });
+  EXPECT_GT(seconds, 0.0);
+  EXPECT_LT(seconds, 60.0);
+
+  ScopedEnv ignore("GESTURECL_IGNORE_TIMESTAMPS", "1");
+  Context ctx(shared.device());
+  EXPECT_FALSE(ctx.timestamps_usable());
+  Buffer<float> a(ctx, std::vector<float>(n, 1.0f)), b(ctx, std::vector<float>(n, 0.0f));
+  Kernel k(ctx, {"smoke.cl"}, "smoke_axpy");
+  const double wall = measure_seconds(ctx, [&] { k.args(n, 2.0f, a, b).launch(n, 64); });
+  EXPECT_GT(wall, 0.0);
+  EXPECT_EQ(b.download()[n - 1], 2.0f);  // the work ran, and had finished when the timer stopped
+  LaunchProfile profile(ctx);
+  k.args(n, 2.0f, a, b).launch(n, 64);
+  const LaunchProfile::Summary s = profile.summary();
+  EXPECT_FALSE(s.timed);
+  EXPECT_EQ(s.launches, 1u);
 }
 
 }  // namespace
