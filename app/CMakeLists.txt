@@ -1,5 +1,6 @@
 add_executable(gesturecl
     bench_command.cpp
+    conformance_command.cpp
     devices_command.cpp
     eval_command.cpp
     generate_command.cpp
@@ -21,6 +22,6 @@ target_include_directories(gesturecl PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}"
                                              GESTURECL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(gesturecl PRIVATE gesturecl::train CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
+target_link_libraries(gesturecl PRIVATE gesturecl::train gesturecl::conformance CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
 # The binary lands at build/gesturecl, the path the README uses.
 set_target_properties(gesturecl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -24,6 +24,16 @@ int run_smoke(const GlobalOptions& global, int count);
 // short mode or full, passing further arguments (Google Benchmark flags) through.
 int run_bench(const GlobalOptions& global, bool short_mode, const std::vector<std::string>& extra);
 
+// `gesturecl conformance`: every kernel family against the host references on the selected
+// device (conformance/conformance.hpp); exit 1 on any mismatch.
+struct ConformanceArgs {
+  bool quick = false;
+  bool no_peer = false;               // skip the PoCL time comparison
+  std::string json;                   // write the report here as JSON too
+  std::vector<std::string> families;  // only these (empty: all)
+};
+int run_conformance(const GlobalOptions& global, const ConformanceArgs& args);
+
 // `gesturecl init`: the six networks of a config, initialised from a seed (none: the
 // config's), saved as a checkpoint; dataset (a prepared cache, may be empty) gives the
 // normalisation statistics.

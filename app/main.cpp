@@ -65,6 +65,20 @@ int main(int argc, char** argv) {
   int smoke_count = 1025;
   smoke->add_option("-n,--count", smoke_count, "number of floats")->check(CLI::Range(1, 1 << 26));
 
+  CLI::App* conformance = cli.add_subcommand(
+      "conformance", "Check every kernel family, forward and backward, against the host "
+                     "references on the selected device, and time it against PoCL");
+  app::ConformanceArgs conformance_args;
+  conformance->add_flag("--quick", conformance_args.quick,
+                        "odd shapes only (seconds); without it the paper's sizes too");
+  conformance->add_option("--json", conformance_args.json, "also write the report as JSON to this file")
+      ->check(kNonEmptyPath);
+  conformance->add_option("--family", conformance_args.families,
+                          "only these families (gemm, lstm, bilstm, gru, minibatch, dense, batchnorm, "
+                          "softmax, losses, sequence, optimizers, reductions); repeatable");
+  conformance->add_flag("--no-peer", conformance_args.no_peer,
+                        "do not run the same work on the first PoCL device for the time column");
+
   CLI::App* bench = cli.add_subcommand(
       "bench", "Run the kernel benchmarks beside their peers (oneDNN, Eigen); extra arguments "
                "go to Google Benchmark, e.g. --benchmark_filter=lstm");
@@ -185,6 +199,7 @@ int main(int argc, char** argv) {
     if (*devices) return app::run_devices(global);
     if (*smoke) return app::run_smoke(global, smoke_count);
     if (*bench) return app::run_bench(global, bench_short, bench_args);
+    if (*conformance) return app::run_conformance(global, conformance_args);
     if (*init) return app::run_init(global, init_output, init_config, init_seed.empty() ? std::optional<std::uint64_t>()
                                                                              : seed_value(init_seed), init_dataset);
     if (*inspect) return app::run_inspect(inspect_path, inspect_config);

@@ -13,6 +13,10 @@ packages=(
   ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers pocl-opencl-icd clinfo
   # oclgrind: the OpenCL simulator the memory/race tests run on
   oclgrind
+  # Mesa's rusticl (llvmpipe on the CPU): the second driver the rusticl tests run on, through a
+  # private vendors folder (tests/drivers/run_rusticl.sh); without RUSTICL_ENABLE it shows no
+  # device, so the default selection is unchanged
+  mesa-opencl-icd
   # host libraries
   libeigen3-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   # the data pipeline: audio I/O and resampling, FFT, pitch, motion import, annotation XML

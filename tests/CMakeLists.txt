@@ -6,7 +6,7 @@ target_compile_features(gesturecl_test_support PUBLIC cxx_std_17)
 target_include_directories(gesturecl_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 # Tests that read the source tree (configs, scripts) find it here (tests/test_files.hpp).
 target_compile_definitions(gesturecl_test_support PUBLIC GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(gesturecl_test_support PUBLIC gesturecl::nn GTest::gtest
+target_link_libraries(gesturecl_test_support PUBLIC gesturecl::nn gesturecl::conformance GTest::gtest
                       PRIVATE gesturecl::warnings)
 
 # gesturecl_add_test(<name> SOURCES <files...> [LABELS <labels...>])
@@ -54,6 +54,8 @@ gesturecl_add_test(loss_test SOURCES loss_test.cpp LABELS kernels)
 gesturecl_add_test(sequence_test SOURCES sequence_test.cpp LABELS kernels)
 gesturecl_add_test(reduce_test SOURCES reduce_test.cpp LABELS kernels)
 gesturecl_add_test(optim_test SOURCES optim_test.cpp LABELS kernels)
+gesturecl_add_test(conformance_test SOURCES conformance_test.cpp LABELS kernels)
+target_link_libraries(conformance_test PRIVATE nlohmann_json::nlohmann_json)
 gesturecl_add_test(networks_test SOURCES networks_test.cpp LABELS networks)
 gesturecl_add_test(config_test SOURCES config_test.cpp LABELS networks)
 target_link_libraries(config_test PRIVATE gesturecl::train)
@@ -123,3 +125,46 @@ set_tests_properties(view_page_in_chromium PROPERTIES LABELS "app" TIMEOUT 300)
 add_test(NAME cli_bad_input_and_interruptions
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh" $<TARGET_FILE:gesturecl> 3)
 set_tests_properties(cli_bad_input_and_interruptions PROPERTIES LABELS "app" TIMEOUT 600)
+
+# ---- Other drivers and small work-group limits (issue 18).
+# The kernel suites on PoCL with every work-group capped at 8 work-items (llvmpipe allows 32):
+# local sizes are fitted to the limit by the backend, so a kernel that assumed its work-group
+# shape, or a global range rounded up past an unguarded index, fails here.
+set(small_workgroup_filter "-*paper*:*Paper*:*6400*:*projection*")
+foreach(t gemm_test lstm_test bilstm_test gru_test minibatch_test dense_test batchnorm_test
+          softmax_test loss_test sequence_test reduce_test optim_test dropout_test)
+  add_test(NAME ${t}_workgroups_of_8 COMMAND ${t} "--gtest_filter=${small_workgroup_filter}")
+  set_tests_properties(${t}_workgroups_of_8 PROPERTIES LABELS "kernels;small_workgroups"
+                       ENVIRONMENT "GESTURECL_MAX_WORK_GROUP_SIZE=8" TIMEOUT 600)
+endforeach()
+
+# The llvmpipe loop limit's reproducer (tests/drivers/README.md): it passes on PoCL, and on
+# rusticl it is expected to show the bug; that test fails once a Mesa release fixes it.
+add_executable(llvmpipe_loop_limit drivers/llvmpipe_loop_limit.c)
+set_source_files_properties(drivers/llvmpipe_loop_limit.c PROPERTIES LANGUAGE CXX)
+target_link_libraries(llvmpipe_loop_limit PRIVATE OpenCL::OpenCL OpenCL::Headers)
+add_test(NAME llvmpipe_loop_limit_reproducer_on_pocl
+         COMMAND llvmpipe_loop_limit "Portable Computing Language")
+set_tests_properties(llvmpipe_loop_limit_reproducer_on_pocl PROPERTIES LABELS "backend" TIMEOUT 120)
+
+# Mesa's rusticl on llvmpipe through a private vendors folder (tests/drivers/run_rusticl.sh;
+# skipped where mesa-opencl-icd is missing): the conformance command's quick run and the
+# kernel suites on reduced shapes (llvmpipe runs our CPU-tuned kernels far slower than PoCL).
+set(rusticl "${CMAKE_CURRENT_SOURCE_DIR}/drivers/run_rusticl.sh")
+add_test(NAME rusticl_conformance_quick COMMAND "${rusticl}" $<TARGET_FILE:gesturecl> conformance --quick --no-peer)
+add_test(NAME rusticl_loop_limit_bug COMMAND "${rusticl}" $<TARGET_FILE:llvmpipe_loop_limit> rusticl)
+set_tests_properties(rusticl_loop_limit_bug PROPERTIES WILL_FAIL TRUE)
+set(rusticl_tests rusticl_conformance_quick rusticl_loop_limit_bug)
+foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
+             "dense_test|-*6400*" "softmax_test|*" "loss_test|*" "sequence_test|*" "reduce_test|*"
+             "optim_test|*" "batchnorm_test|-*R6400*" "dropout_test|*"
+             "minibatch_test|-*paper*" "lstm_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*LstmFusedStep*T2_B1_I3_H40*"
+             "gru_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*GruFusedStep*T4_B3_I9_H32*"
+             "bilstm_test|*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
+  string(REPLACE "|" ";" parts "${spec}")
+  list(GET parts 0 binary)
+  list(GET parts 1 filter)
+  add_test(NAME rusticl_${binary} COMMAND "${rusticl}" $<TARGET_FILE:${binary}> "--gtest_filter=${filter}")
+  list(APPEND rusticl_tests rusticl_${binary})
+endforeach()
+set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 900)

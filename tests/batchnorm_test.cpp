@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/batchnorm.hpp"
-#include "tests/reference/batchnorm.hpp"
+#include "conformance/reference/batchnorm.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/lstm.hpp"
-#include "tests/reference/bilstm.hpp"
+#include "conformance/reference/bilstm.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/dense.hpp"
-#include "tests/reference/dense.hpp"
+#include "conformance/reference/dense.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

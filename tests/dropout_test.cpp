@@ -8,7 +8,7 @@
 
 #include "backend/kernel.hpp"
 #include "nn/dropout.hpp"
-#include "tests/reference/philox.hpp"
+#include "conformance/reference/philox.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

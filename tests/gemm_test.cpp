@@ -5,7 +5,7 @@
 
 #include "nn/gemm.hpp"
 #include "nn/tensor_ops.hpp"
-#include "tests/reference/gemm.hpp"
+#include "conformance/reference/gemm.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/gru.hpp"
-#include "tests/reference/gru.hpp"
+#include "conformance/reference/gru.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
 

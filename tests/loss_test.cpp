@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/loss.hpp"
-#include "tests/reference/loss.hpp"
+#include "conformance/reference/loss.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

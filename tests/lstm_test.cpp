@@ -5,7 +5,7 @@
 
 #include "nn/dense.hpp"
 #include "nn/lstm.hpp"
-#include "tests/reference/lstm.hpp"
+#include "conformance/reference/lstm.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
 

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/minibatch.hpp"
-#include "tests/reference/minibatch.hpp"
+#include "conformance/reference/minibatch.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

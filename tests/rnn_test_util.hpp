@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "conformance/rnn_util.hpp"
 #include "nn/recurrent.hpp"
-#include "tests/reference/rnn_common.hpp"
+#include "conformance/reference/rnn_common.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"
 
@@ -44,47 +45,16 @@ inline std::vector<RnnCase> rnn_paper_sizes() {
 
 inline std::string case_name(const ::testing::TestParamInfo<RnnCase>& info) { return info.param.name; }
 
-// Parameters drawn like PyTorch's default init, U(-1/sqrt(H), 1/sqrt(H)), rounded to float.
-inline reference::RnnParams random_rnn_params(const reference::RnnShape& s, int gates,
-                                              std::uint32_t seed) {
-  const double k = 1.0 / std::sqrt(static_cast<double>(s.H));
-  return {random_values(size_t(gates) * s.H * s.I, seed, -k, k),
-          random_values(size_t(gates) * s.H * s.H, seed + 1, -k, k),
-          random_values(size_t(gates) * s.H, seed + 2, -k, k),
-          random_values(size_t(gates) * s.H, seed + 3, -k, k)};
-}
-
-inline void upload_params(nn::Recurrent& layer, const reference::RnnParams& p) {
-  layer.weight_ih.value.upload(to_float(p.w_ih));
-  layer.weight_hh.value.upload(to_float(p.w_hh));
-  layer.bias_ih.value.upload(to_float(p.b_ih));
-  layer.bias_hh.value.upload(to_float(p.b_hh));
-}
-
-// The masks the device drew in its last forward, for the reference.
-inline reference::RnnMasks device_masks(const nn::Recurrent& layer, int B) {
-  reference::RnnMasks m;
-  if (const auto* mx = layer.input_mask()) {
-    m.x = to_double(mx->download());
-    m.x.resize(size_t(B) * layer.input_size());
-  }
-  if (const auto* mh = layer.recurrent_mask()) {
-    m.h = to_double(mh->download());
-    m.h.resize(size_t(B) * layer.hidden_size());
-  }
-  return m;
-}
+using gesturecl::device_masks;
+using gesturecl::grad_tolerance;
+using gesturecl::random_rnn_params;
+using gesturecl::upload_params;
 
 // Masks with elements 0 or 1/(1-p), for the finite-difference checks of the references.
 inline std::vector<double> random_mask(size_t n, double p, std::uint32_t seed) {
   std::vector<double> u = random_values(n, seed, 0.0, 1.0);
   for (double& v : u) v = v < p ? 0.0 : 1.0 / (1.0 - p);
   return u;
-}
-
-// Weight gradients sum T*B terms: the absolute part grows with the number of terms.
-inline Tolerance grad_tolerance(const reference::RnnShape& s) {
-  return {2e-5 * std::sqrt(static_cast<double>(s.T) * s.B), 2e-4};
 }
 
 inline void expect_param_grads(const nn::Recurrent& layer, const reference::RnnGrads& want,

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/sequence_ops.hpp"
-#include "tests/reference/sequence.hpp"
+#include "conformance/reference/sequence.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "nn/softmax.hpp"
-#include "tests/reference/softmax.hpp"
+#include "conformance/reference/softmax.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

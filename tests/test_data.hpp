@@ -13,25 +13,13 @@
 #include <vector>
 
 #include "backend/buffer.hpp"
+#include "conformance/random.hpp"
 
 namespace gesturecl::testing {
 
-// Uniform values in [lo, hi), rounded to float so that device and reference see the same numbers.
-inline std::vector<double> random_values(size_t n, std::uint32_t seed, double lo = -1.0,
-                                         double hi = 1.0) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> dist(lo, hi);
-  std::vector<double> v(n);
-  for (double& x : v) x = static_cast<float>(dist(rng));
-  return v;
-}
-
-inline std::vector<float> to_float(const std::vector<double>& v) {
-  return std::vector<float>(v.begin(), v.end());
-}
-inline std::vector<double> to_double(const std::vector<float>& v) {
-  return std::vector<double>(v.begin(), v.end());
-}
+using gesturecl::random_values;
+using gesturecl::to_double;
+using gesturecl::to_float;
 
 // A device buffer with guard regions before and after it: the data is a sub-buffer of a larger
 // buffer whose guards hold a sentinel bit pattern. guards_intact() says whether anything wrote

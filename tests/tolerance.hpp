@@ -1,7 +1,6 @@
-// The one tolerance helper of the test suites. A device value g matches a reference value w when
-//   |g - w| <= abs + rel * |w|
-// (absolute near zero, relative elsewhere), and g is finite. On failure the message names the
-// tensor, counts the mismatches and prints the first ones with their index.
+// The one tolerance helper of the test suites: gtest assertions over the comparison rule of
+// conformance/compare.hpp (which `gesturecl conformance` uses too). On failure the message
+// names the tensor, counts the mismatches and prints the first ones with their index.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,15 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "conformance/compare.hpp"
+
 namespace gesturecl::testing {
 
-struct Tolerance {
-  double abs;
-  double rel;
-};
-
-// Float32 kernels against double references with O(100)-term dot products.
-constexpr Tolerance kFloatTolerance{2e-5, 1e-4};
+using gesturecl::kFloatTolerance;
+using gesturecl::Tolerance;
 
 ::testing::AssertionResult all_close(const std::string& what, const std::vector<float>& got,
                                      const std::vector<double>& want, Tolerance tol);

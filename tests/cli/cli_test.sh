@@ -71,4 +71,25 @@ if command -v espeak-ng >/dev/null; then
   out=$("$exe" inspect "$dir/n.safetensors")
   [[ $out == *"normalisation 27 speech and 63 motion features' means and deviations"* ]] || fail "normalisation in the checkpoint"
 fi
+
+# `gesturecl conformance`: two families pass and write their JSON; a broken kernel (through
+# GESTURECL_KERNEL_DIR) exits 1 naming the mismatch; an unknown family is refused.
+out=$("$exe" conformance --quick --no-peer --family softmax --family reductions --json "$dir/conf.json" 2>&1) ||
+  fail "conformance exited $? on two healthy families: $out"
+[[ $out == *"softmax     pass"*"reductions  pass"*"all 2 families pass"* ]] || fail "conformance table: $out"
+grep -q '"pass": true' "$dir/conf.json" || fail "conformance --json"
+mkdir "$dir/kernels"
+cp "$(dirname "$0")/../../kernels/"*.cl "$dir/kernels/"
+sed -i 's|1.0f / s;|1.0f / (s + s);|' "$dir/kernels/softmax.cl"
+set +e
+out=$(GESTURECL_KERNEL_DIR="$dir/kernels" "$exe" conformance --quick --no-peer --family softmax 2>&1)
+status=$?
+set -e
+[[ $status == 1 ]] || fail "conformance on a broken softmax exited $status"
+[[ $out == *"softmax     FAIL"*"first mismatch: rows1_C1 y[0]: got 0.5, expected 1"* ]] || fail "conformance FAIL line: $out"
+set +e
+out=$("$exe" conformance --quick --family nosuch 2>&1)
+status=$?
+set -e
+[[ $status == 1 && $out == *"no kernel family 'nosuch'"* ]] || fail "unknown family: $status $out"
 echo "cli_test: all checks passed"

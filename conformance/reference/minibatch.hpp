@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/reference/gemm.hpp"
+#include "conformance/reference/gemm.hpp"
 
 namespace gesturecl::reference {
 

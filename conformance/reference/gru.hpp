@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/reference/lstm.hpp"  // sigmoid
-#include "tests/reference/rnn_common.hpp"
+#include "conformance/reference/lstm.hpp"  // sigmoid
+#include "conformance/reference/rnn_common.hpp"
 
 namespace gesturecl::reference {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/reference/rnn_common.hpp"
+#include "conformance/reference/rnn_common.hpp"
 
 namespace gesturecl::reference {
 

@@ -1,11 +1,11 @@
-// Reference bidirectional LSTM: a forward and a reverse LSTM (tests/reference/lstm.hpp) over the
+// Reference bidirectional LSTM: a forward and a reverse LSTM (conformance/reference/lstm.hpp) over the
 // same input, outputs concatenated per step into (T, B, 2H): forward in [0, H), reverse in
 // [H, 2H). Zero initial states, as the networks use it.
 #pragma once
 
 #include <vector>
 
-#include "tests/reference/lstm.hpp"
+#include "conformance/reference/lstm.hpp"
 
 namespace gesturecl::reference {
 
