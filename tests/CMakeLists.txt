@@ -103,7 +103,10 @@ gesturecl_add_oclgrind_test(sequence_oclgrind sequence_test "*T3_B7_F3*")
 gesturecl_add_oclgrind_test(reduce_oclgrind reduce_test "Sizes/ReduceSweep.*/2:Reduce.*")
 # The six networks whole, at tiny sizes: modes, save/load, init (the finite-difference and
 # training tests run hundreds of forwards: 270 s here; their kernels have their own sweeps).
-gesturecl_add_oclgrind_test(networks_oclgrind networks_test "-*FiftyTraining*:*FiniteDifferences*")
+# The paper-size networks are left out: they need more memory than oclgrind's 128 MiB, which the
+# build refuses up front (this went unseen while run_oclgrind.sh lost its command's status).
+gesturecl_add_oclgrind_test(networks_oclgrind networks_test
+    "-*FiftyTraining*:*FiniteDifferences*:Networks.PaperSizes:Networks.PlannedParameterCountIsTheBuiltOne")
 gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.Adam*")
 
 # The command line end to end (init, inspect, their errors).

@@ -22,9 +22,12 @@ for pocl in /etc/OpenCL/vendors/pocl.icd; do
   [ -e "$pocl" ] && cp "$pocl" "$dir/pocl.icd"
 done
 export OCL_ICD_VENDORS="$dir" RUSTICL_ENABLE=llvmpipe GESTURECL_DEVICE=rusticl
-status=0
-"$@" 2>&1 | tee "$dir/output" || status=$?
+# The command's own status (PIPESTATUS right after the pipeline: an `|| status=$?` would
+# replace it with that assignment's 0, and a failing command would pass).
+set +e
+"$@" 2>&1 | tee "$dir/output"
 status=${PIPESTATUS[0]}
+set -e
 if grep -q "Running 0 tests" "$dir/output"; then
   echo "no test ran on rusticl (filter matches nothing?)" >&2
   exit 1

@@ -16,9 +16,12 @@ export OCL_ICD_VENDORS="$dir"
 export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED=1 OCLGRIND_LOG="$dir/oclgrind.log"
 export GESTURECL_DEVICE=oclgrind
 
-status=0
-"$@" 2>&1 | tee "$dir/output" || status=$?
+# The command's own status (PIPESTATUS right after the pipeline: an `|| status=$?` would
+# replace it with that assignment's 0, and a failing command would pass).
+set +e
+"$@" 2>&1 | tee "$dir/output"
 status=${PIPESTATUS[0]}
+set -e
 # A gtest filter that matches nothing would pass silently.
 if grep -q "Running 0 tests" "$dir/output"; then
   echo "no test ran under oclgrind (filter matches nothing?)" >&2
