@@ -289,7 +289,9 @@ void minibatch_family(Runner& r) {
 // ---- Dense: y = act(x W^T + b), dx, dW, db, for each activation.
 void dense_family(Runner& r) {
   struct Shape { int N, I, O; };
-  std::vector<Shape> shapes{{1, 1, 1}, {7, 3, 33}, {33, 93, 7}, {93, 33, 257}, {257, 27, 256}};
+  // 4500 x 3 -> 63: the bias gradient sums 4500 rows over a 15-column tail (llvmpipe's loop
+  // limit broke the former per-column loop there; the generator's output layer is 6400 -> 63).
+  std::vector<Shape> shapes{{1, 1, 1}, {7, 3, 33}, {33, 93, 7}, {93, 33, 257}, {257, 27, 256}, {4500, 3, 63}};
   if (!r.quick) shapes.push_back({6400, 27, 256});  // the generator's input layer, T*B rows
   const char* names[] = {"linear", "relu", "sigmoid", "tanh"};
   for (const Shape& s : shapes) {
@@ -323,7 +325,9 @@ void dense_family(Runner& r) {
 // ---- Batch norm, training (batch statistics, running-statistic update) and inference.
 void batchnorm_family(Runner& r) {
   struct Shape { int R, F; };
-  std::vector<Shape> shapes{{1, 1}, {3, 16}, {93, 7}, {257, 48}};
+  // 3200 x 7: seven tail features over 3200 rows (3 x 7 x 3200 iterations in the former
+  // per-feature loop, past llvmpipe's 65,535).
+  std::vector<Shape> shapes{{1, 1}, {3, 16}, {93, 7}, {257, 48}, {3200, 7}};
   if (!r.quick) shapes.push_back({6400, 256});
   const double eps = 1e-3, momentum = 0.99;
   for (const Shape& s : shapes) {

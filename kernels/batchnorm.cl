@@ -2,8 +2,9 @@
 // sequence, or B of a (B, F) batch). x is (R, F), row-major. Work-item i takes the sixteen
 // features 16i .. 16i+15 as one float16 per row (explicit vectors: PoCL did not vectorise the
 // one-feature-per-work-item form across work-items, and a 3200 x 256 batch took 10-24 ms a
-// pass); features past the last full sixteen take the same code on scalars. Each feature loops
-// over the rows in order either way, so the sums are deterministic and the same in both paths.
+// pass); features past the last full sixteen take the same code with their loads gathered
+// (BN_LOADT). Each feature loops over the rows in order either way, so the sums are
+// deterministic.
 //   training:  mean, var (biased) from the batch; y = gamma (x - mean) / sqrt(var + eps) + beta;
 //              running = momentum * running + (1 - momentum) * batch   (Keras' convention)
 //   inference: the running statistics instead.
@@ -13,6 +14,36 @@
 #define BN_STORE1(v, p) (*(p) = (v))
 #define BN_LOAD16(p) vload16(0, (p))
 #define BN_STORE16(v, p) vstore16((v), 0, (p))
+// The features past the last full sixteen: lanes 0 .. bn_last are features f0 .. F-1, the
+// other lanes read feature F-1 again (in bounds) and are not stored. One loop over the rows
+// either way: llvmpipe ends a work-item's loops after 65,535 iterations in all (see
+// tests/drivers/README.md), which a loop per tail feature (up to 15 x 3R) passed at R ~1,500.
+#define BN_LANE(p, i) (p)[min(i, bn_last)]
+#define BN_LOADT(p)                                                                         \
+  ((float16)(BN_LANE(p, 0), BN_LANE(p, 1), BN_LANE(p, 2), BN_LANE(p, 3), BN_LANE(p, 4),      \
+             BN_LANE(p, 5), BN_LANE(p, 6), BN_LANE(p, 7), BN_LANE(p, 8), BN_LANE(p, 9),      \
+             BN_LANE(p, 10), BN_LANE(p, 11), BN_LANE(p, 12), BN_LANE(p, 13), BN_LANE(p, 14), \
+             BN_LANE(p, 15)))
+#define BN_STORET(v, p)                                                                     \
+  {                                                                                         \
+    const float16 bn_v = (v);                                                               \
+    __global float* bn_p = (p);                                                             \
+    bn_p[0] = bn_v.s0;                                                                      \
+    if (bn_last >= 1) bn_p[1] = bn_v.s1;                                                    \
+    if (bn_last >= 2) bn_p[2] = bn_v.s2;                                                    \
+    if (bn_last >= 3) bn_p[3] = bn_v.s3;                                                    \
+    if (bn_last >= 4) bn_p[4] = bn_v.s4;                                                    \
+    if (bn_last >= 5) bn_p[5] = bn_v.s5;                                                    \
+    if (bn_last >= 6) bn_p[6] = bn_v.s6;                                                    \
+    if (bn_last >= 7) bn_p[7] = bn_v.s7;                                                    \
+    if (bn_last >= 8) bn_p[8] = bn_v.s8;                                                    \
+    if (bn_last >= 9) bn_p[9] = bn_v.s9;                                                    \
+    if (bn_last >= 10) bn_p[10] = bn_v.sa;                                                  \
+    if (bn_last >= 11) bn_p[11] = bn_v.sb;                                                  \
+    if (bn_last >= 12) bn_p[12] = bn_v.sc;                                                  \
+    if (bn_last >= 13) bn_p[13] = bn_v.sd;                                                  \
+    if (bn_last >= 14) bn_p[14] = bn_v.se;                                                  \
+  }
 
 #define BN_FORWARD_TRAIN(V, LOAD, STORE, f)                                           \
   {                                                                                   \
@@ -48,7 +79,8 @@ __kernel void batchnorm_forward_train(__global float* y, __global const float* x
     BN_FORWARD_TRAIN(float16, BN_LOAD16, BN_STORE16, f0)
     return;
   }
-  for (int f = f0; f < F; ++f) BN_FORWARD_TRAIN(float, BN_LOAD1, BN_STORE1, f)
+  const int bn_last = F - 1 - f0;
+  BN_FORWARD_TRAIN(float16, BN_LOADT, BN_STORET, f0)
 }
 
 #define BN_FORWARD_INFER(V, LOAD, STORE, f)                                           \
@@ -73,7 +105,8 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
     BN_FORWARD_INFER(float16, BN_LOAD16, BN_STORE16, f0)
     return;
   }
-  for (int f = f0; f < F; ++f) BN_FORWARD_INFER(float, BN_LOAD1, BN_STORE1, f)
+  const int bn_last = F - 1 - f0;
+  BN_FORWARD_INFER(float16, BN_LOADT, BN_STORET, f0)
 }
 
 #define BN_BACKWARD(V, LOAD, STORE, f)                                                \
@@ -115,5 +148,6 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
     BN_BACKWARD(float16, BN_LOAD16, BN_STORE16, f0)
     return;
   }
-  for (int f = f0; f < F; ++f) BN_BACKWARD(float, BN_LOAD1, BN_STORE1, f)
+  const int bn_last = F - 1 - f0;
+  BN_BACKWARD(float16, BN_LOADT, BN_STORET, f0)
 }

@@ -80,11 +80,26 @@ __kernel void sum_rows(__global float* out, __global float* out2, __global const
     }
     return;
   }
-  for (int j = j0; j < cols; ++j) {
-    float s = 0.0f;
-    for (int r = 0; r < rows; ++r) s += in[r * cols + j];
-    sum_rows_store(out, j, s, beta);
-    if (out2) sum_rows_store(out2, j, s, beta);
+  // Columns past the last full sixteen: the same float16 sum with lanes past cols reading
+  // column cols-1 again (in bounds, not stored), so one loop over the rows (llvmpipe ends a
+  // work-item's loops after 65,535 iterations in all; a loop per tail column, up to 15 x rows,
+  // passed that at 4,400 rows: the generator's 63-column output layer at T*B = 6400).
+  const int last = cols - 1;
+  float16 s = 0.0f;
+  for (int r = 0; r < rows; ++r) {
+    __global const float* p = in + r * cols;
+#define SUM_ROWS_LANE(i) p[min(j0 + i, last)]
+    s += (float16)(SUM_ROWS_LANE(0), SUM_ROWS_LANE(1), SUM_ROWS_LANE(2), SUM_ROWS_LANE(3),
+                   SUM_ROWS_LANE(4), SUM_ROWS_LANE(5), SUM_ROWS_LANE(6), SUM_ROWS_LANE(7),
+                   SUM_ROWS_LANE(8), SUM_ROWS_LANE(9), SUM_ROWS_LANE(10), SUM_ROWS_LANE(11),
+                   SUM_ROWS_LANE(12), SUM_ROWS_LANE(13), SUM_ROWS_LANE(14), SUM_ROWS_LANE(15));
+#undef SUM_ROWS_LANE
+  }
+  const float v[16] = {s.s0, s.s1, s.s2, s.s3, s.s4, s.s5, s.s6, s.s7,
+                       s.s8, s.s9, s.sa, s.sb, s.sc, s.sd, s.se, s.sf};
+  for (int i = 0; i < cols - j0; ++i) {
+    sum_rows_store(out, j0 + i, v[i], beta);
+    if (out2) sum_rows_store(out2, j0 + i, v[i], beta);
   }
 }
 
