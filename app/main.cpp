@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
   app::GlobalOptions global;
   cli.add_option("--device", global.device,
                  "OpenCL device: an index (1), platform:device (0:1) or part of a platform or "
-                 "device name (pocl, nvidia); default $GESTURECL_DEVICE, then the first GPU, "
-                 "then the first device")
+                 "device name or version (pocl, rusticl, nvidia); default $GESTURECL_DEVICE, "
+                 "then a real device before a simulator, GPU before CPU, fp64, then by name "
+                 "(gesturecl devices says which and why)")
       ->envname("GESTURECL_DEVICE");
 
   CLI::App* devices = cli.add_subcommand("devices", "List every OpenCL platform and device, and "

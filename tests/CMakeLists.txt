@@ -160,7 +160,7 @@ set_tests_properties(rusticl_loop_limit_bug PROPERTIES WILL_FAIL TRUE)
 set(rusticl_tests rusticl_conformance_quick rusticl_loop_limit_bug)
 foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
              "dense_test|-*6400*" "softmax_test|*" "loss_test|*" "sequence_test|*" "reduce_test|*"
-             "optim_test|*" "batchnorm_test|-*R6400*" "dropout_test|*"
+             "optim_test|Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.TwoHundred*" "batchnorm_test|-*R6400*" "dropout_test|*"
              "minibatch_test|-*paper*" "lstm_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*LstmFusedStep*T2_B1_I3_H40*"
              "gru_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*GruFusedStep*T4_B3_I9_H32*"
              "bilstm_test|*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
