@@ -25,6 +25,9 @@ if(dnnl_FOUND)
 else()
   message(STATUS "oneDNN not found: the recurrent benchmarks run without their peer")
 endif()
+target_compile_definitions(gesturecl_bench PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}"
+                           GESTURECL_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+                           GESTURECL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(gesturecl_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 # Eigen is a header library: without -march=native it compiles to SSE2 and would be a weak
 # peer. The benchmark binary runs where it is built, so the peer gets the machine's vectors.

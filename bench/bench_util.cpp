@@ -54,6 +54,7 @@ void run_device_case(benchmark::State& state, double amount, const std::function
   state.counters["host_waits"] = static_cast<double>(ctx.host_wait_count() - waits_before) / n;
   if (peer_seconds > 0.0) {
     state.counters["peer_" + unit] = amount / peer_seconds / 1e9;
+    state.counters["peer_ms"] = peer_seconds * 1e3;
     state.counters["ratio"] = (n / device_total) / (1.0 / peer_seconds);
   }
   if (kernel_profile_mode()) {

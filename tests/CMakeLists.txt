@@ -171,3 +171,10 @@ foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
   list(APPEND rusticl_tests rusticl_${binary})
 endforeach()
 set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# `gesturecl bench --json` (issue 20): the file, its context block and counters.
+if(GESTURECL_BUILD_BENCH)
+  add_test(NAME bench_json_output
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_json_test.sh" $<TARGET_FILE:gesturecl>)
+  set_tests_properties(bench_json_output PROPERTIES LABELS "app;bench" TIMEOUT 300)
+endif()
