@@ -69,6 +69,16 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--kernel_profile=range") == 0) gesturecl::bench::set_kernel_profile_mode(true, true);
     else args.push_back(argv[i]);
   }
+  // Short mode repeats every case three times (unless told otherwise), so that a CI run has a
+  // median and a spread of each ratio; the console shows the aggregates, the JSON every run.
+  bool repetitions_given = false;
+  for (const char* a : args) repetitions_given = repetitions_given || std::strncmp(a, "--benchmark_repetitions", 23) == 0;
+  if (gesturecl::bench::short_mode() && !repetitions_given) {
+    owned.push_back("--benchmark_repetitions=3");
+    args.push_back(owned.back().data());
+    owned.push_back("--benchmark_display_aggregates_only=true");
+    args.push_back(owned.back().data());
+  }
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;

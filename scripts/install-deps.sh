@@ -37,6 +37,8 @@ packages=(
   libjs-three chromium python3-matplotlib
   # tests and benchmarks; clang with its runtime for the libFuzzer targets (scripts/fuzz.sh)
   googletest libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
+  # Google Benchmark's compare.py, the absolute-time view beside scripts/bench_compare.py
+  libbenchmark-tools
   # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)
   libdnnl-dev
 )

@@ -178,3 +178,6 @@ if(GESTURECL_BUILD_BENCH)
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_json_test.sh" $<TARGET_FILE:gesturecl>)
   set_tests_properties(bench_json_output PROPERTIES LABELS "app;bench" TIMEOUT 300)
 endif()
+# The ratio verdict of scripts/bench_compare.py on hand-made result files.
+add_test(NAME bench_compare_verdicts COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_compare_test.py")
+set_tests_properties(bench_compare_verdicts PROPERTIES LABELS "bench" TIMEOUT 120)
