@@ -11,9 +11,9 @@ the runs it was made from).
 The verdict is on the ratio (our speed over the peer's, measured in the same run), which a
 noisy shared machine moves far less than absolute times: a case is "slower" when its ratio fell
 below the baseline's by more than its threshold, "faster" when it rose by more, else "same".
-The threshold of a case is the larger of --threshold (default 0.25) and three times the
-spread of its ratio that the baseline recorded (the largest |r / median - 1| over the runs it
-was made from). Cases without a peer (no ratio) are listed with their device time only.
+The threshold of a case is the larger of --threshold (default 0.25) and twice the spread of
+its ratio that the baseline recorded (the largest |r / median - 1| over the runs it was made
+from). Cases without a peer (no ratio) are listed with their device time only.
 A case in the baseline but not in CURRENT is "missing"; a new case is "new". Files measured on
 different devices or drivers are refused (exit 2): their ratios do not compare.
 
@@ -28,6 +28,7 @@ import sys
 
 IDENTITY_KEYS = ("gesturecl_device", "gesturecl_platform", "gesturecl_driver_version")
 DEFAULT_THRESHOLD = 0.25
+SPREAD_FACTOR = 2.0
 
 
 class BadInput(Exception):
@@ -101,7 +102,7 @@ def compare(base, cur, threshold):
             row["verdict"] = "no peer"
             rows.append(row)
             continue
-        t = max(threshold, 3.0 * (b["spread"] or 0.0))
+        t = max(threshold, SPREAD_FACTOR * (b["spread"] or 0.0))
         row["threshold"] = t
         row["change"] = row["ratio"] / row["base_ratio"] - 1.0
         row["verdict"] = "slower" if row["change"] < -t else "faster" if row["change"] > t else "same"

@@ -100,7 +100,7 @@ class BenchCompare(unittest.TestCase):
         self.assertIn("nothing.json", err)
 
     def test_a_baseline_from_runs_records_the_spread_that_widens_the_threshold(self):
-        runs = [self.write(f"run{i}.json", result({"a": (1.0, r)})) for i, r in enumerate([0.8, 0.9, 1.0])]
+        runs = [self.write(f"run{i}.json", result({"a": (1.0, r)})) for i, r in enumerate([0.7, 0.9, 1.1])]
         baseline = os.path.join(self.dir, "baseline.json")
         code, _, err = self.run_script("--make-baseline", *runs, "-o", baseline)
         self.assertEqual(code, 0, err)
@@ -108,14 +108,14 @@ class BenchCompare(unittest.TestCase):
             b = json.load(f)
         case = b["benchmarks"][0]
         self.assertAlmostEqual(case["ratio"], 0.9)
-        self.assertAlmostEqual(case["ratio_spread"], 0.1 / 0.9)
+        self.assertAlmostEqual(case["ratio_spread"], 0.2 / 0.9)
         self.assertEqual(b["context"]["baseline_runs"], 3)
-        # -30 % is beyond the default 25 % but within 3 x 11 % = 33 %: the same.
+        # -30 % is beyond the default 25 % but within 2 x 22 % = 44 %: the same.
         cur = self.write("cur.json", result({"a": (1.0, 0.63)}))
         code, out, _ = self.run_script(baseline, cur, "--fail-on-regression")
         self.assertEqual(code, 0, out)
         self.assertEqual(self.verdicts(out)["a"], "same")
-        cur = self.write("cur2.json", result({"a": (1.0, 0.55)}))
+        cur = self.write("cur2.json", result({"a": (1.0, 0.45)}))
         code, out, _ = self.run_script(baseline, cur, "--fail-on-regression")
         self.assertEqual(code, 1)
         self.assertEqual(self.verdicts(out)["a"], "slower")
