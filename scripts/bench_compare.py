@@ -55,11 +55,14 @@ def cases(data):
         if b.get("run_type", "iteration") != "iteration":
             continue  # aggregates (mean, median, stddev) are recomputed from the repetitions
         name = b.get("run_name", b["name"])
-        c = out.setdefault(name, {"ratio": [], "time_ms": [], "spread": b.get("ratio_spread")})
+        c = out.setdefault(name, {"ratio": [], "time_ms": [], "peer_ms": [], "spread": b.get("ratio_spread")})
         unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
         c["time_ms"].append(b["real_time"] * unit)
+        c.setdefault("cpu_ms", []).append(b.get("cpu_time", 0.0) * unit)
         if "ratio" in b:
             c["ratio"].append(b["ratio"])
+        if "peer_ms" in b:
+            c["peer_ms"].append(b["peer_ms"])
     return out
 
 
@@ -83,7 +86,8 @@ def compare(base, cur, threshold):
     for name in sorted(set(b_cases) | set(c_cases)):
         b, c = b_cases.get(name), c_cases.get(name)
         row = {"case": name, "verdict": "", "base_ratio": None, "ratio": None, "change": None,
-               "time_ms": None, "base_time_ms": None, "threshold": None}
+               "time_ms": None, "base_time_ms": None, "time_change": None, "peer_ms": None,
+               "threshold": None}
         if c is None:
             row["verdict"] = "missing"
             row["base_ratio"] = median_or_none(b["ratio"])
@@ -91,6 +95,7 @@ def compare(base, cur, threshold):
             rows.append(row)
             continue
         row["time_ms"] = median_or_none(c["time_ms"])
+        row["peer_ms"] = median_or_none(c["peer_ms"])
         row["ratio"] = median_or_none(c["ratio"])
         if b is None:
             row["verdict"] = "new"
@@ -98,6 +103,8 @@ def compare(base, cur, threshold):
             continue
         row["base_time_ms"] = median_or_none(b["time_ms"])
         row["base_ratio"] = median_or_none(b["ratio"])
+        if row["time_ms"] and row["base_time_ms"]:
+            row["time_change"] = row["time_ms"] / row["base_time_ms"] - 1.0
         if row["ratio"] is None or row["base_ratio"] is None:
             row["verdict"] = "no peer"
             rows.append(row)
@@ -120,13 +127,14 @@ def summary_markdown(rows, base_path, cur_path, cur):
              f"Device: {ctx.get('gesturecl_device', '?')} ({ctx.get('gesturecl_platform', '?')}, driver "
              f"{ctx.get('gesturecl_driver_version', '?')}); commit {ctx.get('gesturecl_commit', '?')[:12]}; "
              f"timing: {ctx.get('timing', '?')}.", "",
-             "| case | ours ms | baseline ms | ratio | baseline ratio | change | threshold | verdict |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| case | ours ms | peer ms | ratio | baseline ratio | ratio change | threshold | ours ms change | verdict |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         verdict = {"slower": "**slower**", "missing": "**missing**"}.get(r["verdict"], r["verdict"])
-        lines.append(f"| `{r['case']}` | {fmt(r['time_ms'], '{:.3f}')} | {fmt(r['base_time_ms'], '{:.3f}')} | "
+        lines.append(f"| `{r['case']}` | {fmt(r['time_ms'], '{:.3f}')} | {fmt(r['peer_ms'], '{:.3f}')} | "
                      f"{fmt(r['ratio'], '{:.3f}')} | {fmt(r['base_ratio'], '{:.3f}')} | "
-                     f"{fmt(r['change'], '{:+.1%}')} | {fmt(r['threshold'], '{:.0%}')} | {verdict} |")
+                     f"{fmt(r['change'], '{:+.1%}')} | {fmt(r['threshold'], '{:.0%}')} | "
+                     f"{fmt(r['time_change'], '{:+.1%}')} | {verdict} |")
     counts = {}
     for r in rows:
         counts[r["verdict"]] = counts.get(r["verdict"], 0) + 1
@@ -142,14 +150,20 @@ def make_baseline(paths, out):
     per_case = {}
     for r in runs:
         for name, c in cases(r).items():
-            e = per_case.setdefault(name, {"ratio": [], "time_ms": []})
+            e = per_case.setdefault(name, {"ratio": [], "time_ms": [], "peer_ms": []})
             if c["ratio"]:
                 e["ratio"].append(statistics.median(c["ratio"]))
+            if c["peer_ms"]:
+                e["peer_ms"].append(statistics.median(c["peer_ms"]))
             e["time_ms"].append(statistics.median(c["time_ms"]))
+            e.setdefault("cpu_ms", []).append(statistics.median(c["cpu_ms"]))
     benchmarks = []
     for name, e in sorted(per_case.items()):
         b = {"name": name, "run_name": name, "run_type": "iteration", "time_unit": "ms",
-             "real_time": statistics.median(e["time_ms"]), "runs": len(e["time_ms"])}
+             "real_time": statistics.median(e["time_ms"]), "cpu_time": statistics.median(e["cpu_ms"]),
+             "iterations": 1, "repetitions": 1, "threads": 1, "runs": len(e["time_ms"])}
+        if e["peer_ms"]:
+            b["peer_ms"] = statistics.median(e["peer_ms"])
         if e["ratio"]:
             med = statistics.median(e["ratio"])
             b["ratio"] = med

@@ -37,8 +37,9 @@ packages=(
   libjs-three chromium python3-matplotlib
   # tests and benchmarks; clang with its runtime for the libFuzzer targets (scripts/fuzz.sh)
   googletest libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
-  # Google Benchmark's compare.py, the absolute-time view beside scripts/bench_compare.py
-  libbenchmark-tools
+  # Google Benchmark's compare.py (needs SciPy), the absolute-time view beside
+  # scripts/bench_compare.py
+  libbenchmark-tools python3-scipy
   # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)
   libdnnl-dev
 )

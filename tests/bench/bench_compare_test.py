@@ -63,6 +63,8 @@ class BenchCompare(unittest.TestCase):
         self.assertEqual(v, {"a": "same", "b": "slower", "c": "faster", "gone": "missing",
                              "fresh": "new", "nopeer": "no peer"})
         self.assertIn("-37.5%", out)  # b: 0.5 / 0.8 - 1
+        self.assertIn("+400.0%", out)  # nopeer's time: 5.0 / 1.0 - 1
+        self.assertIn("| ours ms | peer ms | ratio |", out)
         with open(summary) as f:
             self.assertEqual(f.read().strip(), out.strip())
         code, _, _ = self.run_script(base, cur, "--fail-on-regression")
