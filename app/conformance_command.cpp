@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -10,6 +11,16 @@
 namespace gesturecl::app {
 
 int run_conformance(const GlobalOptions& global, const ConformanceArgs& args) {
+  // A --json whose folder does not exist fails now, not after the whole run.
+  if (!args.json.empty()) {
+    const std::filesystem::path parent = std::filesystem::path(args.json).parent_path();
+    std::error_code ec;
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      std::cerr << "gesturecl: error: " << args.json << ": cannot write the report there (no folder "
+                << parent.string() << ")\n";
+      return 1;
+    }
+  }
   Context ctx(select_device_from_env(global.device));
   // The peer for the time column: the first PoCL device, unless it is the device under test.
   std::unique_ptr<Context> peer;

@@ -88,6 +88,12 @@ set -e
 [[ $status == 1 ]] || fail "conformance on a broken softmax exited $status"
 [[ $out == *"softmax     FAIL"*"first mismatch: rows1_C1 y[0]: got 0.5, expected 1"* ]] || fail "conformance FAIL line: $out"
 set +e
+out=$("$exe" conformance --quick --family softmax --json "$dir/no/such/folder/c.json" 2>&1)
+status=$?
+set -e
+[[ $status == 1 && $out == *"$dir/no/such/folder/c.json: cannot write the report there"* && $out != *"softmax     pass"* ]] ||
+  fail "conformance --json into a missing folder: $status $out"
+set +e
 out=$("$exe" conformance --quick --family nosuch 2>&1)
 status=$?
 set -e
