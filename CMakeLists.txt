@@ -38,6 +38,17 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
+# Data-parallel training (mpirun -np N gesturecl train, train/distributed.hpp): optional. Without
+# MPI the build trains in one process as before, and refuses to run under an MPI launcher.
+option(GESTURECL_WITH_MPI "Use MPI for data-parallel training when CMake's FindMPI finds it" ON)
+if(GESTURECL_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "gesturecl: MPI ${MPI_CXX_VERSION} found: data-parallel training (mpirun -np N gesturecl train)")
+else()
+  message(STATUS "gesturecl: no MPI: training runs in one process")
+endif()
 
 # Warnings for our own targets only (third-party headers are system headers).
 add_library(gesturecl_warnings INTERFACE)

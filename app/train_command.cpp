@@ -1,5 +1,6 @@
 // `gesturecl train CACHE -o RUN_DIR [-c CONFIG] [--stages LIST] [--without LIST] [--mse-only]
 // [--resume]`: the paper's training schedule (train/schedule.hpp) over a prepared dataset.
+// Under `mpirun -np N` the schedule runs data-parallel on N ranks (train/distributed.hpp).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "data/atomic_file.hpp"
 #include "backend/context.hpp"
 #include "train/config.hpp"
+#include "train/distributed.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::app {
@@ -23,8 +25,38 @@ std::vector<std::string> split_list(const std::string& text) {
 }
 }  // namespace
 
+int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Distributed& dist);
+
+// A null stream for the ranks other than 0: one progress line per step, not N.
+struct QuietStdout {
+  explicit QuietStdout(bool on) : saved(on ? std::cout.rdbuf(nullptr) : nullptr), on_(on) {}
+  ~QuietStdout() {
+    if (on_) std::cout.rdbuf(saved);
+  }
+  std::streambuf* saved;
+  bool on_;
+};
+
 int run_train(const GlobalOptions& global, const TrainArgs& args) {
+  train::Distributed dist;
+  if (!dist.active()) return train_in_world(global, args, dist);
+  const train::World& w = dist.world();
+  try {
+    QuietStdout quiet(w.rank != 0);
+    return train_in_world(global, args, dist);
+  } catch (const std::exception& e) {
+    // The other ranks wait in their next sum: end them all, with this rank's reason.
+    std::cerr << "gesturecl train: rank " << w.rank << " of " << w.size << ": " << e.what()
+              << "\ngesturecl train: stopping every rank (MPI_Abort); the last checkpoint in " << args.run_dir
+              << " is kept\n";
+    std::cerr.flush();
+    dist.abort(1);
+  }
+}
+
+int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Distributed& dist) {
   namespace fs = std::filesystem;
+  const train::World& world = dist.world();
   if (args.run_dir.empty()) throw std::runtime_error("-o: the run folder is empty ('')");
   train::Config config = args.config.empty() ? train::default_config() : train::load_config(args.config);
   train::TrainOptions options;
@@ -69,10 +101,17 @@ int run_train(const GlobalOptions& global, const TrainArgs& args) {
                                "same one (or use a new folder)");
     }
   }
-  Context ctx(select_device_from_env(global.device));
+  Context ctx(dist.active() ? select_device_for_rank(global.device, world.local_rank)
+                            : select_device_from_env(global.device));
   std::cout << "train: " << args.cache << " (" << cache.takes.size() << " takes) -> " << args.run_dir << " on "
             << ctx.device().device_name << ", config " << config.source << "\n";
-  train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options);
+  if (dist.active()) {
+    std::cout << "train: data-parallel on " << world.size << " ranks (MPI), each with " << config.train.batch / world.size
+              << " of every batch of " << config.train.batch << "\n";
+    std::cerr << "train: rank " << world.rank << " of " << world.size << " (local " << world.local_rank << ") on "
+              << ctx.device().label() << "\n";
+  }
+  train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas());
   run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default
   run_schedule(run);
   return 0;

@@ -194,6 +194,44 @@ std::string describe_devices(const std::vector<DeviceInfo>& devices) {
   return out;
 }
 
+std::vector<DeviceInfo> matching_devices(const std::vector<DeviceInfo>& devices, const std::string& selection) {
+  const std::string needle = lower(selection);
+  std::vector<DeviceInfo> matches;
+  for (const DeviceInfo& info : devices) {
+    // The names, and the version strings, where drivers name themselves ("OpenCL 3.0 PoCL 3.1",
+    // "OpenCL 3.0 CUDA"): PoCL's platform is called "Portable Computing Language". The type
+    // ("gpu", "cpu", "accelerator") matches as a whole word.
+    if (lower(info.platform_name).find(needle) != std::string::npos ||
+        lower(info.device_name).find(needle) != std::string::npos ||
+        lower(info.platform_version).find(needle) != std::string::npos ||
+        lower(info.device_version).find(needle) != std::string::npos || lower(info.type) == needle) {
+      matches.push_back(info);
+    }
+  }
+  return matches;
+}
+
+DeviceInfo select_device_for_rank(const std::string& selection, int local_rank) {
+  const char* env = std::getenv("GESTURECL_DEVICE");
+  const std::string sel = !selection.empty() ? selection : env ? std::string(env) : std::string();
+  const size_t colon = sel.find(':');
+  const bool one = !sel.empty() && (all_digits(sel) || (colon != std::string::npos && all_digits(sel.substr(0, colon)) &&
+                                                          all_digits(sel.substr(colon + 1))));
+  if (one || local_rank < 0) return select_device(sel);
+  const DeviceInfo first = select_device(sel);  // the errors of a selection that matches nothing
+  const std::vector<DeviceInfo> devices = list_devices();
+  std::vector<DeviceInfo> candidates;
+  if (sel.empty()) {
+    for (const DeviceInfo& d : devices)
+      if (d.type == first.type && d.simulator == first.simulator) candidates.push_back(d);
+  } else {
+    for (const DeviceInfo& d : matching_devices(devices, sel))
+      if (d.simulator == first.simulator) candidates.push_back(d);
+  }
+  if (candidates.empty()) return first;
+  return candidates[size_t(local_rank) % candidates.size()];
+}
+
 DeviceInfo select_device(const std::string& selection) {
   const std::vector<DeviceInfo> devices = list_devices();
   if (devices.empty()) {
@@ -225,18 +263,7 @@ DeviceInfo select_device(const std::string& selection) {
     }
     throw fail();
   }
-  const std::string needle = lower(selection);
-  std::vector<DeviceInfo> matches;
-  for (const DeviceInfo& info : devices) {
-    // The names, and the version strings, where drivers name themselves ("OpenCL 3.0 PoCL 3.1",
-    // "OpenCL 3.0 CUDA"): PoCL's platform is called "Portable Computing Language".
-    if (lower(info.platform_name).find(needle) != std::string::npos ||
-        lower(info.device_name).find(needle) != std::string::npos ||
-        lower(info.platform_version).find(needle) != std::string::npos ||
-        lower(info.device_version).find(needle) != std::string::npos) {
-      matches.push_back(info);
-    }
-  }
+  const std::vector<DeviceInfo> matches = matching_devices(devices, selection);
   if (matches.empty()) throw fail();
   // Several matches: the one the default rule prefers, not the ICD loader's first.
   return matches[default_device(matches).index];

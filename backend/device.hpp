@@ -67,6 +67,18 @@ DeviceInfo select_device(const std::string& selection);
 // select_device of the selection if it is not empty, else of $GESTURECL_DEVICE, else the default.
 DeviceInfo select_device_from_env(const std::string& selection = "");
 
+// The devices whose platform or device name or version string contains selection
+// (case-insensitive), or whose type is selection ("gpu", "cpu", "accelerator"), in listing order.
+std::vector<DeviceInfo> matching_devices(const std::vector<DeviceInfo>& devices, const std::string& selection);
+
+// The device of the local_rank-th process on a machine in data-parallel training (the selection,
+// or $GESTURECL_DEVICE, as for select_device_from_env): an index or platform:device names one
+// device for every rank; a name or type ("gpu") takes the matching devices in listing order and
+// gives rank k the (k mod count)-th, so 4 ranks on a machine with 4 GPUs get one each; an empty
+// selection does the same over the devices of the default device's type. Ranks share a device
+// when there are more ranks than devices (PoCL's one CPU device: every rank).
+DeviceInfo select_device_for_rank(const std::string& selection, int local_rank);
+
 // The default choice among devices (the rule at the top of this file) and, in words, why.
 // devices must not be empty.
 struct DefaultDevice {

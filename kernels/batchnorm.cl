@@ -151,3 +151,130 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
   const int bn_last = F - 1 - f0;
   BN_BACKWARD(float16, BN_LOADT, BN_STORET, f0)
 }
+
+// ---- Synchronised batch norm (data-parallel training, nn/replicas.hpp) ----
+// The statistics over the global batch of Rg rows, of which this replica holds R: the host sums
+// each per-feature partial sum over the replicas between the launches,
+//   batchnorm_sums (sum x)  -> sum over replicas -> batchnorm_sums (sum (x - mean)^2)
+//   -> sum over replicas -> batchnorm_forward_apply;
+//   batchnorm_backward_sums -> sum over replicas -> batchnorm_backward_apply.
+// The same two-pass arithmetic as the one-process kernels above, with the row loops split at the
+// replicas' boundaries; with one replica (Rg = R) they compute the same numbers.
+
+#define BN_SUMS(V, LOAD, STORE, f)                                                    \
+  {                                                                                   \
+    V s = 0.0f;                                                                       \
+    if (sum_x == 0) {                                                                 \
+      for (int r = 0; r < R; ++r) s += LOAD(x + r * F + f);                           \
+    } else {                                                                          \
+      const V mean = LOAD(sum_x + f) / Rg;                                            \
+      for (int r = 0; r < R; ++r) {                                                   \
+        const V d = LOAD(x + r * F + f) - mean;                                       \
+        s += d * d;                                                                   \
+      }                                                                               \
+    }                                                                                 \
+    STORE(s, out + f);                                                                \
+  }
+
+// out[f] = sum_r x[r, f] when sum_x is null, else sum_r (x[r, f] - sum_x[f] / Rg)^2.
+__kernel void batchnorm_sums(__global float* out, __global const float* x,
+                             __global const float* sum_x, const int Rg, const int R,
+                             const int F) {
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_SUMS(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
+  }
+  const int bn_last = F - 1 - f0;
+  BN_SUMS(float16, BN_LOADT, BN_STORET, f0)
+}
+
+#define BN_FORWARD_APPLY(V, LOAD, STORE, f)                                           \
+  {                                                                                   \
+    const V mean = LOAD(sum_x + f) / Rg;                                              \
+    const V var = LOAD(sum_sq + f) / Rg;                                              \
+    const V inv_std = rsqrt(var + eps);                                               \
+    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
+    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
+    STORE(mean, mean_out + f);                                                        \
+    STORE(inv_std, inv_std_out + f);                                                  \
+    STORE(momentum * LOAD(running_mean + f) + (1.0f - momentum) * mean, running_mean + f); \
+    STORE(momentum * LOAD(running_var + f) + (1.0f - momentum) * var, running_var + f); \
+  }
+
+// Training forward with the global sums: as batchnorm_forward_train.
+__kernel void batchnorm_forward_apply(__global float* y, __global const float* x,
+                                      __global const float* gamma, __global const float* beta,
+                                      __global float* mean_out, __global float* inv_std_out,
+                                      __global float* running_mean, __global float* running_var,
+                                      __global const float* sum_x, __global const float* sum_sq,
+                                      const int Rg, const int R, const int F,
+                                      const float momentum, const float eps) {
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_FORWARD_APPLY(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
+  }
+  const int bn_last = F - 1 - f0;
+  BN_FORWARD_APPLY(float16, BN_LOADT, BN_STORET, f0)
+}
+
+#define BN_BACKWARD_SUMS(V, LOAD, STORE, f)                                           \
+  {                                                                                   \
+    const V m = LOAD(mean + f), is = LOAD(inv_std + f);                               \
+    V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                              \
+    for (int r = 0; r < R; ++r) {                                                     \
+      const V d = LOAD(dy + r * F + f);                                               \
+      sum_dy += d;                                                                    \
+      sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                              \
+    }                                                                                 \
+    STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                \
+    STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);                                       \
+    STORE(sum_dy, sums + f);                                                          \
+    STORE(sum_dy_xhat, sums + F + f);                                                 \
+  }
+
+// This replica's sum dy and sum dy * xhat (sums[0 .. F) and sums[F .. 2F)); gamma's and beta's
+// gradients get them (the training steps average gradients over the replicas).
+__kernel void batchnorm_backward_sums(__global float* sums, __global const float* dy,
+                                      __global const float* x, __global const float* mean,
+                                      __global const float* inv_std, __global float* dgamma,
+                                      __global float* dbeta, const int R, const int F) {
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_BACKWARD_SUMS(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
+  }
+  const int bn_last = F - 1 - f0;
+  BN_BACKWARD_SUMS(float16, BN_LOADT, BN_STORET, f0)
+}
+
+#define BN_BACKWARD_APPLY(V, LOAD, STORE, f)                                          \
+  {                                                                                   \
+    const V m = LOAD(mean + f), is = LOAD(inv_std + f), g = LOAD(gamma + f);          \
+    const V sum_dy = LOAD(sums + f), sum_dy_xhat = LOAD(sums + F + f);                \
+    const V k = g * is / Rg;                                                          \
+    for (int r = 0; r < R; ++r) {                                                     \
+      const V xhat = (LOAD(x + r * F + f) - m) * is;                                  \
+      STORE(k * (Rg * LOAD(dy + r * F + f) - sum_dy - xhat * sum_dy_xhat), dx + r * F + f); \
+    }                                                                                 \
+  }
+
+// dx of this replica's rows with the global sums: as batchnorm_backward in training mode.
+__kernel void batchnorm_backward_apply(__global float* dx, __global const float* dy,
+                                       __global const float* x, __global const float* gamma,
+                                       __global const float* mean, __global const float* inv_std,
+                                       __global const float* sums, const int Rg, const int R,
+                                       const int F) {
+  const int f0 = get_global_id(0) * 16;
+  if (f0 >= F) return;
+  if (f0 + 16 <= F) {
+    BN_BACKWARD_APPLY(float16, BN_LOAD16, BN_STORE16, f0)
+    return;
+  }
+  const int bn_last = F - 1 - f0;
+  BN_BACKWARD_APPLY(float16, BN_LOADT, BN_STORET, f0)
+}

@@ -4,6 +4,10 @@
 //   backward: dM[i,k,c] = -sum_{j != i} (g[i,k] + g[j,k]) exp(-d[i,j,k]) sign(M[i,k,c] - M[j,k,c])
 // where g = dL/do. The self term j == i is excluded (it would add the constant exp(0) = 1).
 // Sums over j run in index order: the same bits on every run.
+// M (and g) hold all N rows of the batch; a launch computes the rows row0 .. row0 + rows - 1 of
+// them (out and dM hold those rows only). One process: row0 = 0, rows = N. In data-parallel
+// training (nn/replicas.hpp) M is every replica's rows in replica order and a replica computes
+// its own rows: each sample is still compared with every other sample of the global batch.
 
 inline float mbd_distance(__global const float* M, const int i, const int j, const int k,
                           const int C, const int KC) {
@@ -12,29 +16,33 @@ inline float mbd_distance(__global const float* M, const int i, const int j, con
   return d;
 }
 
-// Work-item (k, i). Writes o[i,k] to out[i * ld_out + out_off + k].
+// Work-item (k, r): row i = row0 + r. Writes o[i,k] to out[r * ld_out + out_off + k].
 __kernel void minibatch_forward(__global float* out, const int out_off, const int ld_out,
                                 __global const float* M, const int N, const int K,
-                                const int C) {
+                                const int C, const int row0, const int rows) {
   const int k = get_global_id(0);
-  const int i = get_global_id(1);
-  if (k >= K || i >= N) return;
+  const int r = get_global_id(1);
+  if (k >= K || r >= rows) return;
+  const int i = row0 + r;
   const int KC = K * C;
   float o = 0.0f;
   for (int j = 0; j < N; ++j) {
     if (j != i) o += exp(-mbd_distance(M, i, j, k, C, KC));
   }
-  out[i * ld_out + out_off + k] = o;
+  out[r * ld_out + out_off + k] = o;
 }
 
-// Work-item (k*C + c, i). g[i,k] = dout[i * ld_dout + dout_off + k]. Overwrites dM.
+// Work-item (k*C + c, r): row i = row0 + r. g[i,k] = dout[i * ld_dout + dout_off + k] (all N
+// rows). Overwrites dM's row r.
 __kernel void minibatch_backward(__global float* dM, __global const float* M,
                                  __global const float* dout, const int dout_off,
-                                 const int ld_dout, const int N, const int K, const int C) {
+                                 const int ld_dout, const int N, const int K, const int C,
+                                 const int row0, const int rows) {
   const int kc = get_global_id(0);
-  const int i = get_global_id(1);
+  const int r = get_global_id(1);
   const int KC = K * C;
-  if (kc >= KC || i >= N) return;
+  if (kc >= KC || r >= rows) return;
+  const int i = row0 + r;
   const int k = kc / C;
   const float gi = dout[i * ld_dout + dout_off + k];
   const float mi = M[i * KC + kc];
@@ -44,5 +52,5 @@ __kernel void minibatch_backward(__global float* dM, __global const float* M,
     const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
     acc -= w * sign(mi - M[j * KC + kc]);
   }
-  dM[i * KC + kc] = acc;
+  dM[r * KC + kc] = acc;
 }

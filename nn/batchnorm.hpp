@@ -5,10 +5,14 @@
 // with the batch statistics and updates the running ones; inference mode uses the running ones.
 // Parameters "<prefix>.weight" (gamma, init 1) and "<prefix>.bias" (beta, init 0); buffers
 // "<prefix>.running_mean" (init 0) and "<prefix>.running_var" (init 1).
+// With replicas (data-parallel training, nn/replicas.hpp) the training statistics, and the sums
+// of the backward pass, are over the global batch: every replica normalises with the same mean
+// and variance and updates the same running statistics, as one process with the whole batch.
 #pragma once
 
 #include "backend/kernel.hpp"
 #include "nn/param.hpp"
+#include "nn/replicas.hpp"
 
 namespace gesturecl::nn {
 
@@ -27,6 +31,8 @@ class BatchNorm {
   void forward(const Buffer<float>& x, int R, Buffer<float>& y, bool train);
   // dy (R, F) -> gamma/beta grads +=; dx written when not null (with the mode of the forward).
   void backward(const Buffer<float>& dy, Buffer<float>* dx);
+  // Training statistics over every replica's rows (null: this process's rows alone).
+  void set_replicas(Replicas* r) { replicas_ = r; }
 
   Param weight, bias;
   Buffer<float> running_mean, running_var;
@@ -34,12 +40,16 @@ class BatchNorm {
 
  private:
   Kernel forward_train_, forward_infer_, backward_;
+  Kernel sums_, forward_apply_, backward_sums_, backward_apply_;  // with replicas
   int F_;
   float momentum_, epsilon_;
   int R_ = 0;
   bool train_ = false;
   const Buffer<float>* x_ = nullptr;
   Buffer<float> mean_, inv_std_;  // the statistics the last forward used (F)
+  Replicas* replicas_ = nullptr;
+  bool synced_ = false;            // the last forward used the global statistics
+  Buffer<float> sum_x_, sum_sq_, grad_sums_;  // F, F, 2F: the global sums
 };
 
 }  // namespace gesturecl::nn

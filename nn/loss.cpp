@@ -38,6 +38,7 @@ void Loss::softmax_xent(Buffer<float>& value, int slot, Buffer<float>& grad,
   ensure_size(ctx_, terms_, size_t(rows));
   xent_weights_.args(terms_, labels, class_weights, rows).launch(rows, 64);
   reduce_.sum(denom_, 0, terms_, rows);
+  if (distributed(replicas_)) replicas_->sum(denom_, 1, 1.0f / static_cast<float>(replicas_->count()));
   xent_.args(terms_, grad, logits, labels, class_weights, denom_, rows, C, o.weight,
              o.accumulate ? 1 : 0)
       .launch(rows, 64);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "nn/reduce.hpp"
+#include "nn/replicas.hpp"
 
 namespace gesturecl::nn {
 
@@ -19,6 +20,11 @@ struct LossOptions {
 class Loss {
  public:
   explicit Loss(Context& ctx);
+  // Data-parallel training: softmax_xent's normaliser (the annotated frames' weight) is the
+  // global batch's, divided by count() (nn/replicas.hpp's convention: each replica's gradient
+  // is count() times its share of the global mean's, and the steps average them). The other
+  // losses are means over equal shares and need nothing.
+  void set_replicas(Replicas* r) { replicas_ = r; }
 
   // Binary cross-entropy of n logits against `target` (0 or 1, or a smoothed label), or against
   // per-element targets when targets is not null. Mean over n.
@@ -53,6 +59,7 @@ class Loss {
   Reduce reduce_;
   Kernel bce_, mse_, xent_weights_, xent_, continuity_, finger_terms_, finger_grad_;
   Buffer<float> terms_, denom_;
+  Replicas* replicas_ = nullptr;
 };
 
 }  // namespace gesturecl::nn

@@ -17,7 +17,10 @@ MinibatchDiscrimination::MinibatchDiscrimination(Context& ctx, const std::string
       dm_(ctx, 1),
       dm_t_(ctx, 1),
       dx_t_(ctx, 1),
-      dx_tmp_(ctx, 1) {}
+      dx_tmp_(ctx, 1),
+      m_all_(ctx, 1),
+      g_(ctx, 1),
+      g_all_(ctx, 1) {}
 
 void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<float>& out) {
   const int KC = K_ * C_, W = A_ + K_;
@@ -26,7 +29,15 @@ void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<floa
   ensure_size(ctx_, m_, size_t(N) * KC);
   gemm_.run(GemmForm::NN, N, KC, A_, 1.0f, {&x, 0, A_}, {&weight.value, 0, KC}, 0.0f, {&m_, 0, KC});
   ops_.copy_block(out, 0, W, x, 0, A_, N, A_);
-  forward_.args(out, A_, W, m_, N, K_, C_).launch(Range(K_, N), Range(std::min(K_, 64), 1));
+  if (distributed(replicas_)) {
+    const int P = replicas_->count();
+    ensure_size(ctx_, m_all_, size_t(P) * N * KC);
+    replicas_->gather(m_, size_t(N) * KC, m_all_);
+    forward_.args(out, A_, W, m_all_, P * N, K_, C_, replicas_->index() * N, N)
+        .launch(Range(K_, N), Range(std::min(K_, 64), 1));
+    return;
+  }
+  forward_.args(out, A_, W, m_, N, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
 }
 
 void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>* dx,
@@ -34,7 +45,18 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
   if (x_ == nullptr) throw BackendError("MinibatchDiscrimination::backward before forward");
   const int N = N_, KC = K_ * C_, W = A_ + K_;
   ensure_size(ctx_, dm_, size_t(N) * KC);
-  backward_.args(dm_, m_, dout, A_, W, N, K_, C_).launch(Range(KC, N), Range(std::min(KC, 64), 1));
+  if (distributed(replicas_)) {
+    // Every replica's g = dL/do: the backward of a row sums over all the rows it was compared with.
+    const int P = replicas_->count();
+    ensure_size(ctx_, g_, size_t(N) * K_);
+    ensure_size(ctx_, g_all_, size_t(P) * N * K_);
+    ops_.copy_block(g_, 0, K_, dout, A_, W, N, K_);
+    replicas_->gather(g_, size_t(N) * K_, g_all_);
+    backward_.args(dm_, m_all_, g_all_, 0, K_, P * N, K_, C_, replicas_->index() * N, N)
+        .launch(Range(KC, N), Range(std::min(KC, 64), 1));
+  } else {
+    backward_.args(dm_, m_, dout, A_, W, N, K_, C_, 0, N).launch(Range(KC, N), Range(std::min(KC, 64), 1));
+  }
   gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});
   if (dx == nullptr) return;
   // dx (N, A) (+)= dout's x columns + dm W^T. The product is computed as its transpose,

@@ -4,10 +4,15 @@
 //   o[i,k] = sum_{j != i} exp(-||M[i,k,:] - M[j,k,:]||_1);
 //   out (N, A + K) = concat(x, o).
 // The parameter is "<prefix>.weight" of shape (A, K, C).
+// With replicas (data-parallel training, nn/replicas.hpp) each replica holds N of the global
+// batch's samples and o[i,k] sums over every sample j of the global batch: the replicas' M rows
+// are gathered (and, backward, their g = dL/do), so eq. 2 compares within the same batch as one
+// process does, not within a replica's share.
 #pragma once
 
 #include "nn/gemm.hpp"
 #include "nn/param.hpp"
+#include "nn/replicas.hpp"
 #include "nn/tensor_ops.hpp"
 
 namespace gesturecl::nn {
@@ -19,6 +24,8 @@ class MinibatchDiscrimination {
   int in_features() const { return A_; }
   int out_features() const { return A_ + K_; }
   std::vector<Param*> params() { return {&weight}; }
+  // Compare with every replica's samples (null: this process's batch alone).
+  void set_replicas(Replicas* r) { replicas_ = r; }
 
   // x (N, A) -> out (N, A + K). Keeps a reference to x for backward.
   void forward(const Buffer<float>& x, int N, Buffer<float>& out);
@@ -37,6 +44,8 @@ class MinibatchDiscrimination {
   const Buffer<float>* x_ = nullptr;
   Buffer<float> m_, dm_;          // (N, K*C)
   Buffer<float> dm_t_, dx_t_, dx_tmp_;  // dm^T (K*C, N), dx^T (A, N), dx (N, A) when accumulating
+  Replicas* replicas_ = nullptr;
+  Buffer<float> m_all_, g_, g_all_;  // with replicas: every replica's M rows, this one's g, all g
 };
 
 }  // namespace gesturecl::nn

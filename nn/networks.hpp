@@ -42,6 +42,14 @@ struct Networks {
   void init(std::uint64_t seed) {
     for (Network* n : all()) n->init(seed);
   }
+  // Data-parallel training (nn/replicas.hpp): the layers that see the whole batch — the
+  // generator's and the classifier's batch norm, minibatch discrimination — see every
+  // replica's share (null: this process's batch alone).
+  void set_replicas(Replicas* r) {
+    generator.bn.set_replicas(r);
+    phase_classifier.bn.set_replicas(r);
+    minibatch_discriminator.minibatch.set_replicas(r);
+  }
 
   bool fits;  // first: check_networks_fit runs before any network is built
   Generator generator;

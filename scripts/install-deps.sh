@@ -42,6 +42,9 @@ packages=(
   libbenchmark-tools python3-scipy
   # the CPU peer of the recurrent benchmarks: oneDNN (optional for the build, wanted for figures)
   libdnnl-dev
+  # data-parallel training (mpirun -np N gesturecl train, the ctest label mpi): OpenMPI, found
+  # by CMake's FindMPI; a build without it trains in one process as before
+  openmpi-bin libopenmpi-dev
 )
 
 if [ "${1:-}" = "--list" ]; then printf '%s\n' "${packages[@]}"; exit 0; fi

@@ -181,3 +181,22 @@ endif()
 # The ratio verdict of scripts/bench_compare.py on hand-made result files.
 add_test(NAME bench_compare_verdicts COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_compare_test.py")
 set_tests_properties(bench_compare_verdicts PROPERTIES LABELS "bench" TIMEOUT 120)
+
+# Data-parallel training under MPI (label mpi; tests/mpi/): two ranks on this machine's loopback.
+find_program(MPIRUN_EXECUTABLE mpirun)
+if(MPI_CXX_FOUND AND MPIRUN_EXECUTABLE)
+  add_executable(data_parallel_test mpi/data_parallel_test.cpp)
+  target_compile_features(data_parallel_test PRIVATE cxx_std_17)
+  target_include_directories(data_parallel_test PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(data_parallel_test PRIVATE gesturecl::train gesturecl::warnings)
+  add_test(NAME mpi_steps_of_two_ranks_match_one_process
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_mpi.sh" 2 $<TARGET_FILE:data_parallel_test>)
+  add_test(NAME mpi_train_rerun_is_bit_identical
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi_test.sh" rerun $<TARGET_FILE:gesturecl>)
+  add_test(NAME mpi_train_kill_one_rank
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi_test.sh" kill $<TARGET_FILE:gesturecl>)
+  set_tests_properties(mpi_steps_of_two_ranks_match_one_process mpi_train_rerun_is_bit_identical
+                       mpi_train_kill_one_rank PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
+else()
+  message(STATUS "MPI or mpirun not found: the mpi tests are not registered")
+endif()

@@ -4,6 +4,7 @@ add_library(gesturecl_train STATIC
     batches.cpp
     metrics.cpp
     steps.cpp
+    distributed.cpp
     run_dir.cpp
     schedule.cpp
     classifier.cpp
@@ -18,3 +19,8 @@ add_library(gesturecl::train ALIAS gesturecl_train)
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
 target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
 target_compile_definitions(gesturecl_train PRIVATE GESTURECL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
+if(MPI_CXX_FOUND)
+  target_link_libraries(gesturecl_train PRIVATE MPI::MPI_CXX)
+  # The C API only: OpenMPI's and MPICH's deprecated C++ bindings stay out.
+  target_compile_definitions(gesturecl_train PRIVATE GESTURECL_HAVE_MPI OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()

@@ -79,12 +79,13 @@ void run_classifier(TrainRun& run) {
     std::ostringstream nums;
     nums << "CE " << v[kClassifierLoss];
     if (((s + 1) % c.validate_every == 0 || s + 1 == c.steps) && !run.validation.empty()) {
-      const double f1 = evaluate_classifier(run).weighted_f1();
+      // Every rank scores the whole validation split; the mean makes their decision one.
+      const double f1 = run.agreed(evaluate_classifier(run).weighted_f1());
       line["validation_weighted_f1"] = f1;
       nums << "  val F1 " << f1;
       if (f1 > best) {
         best = f1;
-        nn::save_checkpoint(best_path, {&cls}, run.info(stage, s + 1));
+        run.save(best_path, {&cls}, run.info(stage, s + 1));
       }
     }
     run.dir.log(line);
@@ -99,8 +100,7 @@ void run_classifier(TrainRun& run) {
     std::cout << "[" << stage << "] no validation windows: the last weights are kept (no model selection)\n";
   }
   run.finish_stage(stage, {&cls});
-  std::error_code ec;
-  std::filesystem::remove(best_path, ec);
+  run.remove(best_path);
   if (!run.validation.empty()) {
     const Confusion conf = evaluate_classifier(run);
     std::cout << "[" << stage << "] validation (" << conf.total() << " annotated frames), Table 2's layout:\n"

@@ -15,6 +15,7 @@ void run_motion_pretrain(TrainRun& run) {
   nn::Generator fresh(run.ctx, run.config.networks.generator);
   fresh.init(run.config.seed + 4);  // not the schedule's generator: another seed
   fresh.set_stage(false);
+  fresh.bn.set_replicas(run.replicas);
   nn::MotionDiscriminator& d = run.nets.motion_discriminator;
   nn::RmsProp dopt(run.ctx, d.params(), c.discriminator_learning_rate);
   nn::RmsProp gopt(run.ctx, fresh.params(), c.generator_learning_rate);

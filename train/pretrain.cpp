@@ -23,8 +23,9 @@ void run_pretrain(TrainRun& run) {
     opt.set_steps(st.at("adam_steps").get<int>());
   } else {
     // A new history: the snapshots of an earlier pretraining in this folder go.
-    for (int k = 0; std::filesystem::exists(run.dir.history(k)); ++k) std::filesystem::remove(run.dir.history(k));
-    nn::save_checkpoint(run.dir.history(0), {&g}, run.info("history", 0));
+    if (run.dir.writer())
+      for (int k = 0; std::filesystem::exists(run.dir.history(k)); ++k) std::filesystem::remove(run.dir.history(k));
+    run.save(run.dir.history(0), {&g}, run.info("history", 0));  // then every rank waits for rank 0
   }
   BatchOrder order(run.train_batches.size(), run.config.seed, 2);
   DeviceBatch b(run.ctx);
@@ -39,7 +40,7 @@ void run_pretrain(TrainRun& run) {
     const bool last = s + 1 == c.steps;
     if ((s + 1) % c.history_every == 0 || last) {
       const int k = int((s + 1 + c.history_every - 1) / c.history_every);
-      nn::save_checkpoint(run.dir.history(k), {&g}, run.info("history", s + 1));
+      run.save(run.dir.history(k), {&g}, run.info("history", s + 1));
     }
     if (progress.due(s)) {
       std::ostringstream nums;

@@ -13,8 +13,9 @@ namespace gesturecl::train {
 
 namespace fs = std::filesystem;
 
-RunDir::RunDir(const std::string& path) : path_(path) {
+RunDir::RunDir(const std::string& path, bool writer) : path_(path), writer_(writer) {
   if (path.empty()) throw std::runtime_error("the run folder is empty ('')");
+  if (!writer_) return;
   std::error_code ec;
   fs::create_directories(fs::path(path) / "history", ec);
   if (ec) throw std::runtime_error(path + ": cannot create the run folder (" + ec.message() + ")");
@@ -45,6 +46,7 @@ int RunDir::history_count() const {
 }
 
 void RunDir::write_text(const std::string& name, const std::string& text) const {
+  if (!writer_) return;
   data::write_file_atomic(file(name), text);
 }
 
@@ -55,12 +57,14 @@ std::string RunDir::read_text(const std::string& name) const {
 }
 
 void RunDir::log(const nlohmann::json& line) {
+  if (!writer_) return;
   log_ << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   log_.flush();
   if (!log_) throw std::runtime_error(file("metrics.jsonl") + ": cannot append (disk full?)");
 }
 
 void RunDir::truncate_log(const std::string& stage, long step) {
+  if (!writer_) return;
   log_.close();
   std::vector<std::string> keep;
   {

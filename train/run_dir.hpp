@@ -28,7 +28,10 @@ namespace gesturecl::train {
 class RunDir {
  public:
   // Creates the folder (and history/); throws naming it when that or a test write fails.
-  explicit RunDir(const std::string& path);
+  // writer = false (the ranks other than 0 of data-parallel training): the same paths, and
+  // nothing is created or written (write_text, log and truncate_log do nothing).
+  explicit RunDir(const std::string& path, bool writer = true);
+  bool writer() const { return writer_; }
   const std::string& path() const { return path_; }
   std::string file(const std::string& name) const;      // path/name
   std::string stage_result(const std::string& stage) const;  // path/STAGE.safetensors
@@ -48,6 +51,7 @@ class RunDir {
 
  private:
   std::string path_;
+  bool writer_;
   std::ofstream log_;
 };
 

@@ -28,19 +28,32 @@ BatchList checked_training_batches(const DatasetCache& cache, int B, int T) {
 
 }  // namespace
 
+int checked_shard(int B, const nn::Replicas* r) {
+  const int P = r ? r->count() : 1;
+  if (B % P != 0) {
+    throw std::runtime_error("[train] batch " + std::to_string(B) + " does not split into " + std::to_string(P) +
+                             " equal shares (data-parallel training runs the same global batch on " +
+                             std::to_string(P) + " ranks; use a batch that is a multiple of the rank count)");
+  }
+  return B / P;
+}
+
 TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, const std::string& run_dir,
-                   const TrainOptions& options_)
+                   const TrainOptions& options_, nn::Replicas* replicas_)
     : ctx(ctx_),
       config(config_),
+      replicas(nn::distributed(replicas_) ? replicas_ : nullptr),
       cache(std::move(cache_)),
       T(config_.networks.frames),
       B(config_.train.batch),
+      shard(checked_shard(B, replicas)),
       train_batches(checked_training_batches(cache, B, T)),
-      dir(run_dir),
+      dir(run_dir, rank() == 0),
       options(options_),
       nets(ctx_, config_.networks),
-      steps(ctx_, nets, config_, cache.normalisation) {
+      steps(ctx_, nets, config_, cache.normalisation, replicas) {
   nets.init(config.seed);
+  nets.set_replicas(replicas);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
   validation = validation_batches(cache.takes, cache.validation, B, T);
 }
@@ -48,7 +61,32 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
 void TrainRun::load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes) {
   data::WindowOptions o;
   o.frames = T;
-  b.upload(ctx, data::fill_batch(list[order.at(step)], cache.takes, cache.normalisation, classes, o));
+  const std::vector<data::Window>& all = list[order.at(step)];
+  if (replicas == nullptr) {
+    b.upload(ctx, data::fill_batch(all, cache.takes, cache.normalisation, classes, o));
+    return;
+  }
+  const std::vector<data::Window> mine(all.begin() + long(rank()) * shard, all.begin() + long(rank() + 1) * shard);
+  b.upload(ctx, data::fill_batch(mine, cache.takes, cache.normalisation, classes, o));
+}
+
+void TrainRun::save(const std::string& path, const std::vector<nn::Network*>& networks,
+                    const nn::CheckpointInfo& i, const std::vector<nn::StateTensor>& extra) {
+  if (dir.writer()) nn::save_checkpoint(path, networks, i, extra);
+  if (replicas) replicas->barrier();
+}
+
+void TrainRun::remove(const std::string& path) {
+  std::error_code ec;
+  if (dir.writer()) fs::remove(path, ec);
+  if (replicas) replicas->barrier();
+}
+
+double TrainRun::agreed(double x) {
+  if (replicas == nullptr) return x;
+  std::vector<float> v = {float(x)};
+  replicas->sum(v, 1.0f / float(ranks()));
+  return double(v[0]);
 }
 
 nn::CheckpointInfo TrainRun::info(const std::string& stage, long step) const {
@@ -89,7 +127,14 @@ long TrainRun::resume_point(const std::string& stage, const std::vector<nn::Netw
   const nn::CheckpointInfo head = nn::read_checkpoint_info(dir.resume());
   if (head.stage != stage) return 0;
   const nn::CheckpointInfo got = nn::load_checkpoint(dir.resume(), networks, extra);
-  if (state) *state = nlohmann::json::parse(got.train_state);
+  const nlohmann::json st = got.train_state.empty() ? nlohmann::json::object() : nlohmann::json::parse(got.train_state);
+  const int saved_ranks = st.is_object() ? st.value("ranks", 1) : 1;
+  if (saved_ranks != ranks()) {
+    throw std::runtime_error(dir.resume() + ": the checkpoint was taken with " + std::to_string(saved_ranks) +
+                             " rank(s), this run has " + std::to_string(ranks()) +
+                             "; --resume needs the same number (the dropout keys and batch shares depend on it)");
+  }
+  if (state) *state = st;
   dir.truncate_log(stage, got.step);
   std::cout << "[" << stage << "] resuming at step " << got.step + 1 << " from " << dir.resume() << "\n";
   return got.step;
@@ -98,14 +143,15 @@ long TrainRun::resume_point(const std::string& stage, const std::vector<nn::Netw
 void TrainRun::save_resume(const std::string& stage, long next_step, const std::vector<nn::Network*>& networks,
                            const std::vector<nn::StateTensor>& extra, const nlohmann::json& state) {
   nn::CheckpointInfo i = info(stage, next_step);
-  i.train_state = state.dump();
-  nn::save_checkpoint(dir.resume(), networks, i, extra);
+  nlohmann::json st = state;
+  if (ranks() > 1) st["ranks"] = ranks();
+  i.train_state = st.dump();
+  save(dir.resume(), networks, i, extra);
 }
 
 void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks) {
-  nn::save_checkpoint(dir.stage_result(stage), networks, info(stage, 0));
-  std::error_code ec;
-  fs::remove(dir.resume(), ec);
+  save(dir.stage_result(stage), networks, info(stage, 0));
+  remove(dir.resume());
 }
 
 namespace {
@@ -145,7 +191,7 @@ void run_schedule(TrainRun& run) {
       nn::load_checkpoint(run.dir.stage_result("classifier"), {&run.nets.phase_classifier});
       nets.push_back(&run.nets.phase_classifier);
     }
-    nn::save_checkpoint(run.dir.model(), nets, run.info(final_adversarial ? "adversarial" : "mse_only", 0));
+    run.save(run.dir.model(), nets, run.info(final_adversarial ? "adversarial" : "mse_only", 0));
     std::cout << "model: " << run.dir.model() << " (generator from " << from << ")\n";
   }
 }

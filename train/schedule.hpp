@@ -10,6 +10,11 @@
 // checkpoint bit for bit: the dropout keys are (seed, step), the batch order is a function of
 // (seed, stage, step), and the checkpoint holds the networks, the optimizer state and the
 // counters.
+//
+// Data-parallel (train/distributed.hpp): with replicas, every rank runs this same schedule on
+// its share of every batch; rank 0 alone writes the run folder (save/remove below, then a
+// barrier, so no rank reads a file before it is whole), and a resumed run needs the same
+// number of ranks (the checkpoint's train_state records it; the dropout keys depend on it).
 #pragma once
 
 #include <array>
@@ -38,12 +43,16 @@ struct TrainOptions {
 // Everything the stages share.
 struct TrainRun {
   TrainRun(Context& ctx, const Config& config, DatasetCache cache, const std::string& run_dir,
-           const TrainOptions& options);
+           const TrainOptions& options, nn::Replicas* replicas = nullptr);
 
   Context& ctx;
   const Config& config;
+  nn::Replicas* replicas;  // null: one process
   DatasetCache cache;
-  int T, B;
+  int T, B;       // B: the global batch ([train] batch)
+  int shard;      // this rank's share of it (B / ranks)
+  int ranks() const { return replicas ? replicas->count() : 1; }
+  int rank() const { return replicas ? replicas->index() : 0; }
   // Built (and checked non-empty) before the run folder exists, so a refused run leaves nothing.
   BatchList train_batches;
   RunDir dir;
@@ -52,8 +61,14 @@ struct TrainRun {
   Steps steps;
   BatchList classifier_batches, validation;
 
-  // The batch of step `step` of a stage drawn from `list` into the device.
+  // The batch of step `step` of a stage drawn from `list` into the device: this rank's share.
   void load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes);
+  // Writes of the run folder: rank 0 writes (or removes), then every rank waits for it.
+  void save(const std::string& path, const std::vector<nn::Network*>& networks, const nn::CheckpointInfo& info,
+            const std::vector<nn::StateTensor>& extra = {});
+  void remove(const std::string& path);
+  // A number every rank must agree on (a validation score): the mean over the ranks.
+  double agreed(double x);
   // Checkpoint metadata with this run's config and normalisation.
   nn::CheckpointInfo info(const std::string& stage, long step) const;
   // Reads values(); throws naming the stage, step and loss when a listed slot is not finite.

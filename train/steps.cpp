@@ -41,9 +41,11 @@ std::array<float, kAdversaries> adversarial_weights(const AdversarialConfig& c,
   return out;
 }
 
-Steps::Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm)
+Steps::Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm,
+             nn::Replicas* replicas)
     : ctx_(ctx),
       nets_(nets),
+      replicas_(replicas),
       config_(config),
       loss_(ctx),
       reduce_(ctx),
@@ -56,11 +58,63 @@ Steps::Steps(Context& ctx, nn::Networks& nets, const Config& config, const data:
       motion_std_(ctx, norm.motion_std.empty() ? std::vector<float>(kJointValues, 1.0f) : norm.motion_std),
       finger_pairs_(ctx, config.skeleton.finger_pairs),
       c_in_(ctx, 1), dc_in_(ctx, 1), dprob_(ctx, 1), d_in_(ctx, 1), dd_in_(ctx, 1), dlogits_(ctx, 1), dy_(ctx, 1),
-      dclass_(ctx, 1), scaled_fake_(ctx, 1), scaled_real_(ctx, 1), d_scaled_(ctx, 1) {
+      dclass_(ctx, 1), scaled_fake_(ctx, 1), scaled_real_(ctx, 1), d_scaled_(ctx, 1), y_gathered_(ctx, 1),
+      y_global_(ctx, 1), dy_global_(ctx, 1) {
+  loss_.set_replicas(replicas_);
   if (motion_std_.size() != size_t(kJointValues)) {
     throw BackendError("training: the normalisation has " + std::to_string(norm.motion_std.size()) +
                        " motion deviations, the model 63");
   }
+}
+
+std::vector<float> Steps::read_values() {
+  std::vector<float> v = values_.download();
+  if (nn::distributed(replicas_)) replicas_->sum(v, 1.0f / static_cast<float>(replicas_->count()));
+  return v;
+}
+
+void Steps::average_gradients(const std::vector<nn::Param*>& params) {
+  if (!nn::distributed(replicas_)) return;
+  // One vector for the whole network: one sum over the replicas per optimizer step.
+  size_t n = 0;
+  for (const nn::Param* p : params) n += p->grad.size();
+  grad_host_.resize(n);
+  size_t at = 0;
+  for (const nn::Param* p : params) {
+    p->grad.download(grad_host_.data() + at, p->grad.size());
+    at += p->grad.size();
+  }
+  replicas_->sum(grad_host_, 1.0f / static_cast<float>(replicas_->count()));
+  at = 0;
+  for (nn::Param* p : params) {
+    p->grad.upload(grad_host_.data() + at, p->grad.size());
+    at += p->grad.size();
+  }
+}
+
+nn::RngKey Steps::replica_key(nn::RngKey key) const {
+  if (nn::distributed(replicas_)) key.seed ^= std::uint64_t(replicas_->index()) << 48;
+  return key;
+}
+
+void Steps::continuity(const Buffer<float>& y, int T, int B, int J, float weight) {
+  if (!nn::distributed(replicas_)) {
+    loss_.continuity(values_, kContinuityLoss, dy_, y, T, B, J, {weight, true});
+    return;
+  }
+  // The pairs (window b's last frame, window b+1's first) of the global batch: a replica's
+  // first window pairs with the previous replica's last. Every replica gathers every share of
+  // y (T, B, J) and lays them out as the global (T, P*B, J); the penalty's value is then the
+  // global one, and this replica keeps the gradient of its own columns, times P (the convention
+  // of nn/replicas.hpp: the steps divide every gradient by P when they average).
+  const int P = replicas_->count(), r = replicas_->index(), BJ = B * J, n = T * BJ;
+  nn::ensure_size(ctx_, y_gathered_, size_t(P) * n);
+  nn::ensure_size(ctx_, y_global_, size_t(P) * n);
+  nn::ensure_size(ctx_, dy_global_, size_t(P) * n);
+  replicas_->gather(y, size_t(n), y_gathered_);
+  for (int q = 0; q < P; ++q) ops_.copy_block(y_global_, q * BJ, P * BJ, y_gathered_, q * n, BJ, T, BJ);
+  loss_.continuity(values_, kContinuityLoss, dy_global_, y_global_, T, P * B, J, {weight * float(P), false});
+  ops_.copy_block(dy_, 0, BJ, dy_global_, r * BJ, P * BJ, T, BJ, true);
 }
 
 void Steps::classifier_step(nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
@@ -71,9 +125,10 @@ void Steps::classifier_step(nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey
   nn::ensure_size(ctx_, c_in_, size_t(R) * cls.input_features());
   nn::ensure_size(ctx_, dclass_, size_t(R) * C);
   inputs_.classifier(c_in_, b.motion, b.speech, b.T, b.B);
-  cls.forward(c_in_, b.T, b.B, true, key);
+  cls.forward(c_in_, b.T, b.B, true, replica_key(key));
   loss_.softmax_xent(values_, kClassifierLoss, dclass_, cls.logits(), b.labels, R, C, class_weights);
   cls.backward_logits(dclass_, nullptr);
+  average_gradients(cls.params());
   opt.step();
 }
 
@@ -81,14 +136,15 @@ void Steps::mse_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b,
   const int n = b.T * b.B * g.output_features();
   grads_.zero(g.params());
   nn::ensure_size(ctx_, dy_, size_t(n));
-  g.forward(b.speech, b.T, b.B, true, key);
+  g.forward(b.speech, b.T, b.B, true, replica_key(key));
   loss_.mse(values_, kMseLoss, dy_, g.output(), b.motion, n);
   g.backward(dy_, nullptr);
+  average_gradients(g.params());
   opt.step();
 }
 
 void Steps::generate(nn::Generator& g, const DeviceBatch& b, nn::RngKey key, bool train) {
-  g.forward(b.speech, b.T, b.B, train, key);
+  g.forward(b.speech, b.T, b.B, train, replica_key(key));
   last_generator_ = &g;
 }
 
@@ -137,11 +193,12 @@ void Steps::discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatc
   for (int fake = 0; fake < 2; ++fake) {
     grads_.zero(d.params());
     const Buffer<float>& x = adversary_input(a, fake ? generated() : b.motion, b);
-    d.forward(x, b.T, b.B, true, use(key, 1 + fake));
+    d.forward(x, b.T, b.B, true, replica_key(use(key, 1 + fake)));
     const float target = fake ? 0.0f : 1.0f;
     loss_.bce_logits(values_, disc_slot(kDiscLossReal, a) + fake, dlogits_, d.logits(), b.B, target);
     reduce_.binary_accuracy(values_, disc_slot(kDiscAccReal, a) + fake, d.logits(), b.B, target);
     d.backward(dlogits_, nullptr);
+    average_gradients(d.params());
     opt.step();
   }
 }
@@ -162,7 +219,7 @@ void Steps::generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
     const Adversary a = static_cast<Adversary>(k);
     nn::Discriminator& d = discriminator(a);
     const Buffer<float>& x = adversary_input(a, y, b);
-    d.forward(x, b.T, b.B, true, use(key, 3 + k));
+    d.forward(x, b.T, b.B, true, replica_key(use(key, 3 + k)));
     // The generator wants each discriminator to say "real": BCE against 1, weighted by eq. 3.
     loss_.bce_logits(values_, kGenLossPer + k, dlogits_, d.logits(), b.B, 1.0f, nullptr, {w, false});
     if (a == Adversary::Minibatch) {
@@ -184,6 +241,7 @@ void Steps::generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
     }
   }
   g.backward(dy_, nullptr);
+  average_gradients(g.params());
   opt.step();
   // The frozen classifier and the discriminators collected gradients they never apply; the
   // discriminators zero theirs before their own steps, the classifier here (they would grow).
@@ -196,10 +254,10 @@ void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
   const int P = static_cast<int>(config_.skeleton.finger_pairs.size() / 2);
   grads_.zero(g.params());
   for (Buffer<float>* buf : {&dy_, &scaled_fake_, &scaled_real_, &d_scaled_}) nn::ensure_size(ctx_, *buf, size_t(n));
-  g.forward(b.speech, b.T, b.B, true, key);
+  g.forward(b.speech, b.T, b.B, true, replica_key(key));
   const Buffer<float>& y = g.output();
   loss_.mse(values_, kMseLoss, dy_, y, b.motion, n, {c.mse_weight, false});
-  loss_.continuity(values_, kContinuityLoss, dy_, y, b.T, b.B, J, {c.continuity_weight, true});
+  continuity(y, b.T, b.B, J, c.continuity_weight);
   // eq. 5 on positions in the skeleton's units: x * deviation (the means cancel in the
   // fingertip-minus-wrist offsets), and the gradient back through the same scaling.
   seq_.scale_columns(scaled_fake_, y, motion_std_, R, J);
@@ -208,6 +266,7 @@ void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
                {c.finger_weight, false});
   seq_.scale_columns(dy_, d_scaled_, motion_std_, R, J, true);
   g.backward(dy_, nullptr);
+  average_gradients(g.params());
   opt.step();
   last_generator_ = &g;
 }

@@ -18,6 +18,13 @@
 // the last generate() call, which runs the generator in training mode (its dropout) so that
 // generator_step can back-propagate into it. The frozen classifier runs in inference mode and
 // passes gradients through; its weights are never updated here.
+//
+// Data-parallel training (train/distributed.hpp): with replicas, the batch is this replica's
+// share of the global batch; every step averages its network's gradients over the replicas
+// before its optimizer step, the continuity penalty pairs the windows of the global batch
+// (across replicas' boundaries), the dropout keys carry the replica's index (each replica
+// draws its own masks, as each sequence of one process does), and read_values() returns the
+// means over the replicas (the global batch's losses and accuracies, the same on every replica).
 #pragma once
 
 #include <array>
@@ -62,7 +69,8 @@ inline int disc_slot(Slot base, Adversary a) { return base + 2 * int(a); }
 class Steps {
  public:
   // norm: the dataset's normalisation (the finger penalty de-normalises by its deviations).
-  Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm);
+  Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm,
+        nn::Replicas* replicas = nullptr);
 
   // §4.2. class_weights (C) may be null.
   void classifier_step(nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
@@ -98,11 +106,20 @@ class Steps {
 
   // Losses and accuracies by Slot, on the device.
   const Buffer<float>& values() const { return values_; }
-  std::vector<float> read_values() const { return values_.download(); }
+  std::vector<float> read_values();
+  nn::Replicas* replicas() const { return replicas_; }
 
  private:
+  // Gradients of params := their mean over the replicas (nothing without replicas).
+  void average_gradients(const std::vector<nn::Param*>& params);
+  // This replica's dropout key: the replica's index in the key's seed (bits 48 and up).
+  nn::RngKey replica_key(nn::RngKey key) const;
+  // eq. 4 over the global batch: the gathered motion of every replica in batch order.
+  void continuity(const Buffer<float>& y, int T, int B, int J, float weight);
+
   Context& ctx_;
   nn::Networks& nets_;
+  nn::Replicas* replicas_;
   const Config& config_;
   nn::Loss loss_;
   nn::Reduce reduce_;
@@ -116,6 +133,8 @@ class Steps {
   Buffer<int> finger_pairs_;
   Buffer<float> c_in_, dc_in_, dprob_, d_in_, dd_in_, dlogits_, dy_, dclass_;
   Buffer<float> scaled_fake_, scaled_real_, d_scaled_;
+  Buffer<float> y_gathered_, y_global_, dy_global_;  // with replicas: continuity's global batch
+  std::vector<float> grad_host_;
 };
 
 }  // namespace gesturecl::train
