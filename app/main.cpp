@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   app::GlobalOptions global;
   cli.add_option("--device", global.device,
                  "OpenCL device: an index (1), platform:device (0:1) or part of a platform or "
-                 "device name or version (pocl, rusticl, nvidia); default $GESTURECL_DEVICE, "
+                 "device name or version (pocl, rusticl, nvidia) or a type (gpu, cpu); default $GESTURECL_DEVICE, "
                  "then a real device before a simulator, GPU before CPU, fp64, then by name "
                  "(gesturecl devices says which and why)")
       ->envname("GESTURECL_DEVICE");
@@ -137,7 +137,8 @@ int main(int argc, char** argv) {
 
   CLI::App* train = cli.add_subcommand(
       "train", "Train the model on a prepared dataset with the paper's schedule: classifier, generator "
-               "pretraining, phase and motion discriminator pretraining, adversarial training");
+               "pretraining, phase and motion discriminator pretraining, adversarial training; under mpirun -np N, "
+               "data-parallel on N ranks, one device each");
   app::TrainArgs train_args;
   train->add_option("cache", train_args.cache, "a prepared dataset (gesturecl prepare)")->required()->check(CLI::ExistingDirectory);
   train->add_option("-o,--output", train_args.run_dir, "run folder to write (checkpoints, history, metrics, model)")->required()->check(kNonEmptyPath);

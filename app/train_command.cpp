@@ -114,6 +114,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas());
   run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default
   run_schedule(run);
+  if (dist.active()) std::cout << "train: rank 0: " << dist.traffic().describe() << "\n";
   return 0;
 }
 

@@ -211,29 +211,7 @@ std::vector<DeviceInfo> matching_devices(const std::vector<DeviceInfo>& devices,
   return matches;
 }
 
-DeviceInfo select_device_for_rank(const std::string& selection, int local_rank) {
-  const char* env = std::getenv("GESTURECL_DEVICE");
-  const std::string sel = !selection.empty() ? selection : env ? std::string(env) : std::string();
-  const size_t colon = sel.find(':');
-  const bool one = !sel.empty() && (all_digits(sel) || (colon != std::string::npos && all_digits(sel.substr(0, colon)) &&
-                                                          all_digits(sel.substr(colon + 1))));
-  if (one || local_rank < 0) return select_device(sel);
-  const DeviceInfo first = select_device(sel);  // the errors of a selection that matches nothing
-  const std::vector<DeviceInfo> devices = list_devices();
-  std::vector<DeviceInfo> candidates;
-  if (sel.empty()) {
-    for (const DeviceInfo& d : devices)
-      if (d.type == first.type && d.simulator == first.simulator) candidates.push_back(d);
-  } else {
-    for (const DeviceInfo& d : matching_devices(devices, sel))
-      if (d.simulator == first.simulator) candidates.push_back(d);
-  }
-  if (candidates.empty()) return first;
-  return candidates[size_t(local_rank) % candidates.size()];
-}
-
-DeviceInfo select_device(const std::string& selection) {
-  const std::vector<DeviceInfo> devices = list_devices();
+DeviceInfo select_device_among(const std::vector<DeviceInfo>& devices, const std::string& selection) {
   if (devices.empty()) {
     throw DeviceSelectionError(
         "no OpenCL platform with a device is installed (the ICD loader found none); install a "
@@ -244,7 +222,7 @@ DeviceInfo select_device(const std::string& selection) {
   const auto fail = [&]() -> DeviceSelectionError {
     return DeviceSelectionError("no OpenCL device matches the selection '" + selection +
                                 "' (an index, platform:device, or part of a platform or device "
-                                "name); available devices:\n" +
+                                "name, or a type: gpu, cpu, accelerator); available devices:\n" +
                                 describe_devices(devices));
   };
 
@@ -267,6 +245,30 @@ DeviceInfo select_device(const std::string& selection) {
   if (matches.empty()) throw fail();
   // Several matches: the one the default rule prefers, not the ICD loader's first.
   return matches[default_device(matches).index];
+}
+
+DeviceInfo select_device(const std::string& selection) { return select_device_among(list_devices(), selection); }
+
+DeviceInfo select_device_for_rank_among(const std::vector<DeviceInfo>& devices, const std::string& sel,
+                                        int local_rank) {
+  const DeviceInfo first = select_device_among(devices, sel);  // and the errors of a selection that matches nothing
+  const size_t colon = sel.find(':');
+  const bool one = !sel.empty() && (all_digits(sel) || (colon != std::string::npos && all_digits(sel.substr(0, colon)) &&
+                                                          all_digits(sel.substr(colon + 1))));
+  if (one || local_rank < 0) return first;
+  std::vector<DeviceInfo> candidates;
+  for (const DeviceInfo& d : sel.empty() ? devices : matching_devices(devices, sel)) {
+    // Of the kind the one-process rule chose: no simulator beside real devices; with an empty
+    // selection, the default device's type.
+    if (d.simulator == first.simulator && (!sel.empty() || d.type == first.type)) candidates.push_back(d);
+  }
+  return candidates[size_t(local_rank) % candidates.size()];  // first is among them
+}
+
+DeviceInfo select_device_for_rank(const std::string& selection, int local_rank) {
+  const char* env = std::getenv("GESTURECL_DEVICE");
+  const std::string sel = !selection.empty() ? selection : env ? std::string(env) : std::string();
+  return select_device_for_rank_among(list_devices(), sel, local_rank);
 }
 
 DeviceInfo select_device_from_env(const std::string& selection) {

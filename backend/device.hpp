@@ -9,8 +9,9 @@
 //   "1"        the flat index,
 //   "0:1"      platform index : device index,
 //   "nvidia"   a case-insensitive substring of the platform or the device name, or of their
-//              version strings ("OpenCL 3.0 PoCL 3.1": "pocl"); of several matches, the one
-//              the default rule below prefers (a simulator only when nothing else matches).
+//              version strings ("OpenCL 3.0 PoCL 3.1": "pocl"), or a type as a whole word
+//              ("gpu", "cpu", "accelerator"); of several matches, the one the default rule
+//              below prefers (a simulator only when nothing else matches).
 // An empty selection picks the default (default_device): a real device before a simulator
 // (oclgrind reports itself as a GPU; it is chosen only when named), then a GPU before an
 // accelerator before a CPU, then a device with fp64 before one without, then the first by
@@ -78,6 +79,11 @@ std::vector<DeviceInfo> matching_devices(const std::vector<DeviceInfo>& devices,
 // selection does the same over the devices of the default device's type. Ranks share a device
 // when there are more ranks than devices (PoCL's one CPU device: every rank).
 DeviceInfo select_device_for_rank(const std::string& selection, int local_rank);
+
+// The same two rules over a given list (the tests give made-up devices).
+DeviceInfo select_device_among(const std::vector<DeviceInfo>& devices, const std::string& selection);
+DeviceInfo select_device_for_rank_among(const std::vector<DeviceInfo>& devices, const std::string& selection,
+                                        int local_rank);
 
 // The default choice among devices (the rule at the top of this file) and, in words, why.
 // devices must not be empty.

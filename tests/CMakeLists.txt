@@ -189,13 +189,19 @@ if(MPI_CXX_FOUND AND MPIRUN_EXECUTABLE)
   target_compile_features(data_parallel_test PRIVATE cxx_std_17)
   target_include_directories(data_parallel_test PRIVATE "${PROJECT_SOURCE_DIR}")
   target_link_libraries(data_parallel_test PRIVATE gesturecl::train gesturecl::warnings)
+  add_executable(replicas_test mpi/replicas_test.cpp)
+  target_compile_features(replicas_test PRIVATE cxx_std_17)
+  target_include_directories(replicas_test PRIVATE "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(replicas_test PRIVATE gesturecl::train gesturecl::warnings)
+  add_test(NAME mpi_sums_over_three_ranks_in_ring_order
+           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_mpi.sh" 3 $<TARGET_FILE:replicas_test>)
   add_test(NAME mpi_steps_of_two_ranks_match_one_process
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_mpi.sh" 2 $<TARGET_FILE:data_parallel_test>)
   add_test(NAME mpi_train_rerun_is_bit_identical
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi_test.sh" rerun $<TARGET_FILE:gesturecl>)
   add_test(NAME mpi_train_kill_one_rank
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_mpi_test.sh" kill $<TARGET_FILE:gesturecl>)
-  set_tests_properties(mpi_steps_of_two_ranks_match_one_process mpi_train_rerun_is_bit_identical
+  set_tests_properties(mpi_sums_over_three_ranks_in_ring_order mpi_steps_of_two_ranks_match_one_process mpi_train_rerun_is_bit_identical
                        mpi_train_kill_one_rank PROPERTIES LABELS mpi TIMEOUT 600 RUN_SERIAL TRUE)
 else()
   message(STATUS "MPI or mpirun not found: the mpi tests are not registered")

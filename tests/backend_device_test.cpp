@@ -144,6 +144,44 @@ TEST(DefaultDevice, PrefersRealDevicesThenGpusThenFp64ThenNamesWhateverTheOrder)
   EXPECT_NE(reason.find("fp64"), std::string::npos) << reason;
 }
 
+// A type selects as a whole word: "gpu" every GPU whatever its name, "cpu" every CPU.
+TEST(Devices, SelectByType) {
+  std::vector<DeviceInfo> list{fake("Portable Computing Language", "pthread-skylake", "CPU", true),
+                               fake("NVIDIA CUDA", "NVIDIA H100", "GPU", true),
+                               fake("Oclgrind", "Oclgrind Simulator", "GPU", true)};
+  for (size_t i = 0; i < list.size(); ++i) list[i].flat_index = int(i);
+  EXPECT_EQ(select_device_among(list, "gpu").device_name, "NVIDIA H100");  // the simulator only when named
+  EXPECT_EQ(select_device_among(list, "CPU").device_name, "pthread-skylake");
+  EXPECT_EQ(matching_devices(list, "gpu").size(), 2u);
+  EXPECT_THROW(select_device_among(list, "accelerator"), DeviceSelectionError);
+}
+
+// Data-parallel training: local rank k gets the (k mod count)-th matching device; an index gives
+// every rank the same device; an empty selection goes round the default device's type; a
+// simulator only when it is what the selection names.
+TEST(Devices, EachRankOfAMachineGetsItsOwnDeviceOfTheSelection) {
+  std::vector<DeviceInfo> list{fake("Portable Computing Language", "pthread-skylake", "CPU", true),
+                               fake("NVIDIA CUDA", "NVIDIA H100 a", "GPU", true),
+                               fake("Oclgrind", "Oclgrind Simulator", "GPU", true),
+                               fake("NVIDIA CUDA", "NVIDIA H100 b", "GPU", true),
+                               fake("NVIDIA CUDA", "NVIDIA H100 c", "GPU", true),
+                               fake("NVIDIA CUDA", "NVIDIA H100 d", "GPU", true)};
+  for (size_t i = 0; i < list.size(); ++i) list[i].flat_index = int(i);
+  const auto name = [&](const std::string& sel, int rank) { return select_device_for_rank_among(list, sel, rank).device_name; };
+  EXPECT_EQ(name("gpu", 0), "NVIDIA H100 a");
+  EXPECT_EQ(name("gpu", 1), "NVIDIA H100 b");
+  EXPECT_EQ(name("gpu", 2), "NVIDIA H100 c");
+  EXPECT_EQ(name("gpu", 3), "NVIDIA H100 d");
+  EXPECT_EQ(name("gpu", 4), "NVIDIA H100 a");  // more ranks than devices: shared
+  EXPECT_EQ(name("", 2), "NVIDIA H100 c");     // the default's type, GPU, without the simulator
+  EXPECT_EQ(name("nvidia", 1), "NVIDIA H100 b");
+  EXPECT_EQ(name("cpu", 3), "pthread-skylake");
+  EXPECT_EQ(name("4", 0), "NVIDIA H100 c");    // an index: every rank the same device
+  EXPECT_EQ(name("4", 3), "NVIDIA H100 c");
+  EXPECT_EQ(name("oclgrind", 1), "Oclgrind Simulator");
+  EXPECT_THROW(name("amd", 0), DeviceSelectionError);
+}
+
 // Every selection example the README's --device row gives: an index or platform:device picks
 // that device when it exists; a name picks a device whose names or versions contain it, or
 // fails with the listing when no installed driver has it.

@@ -19,12 +19,21 @@
 // arrival, so two runs with the same N compute the same bits; all ranks end with the same bits.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
 #include "nn/replicas.hpp"
 
 namespace gesturecl::train {
+
+// What this rank's sums, gathers and barriers cost so far.
+struct Traffic {
+  long calls = 0;
+  std::uint64_t bytes_sent = 0;
+  double seconds = 0;  // wall time inside them, waits for slower ranks included
+  std::string describe() const;
+};
 
 struct World {
   int rank = 0, size = 1;              // in the job
@@ -49,6 +58,7 @@ class Distributed {
   bool active() const { return world_.size > 1; }
   // The ranks as replicas for the layers and steps; null for a world of one.
   nn::Replicas* replicas() { return replicas_.get(); }
+  Traffic traffic() const;
   // Ends every rank of the job with `code` (MPI_Abort): a rank that fails stops the others,
   // which would otherwise wait in their next sum for ever.
   [[noreturn]] void abort(int code);
