@@ -28,13 +28,14 @@ double eigen_seconds(nn::GemmForm form, int M, int N, int K) {
       short_mode() ? 2 : 5);
 }
 
-void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K) {
+void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K, bool nt_by_transpose) {
   Context& ctx = bench_context();
   const bool a_t = form == nn::GemmForm::TN, b_t = form == nn::GemmForm::NT;
   Buffer<float> A(ctx, std::vector<float>(size_t(M) * K, 0.5f));
   Buffer<float> B(ctx, std::vector<float>(size_t(K) * N, 0.25f));
   Buffer<float> C(ctx, size_t(M) * N);
   nn::Gemm gemm(ctx);
+  gemm.nt_by_transpose = nt_by_transpose;
   const double peer = eigen_seconds(form, M, N, K);
   run_device_case(state, gemm_flops(M, N, K), [&] {
     gemm.run(form, M, N, K, 1.0f, {&A, 0, a_t ? M : K}, {&B, 0, b_t ? K : N}, 0.0f, {&C, 0, N});
@@ -46,6 +47,7 @@ struct Shape {
   nn::GemmForm form;
   int M, N, K;
   bool in_short;
+  bool nt_by_transpose = false;  // NT's former path, transpose + NN, beside gemm_nt_dot
 };
 
 }  // namespace
@@ -57,6 +59,10 @@ void register_gemm_benchmarks() {
       {"input_projection", nn::GemmForm::NN, 6400, 1024, 256, false},  // T*B rows
       {"weight_gradient", nn::GemmForm::TN, 1024, 256, 6400, false},   // K = T*B
       {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false},
+      {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false, true},
+      // dX of a dense layer whose weight is stored (out, in): T*B rows, K = out.
+      {"dense_dx", nn::GemmForm::NT, 6400, 256, 1024, false},
+      {"dense_dx", nn::GemmForm::NT, 6400, 256, 1024, false, true},
       // The generator's output layer, T*B rows to 63 coordinates: a column tail of 31 (gemm.cl's
       // gathered path).
       {"output_layer", nn::GemmForm::NN, 6400, 63, 256, true},
@@ -64,9 +70,10 @@ void register_gemm_benchmarks() {
   const char* forms[] = {"nn", "tn", "nt"};
   for (const Shape& s : shapes) {
     if (short_mode() && !s.in_short) continue;
-    const std::string name = std::string("gemm_") + forms[static_cast<int>(s.form)] + "/" + s.what +
+    const std::string name = std::string("gemm_") + forms[static_cast<int>(s.form)] +
+                             (s.nt_by_transpose ? "_by_transpose" : "") + "/" + s.what +
                              "/" + std::to_string(s.M) + "x" + std::to_string(s.N) + "x" + std::to_string(s.K);
-    benchmark::RegisterBenchmark(name.c_str(), [s](benchmark::State& st) { gemm_case(st, s.form, s.M, s.N, s.K); })
+    benchmark::RegisterBenchmark(name.c_str(), [s](benchmark::State& st) { gemm_case(st, s.form, s.M, s.N, s.K, s.nt_by_transpose); })
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond)
         ->MinTime(short_mode() ? 0.05 : 0.5);

@@ -2,7 +2,8 @@
 // need:
 //   gemm_nn  C(M,N) = A(M,K)   * B(K,N)      input projections with transposed weights, dX, dh
 //   gemm_tn  C(M,N) = A(K,M)^T * B(K,N)      weight gradients, K = T*B rows of a sequence
-//   gemm_nt  C(M,N) = A(M,K)   * B(N,K)^T    dX of minibatch discrimination
+//   gemm_nt  C(M,N) = A(M,K)   * B(N,K)^T    (the direct NT form; nn::Gemm runs gemm_nt_dot below,
+//                                            or transpose + NN for many rows)
 // Every matrix has an element offset and a leading dimension, so one time step of a sequence
 // buffer, or one half of a concatenated output, is addressed without sub-buffers. bias (N) is
 // added to every row when has_bias != 0. When beta == 0, C is not read (it may be uninitialised).
@@ -149,4 +150,76 @@ __kernel void gemm_tn(GEMM_ARGS) {
 __kernel void gemm_nt(GEMM_ARGS) {
   gemm_tile(M, N, K, alpha, A + a_off, lda, 1, B + b_off, 1, ldb, beta, C + c_off, ldc, bias,
             has_bias);
+}
+
+// gemm_nt_dot: C(M,N) = alpha * A(M,K) * B(N,K)^T + beta * C + bias, with both operands read
+// along k, where they are contiguous: work-item (mg, ng) holds 4 rows of A x 4 rows of B as 16
+// float16 partial dot products (named registers), k in steps of 16 (4 + 4 vload16, 16 FMAs),
+// the last K % 16 values in scalars; the lanes are summed at the end. Rows past M read row
+// M-1 and rows of B past N read row N-1 (in bounds, never stored). Work-items of one
+// work-group run down the rows of A with the same 4 rows of B, so those stay in the cache. One
+// loop over k and one over its tail (llvmpipe's 65,535-iteration budget: K up to about 1 M).
+// It replaces NT's transpose + NN: at 32 x 6300 x 1500 (minibatch discrimination's dx shape)
+// the transpose of B alone took most of the time.
+inline float gemm_hsum(const float16 v) {
+  const float8 a = v.lo + v.hi;
+  const float4 b = a.lo + a.hi;
+  const float2 c = b.lo + b.hi;
+  return c.x + c.y;
+}
+
+__kernel void gemm_nt_dot(GEMM_ARGS) {
+  const int m0 = get_global_id(0) * 4;
+  const int n0 = get_global_id(1) * 4;
+  if (m0 >= M || n0 >= N) return;
+  __global const float* a0 = A + a_off + min(m0 + 0, M - 1) * lda;
+  __global const float* a1 = A + a_off + min(m0 + 1, M - 1) * lda;
+  __global const float* a2 = A + a_off + min(m0 + 2, M - 1) * lda;
+  __global const float* a3 = A + a_off + min(m0 + 3, M - 1) * lda;
+  __global const float* b0 = B + b_off + min(n0 + 0, N - 1) * ldb;
+  __global const float* b1 = B + b_off + min(n0 + 1, N - 1) * ldb;
+  __global const float* b2 = B + b_off + min(n0 + 2, N - 1) * ldb;
+  __global const float* b3 = B + b_off + min(n0 + 3, N - 1) * ldb;
+  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f;
+  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f;
+  float16 c20 = 0.0f, c21 = 0.0f, c22 = 0.0f, c23 = 0.0f;
+  float16 c30 = 0.0f, c31 = 0.0f, c32 = 0.0f, c33 = 0.0f;
+  const int K16 = K & ~15;
+  for (int k = 0; k < K16; k += 16) {
+    const float16 x0 = vload16(0, a0 + k), x1 = vload16(0, a1 + k), x2 = vload16(0, a2 + k),
+                  x3 = vload16(0, a3 + k);
+    const float16 y0 = vload16(0, b0 + k), y1 = vload16(0, b1 + k), y2 = vload16(0, b2 + k),
+                  y3 = vload16(0, b3 + k);
+    c00 = fma(x0, y0, c00); c01 = fma(x0, y1, c01); c02 = fma(x0, y2, c02); c03 = fma(x0, y3, c03);
+    c10 = fma(x1, y0, c10); c11 = fma(x1, y1, c11); c12 = fma(x1, y2, c12); c13 = fma(x1, y3, c13);
+    c20 = fma(x2, y0, c20); c21 = fma(x2, y1, c21); c22 = fma(x2, y2, c22); c23 = fma(x2, y3, c23);
+    c30 = fma(x3, y0, c30); c31 = fma(x3, y1, c31); c32 = fma(x3, y2, c32); c33 = fma(x3, y3, c33);
+  }
+  float4 t0 = 0.0f, t1 = 0.0f, t2 = 0.0f, t3 = 0.0f;  // row r of A x the 4 rows of B, k >= K16
+  for (int k = K16; k < K; ++k) {
+    const float4 y = (float4)(b0[k], b1[k], b2[k], b3[k]);
+    t0 = fma((float4)(a0[k]), y, t0);
+    t1 = fma((float4)(a1[k]), y, t1);
+    t2 = fma((float4)(a2[k]), y, t2);
+    t3 = fma((float4)(a3[k]), y, t3);
+  }
+  const float4 r0 = (float4)(gemm_hsum(c00), gemm_hsum(c01), gemm_hsum(c02), gemm_hsum(c03)) + t0;
+  const float4 r1 = (float4)(gemm_hsum(c10), gemm_hsum(c11), gemm_hsum(c12), gemm_hsum(c13)) + t1;
+  const float4 r2 = (float4)(gemm_hsum(c20), gemm_hsum(c21), gemm_hsum(c22), gemm_hsum(c23)) + t2;
+  const float4 r3 = (float4)(gemm_hsum(c30), gemm_hsum(c31), gemm_hsum(c32), gemm_hsum(c33)) + t3;
+  const float4 rows[4] = {r0, r1, r2, r3};
+  const int n_count = min(4, N - n0);
+  for (int r = 0; r < 4; ++r) {
+    const int m = m0 + r;
+    if (m >= M) break;
+    __global float* c_row = C + c_off + m * ldc + n0;
+    float v[4];
+    vstore4(rows[r], 0, v);
+    for (int j = 0; j < n_count; ++j) {
+      float c = alpha * v[j];
+      if (has_bias) c += bias[n0 + j];
+      if (beta != 0.0f) c += beta * c_row[j];
+      c_row[j] = c;
+    }
+  }
 }

@@ -14,16 +14,15 @@ Dense::Dense(Context& ctx, const std::string& prefix, int in_features, int out_f
       I_(in_features),
       O_(out_features),
       activation_(activation),
-      w_t_(ctx, static_cast<size_t>(in_features) * out_features),
       d_pre_(ctx, 1) {}
 
 void Dense::forward(const Buffer<float>& x, int N, Buffer<float>& y) {
   N_ = N;
   x_ = &x;
   y_ = &y;
-  ops_.transpose(w_t_, weight.value, O_, I_);
-  gemm_.run(GemmForm::NN, N, O_, I_, 1.0f, {&x, 0, I_}, {&w_t_, 0, O_}, 0.0f, {&y, 0, O_},
-            &bias.value);
+  // y = x W^T: an NT product (nn/gemm.hpp picks dot products for a batch of rows, as the
+  // discriminators' dense layers on B sequences, and transpose + NN for T*B rows).
+  gemm_.run(GemmForm::NT, N, O_, I_, 1.0f, {&x, 0, I_}, {&weight.value, 0, I_}, 0.0f, {&y, 0, O_}, &bias.value);
   if (activation_ != Activation::Linear) {
     act_forward_.args(y, N * O_, static_cast<int>(activation_)).launch(N * O_, 64);
   }

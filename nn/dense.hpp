@@ -37,7 +37,7 @@ class Dense {
   int N_ = 0;
   const Buffer<float>* x_ = nullptr;
   const Buffer<float>* y_ = nullptr;
-  Buffer<float> w_t_, d_pre_;  // W^T (I, O); gradient before the activation (N, O)
+  Buffer<float> d_pre_;  // gradient before the activation (N, O)
 };
 
 }  // namespace gesturecl::nn

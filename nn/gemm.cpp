@@ -15,6 +15,7 @@ Gemm::Gemm(Context& ctx)
       nn_(ctx, {"gemm.cl"}, "gemm_nn", kTileOption),
       tn_(ctx, {"gemm.cl"}, "gemm_tn", kTileOption),
       nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption),
+      nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", kTileOption),
       transposed_(ctx, 1) {}
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
@@ -24,6 +25,14 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
     ensure_transposed(size_t(M) * K);
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
     return run_nn_blocked(M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
+  }
+  if (form == GemmForm::NT && !nt_by_transpose && M <= kNtDotMaxRows) {
+    nt_dot_.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer, C.offset,
+                 C.ld, bias, bias ? 1 : 0);
+    // Work-item (row tile, column tile) of 4 x 4; a work-group runs down up to 8 row tiles with
+    // the same rows of B.
+    const std::size_t row_tiles = (static_cast<std::size_t>(M) + 3) / 4, col_tiles = (static_cast<std::size_t>(N) + 3) / 4;
+    return nt_dot_.launch(Range(row_tiles, col_tiles), Range(std::min<std::size_t>(8, row_tiles), 1));
   }
   if (form == GemmForm::NT) {  // B stored (N, K) -> B^T (K, N)
     ensure_transposed(size_t(K) * N);

@@ -35,14 +35,22 @@ struct GemmCall {
 };
 using GemmCallLog = CallLog<GemmCall>;
 
-// TN and NT run as a transpose of the strided operand into a workspace (16 x 16 register
-// blocks) followed by NN: the direct kernels read that operand with a stride of a whole row per
-// k. Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed; NT
-// (minibatch dx) 22 direct, 50-55 transposed. run_direct() runs the direct kernel of any form,
-// for tests and benchmarks; it does not split K.
+// TN runs as a transpose of the strided operand into a workspace (16 x 16 register blocks)
+// followed by NN: the direct kernel reads that operand with a stride of a whole row per k.
+// Measured on 2 cores: TN weight gradient 55-64 GFLOP/s direct, 96-114 transposed. NT with at
+// most kNtDotMaxRows rows runs as dot products along k, where both operands are contiguous
+// (gemm_nt_dot in gemm.cl), with no transpose: the transpose of B (N x K) costs as much as the
+// product when M is small. More rows amortise it, and the NN tile's register blocking wins:
+// NT at N = K = 1024, dot / transpose + NN in ms: M 32 0.53 / 1.45, 128 1.50 / 3.43, 256
+// 4.02 / 4.75, 512 7.20 / 6.09 (N = K = 256: 0.21 / 0.22 at 256, 0.41 / 0.33 at 512).
+// nt_by_transpose = true forces the transpose + NN path at any M (the tests run both; the
+// benchmark compares them). run_direct() runs the direct kernel of any form, for tests
+// and benchmarks; it does not split K.
 class Gemm {
  public:
   bool logged = true;  // recorded by a live GemmCallLog (see above)
+  bool nt_by_transpose = false;  // NT as transpose + NN at any M
+  static constexpr int kNtDotMaxRows = 256;
   explicit Gemm(Context& ctx);
   // When beta == 0, C is not read. bias (N) may be null.
   cl::Event run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
@@ -73,7 +81,7 @@ class Gemm {
                            MatView C, const Buffer<float>* bias);
   Context& ctx_;
   TensorOps ops_;
-  Kernel nn_, tn_, nt_;
+  Kernel nn_, tn_, nt_, nt_dot_;
   Buffer<float> transposed_;  // workspace: A^T of a TN product, B^T of an NT product
 };
 

@@ -170,7 +170,16 @@ foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
   add_test(NAME rusticl_${binary} COMMAND "${rusticl}" $<TARGET_FILE:${binary}> "--gtest_filter=${filter}")
   list(APPEND rusticl_tests rusticl_${binary})
 endforeach()
-set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 900)
+# llvmpipe compiles each kernel variant at its first launch, and the GEMM tiles take minutes
+# each with a cold Mesa shader cache (~/.cache/mesa_shader_cache): on a fresh machine the
+# gemm_test run below took 536 s, beside 29 s once the cache was warm. The conformance run
+# needs the same kernels, so it waits for the kernel suites and finds them in the cache (run
+# side by side, both compiled the same kernels at once: 873 s for the conformance run, near its
+# former 900 s limit). The limit leaves room for a cold cache on a slower machine.
+set(rusticl_kernel_suites ${rusticl_tests})
+list(REMOVE_ITEM rusticl_kernel_suites rusticl_conformance_quick rusticl_loop_limit_bug)
+set_tests_properties(rusticl_conformance_quick PROPERTIES DEPENDS "${rusticl_kernel_suites}")
+set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 1800)
 
 # `gesturecl bench --json` (issue 20): the file, its context block and counters.
 if(GESTURECL_BUILD_BENCH)
