@@ -35,7 +35,7 @@ void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K, 
   Buffer<float> B(ctx, std::vector<float>(size_t(K) * N, 0.25f));
   Buffer<float> C(ctx, size_t(M) * N);
   nn::Gemm gemm(ctx);
-  gemm.nt_by_transpose = nt_by_transpose;
+  if (nt_by_transpose) gemm.nt_path = nn::Gemm::NtPath::Transpose;
   const double peer = eigen_seconds(form, M, N, K);
   run_device_case(state, gemm_flops(M, N, K), [&] {
     gemm.run(form, M, N, K, 1.0f, {&A, 0, a_t ? M : K}, {&B, 0, b_t ? K : N}, 0.0f, {&C, 0, N});

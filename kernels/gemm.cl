@@ -161,12 +161,12 @@ __kernel void gemm_nt(GEMM_ARGS) {
 // loop over k and one over its tail (llvmpipe's 65,535-iteration budget: K up to about 1 M).
 // It replaces NT's transpose + NN: at 32 x 6300 x 1500 (minibatch discrimination's dx shape)
 // the transpose of B alone took most of the time.
-inline float gemm_hsum(const float16 v) {
-  const float8 a = v.lo + v.hi;
-  const float4 b = a.lo + a.hi;
-  const float2 c = b.lo + b.hi;
-  return c.x + c.y;
-}
+// The sum of a float16's lanes. A macro, not a function: oclgrind 21.10's uninitialised-value
+// check crashes (a segfault in Uninitialized::instructionExecuted) on a call that passes a
+// float16 by value.
+#define GEMM_HSUM(v)                                                                     \
+  ((((v).s0 + (v).s1) + ((v).s2 + (v).s3)) + (((v).s4 + (v).s5) + ((v).s6 + (v).s7)) + \
+   (((v).s8 + (v).s9) + ((v).sa + (v).sb)) + (((v).sc + (v).sd) + ((v).se + (v).sf)))
 
 __kernel void gemm_nt_dot(GEMM_ARGS) {
   const int m0 = get_global_id(0) * 4;
@@ -203,10 +203,10 @@ __kernel void gemm_nt_dot(GEMM_ARGS) {
     t2 = fma((float4)(a2[k]), y, t2);
     t3 = fma((float4)(a3[k]), y, t3);
   }
-  const float4 r0 = (float4)(gemm_hsum(c00), gemm_hsum(c01), gemm_hsum(c02), gemm_hsum(c03)) + t0;
-  const float4 r1 = (float4)(gemm_hsum(c10), gemm_hsum(c11), gemm_hsum(c12), gemm_hsum(c13)) + t1;
-  const float4 r2 = (float4)(gemm_hsum(c20), gemm_hsum(c21), gemm_hsum(c22), gemm_hsum(c23)) + t2;
-  const float4 r3 = (float4)(gemm_hsum(c30), gemm_hsum(c31), gemm_hsum(c32), gemm_hsum(c33)) + t3;
+  const float4 r0 = (float4)(GEMM_HSUM(c00), GEMM_HSUM(c01), GEMM_HSUM(c02), GEMM_HSUM(c03)) + t0;
+  const float4 r1 = (float4)(GEMM_HSUM(c10), GEMM_HSUM(c11), GEMM_HSUM(c12), GEMM_HSUM(c13)) + t1;
+  const float4 r2 = (float4)(GEMM_HSUM(c20), GEMM_HSUM(c21), GEMM_HSUM(c22), GEMM_HSUM(c23)) + t2;
+  const float4 r3 = (float4)(GEMM_HSUM(c30), GEMM_HSUM(c31), GEMM_HSUM(c32), GEMM_HSUM(c33)) + t3;
   const float4 rows[4] = {r0, r1, r2, r3};
   const int n_count = min(4, N - n0);
   for (int r = 0; r < 4; ++r) {

@@ -26,7 +26,9 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
     return run_nn_blocked(M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
   }
-  if (form == GemmForm::NT && !nt_by_transpose && M <= kNtDotMaxRows) {
+  const bool dot = nt_path == NtPath::Dot ||
+                   (nt_path == NtPath::Auto && M <= kNtDotMaxRows && !ctx_.device().simulator);
+  if (form == GemmForm::NT && dot) {
     nt_dot_.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer, C.offset,
                  C.ld, bias, bias ? 1 : 0);
     // Work-item (row tile, column tile) of 4 x 4; a work-group runs down up to 8 row tiles with

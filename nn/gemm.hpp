@@ -43,13 +43,16 @@ using GemmCallLog = CallLog<GemmCall>;
 // product when M is small. More rows amortise it, and the NN tile's register blocking wins:
 // NT at N = K = 1024, dot / transpose + NN in ms: M 32 0.53 / 1.45, 128 1.50 / 3.43, 256
 // 4.02 / 4.75, 512 7.20 / 6.09 (N = K = 256: 0.21 / 0.22 at 256, 0.41 / 0.33 at 512).
-// nt_by_transpose = true forces the transpose + NN path at any M (the tests run both; the
-// benchmark compares them). run_direct() runs the direct kernel of any form, for tests
+// nt_path forces one path at any M (the tests run both; the benchmark compares them). On a
+// simulator (oclgrind) Auto takes transpose + NN: oclgrind 21.10's uninitialised-value check
+// crashes (a segfault inside the simulator) on gemm_nt_dot's loop; the oclgrind test
+// gemm_nt_dot_oclgrind forces the dot path there with that one check off (bounds and races on). run_direct() runs the direct kernel of any form, for tests
 // and benchmarks; it does not split K.
 class Gemm {
  public:
   bool logged = true;  // recorded by a live GemmCallLog (see above)
-  bool nt_by_transpose = false;  // NT as transpose + NN at any M
+  enum class NtPath { Auto, Dot, Transpose };
+  NtPath nt_path = NtPath::Auto;
   static constexpr int kNtDotMaxRows = 256;
   explicit Gemm(Context& ctx);
   // When beta == 0, C is not read. bias (N) may be null.

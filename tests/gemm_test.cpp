@@ -43,7 +43,7 @@ nn::GemmForm device_form(Form f) {
 // C = alpha op(A) op(B) + beta C + bias with every matrix at an offset inside a larger buffer
 // and with a leading dimension wider than the matrix.
 void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias, bool direct = false,
-                bool nt_by_transpose = false) {
+                nn::Gemm::NtPath nt_path = nn::Gemm::NtPath::Auto) {
   Context& ctx = test_context();
   const int M = c.M, N = c.N, K = c.K;
   const int a_rows = form == Form::TN ? K : M, a_cols = form == Form::TN ? M : K;
@@ -56,7 +56,7 @@ void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias, bool 
 
   GuardedBuffer a(ctx, A), b(ctx, B), cbuf(ctx, C), bias_dev(ctx, bias);
   nn::Gemm gemm(ctx);
-  gemm.nt_by_transpose = nt_by_transpose;
+  gemm.nt_path = nt_path;
   const auto run = direct ? &nn::Gemm::run_direct : &nn::Gemm::run;
   (gemm.*run)(device_form(form), M, N, K, 0.75f, {a.get(), off, lda}, {b.get(), off, ldb},
            static_cast<float>(beta), {cbuf.get(), off, ldc}, with_bias ? bias_dev.get() : nullptr);
@@ -77,10 +77,13 @@ class GemmSweep : public ::testing::TestWithParam<GemmCase> {};
 TEST_P(GemmSweep, NnForwardMatchesReference) { check_gemm(Form::NN, GetParam(), 0.0, true); }
 TEST_P(GemmSweep, TnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 1.0, false); }
 // run() computes NT as dot products along k (gemm_nt_dot) up to Gemm::kNtDotMaxRows rows (every
-// shape of the sweep but M 257), else, or when asked, as transpose + NN.
+// shape of the sweep but M 257), else, or when asked, as transpose + NN; each path forced too.
 TEST_P(GemmSweep, NtForwardMatchesReference) { check_gemm(Form::NT, GetParam(), 0.5, true); }
+TEST_P(GemmSweep, NtDotForwardMatchesReference) {
+  check_gemm(Form::NT, GetParam(), 0.5, true, false, nn::Gemm::NtPath::Dot);
+}
 TEST_P(GemmSweep, NtByTransposeForwardMatchesReference) {
-  check_gemm(Form::NT, GetParam(), 0.5, true, false, true);
+  check_gemm(Form::NT, GetParam(), 0.5, true, false, nn::Gemm::NtPath::Transpose);
 }
 // run() computes TN as transpose + NN; the direct kernels are checked on their own.
 TEST_P(GemmSweep, DirectTnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 0.5, true, true); }

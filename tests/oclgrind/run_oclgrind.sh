@@ -13,7 +13,9 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 echo "$icd" > "$dir/oclgrind.icd"
 export OCL_ICD_VENDORS="$dir"
-export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED=1 OCLGRIND_LOG="$dir/oclgrind.log"
+# OCLGRIND_UNINITIALIZED=0 from the caller turns the uninitialised-value check off (one test
+# does, for a kernel that check crashes on); bounds and data races are always checked.
+export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED="${OCLGRIND_UNINITIALIZED:-1}" OCLGRIND_LOG="$dir/oclgrind.log"
 export GESTURECL_DEVICE=oclgrind
 
 # The command's own status (PIPESTATUS right after the pipeline: an `|| status=$?` would
