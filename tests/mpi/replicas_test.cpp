@@ -43,9 +43,11 @@ int main() {
       std::vector<float> x = values(r, n, true), half = x;
       rep.sum(x, 1.0f);
       rep.sum(half, 0.5f);
+      std::vector<std::vector<float>> ints;
+      for (int q = 0; q < P; ++q) ints.push_back(values(q, n, true));
       for (size_t i = 0; i < n; ++i) {
         float want = 0;
-        for (int q = 0; q < P; ++q) want += values(q, n, true)[i];
+        for (int q = 0; q < P; ++q) want += ints[size_t(q)][i];
         if (x[i] != want) fail("integer sum", n, i, x[i], want);
         if (half[i] != 0.5f * want) fail("scaled sum", n, i, half[i], 0.5f * want);
       }
