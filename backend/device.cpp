@@ -59,6 +59,12 @@ bool all_digits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
+// "platform:device", both numbers.
+bool is_platform_device(const std::string& s) {
+  const size_t colon = s.find(':');
+  return colon != std::string::npos && all_digits(s.substr(0, colon)) && all_digits(s.substr(colon + 1));
+}
+
 DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
   DeviceInfo info;
   info.platform = platform;
@@ -231,9 +237,8 @@ DeviceInfo select_device_among(const std::vector<DeviceInfo>& devices, const std
     if (index >= devices.size()) throw fail();
     return devices[index];
   }
-  const size_t colon = selection.find(':');
-  if (colon != std::string::npos && all_digits(selection.substr(0, colon)) &&
-      all_digits(selection.substr(colon + 1))) {
+  if (is_platform_device(selection)) {
+    const size_t colon = selection.find(':');
     const int p = std::atoi(selection.substr(0, colon).c_str());
     const int d = std::atoi(selection.substr(colon + 1).c_str());
     for (const DeviceInfo& info : devices) {
@@ -252,9 +257,7 @@ DeviceInfo select_device(const std::string& selection) { return select_device_am
 DeviceInfo select_device_for_rank_among(const std::vector<DeviceInfo>& devices, const std::string& sel,
                                         int local_rank) {
   const DeviceInfo first = select_device_among(devices, sel);  // and the errors of a selection that matches nothing
-  const size_t colon = sel.find(':');
-  const bool one = !sel.empty() && (all_digits(sel) || (colon != std::string::npos && all_digits(sel.substr(0, colon)) &&
-                                                          all_digits(sel.substr(colon + 1))));
+  const bool one = !sel.empty() && (all_digits(sel) || is_platform_device(sel));
   if (one || local_rank < 0) return first;
   std::vector<DeviceInfo> candidates;
   for (const DeviceInfo& d : sel.empty() ? devices : matching_devices(devices, sel)) {

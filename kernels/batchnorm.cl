@@ -45,6 +45,19 @@
     if (bn_last >= 14) bn_p[14] = bn_v.se;                                                  \
   }
 
+// Training mode's second half, with `mean` and `var` (biased) of the batch in scope: y of this
+// work-item's R rows, the statistics backward uses, and the running statistics.
+#define BN_NORMALISE_UPDATE(V, LOAD, STORE, f)                                        \
+  {                                                                                   \
+    const V inv_std = rsqrt(var + eps);                                               \
+    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
+    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
+    STORE(mean, mean_out + f);                                                        \
+    STORE(inv_std, inv_std_out + f);                                                  \
+    STORE(momentum * LOAD(running_mean + f) + (1.0f - momentum) * mean, running_mean + f); \
+    STORE(momentum * LOAD(running_var + f) + (1.0f - momentum) * var, running_var + f); \
+  }
+
 #define BN_FORWARD_TRAIN(V, LOAD, STORE, f)                                           \
   {                                                                                   \
     V s = 0.0f;                                                                       \
@@ -56,13 +69,7 @@
       ss += d * d;                                                                    \
     }                                                                                 \
     const V var = ss / R;                                                             \
-    const V inv_std = rsqrt(var + eps);                                               \
-    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
-    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
-    STORE(mean, mean_out + f);                                                        \
-    STORE(inv_std, inv_std_out + f);                                                  \
-    STORE(momentum * LOAD(running_mean + f) + (1.0f - momentum) * mean, running_mean + f); \
-    STORE(momentum * LOAD(running_var + f) + (1.0f - momentum) * var, running_var + f); \
+    BN_NORMALISE_UPDATE(V, LOAD, STORE, f)                                            \
   }
 
 // Training forward. Writes y, the per-feature mean and 1/sqrt(var + eps) for backward, and
@@ -109,24 +116,36 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
   BN_FORWARD_INFER(float16, BN_LOADT, BN_STORET, f0)
 }
 
+// Backward's sums over this work-item's R rows, sum dy and sum dy * xhat (declared here), added
+// to gamma's and beta's gradients; m and is (the forward's mean and 1/std) in scope.
+#define BN_GRAD_SUMS(V, LOAD, STORE, f)                                               \
+  V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                                \
+  for (int r = 0; r < R; ++r) {                                                       \
+    const V d = LOAD(dy + r * F + f);                                                 \
+    sum_dy += d;                                                                      \
+    sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                                \
+  }                                                                                   \
+  STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                  \
+  STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);
+
+// Training mode's dx of this work-item's R rows, for statistics over Rn rows; m, is, g,
+// sum_dy and sum_dy_xhat (over those Rn rows) in scope.
+#define BN_DX_TRAINING(V, LOAD, STORE, f, Rn)                                         \
+  {                                                                                   \
+    const V k = g * is / (Rn);                                                        \
+    for (int r = 0; r < R; ++r) {                                                     \
+      const V xhat = (LOAD(x + r * F + f) - m) * is;                                  \
+      STORE(k * ((Rn) * LOAD(dy + r * F + f) - sum_dy - xhat * sum_dy_xhat), dx + r * F + f); \
+    }                                                                                 \
+  }
+
 #define BN_BACKWARD(V, LOAD, STORE, f)                                                \
   {                                                                                   \
     const V m = LOAD(mean + f), is = LOAD(inv_std + f), g = LOAD(gamma + f);          \
-    V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                              \
-    for (int r = 0; r < R; ++r) {                                                     \
-      const V d = LOAD(dy + r * F + f);                                               \
-      sum_dy += d;                                                                    \
-      sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                              \
-    }                                                                                 \
-    STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                \
-    STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);                                       \
+    BN_GRAD_SUMS(V, LOAD, STORE, f)                                                   \
     if (dx != 0) {                                                                    \
       if (training) {                                                                 \
-        const V k = g * is / R;                                                       \
-        for (int r = 0; r < R; ++r) {                                                 \
-          const V xhat = (LOAD(x + r * F + f) - m) * is;                              \
-          STORE(k * (R * LOAD(dy + r * F + f) - sum_dy - xhat * sum_dy_xhat), dx + r * F + f); \
-        }                                                                             \
+        BN_DX_TRAINING(V, LOAD, STORE, f, R)                                          \
       } else {                                                                        \
         for (int r = 0; r < R; ++r) STORE(g * is * LOAD(dy + r * F + f), dx + r * F + f); \
       }                                                                               \
@@ -194,13 +213,7 @@ __kernel void batchnorm_sums(__global float* out, __global const float* x,
   {                                                                                   \
     const V mean = LOAD(sum_x + f) / Rg;                                              \
     const V var = LOAD(sum_sq + f) / Rg;                                              \
-    const V inv_std = rsqrt(var + eps);                                               \
-    const V g = LOAD(gamma + f), b = LOAD(beta + f);                                  \
-    for (int r = 0; r < R; ++r) STORE(g * (LOAD(x + r * F + f) - mean) * inv_std + b, y + r * F + f); \
-    STORE(mean, mean_out + f);                                                        \
-    STORE(inv_std, inv_std_out + f);                                                  \
-    STORE(momentum * LOAD(running_mean + f) + (1.0f - momentum) * mean, running_mean + f); \
-    STORE(momentum * LOAD(running_var + f) + (1.0f - momentum) * var, running_var + f); \
+    BN_NORMALISE_UPDATE(V, LOAD, STORE, f)                                            \
   }
 
 // Training forward with the global sums: as batchnorm_forward_train.
@@ -224,14 +237,7 @@ __kernel void batchnorm_forward_apply(__global float* y, __global const float* x
 #define BN_BACKWARD_SUMS(V, LOAD, STORE, f)                                           \
   {                                                                                   \
     const V m = LOAD(mean + f), is = LOAD(inv_std + f);                               \
-    V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                              \
-    for (int r = 0; r < R; ++r) {                                                     \
-      const V d = LOAD(dy + r * F + f);                                               \
-      sum_dy += d;                                                                    \
-      sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                              \
-    }                                                                                 \
-    STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                \
-    STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);                                       \
+    BN_GRAD_SUMS(V, LOAD, STORE, f)                                                   \
     STORE(sum_dy, sums + f);                                                          \
     STORE(sum_dy_xhat, sums + F + f);                                                 \
   }
@@ -256,11 +262,7 @@ __kernel void batchnorm_backward_sums(__global float* sums, __global const float
   {                                                                                   \
     const V m = LOAD(mean + f), is = LOAD(inv_std + f), g = LOAD(gamma + f);          \
     const V sum_dy = LOAD(sums + f), sum_dy_xhat = LOAD(sums + F + f);                \
-    const V k = g * is / Rg;                                                          \
-    for (int r = 0; r < R; ++r) {                                                     \
-      const V xhat = (LOAD(x + r * F + f) - m) * is;                                  \
-      STORE(k * (Rg * LOAD(dy + r * F + f) - sum_dy - xhat * sum_dy_xhat), dx + r * F + f); \
-    }                                                                                 \
+    BN_DX_TRAINING(V, LOAD, STORE, f, Rg)                                             \
   }
 
 // dx of this replica's rows with the global sums: as batchnorm_backward in training mode.

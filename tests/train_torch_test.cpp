@@ -18,6 +18,7 @@
 #include "nn/checkpoint.hpp"
 #include "nn/safetensors.hpp"
 #include "tests/network_test_util.hpp"
+#include "tests/recording_sgd.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_files.hpp"
@@ -78,29 +79,11 @@ constexpr float kLr = 0.05f;
 
 // Records every parameter's gradient at each step() as "<tag>.<call>.<param>" (a Param's name
 // is "<network>.<layer>.<tensor>"), then p -= lr g.
-class RecordingSgd : public nn::Optimizer {
- public:
-  RecordingSgd(nn::Network& net, std::string tag, nn::TensorFile& out)
-      : nn::Optimizer(kLr), params_(net.params()), tag_(std::move(tag)), out_(out) {}
-  void step() override {
-    for (nn::Param* p : params_) {
-      const std::vector<float> g = p->grad.download();
-      std::vector<float> v = p->value.download();
-      out_.tensors[tag_ + "." + std::to_string(calls_) + "." + p->name] = {
-          {long(g.size())}, to_double(g), "F32"};
-      for (size_t i = 0; i < v.size(); ++i) v[i] -= lr * g[i];
-      p->value.upload(v);
-    }
-    ++calls_;
-  }
-  std::vector<nn::StateTensor> state(const std::string&) override { return {}; }
-
- private:
-  std::vector<nn::Param*> params_;
-  std::string tag_;
-  nn::TensorFile& out_;
-  int calls_ = 0;
-};
+testing::RecordingSgd recording_sgd(nn::Network& net, const std::string& tag, nn::TensorFile& out) {
+  return testing::RecordingSgd(net.params(), kLr, [&out, tag](int call, const nn::Param& p, const std::vector<float>& g) {
+    out.tensors[tag + "." + std::to_string(call) + "." + p.name] = {{long(g.size())}, to_double(g), "F32"};
+  });
+}
 
 TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
   if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
@@ -154,7 +137,7 @@ TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
       steps.generate(nets.generator, b, {9, s, 0}, true);
       steps.classify(b.motion, b);
       nn::TensorFile unused;
-      RecordingSgd no_update(nets.phase_classifier, "warm", unused);
+      auto no_update = recording_sgd(nets.phase_classifier, "warm", unused);
       no_update.lr = 0.0f;
       steps.classifier_step(no_update, b, {9, s, 0}, nullptr);  // the classifier's statistics
     }
@@ -172,29 +155,29 @@ TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
   };
   const nn::RngKey key{3, 1, 0};
   run("classifier", [&](nn::Networks& n, train::Steps& s) {
-    RecordingSgd opt(n.phase_classifier, "classifier", ours);
+    auto opt = recording_sgd(n.phase_classifier, "classifier", ours);
     s.classifier_step(opt, b, key, nullptr);
   });
   run("mse", [&](nn::Networks& n, train::Steps& s) {
-    RecordingSgd opt(n.generator, "mse", ours);
+    auto opt = recording_sgd(n.generator, "mse", ours);
     s.mse_step(n.generator, opt, b, key);
   });
   for (int a = 0; a < train::kAdversaries; ++a) {
     const auto adv = static_cast<train::Adversary>(a);
     const std::string tag = std::string("disc_") + train::adversary_name(adv);
     run(tag, [&](nn::Networks& n, train::Steps& s) {
-      RecordingSgd opt(s.discriminator(adv), tag, ours);
+      auto opt = recording_sgd(s.discriminator(adv), tag, ours);
       s.generate(n.generator, b, key, true);
       s.discriminator_step(adv, opt, b, key);
     });
   }
   run("generator", [&](nn::Networks& n, train::Steps& s) {
-    RecordingSgd opt(n.generator, "generator", ours);
+    auto opt = recording_sgd(n.generator, "generator", ours);
     s.generate(n.generator, b, key, true);
     s.generator_step(n.generator, opt, b, weights, key);
   });
   run("objective", [&](nn::Networks& n, train::Steps& s) {
-    RecordingSgd opt(n.generator, "objective", ours);
+    auto opt = recording_sgd(n.generator, "objective", ours);
     s.objective_step(n.generator, opt, b, key);
   });
   nn::write_safetensors(dir.file("batch.safetensors"), batch);

@@ -27,6 +27,7 @@
 #include "train/batches.hpp"
 #include "train/config.hpp"
 #include "train/distributed.hpp"
+#include "tests/recording_sgd.hpp"
 #include "train/steps.hpp"
 
 using namespace gesturecl;
@@ -37,29 +38,13 @@ constexpr int kT = 20, kB = 4;
 
 using Record = std::vector<std::pair<std::string, std::vector<float>>>;
 
-// SGD applied on the host, recording the gradients each step is given.
-class RecordingSgd : public nn::Optimizer {
- public:
-  RecordingSgd(std::vector<nn::Param*> params, std::string tag, Record& record)
-      : Optimizer(0.05f), params_(std::move(params)), tag_(std::move(tag)), record_(record) {}
-  void step() override {
-    for (nn::Param* p : params_) {
-      const std::vector<float> g = p->grad.download();
-      record_.push_back({tag_ + " step " + std::to_string(steps_) + " grad " + p->name, g});
-      std::vector<float> v = p->value.download();
-      for (size_t i = 0; i < v.size(); ++i) v[i] -= lr * g[i];
-      p->value.upload(v);
-    }
-    ++steps_;
-  }
-  std::vector<nn::StateTensor> state(const std::string&) override { return {}; }
-
- private:
-  std::vector<nn::Param*> params_;
-  std::string tag_;
-  Record& record_;
-  int steps_ = 0;
-};
+// SGD applied on the host, recording each gradient it is given as "<tag> step <call> grad <param>".
+testing::RecordingSgd recording_sgd(std::vector<nn::Param*> params, const std::string& tag, Record& record) {
+  return testing::RecordingSgd(std::move(params), 0.05f,
+                               [&record, tag](int call, const nn::Param& p, const std::vector<float>& g) {
+                                 record.push_back({tag + " step " + std::to_string(call) + " grad " + p.name, g});
+                               });
+}
 
 train::Config test_config() {
   train::Config c = train::default_config();
@@ -141,21 +126,21 @@ Record run_steps(Context& ctx, const train::Config& config, const data::Batch& h
   std::vector<float> w(static_cast<size_t>(C), 0.0f);
   for (int k = 0; k < C; ++k) w[size_t(k)] = 0.5f + 0.25f * float(k);
   Buffer<float> class_weights(ctx, w);
-  RecordingSgd copt(nets.phase_classifier.params(), "classifier", rec);
+  auto copt = recording_sgd(nets.phase_classifier.params(), "classifier", rec);
   steps.classifier_step(copt, b, {config.seed, 0, 100000u}, &class_weights);
   values("classifier step");
 
-  RecordingSgd popt(nets.generator.params(), "pretrain", rec);
+  auto popt = recording_sgd(nets.generator.params(), "pretrain", rec);
   steps.mse_step(nets.generator, popt, b, {config.seed, 0, 200000u});
   values("MSE step");
 
   nets.generator.set_stage(true);
-  RecordingSgd gopt(nets.generator.params(), "generator", rec);
-  std::vector<std::unique_ptr<RecordingSgd>> dopt;
+  auto gopt = recording_sgd(nets.generator.params(), "generator", rec);
+  std::vector<std::unique_ptr<testing::RecordingSgd>> dopt;
   std::array<nn::Optimizer*, train::kAdversaries> disc{};
   for (int k = 0; k < train::kAdversaries; ++k) {
     nn::Discriminator& d = steps.discriminator(train::Adversary(k));
-    dopt.push_back(std::make_unique<RecordingSgd>(d.params(), d.name(), rec));
+    dopt.push_back(std::make_unique<testing::RecordingSgd>(recording_sgd(d.params(), d.name(), rec)));
     disc[size_t(k)] = dopt.back().get();
   }
   const auto weights = train::adversarial_weights(config.train.adversarial, {true, true, true, true});
