@@ -101,6 +101,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
                                "same one (or use a new folder)");
     }
   }
+  if (dist.active()) train::batch_share(config.train.batch, world.size);  // before any device work
   Context ctx(dist.active() ? select_device_for_rank(global.device, world.local_rank)
                             : select_device_from_env(global.device));
   std::cout << "train: " << args.cache << " (" << cache.takes.size() << " takes) -> " << args.run_dir << " on "

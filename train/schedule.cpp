@@ -28,8 +28,7 @@ BatchList checked_training_batches(const DatasetCache& cache, int B, int T) {
 
 }  // namespace
 
-int checked_shard(int B, const nn::Replicas* r) {
-  const int P = r ? r->count() : 1;
+int batch_share(int B, int P) {
   if (B % P != 0) {
     throw std::runtime_error("[train] batch " + std::to_string(B) + " does not split into " + std::to_string(P) +
                              " equal shares (data-parallel training runs the same global batch on " +
@@ -46,7 +45,7 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
       cache(std::move(cache_)),
       T(config_.networks.frames),
       B(config_.train.batch),
-      shard(checked_shard(B, replicas)),
+      shard(batch_share(B, ranks())),
       train_batches(checked_training_batches(cache, B, T)),
       dir(run_dir, rank() == 0),
       options(options_),

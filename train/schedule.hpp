@@ -40,6 +40,10 @@ struct TrainOptions {
   bool resume = false;
 };
 
+// Each rank's share of a global batch of B over P ranks; throws saying so when B is not a
+// multiple of P.
+int batch_share(int B, int P);
+
 // Everything the stages share.
 struct TrainRun {
   TrainRun(Context& ctx, const Config& config, DatasetCache cache, const std::string& run_dir,
