@@ -78,19 +78,20 @@ __kernel void gru_backward_pointwise(__global const float* XP, const int xp_off,
 // ---- The fused forward step (H % 16 == 0): one launch per time step instead of GEMM +
 // pointwise.
 //
-// gru_gate_blocks: W_hh (3H, H) -> Wb (H, 3H), the transpose with its columns in gate blocks:
-// column (j / 16) * 48 + q * 16 + j % 16 holds gate q of hidden unit j, so a 48-column tile is
-// the three gates of sixteen units.
+// gru_gate_blocks: W_hh (3H, H) -> Wb, H / 16 panels of (H, 48), one per sixteen hidden units:
+// row k of panel p holds W_hh^T[k] for the three gates of units 16p .. 16p+15 (column q * 16 +
+// j % 16 is gate q of unit j), contiguous for the work-item of gru_forward_step that owns them
+// (as columns of one (H, 3H) transpose, 5-10 % slower a step; T 12,000 at B 1: 224 -> 208 ms).
 __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const int H) {
   const int k = get_global_id(0);    // input unit (column of W)
   const int row = get_global_id(1);  // q * H + j (row of W)
   if (k >= H || row >= 3 * H) return;
   const int q = row / H, j = row % H;
-  Wb[k * 3 * H + (j / 16) * 48 + q * 16 + j % 16] = W[row * H + k];
+  Wb[(j / 16) * 48 * H + k * 48 + q * 16 + j % 16] = W[row * H + k];
 }
 
 // One forward step of GRU_STEP_ROWS (4, or 1 for batches under 4) sequences b0.. and sixteen
-// hidden units j0..: HR_t = hd_prev (B, H) x Wb (H, 3H) + b_hh for the tile's 48 gate columns
+// hidden units j0..: HR_t = hd_prev (B, H) x panel j0/16 of Wb + b_hh, the tile's 48 gate columns
 // (3 float16 accumulators per row, named so that they stay in registers), stored to HR_t (the
 // backward needs it), then the update of gru_forward_pointwise on float16 vectors. Rows past B
 // read row B-1 and are not stored; the one-row build serves B = 1 (generation), where a 4-row
@@ -118,11 +119,11 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   float16 c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f, c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f;
   float16 c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
 #endif
-  __global const float* w = Wb + (j0 / 16) * 48;
+  __global const float* w = Wb + (j0 / 16) * 48 * H;
   for (int k = 0; k < H; ++k) {
-    const float16 w0 = vload16(0, w + k * G3);
-    const float16 w1 = vload16(0, w + k * G3 + 16);
-    const float16 w2 = vload16(0, w + k * G3 + 32);
+    const float16 w0 = vload16(0, w + k * 48);
+    const float16 w1 = vload16(0, w + k * 48 + 16);
+    const float16 w2 = vload16(0, w + k * 48 + 32);
 #define GRU_STEP_ROW(r)                   \
   {                                       \
     const float16 a = (float16)(a##r[k]); \

@@ -74,19 +74,21 @@ __kernel void lstm_backward_pointwise(__global const float* G, const int g_off,
 
 // ---- The fused step (H % 8 == 0): one launch per time step instead of GEMM + pointwise.
 //
-// lstm_gate_blocks: W_hh (4H, H) -> Wb (H, 4H), the transpose with its columns in gate blocks:
-// column (j / 8) * 32 + q * 8 + j % 8 holds gate q of hidden unit j. A 32-column tile of Wb is
-// then the four gates of eight units, which is what one work-item of lstm_forward_step needs.
+// lstm_gate_blocks: W_hh (4H, H) -> Wb, H / 8 panels of (H, 32), one per eight hidden units:
+// row k of panel p holds W_hh^T[k] for the four gates of units 8p .. 8p+7 (column q * 8 + j % 8
+// is gate q of unit j), which is what one work-item of lstm_forward_step needs, contiguous: the
+// same values as columns of one (H, 4H) transpose, read 4H floats apart, took 10-20 % longer a
+// step (B 32 and 64, H 256; minima of eight alternating runs 115 -> 102 and 222 -> 198 us).
 __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, const int H) {
   const int k = get_global_id(0);    // input unit (column of W)
   const int row = get_global_id(1);  // q * H + j (row of W)
   if (k >= H || row >= 4 * H) return;
   const int q = row / H, j = row % H;
-  Wb[k * 4 * H + (j / 8) * 32 + q * 8 + j % 8] = W[row * H + k];
+  Wb[(j / 8) * 32 * H + k * 32 + q * 8 + j % 8] = W[row * H + k];
 }
 
 // One forward step of eight sequences b0.. and eight hidden units j0..: the recurrent product
-// hd_prev (B, H) x Wb (H, 4H) for the tile's 32 gate columns (8 x 32 register tile, as in
+// hd_prev (B, H) x panel jb of Wb (H, 32), the tile's 32 gate columns (8 x 32 register tile, as in
 // gemm.cl: two float16 accumulators per row, named so that they stay in registers), then the
 // update of lstm_forward_pointwise on float8 vectors. G_t holds the input projection (with
 // b_ih) on entry and the activated gates on exit; b_hh is added here. hd holds both the
@@ -102,7 +104,7 @@ __kernel void lstm_forward_step(__global const float* Wb, __global float* G, con
   if (jb * 8 >= H || b0 >= B) return;
   const int G4 = 4 * H, j0 = jb * 8;
   // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
-  RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32, G4, H)
+  RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32 * H, 32, H)
   const float8 bi = vload8(0, bias_hh + j0), bf = vload8(0, bias_hh + H + j0);
   const float8 bg = vload8(0, bias_hh + 2 * H + j0), bo = vload8(0, bias_hh + 3 * H + j0);
   // Pre-activations into G_t first (the accumulators die here), then the update of
@@ -137,12 +139,24 @@ __kernel void lstm_forward_step(__global const float* Wb, __global float* G, con
   }
 }
 
+// lstm_hh_panels: W_hh (4H, H) -> Wp, H / 32 panels of (4H, 32): panel p holds columns
+// [32p, 32p + 32) of W_hh, row after row, so that the work-item of lstm_backward_step that
+// owns those 32 units streams one contiguous 4H x 32 block instead of reading 32 floats from
+// each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
+// runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
+__kernel void lstm_hh_panels(__global float* Wp, __global const float* W, const int H) {
+  const int j = get_global_id(0);  // hidden unit (column of W)
+  const int k = get_global_id(1);  // row of W
+  if (j >= H || k >= 4 * H) return;
+  Wp[(j / 32) * 128 * H + k * 32 + j % 32] = W[k * H + j];
+}
+
 // One backward step of eight sequences b0.. and 32 hidden units j0.. (H % 32 == 0): first
 // dhrec = dG_next (B, 4H) x W_hh (4H, H) for the tile (the gradient through the next step's
 // recurrent product, as the GEMM of the unfused loop; skipped when has_next == 0, the last
 // time step), stored to dhrec; then lstm_backward_pointwise's update of the tile, sixteen units
 // at a time. dG_next and dG_t are different time slices of the gate-gradient buffer.
-__kernel void lstm_backward_step(__global const float* W, __global float* dG,
+__kernel void lstm_backward_step(__global const float* Wp, __global float* dG,
                                  const int next_off, const int has_next, const int g_off,
                                  __global const float* Gact, __global const float* cs,
                                  const int c_prev_off, const int c_off,
@@ -155,7 +169,7 @@ __kernel void lstm_backward_step(__global const float* W, __global float* dG,
   if (j0 >= H || b0 >= B) return;
   const int G4 = 4 * H;
   if (has_next) {
-    RNN_TILE_8X32(dG + next_off, G4, b0, B, W + j0, H, G4)
+    RNN_TILE_8X32(dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
 #define LSTM_BACK_STORE(r)                                          \
   if (b0 + r < B) {                                                 \
     vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \
