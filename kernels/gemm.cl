@@ -142,6 +142,29 @@ __kernel void gemm_nn(GEMM_ARGS) {
             has_bias);
 }
 
+// B packed into column panels (gemm_pack_panels): panel p holds columns [32p, 32p + 32) of
+// the (K_total, N) matrix, row after row, so the work-item of column tile p streams one
+// contiguous strip instead of 32 floats from rows N floats apart. ldb is the panel's height
+// K_total and b_off the first row of this K block times 32. N % 32 == 0 (whole tiles only).
+__kernel void gemm_nn_panels(GEMM_ARGS) {
+  const int p = get_global_id(0);  // this work-item's column tile and panel
+  // gemm_tile reads B[k * 32 + n0] with n0 = 32p: point it n0 before panel p.
+  gemm_tile(M, N, K, alpha, A + a_off, lda, 1, B + b_off + p * ldb * GEMM_TN - p * GEMM_TN,
+            GEMM_TN, 1, beta, C + c_off, ldc, bias, has_bias);
+}
+
+// Bp = the (K, N) matrix B (element offset b_off, row stride ldb) as N / 32 column panels of
+// (K, 32), for gemm_nn_panels. Work-item (h, p, k): half h of panel p's row k, sixteen floats.
+// (A range without divisions: oclgrind's uninitialised-value check stops at the `freeze` LLVM
+// makes of a paired / and %.)
+__kernel void gemm_pack_panels(__global float* Bp, __global const float* B, const int b_off,
+                               const int ldb, const int K, const int N) {
+  const int h = get_global_id(0), p = get_global_id(1), k = get_global_id(2);
+  if (p * GEMM_TN >= N || k >= K) return;
+  vstore16(vload16(0, B + b_off + k * ldb + p * GEMM_TN + h * 16), 0,
+           Bp + p * K * GEMM_TN + k * GEMM_TN + h * 16);
+}
+
 __kernel void gemm_tn(GEMM_ARGS) {
   gemm_tile(M, N, K, alpha, A + a_off, 1, lda, B + b_off, ldb, 1, beta, C + c_off, ldc, bias,
             has_bias);

@@ -16,7 +16,9 @@ Gemm::Gemm(Context& ctx)
       tn_(ctx, {"gemm.cl"}, "gemm_tn", kTileOption),
       nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption),
       nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", kTileOption),
-      transposed_(ctx, 1) {}
+      nn_panels_(ctx, {"gemm.cl"}, "gemm_nn_panels", kTileOption),
+      pack_panels_(ctx, {"gemm.cl"}, "gemm_pack_panels", kTileOption),
+      transposed_(ctx, 1), panels_(ctx, 1) {}
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                     float beta, MatView C, const Buffer<float>* bias) {
@@ -47,6 +49,23 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
 cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
                                MatView C, const Buffer<float>* bias) {
   const int kb = k_block(N);
+  if (b_panels && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows) {
+    if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
+    pack_panels_.args(panels_, *B.buffer, B.offset, B.ld, K, N)
+        .launch(Range(2, N / kColsPerItem, K), Range(2, 1, std::min(K, 32)));
+    const std::size_t col_groups = N / kColsPerItem;
+    const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
+    cl::Event e;
+    for (int k0 = 0; k0 < K; k0 += kb) {
+      const int kc = std::min(kb, K - k0);
+      nn_panels_.args(M, N, kc, alpha, *A.buffer, A.offset + k0, A.ld, panels_, k0 * kColsPerItem, K,
+                      k0 == 0 ? beta : 1.0f, *C.buffer, C.offset, C.ld, k0 == 0 ? bias : nullptr,
+                      k0 == 0 && bias ? 1 : 0);
+      e = nn_panels_.launch(Range(col_groups, row_groups),
+                            Range(1, std::min<std::size_t>(4, nn_panels_.max_work_group_size())));
+    }
+    return e;
+  }
   if (K <= kb) return run_direct(GemmForm::NN, M, N, K, alpha, A, B, beta, C, bias);
   cl::Event e;
   for (int k0 = 0; k0 < K; k0 += kb) {

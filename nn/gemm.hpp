@@ -77,6 +77,16 @@ class Gemm {
   static constexpr int kMinKBlock = 128;
   static constexpr int kMaxKBlock = 512;
   static int k_block(int N);
+  // NN products (and so TN and NT through transpose + NN) with at least kPanelMinRows rows
+  // and kPanelMinCols columns, N % 32 == 0, copy B into column panels first
+  // (gemm_pack_panels) and run gemm_nn_panels, so that a work-item streams its 32 columns
+  // contiguously instead of from rows 4N bytes apart. Measured (medians of five alternating
+  // runs, 2 cores): the input projection 6400x1024x256 16.2 -> 12.5 ms; at N = 256 (weight
+  // gradient 1024x256x6400, dX 6400x256x1024) no difference, so narrower B keeps its rows.
+  // b_panels = false keeps the strided reads everywhere (tests run both).
+  bool b_panels = true;
+  static constexpr int kPanelMinRows = 128;
+  static constexpr int kPanelMinCols = 512;
 
  private:
   void ensure_transposed(std::size_t n);
@@ -84,8 +94,9 @@ class Gemm {
                            MatView C, const Buffer<float>* bias);
   Context& ctx_;
   TensorOps ops_;
-  Kernel nn_, tn_, nt_, nt_dot_;
+  Kernel nn_, tn_, nt_, nt_dot_, nn_panels_, pack_panels_;
   Buffer<float> transposed_;  // workspace: A^T of a TN product, B^T of an NT product
+  Buffer<float> panels_;      // workspace: B in column panels for gemm_nn_panels
 };
 
 // FLOPs of one GEMM (a multiply-add counts 2), the figure benchmarks report.

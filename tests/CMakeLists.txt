@@ -88,7 +88,7 @@ gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LAB
 # GEMM and minibatch shapes, and the RNG.
 gesturecl_add_oclgrind_test(backend_oclgrind backend_test "*")
 # M33_N93_K33 runs whole 8 x 32 GEMM tiles and whole 16 x 16 transpose blocks beside edges.
-gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:Gemm.*:TensorOps.*:-*NtDot*")
+gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:*Nn*panels_M128_N512_K9*:Gemm.*:TensorOps.*:-*NtDot*")
 # gemm_nt_dot with oclgrind's uninitialised-value check off: that check crashes (a segfault in
 # oclgrind 21.10's Uninitialized plugin) on this kernel's loop; bounds and races stay checked.
 gesturecl_add_oclgrind_test(gemm_nt_dot_oclgrind gemm_test "*NtDot*M7_N93_K33*:*NtDot*M33_N7_K1*:*NtDot*M33_N93_K33*:*NtDot*k_blocks*")

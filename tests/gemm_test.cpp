@@ -33,6 +33,10 @@ std::vector<GemmCase> gemm_cases() {
   // run() splits K into blocks of Gemm::k_block(N) (512 here): two whole blocks and a tail,
   // with beta and the bias applied once.
   cases.push_back({"k_blocks_M33_N257_K1100", 33, 257, 1100});
+  // Column panels (Gemm::b_panels: N % 32 == 0, N >= 512, M >= 128) with a row tail and K
+  // blocks of 512 plus a tail.
+  cases.push_back({"panels_M129_N512_K1100", 129, 512, 1100});
+  cases.push_back({"panels_M128_N512_K9", 128, 512, 9});  // small enough for oclgrind
   return cases;
 }
 
@@ -43,7 +47,7 @@ nn::GemmForm device_form(Form f) {
 // C = alpha op(A) op(B) + beta C + bias with every matrix at an offset inside a larger buffer
 // and with a leading dimension wider than the matrix.
 void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias, bool direct = false,
-                nn::Gemm::NtPath nt_path = nn::Gemm::NtPath::Auto) {
+                nn::Gemm::NtPath nt_path = nn::Gemm::NtPath::Auto, bool b_panels = true) {
   Context& ctx = test_context();
   const int M = c.M, N = c.N, K = c.K;
   const int a_rows = form == Form::TN ? K : M, a_cols = form == Form::TN ? M : K;
@@ -57,6 +61,7 @@ void check_gemm(Form form, const GemmCase& c, double beta, bool with_bias, bool 
   GuardedBuffer a(ctx, A), b(ctx, B), cbuf(ctx, C), bias_dev(ctx, bias);
   nn::Gemm gemm(ctx);
   gemm.nt_path = nt_path;
+  gemm.b_panels = b_panels;
   const auto run = direct ? &nn::Gemm::run_direct : &nn::Gemm::run;
   (gemm.*run)(device_form(form), M, N, K, 0.75f, {a.get(), off, lda}, {b.get(), off, ldb},
            static_cast<float>(beta), {cbuf.get(), off, ldc}, with_bias ? bias_dev.get() : nullptr);
@@ -84,6 +89,10 @@ TEST_P(GemmSweep, NtDotForwardMatchesReference) {
 }
 TEST_P(GemmSweep, NtByTransposeForwardMatchesReference) {
   check_gemm(Form::NT, GetParam(), 0.5, true, false, nn::Gemm::NtPath::Transpose);
+}
+// Wide products run on B in column panels (gemm_nn_panels); the plain NN tile at those shapes.
+TEST_P(GemmSweep, NnWithoutPanelsMatchesReference) {
+  check_gemm(Form::NN, GetParam(), 0.5, true, false, nn::Gemm::NtPath::Auto, false);
 }
 // run() computes TN as transpose + NN; the direct kernels are checked on their own.
 TEST_P(GemmSweep, DirectTnForwardMatchesReference) { check_gemm(Form::TN, GetParam(), 0.5, true, true); }
