@@ -12,6 +12,7 @@ add_executable(gesturecl_bench
     gemm_bench.cpp
     generator_bench.cpp
     recurrent_bench.cpp
+    tensor_ops_bench.cpp
     minibatch_bench.cpp
     training_step_bench.cpp
     onednn_peer.cpp)

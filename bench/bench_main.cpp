@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
   gesturecl::bench::register_backend_benchmarks();
   gesturecl::bench::register_gemm_benchmarks();
   gesturecl::bench::register_dropout_benchmarks();
+  gesturecl::bench::register_tensor_ops_benchmarks();
   gesturecl::bench::register_recurrent_benchmarks();
   gesturecl::bench::register_minibatch_benchmarks();
   gesturecl::bench::register_training_step_benchmarks();

@@ -59,6 +59,7 @@ void run_device_case(benchmark::State& state, double amount, const std::function
 void register_backend_benchmarks();
 void register_gemm_benchmarks();
 void register_dropout_benchmarks();
+void register_tensor_ops_benchmarks();
 void register_recurrent_benchmarks();
 void register_minibatch_benchmarks();
 void register_training_step_benchmarks();

@@ -103,6 +103,36 @@ __kernel void sum_rows(__global float* out, __global float* out2, __global const
   }
 }
 
+// The first pass of sum_rows over many rows (nn::TensorOps::sum_rows): work-item (c, rb) adds
+// rows [rb * block, rb * block + block) of columns [256c, 256c + 256), in order, into row rb of
+// ws (blocks, cols); sum_rows then adds the blocks' rows in order. A row of the chunk is 1 KiB
+// of consecutive memory, which the caches prefetch; sixteen columns of every row, 4 KiB apart
+// (sum_rows alone), ran at about 11 GB/s, a fifth of smoke_axpy's. Columns past the last whole
+// chunk are summed one at a time.
+__kernel void sum_row_blocks(__global float* ws, __global const float* in, const int rows,
+                             const int cols, const int block) {
+  const int j0 = get_global_id(0) * 256;
+  const int rb = get_global_id(1);
+  const int r_begin = rb * block, r_end = min(rows, r_begin + block);
+  if (j0 >= cols || r_begin >= rows) return;
+  ws += rb * cols;
+  if (j0 + 256 <= cols) {
+    float16 acc[16];
+    for (int i = 0; i < 16; ++i) acc[i] = 0.0f;
+    for (int r = r_begin; r < r_end; ++r) {
+      __global const float* p = in + r * cols + j0;
+      for (int i = 0; i < 16; ++i) acc[i] += vload16(i, p);
+    }
+    for (int i = 0; i < 16; ++i) vstore16(acc[i], i, ws + j0);
+    return;
+  }
+  for (int j = j0; j < cols; ++j) {
+    float s = 0.0f;
+    for (int r = r_begin; r < r_end; ++r) s += in[r * cols + j];
+    ws[j] = s;
+  }
+}
+
 // Copies a (rows, cols) block: out[r * ld_out + out_off + c] = in[r * ld_in + in_off + c]
 // (+= when accumulate != 0). Concatenation along features and its backward.
 __kernel void copy_block(__global float* out, const int out_off, const int ld_out,

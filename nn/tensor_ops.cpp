@@ -3,10 +3,13 @@
 namespace gesturecl::nn {
 
 TensorOps::TensorOps(Context& ctx)
-    : fill_(ctx, {"tensor.cl"}, "fill_value"),
+    : ctx_(ctx),
+      fill_(ctx, {"tensor.cl"}, "fill_value"),
       transpose_(ctx, {"tensor.cl"}, "transpose"),
       sum_rows_(ctx, {"tensor.cl"}, "sum_rows"),
-      copy_block_(ctx, {"tensor.cl"}, "copy_block") {}
+      sum_row_blocks_(ctx, {"tensor.cl"}, "sum_row_blocks"),
+      copy_block_(ctx, {"tensor.cl"}, "copy_block"),
+      partial_sums_(ctx, 1) {}
 
 void TensorOps::fill(Buffer<float>& x, int n, float value) {
   fill_.args(x, n, value).launch(n, 64);
@@ -22,7 +25,16 @@ void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows,
 void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
                          float beta, Buffer<float>* out2) {
   // One work-item per 16 columns; work-groups of one item (the vectors are explicit).
-  sum_rows_.args(out, out2, in, rows, cols, beta).launch((cols + 15) / 16, 1);
+  const std::size_t col_groups = (static_cast<std::size_t>(cols) + 15) / 16;
+  if (rows >= 2 * kSumRowsBlock) {
+    const int blocks = (rows + kSumRowsBlock - 1) / kSumRowsBlock;
+    if (partial_sums_.size() < size_t(blocks) * cols) partial_sums_ = Buffer<float>(ctx_, size_t(blocks) * cols);
+    sum_row_blocks_.args(partial_sums_, in, rows, cols, kSumRowsBlock)
+        .launch(Range((cols + 255) / 256, blocks), Range(1, 1));
+    sum_rows_.args(out, out2, partial_sums_, blocks, cols, beta).launch(col_groups, 1);
+    return;
+  }
+  sum_rows_.args(out, out2, in, rows, cols, beta).launch(col_groups, 1);
 }
 
 void TensorOps::copy_block(Buffer<float>& out, int out_off, int ld_out, const Buffer<float>& in,

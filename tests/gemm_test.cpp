@@ -154,6 +154,33 @@ TEST(Gemm, BackwardMatchesReference) {
   }
 }
 
+// Bias column sums: one pass under 2 x TensorOps::kSumRowsBlock rows, blocks of rows (chunks of
+// 256 columns and a column tail) and a pass over the blocks' sums from there; beta and out2.
+TEST(TensorOps, SumRowsMatchesReference) {
+  Context& ctx = test_context();
+  const int block = nn::TensorOps::kSumRowsBlock;
+  for (int rows : {1, 2 * block - 1, 2 * block, 5 * block + 3})
+    for (int cols : {7, 256, 300, 1030}) {
+      SCOPED_TRACE(std::to_string(rows) + "x" + std::to_string(cols));
+      const auto in = random_values(size_t(rows) * cols, 11);
+      const auto start = random_values(size_t(cols), 12);
+      GuardedBuffer src(ctx, in), out(ctx, start), out2(ctx, start);
+      nn::TensorOps ops(ctx);
+      ops.sum_rows(*out, *src, rows, cols, 0.5f, out2.get());
+      std::vector<double> want(static_cast<size_t>(cols));
+      for (int c = 0; c < cols; ++c) {
+        double sum = 0.0;
+        for (int r = 0; r < rows; ++r) sum += static_cast<float>(in[size_t(r) * cols + c]);
+        want[c] = 0.5 * static_cast<float>(start[c]) + sum;
+      }
+      EXPECT_TRUE(out.guards_intact("out"));
+      EXPECT_TRUE(out2.guards_intact("out2"));
+      const Tolerance tol{2e-6 * std::sqrt(double(rows)) * 4, 1e-5 * std::sqrt(double(rows))};
+      EXPECT_TRUE(all_close("out", out.download(), want, tol));
+      EXPECT_TRUE(all_close("out2", out2.download(), want, tol));
+    }
+}
+
 // Shapes with only edge blocks, one whole 16 x 16 block, and whole blocks beside edges.
 TEST(TensorOps, TransposeAndCopyBlock) {
   for (auto [rows, cols] : std::vector<std::pair<int, int>>{{40, 33}}) {
