@@ -32,25 +32,29 @@ __kernel void minibatch_forward(__global float* out, const int out_off, const in
   out[r * ld_out + out_off + k] = o;
 }
 
-// Work-item (k*C + c, r): row i = row0 + r. g[i,k] = dout[i * ld_dout + dout_off + k] (all N
-// rows). Overwrites dM's row r.
+// Work-item (k, r): row i = row0 + r, all C columns of kernel k. g[i,k] = dout[i * ld_dout +
+// dout_off + k] (all N rows). Overwrites dM's row r. Each pair (i, j) costs one distance and
+// one exp for the C gradients (with a work-item per (k, c), each was computed C times: the
+// backward took 7.2 ms a launch at N 32, K 300, C 5 in a training step; in alternating runs of
+// minibatch_forward_backward, 9.7-12.6 -> 3.9-5.5 ms); the C partial sums stay in dM's row
+// (this work-item's own C floats) and take the same additions in the same order as before.
 __kernel void minibatch_backward(__global float* dM, __global const float* M,
                                  __global const float* dout, const int dout_off,
                                  const int ld_dout, const int N, const int K, const int C,
                                  const int row0, const int rows) {
-  const int kc = get_global_id(0);
+  const int k = get_global_id(0);
   const int r = get_global_id(1);
+  if (k >= K || r >= rows) return;
   const int KC = K * C;
-  if (kc >= KC || r >= rows) return;
   const int i = row0 + r;
-  const int k = kc / C;
   const float gi = dout[i * ld_dout + dout_off + k];
-  const float mi = M[i * KC + kc];
-  float acc = 0.0f;
+  __global const float* mi = M + i * KC + k * C;
+  __global float* dm = dM + r * KC + k * C;
+  for (int c = 0; c < C; ++c) dm[c] = 0.0f;
   for (int j = 0; j < N; ++j) {
     if (j == i) continue;
     const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
-    acc -= w * sign(mi - M[j * KC + kc]);
+    __global const float* mj = M + j * KC + k * C;
+    for (int c = 0; c < C; ++c) dm[c] -= w * sign(mi[c] - mj[c]);
   }
-  dM[r * KC + kc] = acc;
 }

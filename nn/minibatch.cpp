@@ -53,9 +53,9 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
     ops_.copy_block(g_, 0, K_, dout, A_, W, N, K_);
     replicas_->gather(g_, size_t(N) * K_, g_all_);
     backward_.args(dm_, m_all_, g_all_, 0, K_, P * N, K_, C_, replicas_->index() * N, N)
-        .launch(Range(KC, N), Range(std::min(KC, 64), 1));
+        .launch(Range(K_, N), Range(std::min(K_, 64), 1));
   } else {
-    backward_.args(dm_, m_, dout, A_, W, N, K_, C_, 0, N).launch(Range(KC, N), Range(std::min(KC, 64), 1));
+    backward_.args(dm_, m_, dout, A_, W, N, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
   }
   gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});
   if (dx == nullptr) return;
