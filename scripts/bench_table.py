@@ -1,16 +1,51 @@
 """Turns the console output of `gesturecl bench` into the Markdown rows of the README's table.
 
 usage: build/gesturecl bench | python3 scripts/bench_table.py
+       python3 scripts/bench_table.py --spread run1.txt run2.txt ...   (the spread table: per case,
+       the median and range of the device time and of ours / peer over the saved runs)
 """
 import re
+import statistics
 import sys
+
+LINE = re.compile(r"^(\S+?)(?:/min_time:\S+|/iterations:\d+)?/manual_time\s+([\d.]+) (\w+)\s")
+TO_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+
+
+def fmt(v):
+    return f"{v:.3g}" if v < 1000 else f"{v:,.0f}"
+
+
+def spread(paths):
+    cases = {}
+    for path in paths:
+        with open(path) as f:
+            for line in f:
+                m = LINE.match(line)
+                if not m:
+                    continue
+                name, time, unit = m.groups()
+                counters = dict(re.findall(r"(\S+?)=(\S+)", line))
+                c = cases.setdefault(name, {"ms": [], "ratio": []})
+                c["ms"].append(float(time) * TO_MS[unit])
+                if "ratio" in counters:
+                    c["ratio"].append(float(counters["ratio"]))
+    print("| case | device time, median (range) | ours / peer, median (range) | runs |")
+    print("|---|---|---|---|")
+    for name, c in cases.items():
+        ms, r = c["ms"], c["ratio"]
+        ratio = f"{statistics.median(r):.2f} ({min(r):.2f}-{max(r):.2f})" if r else "-"
+        print(f"| {name} | {fmt(statistics.median(ms))} ms ({fmt(min(ms))}-{fmt(max(ms))}) | {ratio} | {len(ms)} |")
 
 
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == "--spread":
+        spread(sys.argv[2:])
+        return
     print("| case | device time | ours | peer | ours / peer | launches per call | wall ms per call |")
     print("|---|---|---|---|---|---|---|")
     for line in sys.stdin:
-        m = re.match(r"^(\S+?)(?:/min_time:\S+|/iterations:\d+)?/manual_time\s+([\d.]+) (\w+)\s", line)
+        m = LINE.match(line)
         if not m:
             continue
         name, time, unit = m.groups()
