@@ -7,8 +7,8 @@
 
 #include "app/commands.hpp"
 #include "backend/context.hpp"
-#include "nn/checkpoint.hpp"
-#include "nn/networks.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/networks/networks.hpp"
 #include "train/config.hpp"
 #include "train/dataset_cache.hpp"
 

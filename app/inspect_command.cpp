@@ -10,7 +10,7 @@
 #include <set>
 
 #include "app/commands.hpp"
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 
 namespace gesturecl::app {
 

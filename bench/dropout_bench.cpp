@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "nn/dropout.hpp"
+#include "nn/layers/dropout.hpp"
 
 namespace gesturecl::bench {
 

@@ -5,7 +5,7 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/flops.hpp"
-#include "nn/gemm.hpp"
+#include "nn/layers/gemm.hpp"
 
 namespace gesturecl::bench {
 

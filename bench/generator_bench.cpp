@@ -10,8 +10,8 @@
 #include "bench/bench_util.hpp"
 #include "bench/flops.hpp"
 #include "bench/onednn_peer.hpp"
-#include "nn/generator.hpp"
-#include "nn/network_config.hpp"
+#include "nn/networks/generator.hpp"
+#include "nn/networks/network_config.hpp"
 
 namespace gesturecl::bench {
 

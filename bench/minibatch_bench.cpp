@@ -6,8 +6,8 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/flops.hpp"
-#include "nn/minibatch.hpp"
-#include "nn/minibatch_discriminator.hpp"
+#include "nn/layers/minibatch.hpp"
+#include "nn/networks/minibatch_discriminator.hpp"
 
 namespace gesturecl::bench {
 
@@ -24,7 +24,7 @@ void minibatch_case(benchmark::State& state) {
     mbd.backward(dout, &dx);
   });
 }
-// The network at the paper's sizes (nn/network_config.hpp defaults), training mode (dropout
+// The network at the paper's sizes (nn/networks/network_config.hpp defaults), training mode (dropout
 // on), the gradient to its input too (as when the generator learns through it).
 void minibatch_discriminator_case(benchmark::State& state) {
   constexpr int B = 32;

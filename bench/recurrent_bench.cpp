@@ -1,4 +1,4 @@
-// recurrent_bench: the layers of nn/recurrent.hpp — LSTM, bidirectional LSTM and GRU —
+// recurrent_bench: the layers of nn/layers/recurrent.hpp — LSTM, bidirectional LSTM and GRU —
 // forward and forward+backward at T = 100, I = H = 256,
 // batch 32, 64 and 128 (the shapes; the networks' recurrent layers are of this order),
 // and in full mode forward+backward over T 50-200 x B 16-128 ("scaling/..."),
@@ -11,8 +11,8 @@
 #include "bench/bench_util.hpp"
 #include "bench/flops.hpp"
 #include "bench/onednn_peer.hpp"
-#include "nn/gru.hpp"
-#include "nn/lstm.hpp"
+#include "nn/layers/gru.hpp"
+#include "nn/layers/lstm.hpp"
 
 namespace gesturecl::bench {
 

@@ -27,7 +27,7 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/onednn_peer.hpp"
-#include "nn/recurrent.hpp"
+#include "nn/layers/recurrent.hpp"
 #include "train/steps.hpp"
 
 namespace gesturecl::bench {

@@ -9,7 +9,7 @@
 #include "conformance/compare.hpp"
 #include "conformance/random.hpp"
 #include "conformance/reference/rnn_common.hpp"
-#include "nn/recurrent.hpp"
+#include "nn/layers/recurrent.hpp"
 
 namespace gesturecl {
 

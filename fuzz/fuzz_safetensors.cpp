@@ -1,8 +1,8 @@
 // libFuzzer target: safetensors files as checkpoints (the reader, the checkpoint metadata) and
 // as prepared takes (train::read_take). Seeds: an init checkpoint and a cache's take files.
 #include "fuzz/fuzz_input.hpp"
-#include "nn/checkpoint.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "train/dataset_cache.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

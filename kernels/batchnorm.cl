@@ -171,7 +171,7 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
   BN_BACKWARD(float16, BN_LOADT, BN_STORET, f0)
 }
 
-// ---- Synchronised batch norm (data-parallel training, nn/replicas.hpp) ----
+// ---- Synchronised batch norm (data-parallel training, nn/layers/replicas.hpp) ----
 // The statistics over the global batch of Rg rows, of which this replica holds R: the host sums
 // each per-feature partial sum over the replicas between the launches,
 //   batchnorm_sums (sum x)  -> sum over replicas -> batchnorm_sums (sum (x - mean)^2)

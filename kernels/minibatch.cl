@@ -6,7 +6,7 @@
 // Sums over j run in index order: the same bits on every run.
 // M (and g) hold all N rows of the batch; a launch computes the rows row0 .. row0 + rows - 1 of
 // them (out and dM hold those rows only). One process: row0 = 0, rows = N. In data-parallel
-// training (nn/replicas.hpp) M is every replica's rows in replica order and a replica computes
+// training (nn/layers/replicas.hpp) M is every replica's rows in replica order and a replica computes
 // its own rows: each sample is still compared with every other sample of the global batch.
 
 inline float mbd_distance(__global const float* M, const int i, const int j, const int k,

@@ -1,29 +1,32 @@
+# nn/: layers/ (the operations over the kernels, parameters, initialisation, the call logs and
+# the replicas interface), networks/ (the six networks and their config), formats/ (checkpoints,
+# safetensors). One library.
 add_library(gesturecl_nn STATIC
-    batchnorm.cpp
-    checkpoint.cpp
-    dense.cpp
-    discriminator_inputs.cpp
-    dropout.cpp
-    gemm.cpp
-    generator.cpp
-    gru.cpp
-    init.cpp
-    loss.cpp
-    lstm.cpp
-    minibatch.cpp
-    minibatch_discriminator.cpp
-    motion_discriminator.cpp
-    network.cpp
-    networks.cpp
-    optim.cpp
-    phase_classifier.cpp
-    phase_discriminator.cpp
-    recurrent.cpp
-    reduce.cpp
-    sequence_ops.cpp
-    softmax.cpp
-    safetensors.cpp
-    tensor_ops.cpp)
+    layers/batchnorm.cpp
+    layers/dense.cpp
+    layers/dropout.cpp
+    layers/gemm.cpp
+    layers/gru.cpp
+    layers/init.cpp
+    layers/loss.cpp
+    layers/lstm.cpp
+    layers/minibatch.cpp
+    layers/optim.cpp
+    layers/recurrent.cpp
+    layers/reduce.cpp
+    layers/sequence_ops.cpp
+    layers/softmax.cpp
+    layers/tensor_ops.cpp
+    networks/discriminator_inputs.cpp
+    networks/generator.cpp
+    networks/minibatch_discriminator.cpp
+    networks/motion_discriminator.cpp
+    networks/network.cpp
+    networks/networks.cpp
+    networks/phase_classifier.cpp
+    networks/phase_discriminator.cpp
+    formats/checkpoint.cpp
+    formats/safetensors.cpp)
 add_library(gesturecl::nn ALIAS gesturecl_nn)
 target_compile_features(gesturecl_nn PUBLIC cxx_std_17)
 target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE gesturecl::data nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)

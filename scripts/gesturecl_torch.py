@@ -1,8 +1,8 @@
 """PyTorch definitions of gesturecl's six networks, loading a gesturecl checkpoint.
 
-The modules mirror nn/*.hpp layer by layer under the same names, so a checkpoint's tensors
-("generator.gru.weight_ih_l0", "phase_classifier.bn.running_mean", ...) load with
-load_state_dict. Sizes are read from the tensors' shapes. Inference mode only: the recurrent
+The modules mirror nn/layers/*.hpp and nn/networks/*.hpp layer by layer under the same names,
+so a checkpoint's tensors ("generator.gru.weight_ih_l0", "phase_classifier.bn.running_mean",
+...) load with load_state_dict. Sizes are read from the tensors' shapes. Inference mode only: the recurrent
 layers' Keras-style dropout (one mask per sequence, on x_t and h_{t-1}) has no PyTorch
 counterpart, and in inference every dropout is off anyway. Batch norm uses eps 1e-3 (Keras).
 

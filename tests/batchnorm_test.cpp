@@ -1,9 +1,9 @@
-// Batch normalisation (nn/batchnorm.hpp, kernels/batchnorm.cl) in training and inference mode:
+// Batch normalisation (nn/layers/batchnorm.hpp, kernels/batchnorm.cl) in training and inference mode:
 // the reference backward against finite differences, and the device against the reference,
 // forward, backward and the running statistics.
 #include <gtest/gtest.h>
 
-#include "nn/batchnorm.hpp"
+#include "nn/layers/batchnorm.hpp"
 #include "conformance/reference/batchnorm.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

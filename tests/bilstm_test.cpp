@@ -1,9 +1,9 @@
 // Bidirectional LSTM: the reference backward against finite differences, and the device layer
-// (nn/lstm.hpp BiLstm) against the reference: the two directions' outputs concatenated per step,
+// (nn/layers/lstm.hpp BiLstm) against the reference: the two directions' outputs concatenated per step,
 // gradients from the sequence output and from both final states.
 #include <gtest/gtest.h>
 
-#include "nn/lstm.hpp"
+#include "nn/layers/lstm.hpp"
 #include "conformance/reference/bilstm.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"

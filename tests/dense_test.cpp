@@ -1,8 +1,8 @@
-// Dense layer (nn/dense.hpp, kernels/dense.cl + gemm.cl) with its four activations: the
+// Dense layer (nn/layers/dense.hpp, kernels/dense.cl + gemm.cl) with its four activations: the
 // reference backward against finite differences, and the device against the reference.
 #include <gtest/gtest.h>
 
-#include "nn/dense.hpp"
+#include "nn/layers/dense.hpp"
 #include "conformance/reference/dense.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

@@ -1,4 +1,4 @@
-// Philox-4x32-10 and dropout masks (kernels/philox.cl, kernels/dropout.cl, nn/dropout.hpp):
+// Philox-4x32-10 and dropout masks (kernels/philox.cl, kernels/dropout.cl, nn/layers/dropout.hpp):
 // the generator against the published known-answer vectors, device against host bit for bit,
 // masks independent of the work-group size and reproducible from the key, the drop rate, and
 // the masked product forward and backward.
@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "backend/kernel.hpp"
-#include "nn/dropout.hpp"
+#include "nn/layers/dropout.hpp"
 #include "conformance/reference/philox.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

@@ -1,9 +1,9 @@
 // GRU: the reference backward against finite differences of the reference forward, and the
-// device layer (nn/gru.hpp, kernels/gru.cl) against the reference, forward and backward, over
+// device layer (nn/layers/gru.hpp, kernels/gru.cl) against the reference, forward and backward, over
 // the shape sweep and the paper's sizes, with guard regions around every output.
 #include <gtest/gtest.h>
 
-#include "nn/gru.hpp"
+#include "nn/layers/gru.hpp"
 #include "conformance/reference/gru.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"

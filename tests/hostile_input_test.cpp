@@ -14,7 +14,7 @@
 #include "data/motion.hpp"
 #include "data/phases.hpp"
 #include "data/atomic_file.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "tests/synthetic_corpus.hpp"
 #include "train/config.hpp"
 #include "train/dataset_cache.hpp"

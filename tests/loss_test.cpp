@@ -1,9 +1,9 @@
-// Losses (nn/loss.hpp, kernels/loss.cl): each reference gradient against finite differences of
+// Losses (nn/layers/loss.hpp, kernels/loss.cl): each reference gradient against finite differences of
 // the reference value, and the device value and gradient against the reference, including
 // weighting and accumulation into a shared gradient buffer.
 #include <gtest/gtest.h>
 
-#include "nn/loss.hpp"
+#include "nn/layers/loss.hpp"
 #include "conformance/reference/loss.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

@@ -1,10 +1,10 @@
 // LSTM: the reference backward against finite differences of the reference forward, and the
-// device layer (nn/lstm.hpp, kernels/lstm.cl) against the reference, forward and backward, over
+// device layer (nn/layers/lstm.hpp, kernels/lstm.cl) against the reference, forward and backward, over
 // the shape sweep and the paper's sizes, with guard regions around every output.
 #include <gtest/gtest.h>
 
-#include "nn/dense.hpp"
-#include "nn/lstm.hpp"
+#include "nn/layers/dense.hpp"
+#include "nn/layers/lstm.hpp"
 #include "conformance/reference/lstm.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"

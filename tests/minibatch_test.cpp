@@ -1,9 +1,9 @@
-// Minibatch discrimination (nn/minibatch.hpp, kernels/minibatch.cl): the reference backward
+// Minibatch discrimination (nn/layers/minibatch.hpp, kernels/minibatch.cl): the reference backward
 // against finite differences, and the device layer against the reference, forward and backward,
 // including the paper's shape (batch 32, 100 frames x 63 values, 300 kernels x 5 dims).
 #include <gtest/gtest.h>
 
-#include "nn/minibatch.hpp"
+#include "nn/layers/minibatch.hpp"
 #include "conformance/reference/minibatch.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

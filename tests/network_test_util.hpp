@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "nn/checkpoint.hpp"
-#include "nn/networks.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/networks/networks.hpp"
 
 namespace gesturecl::testing {
 

@@ -1,4 +1,4 @@
-// The six networks of the paper (nn/networks.hpp) at tiny sizes: whole-network gradients
+// The six networks of the paper (nn/networks/networks.hpp) at tiny sizes: whole-network gradients
 // against central finite differences of the device forward (parameters and input), train and
 // inference modes, Keras initialisation, checkpoints (save -> load bit for bit, and every
 // refusal), and a 50-step training smoke test per network.
@@ -11,13 +11,13 @@
 #include <fstream>
 #include <limits>
 
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 #include "tests/test_files.hpp"
-#include "nn/discriminator_inputs.hpp"
-#include "nn/init.hpp"
-#include "nn/loss.hpp"
-#include "nn/optim.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/networks/discriminator_inputs.hpp"
+#include "nn/layers/init.hpp"
+#include "nn/layers/loss.hpp"
+#include "nn/layers/optim.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "data/model_skeleton.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
@@ -269,7 +269,7 @@ INSTANTIATE_TEST_SUITE_P(Networks, NetworkTest, ::testing::ValuesIn(kNetworks),
 
 // ---- the generator's adversarial gradient through each discriminator -------------------------
 
-// x (speech) -> generator -> y -> the discriminator's input (nn/discriminator_inputs.hpp) ->
+// x (speech) -> generator -> y -> the discriminator's input (nn/networks/discriminator_inputs.hpp) ->
 // discriminator -> logits; for the phase discriminator through the frozen phase classifier (in
 // inference mode) and the offsets. L = sum(logits .* R); the generator's parameter gradients
 // against central differences of the whole chain.

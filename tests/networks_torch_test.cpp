@@ -10,9 +10,9 @@
 #include <filesystem>
 
 #include "data/model_skeleton.hpp"
-#include "nn/checkpoint.hpp"
-#include "nn/discriminator_inputs.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/networks/discriminator_inputs.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

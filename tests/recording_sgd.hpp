@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "nn/optim.hpp"
+#include "nn/layers/optim.hpp"
 
 namespace gesturecl::testing {
 

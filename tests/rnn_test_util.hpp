@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "conformance/rnn_util.hpp"
-#include "nn/recurrent.hpp"
+#include "nn/layers/recurrent.hpp"
 #include "conformance/reference/rnn_common.hpp"
 #include "tests/test_data.hpp"
 #include "tests/tolerance.hpp"

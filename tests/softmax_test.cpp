@@ -1,8 +1,8 @@
-// Softmax over classes per frame (nn/softmax.hpp, kernels/softmax.cl): the reference backward
+// Softmax over classes per frame (nn/layers/softmax.hpp, kernels/softmax.cl): the reference backward
 // against finite differences, and the device against the reference, forward and backward.
 #include <gtest/gtest.h>
 
-#include "nn/softmax.hpp"
+#include "nn/layers/softmax.hpp"
 #include "conformance/reference/softmax.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

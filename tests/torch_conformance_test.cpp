@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "nn/gru.hpp"
-#include "nn/lstm.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/layers/gru.hpp"
+#include "nn/layers/lstm.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"

@@ -12,8 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "nn/checkpoint.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "data/synth_corpus.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"

@@ -15,8 +15,8 @@
 #include <functional>
 
 #include "data/model_skeleton.hpp"
-#include "nn/checkpoint.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/formats/safetensors.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/recording_sgd.hpp"
 #include "tests/test_context.hpp"

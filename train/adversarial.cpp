@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {

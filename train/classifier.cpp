@@ -6,7 +6,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {

@@ -1,6 +1,6 @@
 // The TOML configuration (configs/paper.toml is the reference file; toml++ parses it). A file
 // states only what it changes: every key has a built-in default, the paper's
-// (nn/network_config.hpp). Unknown tables or keys, values of the wrong type and values out of
+// (nn/networks/network_config.hpp). Unknown tables or keys, values of the wrong type and values out of
 // range are refused with ConfigError naming the file, the line and the key.
 #pragma once
 
@@ -11,7 +11,7 @@
 
 #include "data/features.hpp"
 #include "data/joint_map.hpp"
-#include "nn/network_config.hpp"
+#include "nn/networks/network_config.hpp"
 
 namespace gesturecl::train {
 

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "data/model_skeleton.hpp"
-#include "nn/safetensors.hpp"
+#include "nn/formats/safetensors.hpp"
 
 namespace gesturecl::train {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "data/model_skeleton.hpp"
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 #include "train/batches.hpp"
 #include "train/dataset_cache.hpp"
 #include "train/metrics.hpp"

@@ -6,7 +6,7 @@
 #include "data/dataset.hpp"
 #include "data/features.hpp"
 #include "data/model_skeleton.hpp"
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 #include "train/dataset_cache.hpp"
 
 namespace gesturecl::train {

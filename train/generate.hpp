@@ -19,7 +19,7 @@
 
 #include "data/audio.hpp"
 #include "data/windows.hpp"
-#include "nn/generator.hpp"
+#include "nn/networks/generator.hpp"
 #include "train/config.hpp"
 
 namespace gesturecl::train {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "nn/checkpoint.hpp"
+#include "nn/formats/checkpoint.hpp"
 
 namespace gesturecl::train {
 

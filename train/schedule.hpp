@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "nn/checkpoint.hpp"
-#include "nn/networks.hpp"
+#include "nn/formats/checkpoint.hpp"
+#include "nn/networks/networks.hpp"
 #include "train/dataset_cache.hpp"
 #include "train/metrics.hpp"
 #include "train/run_dir.hpp"

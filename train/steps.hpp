@@ -30,11 +30,11 @@
 #include <array>
 #include <string>
 
-#include "nn/discriminator_inputs.hpp"
-#include "nn/loss.hpp"
-#include "nn/networks.hpp"
-#include "nn/optim.hpp"
-#include "nn/reduce.hpp"
+#include "nn/networks/discriminator_inputs.hpp"
+#include "nn/layers/loss.hpp"
+#include "nn/networks/networks.hpp"
+#include "nn/layers/optim.hpp"
+#include "nn/layers/reduce.hpp"
 #include "train/batches.hpp"
 #include "train/config.hpp"
 

@@ -1,5 +1,5 @@
 // Reference losses in double precision, each returning the value and the gradient w.r.t. its
-// input (the definitions of nn/loss.hpp, written out directly).
+// input (the definitions of nn/layers/loss.hpp, written out directly).
 #pragma once
 
 #include <cmath>

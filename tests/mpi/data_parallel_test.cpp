@@ -23,7 +23,7 @@
 
 #include "backend/context.hpp"
 #include "backend/device.hpp"
-#include "nn/networks.hpp"
+#include "nn/networks/networks.hpp"
 #include "train/batches.hpp"
 #include "train/config.hpp"
 #include "train/distributed.hpp"

@@ -1,0 +1,43 @@
+// Dense (fully connected) layer over rows: y (N, O) = f(x (N, I) W^T + b), with W (O, I) and
+// b (O) in PyTorch's nn.Linear layout ("<prefix>.weight", "<prefix>.bias"); N = B*T for a
+// sequence (a per-frame layer) or B. f is linear, relu, sigmoid or tanh (kernels/dense.cl).
+// forward() keeps references to x and y for backward(): both must stay alive until then.
+#pragma once
+
+#include "nn/layers/gemm.hpp"
+#include "nn/layers/param.hpp"
+#include "nn/layers/tensor_ops.hpp"
+
+namespace gesturecl::nn {
+
+enum class Activation { Linear = 0, Relu = 1, Sigmoid = 2, Tanh = 3 };
+
+class Dense {
+ public:
+  Dense(Context& ctx, const std::string& prefix, int in_features, int out_features,
+        Activation activation = Activation::Linear);
+  int in_features() const { return I_; }
+  int out_features() const { return O_; }
+  std::vector<Param*> params() { return {&weight, &bias}; }
+
+  // x (N, I) -> y (N, O).
+  void forward(const Buffer<float>& x, int N, Buffer<float>& y);
+  // dy (N, O) -> weight.grad, bias.grad +=; dx (N, I) written (or added), when not null.
+  void backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx = false);
+
+  Param weight, bias;
+
+ private:
+  Context& ctx_;
+  Gemm gemm_;
+  TensorOps ops_;
+  Kernel act_forward_, act_backward_;
+  int I_, O_;
+  Activation activation_;
+  int N_ = 0;
+  const Buffer<float>* x_ = nullptr;
+  const Buffer<float>* y_ = nullptr;
+  Buffer<float> d_pre_;  // gradient before the activation (N, O)
+};
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,107 @@
+#include "nn/layers/gemm.hpp"
+
+#include <algorithm>
+
+namespace gesturecl::nn {
+
+namespace {
+const std::string kTileOption = "-DGEMM_TM=" + std::to_string(Gemm::kRowsPerItem);
+static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
+}
+
+Gemm::Gemm(Context& ctx)
+    : ctx_(ctx),
+      ops_(ctx),
+      nn_(ctx, {"gemm.cl"}, "gemm_nn", kTileOption),
+      tn_(ctx, {"gemm.cl"}, "gemm_tn", kTileOption),
+      nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption),
+      nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", kTileOption),
+      nn_panels_(ctx, {"gemm.cl"}, "gemm_nn_panels", kTileOption),
+      pack_panels_(ctx, {"gemm.cl"}, "gemm_pack_panels", kTileOption),
+      transposed_(ctx, 1), panels_(ctx, 1) {}
+
+cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                    float beta, MatView C, const Buffer<float>* bias) {
+  if (logged) GemmCallLog::record({form, M, N, K});
+  if (form == GemmForm::TN) {  // A stored (K, M) -> A^T (M, K)
+    ensure_transposed(size_t(M) * K);
+    ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
+    return run_nn_blocked(M, N, K, alpha, {&transposed_, 0, K}, B, beta, C, bias);
+  }
+  const bool dot = nt_path == NtPath::Dot ||
+                   (nt_path == NtPath::Auto && M <= kNtDotMaxRows && !ctx_.device().simulator);
+  if (form == GemmForm::NT && dot) {
+    nt_dot_.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer, C.offset,
+                 C.ld, bias, bias ? 1 : 0);
+    // Work-item (row tile, column tile) of 4 x 4; a work-group runs down up to 8 row tiles with
+    // the same rows of B.
+    const std::size_t row_tiles = (static_cast<std::size_t>(M) + 3) / 4, col_tiles = (static_cast<std::size_t>(N) + 3) / 4;
+    return nt_dot_.launch(Range(row_tiles, col_tiles), Range(std::min<std::size_t>(8, row_tiles), 1));
+  }
+  if (form == GemmForm::NT) {  // B stored (N, K) -> B^T (K, N)
+    ensure_transposed(size_t(K) * N);
+    ops_.transpose(transposed_, *B.buffer, N, K, B.offset, B.ld);
+    return run_nn_blocked(M, N, K, alpha, A, {&transposed_, 0, N}, beta, C, bias);
+  }
+  return run_nn_blocked(M, N, K, alpha, A, B, beta, C, bias);
+}
+
+cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
+                               MatView C, const Buffer<float>* bias) {
+  const int kb = k_block(N);
+  if (b_panels && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows) {
+    if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
+    pack_panels_.args(panels_, *B.buffer, B.offset, B.ld, K, N)
+        .launch(Range(2, N / kColsPerItem, K), Range(2, 1, std::min(K, 32)));
+    const std::size_t col_groups = N / kColsPerItem;
+    const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
+    cl::Event e;
+    for (int k0 = 0; k0 < K; k0 += kb) {
+      const int kc = std::min(kb, K - k0);
+      nn_panels_.args(M, N, kc, alpha, *A.buffer, A.offset + k0, A.ld, panels_, k0 * kColsPerItem, K,
+                      k0 == 0 ? beta : 1.0f, *C.buffer, C.offset, C.ld, k0 == 0 ? bias : nullptr,
+                      k0 == 0 && bias ? 1 : 0);
+      e = nn_panels_.launch(Range(col_groups, row_groups),
+                            Range(1, std::min<std::size_t>(4, nn_panels_.max_work_group_size())));
+    }
+    return e;
+  }
+  if (K <= kb) return run_direct(GemmForm::NN, M, N, K, alpha, A, B, beta, C, bias);
+  cl::Event e;
+  for (int k0 = 0; k0 < K; k0 += kb) {
+    const int kc = std::min(kb, K - k0);
+    e = run_direct(GemmForm::NN, M, N, kc, alpha, {A.buffer, A.offset + k0, A.ld},
+                   {B.buffer, B.offset + k0 * B.ld, B.ld}, k0 == 0 ? beta : 1.0f, C,
+                   k0 == 0 ? bias : nullptr);
+  }
+  return e;
+}
+
+MatView Gemm::transposed(MatView A, int rows, int cols) {
+  ensure_transposed(size_t(rows) * cols);
+  ops_.transpose(transposed_, *A.buffer, rows, cols, A.offset, A.ld);
+  return {&transposed_, 0, rows};
+}
+
+int Gemm::k_block(int N) {
+  return std::clamp(kBlockFloats / std::max(N, 1), kMinKBlock, kMaxKBlock);
+}
+
+void Gemm::ensure_transposed(std::size_t n) {
+  if (transposed_.size() < n) transposed_ = Buffer<float>(ctx_, n);
+}
+
+cl::Event Gemm::run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                           float beta, MatView C, const Buffer<float>* bias) {
+  Kernel& k = form == GemmForm::NN ? nn_ : form == GemmForm::TN ? tn_ : nt_;
+  k.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer,
+         C.offset, C.ld, bias, bias ? 1 : 0);
+  // One work-item per tile of kRowsPerItem rows x kColsPerItem columns; work-groups of 4 tiles
+  // down the rows (a PoCL work-group is one task; the vectors are explicit in the kernel).
+  const std::size_t col_groups = (static_cast<std::size_t>(N) + kColsPerItem - 1) / kColsPerItem;
+  const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
+  return k.launch(Range(col_groups, row_groups),
+                  Range(1, std::min<std::size_t>(4, k.max_work_group_size())));
+}
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,80 @@
+#include "nn/layers/gru.hpp"
+
+namespace gesturecl::nn {
+
+Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_size, bool reverse)
+    : Recurrent(ctx, prefix, input_size, hidden_size, 3, reverse),
+      forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise"),
+      backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise"),
+      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks"),
+      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
+      forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
+      hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
+      dhrec_(ctx, 1) {}
+
+void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
+                  bool train, RngKey key) {
+  const bool fused = fused_step && hidden_size() % 16 == 0;
+  begin_forward(x, T, B, train, key, !fused);
+  const int H = H_, BH = B * H, G3 = 3 * H;
+  ensure_size(ctx_, hr_, size_t(T) * B * G3);
+  ensure_size(ctx_, hs_, size_t(T + 1) * BH);
+  ensure_size(ctx_, hd_, size_t(T + 1) * BH);
+  const Buffer<float>* mask_h = recurrent_mask();
+  init_state_.args(hs_, initial_slot() * BH, hd_, initial_slot() * BH, nullptr, 0, h0, nullptr,
+                   mask_h, BH)
+      .launch(BH, 64);
+  if (fused) {
+    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
+    // One work-item per 16 units x 4 sequences (1 sequence when B < 4), in work-groups of one
+    // (as the LSTM's step).
+    const int rows = B < 4 ? 1 : 4;
+    Kernel& step = rows == 1 ? forward_step_row_ : forward_step_;
+    const Range step_items(H / 16, (static_cast<std::size_t>(B) + rows - 1) / rows), step_local(1, 1);
+    for (int s = 0; s < T; ++s) {
+      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+      step
+          .args(w_hh_t_, proj_, t * B * G3, hr_, bias_hh.value, hs_, hd_, prev * BH, slot * BH,
+                mask_h, *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
+          .launch(step_items, step_local);
+    }
+  }
+  const Range items(H, B), local(std::min(H, 64), 1);
+  for (int s = 0; s < T && !fused; ++s) {
+    const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+    gemm_.run(GemmForm::NN, B, G3, H, 1.0f, {&hd_, prev * BH, H}, {&w_hh_t_, 0, G3}, 0.0f,
+              {&hr_, t * B * G3, G3}, &bias_hh.value);
+    forward_pointwise_
+        .args(proj_, t * B * G3, hr_, hs_, prev * BH, slot * BH, hd_, mask_h, *out.buffer,
+              t * B * out.ld + out.col, out.ld, B, H)
+        .launch(items, local);
+  }
+  ops_.copy_block(h_n_, 0, H, hs_, slot_of(last_time()) * BH, H, B, H);
+}
+
+void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
+                   Buffer<float>* dh0) {
+  const int T = T_, B = B_, H = H_, BH = B * H, G3 = 3 * H;
+  if (x_ == nullptr) throw BackendError("Gru::backward before forward");
+  ensure_size(ctx_, d_proj_, size_t(T) * B * G3);
+  ensure_size(ctx_, d_rec_, size_t(T) * B * G3);
+  ensure_size(ctx_, carry_, size_t(BH));
+  ensure_size(ctx_, dhrec_, size_t(BH));
+  if (dh_n) ops_.copy_block(carry_, 0, H, *dh_n, 0, H, B, H);
+  else ops_.fill(carry_, BH, 0.0f);
+  const Buffer<float>* mask_h = recurrent_mask();
+  const Range items(H, B), local(std::min(H, 64), 1);
+  for (int s = T - 1; s >= 0; --s) {
+    const int t = time_of(s), prev = prev_slot_of(t);
+    backward_pointwise_
+        .args(proj_, t * B * G3, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
+              dout.ld, s == T - 1 ? nullptr : &dhrec_, mask_h, carry_, d_proj_, d_rec_, B, H)
+        .launch(items, local);
+    gemm_.run(GemmForm::NN, B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, {&weight_hh.value, 0, H},
+              0.0f, {&dhrec_, 0, H});
+  }
+  if (dh0) state_grad_.args(*dh0, carry_, dhrec_, mask_h, BH).launch(BH, 64);
+  finish_backward(d_proj_, d_rec_, hd_, dx, accumulate_dx);
+}
+
+}  // namespace gesturecl::nn

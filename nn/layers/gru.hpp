@@ -1,0 +1,39 @@
+// GRU layer over whole sequences in PyTorch's form (kernels/gru.cl + gemm.cl): gate order
+// r, z, n; n = tanh(W_in x + b_in + r * (W_hn h + b_hn)); h' = (1 - z) n + z h. One recurrent
+// GEMM per step. Keras dropout (nn/layers/recurrent.hpp). Launches per forward: 2 transposes + 1 input
+// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout. When H % 16 == 0 (and
+// fused_step), each forward step is one launch: gru_forward_step does the recurrent product and
+// the pointwise update of its tile.
+#pragma once
+
+#include "nn/layers/recurrent.hpp"
+
+namespace gesturecl::nn {
+
+class Gru : public Recurrent {
+ public:
+  Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
+      bool reverse = false);
+
+  // x (T, B, I) -> out (T, B, out.ld) columns [out.col, out.col + H); h0 (B, H) may be null.
+  void forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
+               bool train, RngKey key = {});
+
+  // dout (T, B, ld) columns [col, col + H) (null buffer: none); dh_n (B, H) may be null.
+  // Accumulates parameter gradients; writes (or adds) dx (T, B, I); writes dh0 if not null.
+  void backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
+                Buffer<float>* dh0 = nullptr);
+
+  // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step);
+  // false keeps the GEMM + pointwise pair (tests compare the two; benchmarks measure both).
+  bool fused_step = true;
+
+ private:
+  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
+  Kernel forward_step_row_;  // gru_forward_step built for one row a work-item (B < 4)
+  Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
+  Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
+  Buffer<float> d_proj_, d_rec_, carry_, dhrec_;
+};
+
+}  // namespace gesturecl::nn

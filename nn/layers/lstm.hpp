@@ -1,0 +1,72 @@
+// LSTM and bidirectional LSTM layers over whole sequences (kernels/lstm.cl + gemm.cl).
+// PyTorch's gate order (i, f, g, o) and bias layout (bias_ih + bias_hh); Keras dropout
+// (nn/layers/recurrent.hpp). Launches per forward: 2 transposes + 1 input GEMM + T x (recurrent GEMM +
+// pointwise) + 3 (initial state, final-state copies), plus 2-3 for dropout; the host never waits
+// inside the time loop. When H % 8 == 0 (and fused_step), each step is one launch instead of
+// two: lstm_forward_step does the recurrent product and the pointwise update of its tile.
+#pragma once
+
+#include "nn/layers/recurrent.hpp"
+
+namespace gesturecl::nn {
+
+class Lstm : public Recurrent {
+ public:
+  // prefix names the parameters: "<prefix>.weight_ih_l0" etc.
+  Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
+       bool reverse = false);
+
+  // x (T, B, I) -> out (T, B, out.ld) columns [out.col, out.col + H). h0, c0 (B, H) may be null
+  // (zeros). train switches dropout on; key seeds its masks.
+  void forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
+               const Buffer<float>* c0, bool train, RngKey key = {});
+
+  // Gradients of the loss w.r.t. the outputs: dout (T, B, ld) columns [col, col + H) (null
+  // buffer: none), dh_n and dc_n (B, H) w.r.t. the final state (null: none). Accumulates the
+  // parameter gradients; writes (or, with accumulate_dx, adds) dx (T, B, I), and writes dh0 and
+  // dc0 (B, H) when they are not null.
+  void backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>* dc_n,
+                Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0 = nullptr,
+                Buffer<float>* dc0 = nullptr);
+
+  // One fused launch per forward step where H % 8 == 0 (kernels/lstm.cl, lstm_forward_step)
+  // and per backward step where H % 32 == 0 (lstm_backward_step); false keeps the GEMM +
+  // pointwise pairs (tests compare the two; benchmarks measure both).
+  bool fused_step = true;
+
+  // Final cell state (B, H) of the last forward.
+  const Buffer<float>& c_n() const { return c_n_; }
+
+ private:
+  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, hh_panels_,
+      backward_step_;
+  Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
+  Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
+  Buffer<float> w_hh_panels_;       // W_hh in lstm_hh_panels' layout, for lstm_backward_step
+};
+
+// Forward and reverse LSTM over the same input, outputs concatenated per step: out (T, B, 2H)
+// with the forward direction in columns [0, H) and the reverse one in [H, 2H); parameters as
+// PyTorch's bidirectional LSTM ("<prefix>.weight_ih_l0" and "<prefix>.weight_ih_l0_reverse").
+// The reverse direction uses RNG tensor ids key.tensor + 2 and + 3.
+class BiLstm {
+ public:
+  BiLstm(Context& ctx, const std::string& prefix, int input_size, int hidden_size);
+
+  void forward(const Buffer<float>& x, int T, int B, Buffer<float>& out, bool train,
+               RngKey key = {});
+  // dout (T, B, 2H) may be null; dh_n_fwd / dh_n_rev (B, H) are the gradients w.r.t. each
+  // direction's final state (null: none). dx (T, B, I) is written (or added to).
+  void backward(const Buffer<float>* dout, const Buffer<float>* dh_n_fwd,
+                const Buffer<float>* dh_n_rev, Buffer<float>* dx, bool accumulate_dx = false);
+
+  std::vector<Param*> params();
+  Lstm& forward_direction() { return fwd_; }
+  Lstm& reverse_direction() { return rev_; }
+  void set_dropout(RnnDropout d) { fwd_.dropout = d; rev_.dropout = d; }
+
+ private:
+  Lstm fwd_, rev_;
+};
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,50 @@
+// A trainable parameter: its PyTorch-style name, its shape, its value and its gradient, both on
+// the device. Layer conventions (every layer in nn/layers/ follows them):
+//   - backward() ACCUMULATES parameter gradients (grad += ...), so gradients of several
+//     backward passes add up until the optimizer zeroes them;
+//   - backward() OVERWRITES activation gradients (dx = ...) unless its accumulate flag says +=;
+//   - shapes use one glossary: B batch, T time steps, I input features, H hidden units,
+//     G gates, C classes; sequences are time-major, (T, B, F) row-major.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "backend/buffer.hpp"
+
+namespace gesturecl::nn {
+
+struct Param {
+  Param(Context& ctx, std::string name_, std::vector<int> shape_)
+      : name(std::move(name_)), shape(std::move(shape_)), value(ctx, count()), grad(ctx, count()) {
+  }
+  std::string name;            // "gru.weight_ih_l0"
+  std::vector<int> shape;      // PyTorch layout, e.g. (3H, I)
+  Buffer<float> value;
+  Buffer<float> grad;
+  std::size_t count() const {
+    std::size_t n = 1;
+    for (int d : shape) n *= static_cast<std::size_t>(d);
+    return n;
+  }
+};
+
+// A tensor a checkpoint keeps that the optimizer does not train (batch-norm running statistics).
+struct StateTensor {
+  std::string name;
+  std::vector<int> shape;
+  Buffer<float>* buffer;
+};
+
+// Appends a layer's parameters to a network's list.
+inline void append(std::vector<Param*>& all, const std::vector<Param*>& more) {
+  all.insert(all.end(), more.begin(), more.end());
+}
+
+// Grows a workspace buffer to at least n elements (contents are not kept; a new buffer is zeroed).
+inline void ensure_size(Context& ctx, Buffer<float>& buffer, std::size_t n) {
+  if (buffer.size() < n) buffer = Buffer<float>(ctx, n);
+}
+
+}  // namespace gesturecl::nn

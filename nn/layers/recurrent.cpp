@@ -1,0 +1,110 @@
+#include "nn/layers/recurrent.hpp"
+
+namespace gesturecl::nn {
+
+namespace {
+std::string param_name(const std::string& prefix, const char* what, bool reverse) {
+  return prefix + "." + what + "_l0" + (reverse ? "_reverse" : "");
+}
+}  // namespace
+
+Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
+                     int gates, bool reverse)
+    : weight_ih(ctx, param_name(prefix, "weight_ih", reverse), {gates * hidden_size, input_size}),
+      weight_hh(ctx, param_name(prefix, "weight_hh", reverse), {gates * hidden_size, hidden_size}),
+      bias_ih(ctx, param_name(prefix, "bias_ih", reverse), {gates * hidden_size}),
+      bias_hh(ctx, param_name(prefix, "bias_hh", reverse), {gates * hidden_size}),
+      ctx_(ctx),
+      gemm_(ctx),
+      ops_(ctx),
+      drop_(ctx),
+      init_state_(ctx, {"rnn.cl"}, "rnn_init_state"),
+      state_grad_(ctx, {"rnn.cl"}, "rnn_state_grad"),
+      I_(input_size),
+      H_(hidden_size),
+      G_(gates),
+      reverse_(reverse),
+      w_ih_t_(ctx, static_cast<size_t>(gates) * hidden_size * input_size),
+      w_hh_t_(ctx, static_cast<size_t>(gates) * hidden_size * hidden_size),
+      input_mask_(ctx, 1),
+      recurrent_mask_(ctx, 1),
+      xd_(ctx, 1),
+      dxd_(ctx, 1),
+      proj_(ctx, 1),
+      h_n_(ctx, 1) {
+  if (input_size <= 0 || hidden_size <= 0) {
+    throw BackendError(prefix + ": input and hidden sizes must be positive");
+  }
+  gemm_.logged = false;  // its products are inside the RNN passes RecurrentCallLog records
+}
+
+void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,
+                              bool transpose_hh) {
+  if (T <= 0 || B <= 0) throw BackendError("recurrent forward: T and B must be positive");
+  if (x.size() < static_cast<size_t>(T) * B * I_) {
+    throw BackendError("recurrent forward: x holds " + std::to_string(x.size()) +
+                       " values, fewer than T*B*I = " + std::to_string(size_t(T) * B * I_));
+  }
+  T_ = T;
+  B_ = B;
+  x_ = &x;
+  RecurrentCallLog::record({G_, T, B, I_, H_, false});
+  const int GH = G_ * H_;
+  ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
+  if (transpose_hh) ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
+
+  use_input_mask_ = train && dropout.input > 0.0f;
+  use_recurrent_mask_ = train && dropout.recurrent > 0.0f;
+  xin_ = &x;
+  if (use_input_mask_) {
+    ensure_size(ctx_, input_mask_, size_t(B) * I_);
+    ensure_size(ctx_, xd_, size_t(T) * B * I_);
+    drop_.mask(input_mask_, B * I_, dropout.input, key);
+    drop_.apply_seq(xd_, x, input_mask_, T, B * I_);
+    xin_ = &xd_;
+  }
+  if (use_recurrent_mask_) {
+    ensure_size(ctx_, recurrent_mask_, size_t(B) * H_);
+    drop_.mask(recurrent_mask_, B * H_, dropout.recurrent, RngKey{key.seed, key.step, key.tensor + 1});
+  }
+  ensure_size(ctx_, proj_, size_t(T) * B * GH);
+  ensure_size(ctx_, h_n_, size_t(B) * H_);
+  gemm_.run(GemmForm::NN, T * B, GH, I_, 1.0f, {xin_, 0, I_}, {&w_ih_t_, 0, GH}, 0.0f,
+            {&proj_, 0, GH}, &bias_ih.value);
+}
+
+void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
+                                const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx) {
+  const int GH = G_ * H_, TB = T_ * B_;
+  RecurrentCallLog::record({G_, T_, B_, I_, H_, true});
+  const int first_prev = (reverse_ ? 1 : 0) * B_ * H_;
+  if (&d_proj == &d_rec) {  // LSTM: both weight gradients from one transpose of dG
+    const MatView dg_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);
+    gemm_.run(GemmForm::NN, GH, I_, TB, 1.0f, dg_t, {xin_, 0, I_}, 1.0f, {&weight_ih.grad, 0, I_});
+    gemm_.run(GemmForm::NN, GH, H_, TB, 1.0f, dg_t, {&hd, first_prev, H_}, 1.0f,
+              {&weight_hh.grad, 0, H_});
+  } else {
+    gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
+              {&weight_ih.grad, 0, I_});
+    gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
+              {&weight_hh.grad, 0, H_});
+  }
+  if (&d_proj == &d_rec) {  // LSTM: both biases see the same gate gradients
+    ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f, &bias_hh.grad);
+  } else {
+    ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f);
+    ops_.sum_rows(bias_hh.grad, d_rec, TB, GH, 1.0f);
+  }
+  if (dx == nullptr) return;
+  if (use_input_mask_) {
+    ensure_size(ctx_, dxd_, size_t(TB) * I_);
+    gemm_.run(GemmForm::NN, TB, I_, GH, 1.0f, {&d_proj, 0, GH}, {&weight_ih.value, 0, I_}, 0.0f,
+              {&dxd_, 0, I_});
+    drop_.apply_seq(*dx, dxd_, input_mask_, T_, B_ * I_, accumulate_dx);
+  } else {
+    gemm_.run(GemmForm::NN, TB, I_, GH, 1.0f, {&d_proj, 0, GH}, {&weight_ih.value, 0, I_},
+              accumulate_dx ? 1.0f : 0.0f, {dx, 0, I_});
+  }
+}
+
+}  // namespace gesturecl::nn

@@ -1,0 +1,50 @@
+// The gesture generator (paper §5.1, Figure 5): per frame, 27 speech features (26 MFCC + F0)
+// -> Dense(256, relu) "fc_in" -> dropout -> BatchNorm "bn" -> GRU(256) "gru" (with input
+// dropout) -> Dense(63, linear) "fc_out": x, y, z of the 21 joints. Sequences are time-major:
+// x (T, B, 27) -> y (T, B, 63). The dropout rates switch between MSE pretraining and adversarial
+// training (set_stage).
+#pragma once
+
+#include "nn/layers/batchnorm.hpp"
+#include "nn/layers/dense.hpp"
+#include "nn/layers/gru.hpp"
+#include "nn/networks/network.hpp"
+#include "nn/networks/network_config.hpp"
+
+namespace gesturecl::nn {
+
+class Generator : public Network {
+ public:
+  Generator(Context& ctx, const GeneratorConfig& config);
+  const GeneratorConfig& config() const { return config_; }
+  int input_features() const { return config_.speech_features; }
+  int output_features() const { return 3 * config_.joints; }
+
+  // The dropout rates of MSE pretraining (adversarial = false) or of adversarial training.
+  void set_stage(bool adversarial);
+
+  // x (T, B, 27) -> output() (T, B, 63).
+  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {});
+  // dy (T, B, 63) -> parameter gradients +=; dx (T, B, 27) written (or added) when not null.
+  void backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx = false);
+  const Buffer<float>& output() const { return y_; }
+
+  std::vector<Param*> params() override;
+  std::vector<StateTensor> state() override;
+  void init(std::uint64_t seed) override;
+
+  Dense fc_in;
+  DropoutLayer drop;
+  BatchNorm bn;
+  Gru gru;
+  Dense fc_out;
+
+ private:
+  Context& ctx_;
+  GeneratorConfig config_;
+  int T_ = 0, B_ = 0;
+  Buffer<float> a1_, a2_, h_, y_;  // (T*B, 256) fc_in out, bn out; (T, B, 256) gru out; (T*B, 63)
+  Buffer<float> dh_, da2_, da1d_;
+};
+
+}  // namespace gesturecl::nn
