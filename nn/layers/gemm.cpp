@@ -48,32 +48,26 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
 
 cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
                                MatView C, const Buffer<float>* bias) {
-  const int kb = k_block(N);
-  if (b_panels && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows) {
+  const bool panels =
+      b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
+  if (panels) {
     if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
     pack_panels_.args(panels_, *B.buffer, B.offset, B.ld, K, N)
         .launch(Range(2, N / kColsPerItem, K), Range(2, 1, std::min(K, 32)));
-    const std::size_t col_groups = N / kColsPerItem;
-    const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
-    cl::Event e;
-    for (int k0 = 0; k0 < K; k0 += kb) {
-      const int kc = std::min(kb, K - k0);
-      nn_panels_.args(M, N, kc, alpha, *A.buffer, A.offset + k0, A.ld, panels_, k0 * kColsPerItem, K,
-                      k0 == 0 ? beta : 1.0f, *C.buffer, C.offset, C.ld, k0 == 0 ? bias : nullptr,
-                      k0 == 0 && bias ? 1 : 0);
-      e = nn_panels_.launch(Range(col_groups, row_groups),
-                            Range(1, std::min<std::size_t>(4, nn_panels_.max_work_group_size())));
-    }
-    return e;
   }
-  if (K <= kb) return run_direct(GemmForm::NN, M, N, K, alpha, A, B, beta, C, bias);
+  // K blocks (one when K <= k_block(N)); beta and the bias with the first.
+  const int kb = k_block(N);
   cl::Event e;
-  for (int k0 = 0; k0 < K; k0 += kb) {
+  int k0 = 0;
+  do {
     const int kc = std::min(kb, K - k0);
-    e = run_direct(GemmForm::NN, M, N, kc, alpha, {A.buffer, A.offset + k0, A.ld},
-                   {B.buffer, B.offset + k0 * B.ld, B.ld}, k0 == 0 ? beta : 1.0f, C,
-                   k0 == 0 ? bias : nullptr);
-  }
+    // gemm_nn_panels reads B's panels (ldb: their height K, offset: row k0 of each).
+    const MatView b = panels ? MatView{&panels_, k0 * kColsPerItem, K}
+                             : MatView{B.buffer, B.offset + k0 * B.ld, B.ld};
+    e = launch_tiles(panels ? nn_panels_ : nn_, M, N, kc, alpha, {A.buffer, A.offset + k0, A.ld}, b,
+                     k0 == 0 ? beta : 1.0f, C, k0 == 0 ? bias : nullptr);
+    k0 += kb;
+  } while (k0 < K);
   return e;
 }
 
@@ -93,7 +87,12 @@ void Gemm::ensure_transposed(std::size_t n) {
 
 cl::Event Gemm::run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                            float beta, MatView C, const Buffer<float>* bias) {
-  Kernel& k = form == GemmForm::NN ? nn_ : form == GemmForm::TN ? tn_ : nt_;
+  return launch_tiles(form == GemmForm::NN ? nn_ : form == GemmForm::TN ? tn_ : nt_, M, N, K, alpha,
+                      A, B, beta, C, bias);
+}
+
+cl::Event Gemm::launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatView A, MatView B,
+                             float beta, MatView C, const Buffer<float>* bias) {
   k.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer,
          C.offset, C.ld, bias, bias ? 1 : 0);
   // One work-item per tile of kRowsPerItem rows x kColsPerItem columns; work-groups of 4 tiles

@@ -92,6 +92,9 @@ class Gemm {
   void ensure_transposed(std::size_t n);
   cl::Event run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
                            MatView C, const Buffer<float>* bias);
+  // One launch of a tile kernel (gemm_nn, gemm_tn, gemm_nt or gemm_nn_panels) over C.
+  cl::Event launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatView A, MatView B,
+                         float beta, MatView C, const Buffer<float>* bias);
   Context& ctx_;
   TensorOps ops_;
   Kernel nn_, tn_, nt_, nt_dot_, nn_panels_, pack_panels_;
