@@ -139,23 +139,15 @@ __kernel void lstm_forward_step(__global const float* Wb, __global float* G, con
   }
 }
 
-// lstm_hh_panels: W_hh (4H, H) -> Wp, H / 32 panels of (4H, 32): panel p holds columns
-// [32p, 32p + 32) of W_hh, row after row, so that the work-item of lstm_backward_step that
-// owns those 32 units streams one contiguous 4H x 32 block instead of reading 32 floats from
-// each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
-// runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
-__kernel void lstm_hh_panels(__global float* Wp, __global const float* W, const int H) {
-  const int j = get_global_id(0);  // hidden unit (column of W)
-  const int k = get_global_id(1);  // row of W
-  if (j >= H || k >= 4 * H) return;
-  Wp[(j / 32) * 128 * H + k * 32 + j % 32] = W[k * H + j];
-}
-
 // One backward step of eight sequences b0.. and 32 hidden units j0.. (H % 32 == 0): first
 // dhrec = dG_next (B, 4H) x W_hh (4H, H) for the tile (the gradient through the next step's
 // recurrent product, as the GEMM of the unfused loop; skipped when has_next == 0, the last
 // time step), stored to dhrec; then lstm_backward_pointwise's update of the tile, sixteen units
-// at a time. dG_next and dG_t are different time slices of the gate-gradient buffer.
+// at a time. dG_next and dG_t are different time slices of the gate-gradient buffer. Wp is
+// W_hh as H / 32 column panels of (4H, 32) (gemm_pack_panels, via nn::Gemm::pack_panels), so
+// the work-item streams its 32 units' block contiguously instead of reading 32 floats from
+// each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
+// runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
 __kernel void lstm_backward_step(__global const float* Wp, __global float* dG,
                                  const int next_off, const int has_next, const int g_off,
                                  __global const float* Gact, __global const float* cs,

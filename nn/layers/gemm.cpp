@@ -52,8 +52,7 @@ cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatV
       b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
   if (panels) {
     if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
-    pack_panels_.args(panels_, *B.buffer, B.offset, B.ld, K, N)
-        .launch(Range(2, N / kColsPerItem, K), Range(2, 1, std::min(K, 32)));
+    pack_panels(panels_, B, K, N);
   }
   // K blocks (one when K <= k_block(N)); beta and the bias with the first.
   const int kb = k_block(N);
@@ -69,6 +68,11 @@ cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatV
     k0 += kb;
   } while (k0 < K);
   return e;
+}
+
+void Gemm::pack_panels(Buffer<float>& out, MatView B, int K, int N) {
+  pack_panels_.args(out, *B.buffer, B.offset, B.ld, K, N)
+      .launch(Range(2, N / kColsPerItem, K), Range(2, 1, std::min(K, 32)));
 }
 
 MatView Gemm::transposed(MatView A, int rows, int cols) {

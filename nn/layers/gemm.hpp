@@ -87,6 +87,9 @@ class Gemm {
   bool b_panels = true;
   static constexpr int kPanelMinRows = 128;
   static constexpr int kPanelMinCols = 512;
+  // out = the (K, N) matrix B as N / 32 column panels of (K, 32), the layout gemm_nn_panels
+  // reads (gemm_pack_panels; N % 32 == 0, K > 0). The LSTM's backward step reads W_hh in it too.
+  void pack_panels(Buffer<float>& out, MatView B, int K, int N);
 
  private:
   void ensure_transposed(std::size_t n);

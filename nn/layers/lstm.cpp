@@ -8,7 +8,6 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
       backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise"),
       gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks"),
       forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step"),
-      hh_panels_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_hh_panels"),
       backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step"),
       cs_(ctx, 1), hd_(ctx, 1), d_gates_(ctx, 1), dc_carry_(ctx, 1), dhrec_(ctx, 1), c_n_(ctx, 1),
       w_hh_panels_(ctx, static_cast<size_t>(4) * hidden_size * hidden_size) {}
@@ -66,7 +65,7 @@ void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>
   if (fused_step && H % 32 == 0) {
     // One launch per step: the product through step t+1's recurrent weights and step t's
     // update (lstm_backward_step); dhrec of the first step only when dh0 is wanted.
-    hh_panels_.args(w_hh_panels_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+    gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels of W_hh
     const Range items(H / 32, (static_cast<std::size_t>(B) + 7) / 8), local(1, 1);
     for (int s = T - 1; s >= 0; --s) {
       const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);

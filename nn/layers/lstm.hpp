@@ -38,11 +38,10 @@ class Lstm : public Recurrent {
   const Buffer<float>& c_n() const { return c_n_; }
 
  private:
-  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, hh_panels_,
-      backward_step_;
+  Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, backward_step_;
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
   Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
-  Buffer<float> w_hh_panels_;       // W_hh in lstm_hh_panels' layout, for lstm_backward_step
+  Buffer<float> w_hh_panels_;       // W_hh in Gemm::pack_panels' layout, for lstm_backward_step
 };
 
 // Forward and reverse LSTM over the same input, outputs concatenated per step: out (T, B, 2H)
