@@ -13,7 +13,10 @@
 // run under a nn::RecurrentCallLog and a nn::GemmCallLog, and oneDNN's time for the same work
 // at the same shapes is summed: for the recurrent passes, forward_training + backward for each
 // pass that had a backward and forward_inference for the other forwards (each direction of a
-// BiLSTM as a unidirectional LSTM); for every other GEMM (dense layers, minibatch
+// BiLSTM as a unidirectional LSTM). A backward without weight gradients (a frozen network: the
+// discriminators and the classifier in the generator's step) counts that sum less oneDNN's
+// matmuls of the two weight gradients at its shapes (dW_ih, dW_hh as TN products over T*B
+// rows), since oneDNN's RNN backward always computes them; for every other GEMM (dense layers, minibatch
 // discrimination's products) oneDNN's matmul in the same layout. It leaves out batch norm,
 // activations, dropout, minibatch discrimination's L1 stage, losses and optimizers (no oneDNN
 // peer here), so it is a floor, not a twin; ratio = that sum / our device time.
@@ -72,16 +75,19 @@ struct OnednnFloor {
 OnednnFloor onednn_floor(Context& ctx, const std::function<void()>& work) {
   OnednnFloor floor;
   if (!onednn_available()) return floor;
-  std::map<std::tuple<int, int, int, int, int>, std::pair<int, int>> passes;  // shape -> forwards, backwards
-  std::map<std::tuple<int, int, int, int>, int> products;                     // form, M, N, K -> calls
+  struct Passes {
+    int forwards = 0, backwards = 0, frozen_backwards = 0;  // frozen: without weight gradients
+  };
+  std::map<std::tuple<int, int, int, int, int>, Passes> passes;  // gates, T, B, I, H
+  std::map<std::tuple<int, int, int, int>, int> products;        // form, M, N, K -> calls
   {
     nn::RecurrentCallLog rnn_log;
     nn::GemmCallLog gemm_log;
     work();
     ctx.finish();
     for (const nn::RecurrentCall& c : rnn_log.calls) {
-      auto& n = passes[{c.gates, c.T, c.B, c.I, c.H}];
-      (c.backward ? n.second : n.first) += 1;
+      Passes& n = passes[{c.gates, c.T, c.B, c.I, c.H}];
+      (!c.backward ? n.forwards : c.weight_grads ? n.backwards : n.frozen_backwards) += 1;
     }
     for (const nn::GemmCall& c : gemm_log.calls) ++products[{static_cast<int>(c.form), c.M, c.N, c.K}];
   }
@@ -89,9 +95,18 @@ OnednnFloor onednn_floor(Context& ctx, const std::function<void()>& work) {
   for (const auto& [shape, n] : passes) {
     const auto [gates, T, B, I, H] = shape;
     const RnnKind kind = gates == 3 ? RnnKind::Gru : RnnKind::Lstm;
-    const int forward_only = std::max(0, n.first - n.second);
-    if (n.second > 0) floor.recurrent += n.second * onednn_rnn_seconds(kind, true, T, B, I, H, repeats);
-    if (forward_only > 0) floor.recurrent += forward_only * onednn_rnn_seconds(kind, false, T, B, I, H, repeats);
+    const int backwards = n.backwards + n.frozen_backwards;
+    const int forward_only = std::max(0, n.forwards - backwards);
+    const double train = backwards > 0 ? onednn_rnn_seconds(kind, true, T, B, I, H, repeats) : 0.0;
+    const double infer =
+        forward_only + n.frozen_backwards > 0 ? onednn_rnn_seconds(kind, false, T, B, I, H, repeats) : 0.0;
+    floor.recurrent += n.backwards * train + forward_only * infer;
+    if (n.frozen_backwards > 0) {
+      const int GH = gates * H, TB = T * B;
+      const double weight_grads = onednn_matmul_seconds(1, GH, I, TB, repeats) +
+                                  onednn_matmul_seconds(1, GH, H, TB, repeats);
+      floor.recurrent += n.frozen_backwards * std::max(infer, train - weight_grads);
+    }
   }
   for (const auto& [shape, n] : products) {
     const auto [form, M, N, K] = shape;

@@ -117,7 +117,8 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
 }
 
 // Backward's sums over this work-item's R rows, sum dy and sum dy * xhat (declared here), added
-// to gamma's and beta's gradients; m and is (the forward's mean and 1/std) in scope.
+// to gamma's and beta's gradients unless those are null (frozen parameters, nn/layers/param.hpp);
+// m and is (the forward's mean and 1/std) in scope.
 #define BN_GRAD_SUMS(V, LOAD, STORE, f)                                               \
   V sum_dy = 0.0f, sum_dy_xhat = 0.0f;                                                \
   for (int r = 0; r < R; ++r) {                                                       \
@@ -125,8 +126,8 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
     sum_dy += d;                                                                      \
     sum_dy_xhat += d * (LOAD(x + r * F + f) - m) * is;                                \
   }                                                                                   \
-  STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                                  \
-  STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);
+  if (dgamma != 0) STORE(LOAD(dgamma + f) + sum_dy_xhat, dgamma + f);                 \
+  if (dbeta != 0) STORE(LOAD(dbeta + f) + sum_dy, dbeta + f);
 
 // Training mode's dx of this work-item's R rows, for statistics over Rn rows; m, is, g,
 // sum_dy and sum_dy_xhat (over those Rn rows) in scope.
@@ -152,7 +153,7 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
     }                                                                                 \
   }
 
-// Backward. dgamma += sum dy * xhat, dbeta += sum dy. dx: in training mode the statistics
+// Backward. dgamma += sum dy * xhat, dbeta += sum dy (each when not null). dx: in training mode the statistics
 // depend on x,
 //   dx = gamma * inv_std / R * (R dy - sum dy - xhat * sum(dy * xhat)),
 // in inference mode they are constants: dx = gamma * inv_std * dy.

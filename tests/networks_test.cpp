@@ -120,6 +120,46 @@ TEST_P(NetworkTest, BackwardMatchesFiniteDifferences) {
   for (nn::Param* p : nc.net->params()) check(p->name, p->value, p->grad.download(), p->count());
 }
 
+// Frozen parameters (nn::FrozenParams, as the generator's step freezes the discriminators and
+// the classifier): backward gives the same dx, bit for bit, and leaves every gradient as it was;
+// unfrozen again, the same backward adds to them.
+TEST_P(NetworkTest, FrozenBackwardGivesTheSameDxAndLeavesGradientsAlone) {
+  nn::Networks nets(ctx, tiny_config(kT));
+  nets.init(5);
+  NetCase nc = find_case(nets, GetParam());
+  Buffer<float> x(ctx, to_float(random_values(size_t(kT) * kB * nc.in_features, 8)));
+  Buffer<float> r(ctx, to_float(random_values(nc.out_count, 9))), dx(ctx, x.size());
+  const nn::RngKey key{4, 1, 0};
+  const auto fill_grads = [&](float v) {
+    for (nn::Param* p : nc.net->params()) p->grad.upload(std::vector<float>(p->count(), v));
+  };
+  const auto grads_all = [&](float v) {
+    size_t other = 0;
+    for (nn::Param* p : nc.net->params())
+      for (float g : p->grad.download()) other += g != v;
+    return other == 0;
+  };
+  for (bool train : {true, false}) {
+    SCOPED_TRACE(train ? "training mode" : "inference mode");
+    fill_grads(0.0f);
+    nc.forward(x, train, key);
+    nc.backward(r, &dx);
+    const std::vector<float> dx_ref = dx.download();
+    EXPECT_FALSE(grads_all(0.0f)) << "an unfrozen backward must add to the gradients";
+    fill_grads(7.0f);
+    {
+      const nn::FrozenParams frozen(nc.net->params());
+      for (nn::Param* p : nc.net->params()) EXPECT_TRUE(p->frozen) << p->name;
+      dx.upload(std::vector<float>(x.size(), -1.0f));
+      nc.forward(x, train, key);
+      nc.backward(r, &dx);
+    }
+    EXPECT_EQ(dx.download(), dx_ref) << "freezing changed dx";
+    EXPECT_TRUE(grads_all(7.0f)) << "a frozen backward changed a gradient";
+    for (nn::Param* p : nc.net->params()) EXPECT_FALSE(p->frozen) << p->name << " stayed frozen";
+  }
+}
+
 // Inference mode: no dropout (the key changes nothing) and the running statistics of batch
 // norm are used and left alone. Training mode: the key changes the dropout masks, and the same
 // key repeats them.

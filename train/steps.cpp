@@ -213,11 +213,15 @@ void Steps::generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
   nn::ensure_size(ctx_, dlogits_, size_t(b.B));
   ops_.fill(dy_, R * J, 0.0f);
   const Buffer<float>& y = g.output();
+  // The discriminators and the classifier only pass gradients to the generator here: frozen, so
+  // their backward passes compute dx alone, as PyTorch's requires_grad_(False) (the twin does).
+  const nn::FrozenParams frozen_classifier(cls.params());
   for (int k = 0; k < kAdversaries; ++k) {
     const float w = weights[size_t(k)];
     if (w <= 0) continue;
     const Adversary a = static_cast<Adversary>(k);
     nn::Discriminator& d = discriminator(a);
+    const nn::FrozenParams frozen(d.params());
     const Buffer<float>& x = adversary_input(a, y, b);
     d.forward(x, b.T, b.B, true, replica_key(use(key, 3 + k)));
     // The generator wants each discriminator to say "real": BCE against 1, weighted by eq. 3.
@@ -243,9 +247,6 @@ void Steps::generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
   g.backward(dy_, nullptr);
   average_gradients(g.params());
   opt.step();
-  // The frozen classifier and the discriminators collected gradients they never apply; the
-  // discriminators zero theirs before their own steps, the classifier here (they would grow).
-  if (weights[size_t(Adversary::Phase)] > 0) grads_.zero(cls.params());
 }
 
 void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key) {

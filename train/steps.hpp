@@ -17,7 +17,9 @@
 // The generated motion of discriminator_step and generator_step is the generator's output of
 // the last generate() call, which runs the generator in training mode (its dropout) so that
 // generator_step can back-propagate into it. The frozen classifier runs in inference mode and
-// passes gradients through; its weights are never updated here.
+// passes gradients through; its weights are never updated here. In generator_step the
+// discriminators and the classifier are frozen (nn::FrozenParams): their backward passes
+// compute the gradient of their input alone, not of their weights.
 //
 // Data-parallel training (train/distributed.hpp): with replicas, the batch is this replica's
 // share of the global batch; every step averages its network's gradients over the replicas

@@ -58,16 +58,18 @@ void BatchNorm::forward(const Buffer<float>& x, int R, Buffer<float>& y, bool tr
 
 void BatchNorm::backward(const Buffer<float>& dy, Buffer<float>* dx) {
   if (x_ == nullptr) throw BackendError("BatchNorm::backward before forward");
+  Buffer<float>* dgamma = weight.frozen ? nullptr : &weight.grad;
+  Buffer<float>* dbeta = bias.frozen ? nullptr : &bias.grad;
   if (synced_) {
     const Range items((static_cast<std::size_t>(F_) + 15) / 16), local(1);
-    backward_sums_.args(grad_sums_, dy, *x_, mean_, inv_std_, weight.grad, bias.grad, R_, F_).launch(items, local);
+    backward_sums_.args(grad_sums_, dy, *x_, mean_, inv_std_, dgamma, dbeta, R_, F_).launch(items, local);
     if (dx == nullptr) return;
     replicas_->sum(grad_sums_, 2 * size_t(F_));
     backward_apply_.args(*dx, dy, *x_, weight.value, mean_, inv_std_, grad_sums_, R_ * replicas_->count(), R_, F_)
         .launch(items, local);
     return;
   }
-  backward_.args(dx, dy, *x_, weight.value, mean_, inv_std_, weight.grad, bias.grad, R_, F_,
+  backward_.args(dx, dy, *x_, weight.value, mean_, inv_std_, dgamma, dbeta, R_, F_,
                  train_ ? 1 : 0)
       .launch(Range((static_cast<std::size_t>(F_) + 15) / 16), Range(1));
 }

@@ -36,8 +36,10 @@ void Dense::backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate
     act_backward_.args(d_pre_, dy, *y_, N_ * O_, static_cast<int>(activation_)).launch(N_ * O_, 64);
     d_pre = &d_pre_;
   }
-  gemm_.run(GemmForm::TN, O_, I_, N_, 1.0f, {d_pre, 0, O_}, {x_, 0, I_}, 1.0f, {&weight.grad, 0, I_});
-  ops_.sum_rows(bias.grad, *d_pre, N_, O_, 1.0f);
+  if (!weight.frozen) {
+    gemm_.run(GemmForm::TN, O_, I_, N_, 1.0f, {d_pre, 0, O_}, {x_, 0, I_}, 1.0f, {&weight.grad, 0, I_});
+  }
+  if (!bias.frozen) ops_.sum_rows(bias.grad, *d_pre, N_, O_, 1.0f);
   if (dx) {
     gemm_.run(GemmForm::NN, N_, I_, O_, 1.0f, {d_pre, 0, O_}, {&weight.value, 0, I_},
               accumulate_dx ? 1.0f : 0.0f, {dx, 0, I_});

@@ -57,7 +57,9 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
   } else {
     backward_.args(dm_, m_, dout, A_, W, N, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
   }
-  gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});
+  if (!weight.frozen) {
+    gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});
+  }
   if (dx == nullptr) return;
   // dx (N, A) (+)= dout's x columns + dm W^T. The product is computed as its transpose,
   // W dm^T (A, N), an NN product that reads W once as stored; as an NT product W (38 MB at the

@@ -2,6 +2,10 @@
 // the device. Layer conventions (every layer in nn/layers/ follows them):
 //   - backward() ACCUMULATES parameter gradients (grad += ...), so gradients of several
 //     backward passes add up until the optimizer zeroes them;
+//   - backward() leaves the gradient of a frozen parameter (Param::frozen) untouched and skips
+//     the work that only it needed (the weight-gradient products), as PyTorch does for a tensor
+//     with requires_grad false: a network that only passes gradients through (the
+//     discriminators and the phase classifier in the generator's step) costs its dx alone;
 //   - backward() OVERWRITES activation gradients (dx = ...) unless its accumulate flag says +=;
 //   - shapes use one glossary: B batch, T time steps, I input features, H hidden units,
 //     G gates, C classes; sequences are time-major, (T, B, F) row-major.
@@ -10,6 +14,7 @@
 #include <cstddef>
 #include <string>
 #include <vector>
+#include <utility>
 
 #include "backend/buffer.hpp"
 
@@ -23,6 +28,7 @@ struct Param {
   std::vector<int> shape;      // PyTorch layout, e.g. (3H, I)
   Buffer<float> value;
   Buffer<float> grad;
+  bool frozen = false;         // backward() leaves grad alone (see the conventions above)
   std::size_t count() const {
     std::size_t n = 1;
     for (int d : shape) n *= static_cast<std::size_t>(d);
@@ -35,6 +41,26 @@ struct StateTensor {
   std::string name;
   std::vector<int> shape;
   Buffer<float>* buffer;
+};
+
+// Freezes params for its lifetime (Param::frozen), then gives each its previous state back.
+class FrozenParams {
+ public:
+  explicit FrozenParams(std::vector<Param*> params) : params_(std::move(params)) {
+    for (Param* p : params_) {
+      was_.push_back(p->frozen);
+      p->frozen = true;
+    }
+  }
+  ~FrozenParams() {
+    for (std::size_t i = 0; i < params_.size(); ++i) params_[i]->frozen = was_[i];
+  }
+  FrozenParams(const FrozenParams&) = delete;
+  FrozenParams& operator=(const FrozenParams&) = delete;
+
+ private:
+  std::vector<Param*> params_;
+  std::vector<bool> was_;
 };
 
 // Appends a layer's parameters to a network's list.

@@ -76,24 +76,36 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
 void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
                                 const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx) {
   const int GH = G_ * H_, TB = T_ * B_;
-  RecurrentCallLog::record({G_, T_, B_, I_, H_, true});
+  const bool d_wih = !weight_ih.frozen, d_whh = !weight_hh.frozen;
+  const bool d_bih = !bias_ih.frozen, d_bhh = !bias_hh.frozen;
+  RecurrentCallLog::record({G_, T_, B_, I_, H_, true, d_wih || d_whh});
   const int first_prev = (reverse_ ? 1 : 0) * B_ * H_;
   if (&d_proj == &d_rec) {  // LSTM: both weight gradients from one transpose of dG
-    const MatView dg_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);
-    gemm_.run(GemmForm::NN, GH, I_, TB, 1.0f, dg_t, {xin_, 0, I_}, 1.0f, {&weight_ih.grad, 0, I_});
-    gemm_.run(GemmForm::NN, GH, H_, TB, 1.0f, dg_t, {&hd, first_prev, H_}, 1.0f,
-              {&weight_hh.grad, 0, H_});
+    if (d_wih || d_whh) {
+      const MatView dg_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);
+      if (d_wih) {
+        gemm_.run(GemmForm::NN, GH, I_, TB, 1.0f, dg_t, {xin_, 0, I_}, 1.0f, {&weight_ih.grad, 0, I_});
+      }
+      if (d_whh) {
+        gemm_.run(GemmForm::NN, GH, H_, TB, 1.0f, dg_t, {&hd, first_prev, H_}, 1.0f,
+                  {&weight_hh.grad, 0, H_});
+      }
+    }
   } else {
-    gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
-              {&weight_ih.grad, 0, I_});
-    gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
-              {&weight_hh.grad, 0, H_});
+    if (d_wih) {
+      gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
+                {&weight_ih.grad, 0, I_});
+    }
+    if (d_whh) {
+      gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
+                {&weight_hh.grad, 0, H_});
+    }
   }
-  if (&d_proj == &d_rec) {  // LSTM: both biases see the same gate gradients
+  if (&d_proj == &d_rec && d_bih && d_bhh) {  // LSTM: both biases see the same gate gradients
     ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f, &bias_hh.grad);
   } else {
-    ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f);
-    ops_.sum_rows(bias_hh.grad, d_rec, TB, GH, 1.0f);
+    if (d_bih) ops_.sum_rows(bias_ih.grad, d_proj, TB, GH, 1.0f);
+    if (d_bhh) ops_.sum_rows(bias_hh.grad, d_rec, TB, GH, 1.0f);
   }
   if (dx == nullptr) return;
   if (use_input_mask_) {

@@ -45,6 +45,7 @@ struct RecurrentCall {
   int gates;  // 4 LSTM, 3 GRU
   int T, B, I, H;
   bool backward;
+  bool weight_grads = true;  // a backward that computed the weight gradients (not frozen)
 };
 using RecurrentCallLog = CallLog<RecurrentCall>;
 
@@ -83,8 +84,9 @@ class Recurrent {
   int last_time() const { return reverse_ ? 0 : T_ - 1; }
 
   // After the backward time loop: dW_ih += d_proj^T Xd, dW_hh += d_rec^T Hd_prev,
-  // db_ih += colsum(d_proj), db_hh += colsum(d_rec), and dx (=, or += when accumulate) =
-  // (d_proj W_ih) * input mask. d_proj and d_rec are (T*B, G*H); hd holds the slots.
+  // db_ih += colsum(d_proj), db_hh += colsum(d_rec) (each unless that parameter is frozen), and
+  // dx (=, or += when accumulate) = (d_proj W_ih) * input mask. d_proj and d_rec are
+  // (T*B, G*H); hd holds the slots.
   void finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
                        const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx);
 
