@@ -54,7 +54,12 @@ class Kernel {
   // Sets arguments 0, 1, ... in order. Buffers pass their cl_mem; other values by value.
   template <typename... Args>
   Kernel& args(const Args&... values) {
-    cl_uint index = 0;
+    return args_from(0, values...);
+  }
+  // Sets arguments first, first + 1, ... in order (a kernel whose arguments come in groups).
+  template <typename... Args>
+  Kernel& args_from(cl_uint first, const Args&... values) {
+    cl_uint index = first;
     (set_arg(index++, values), ...);
     return *this;
   }

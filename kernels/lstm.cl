@@ -93,15 +93,29 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
 // update of lstm_forward_pointwise on float8 vectors. G_t holds the input projection (with
 // b_ih) on entry and the activated gates on exit; b_hh is added here. hd holds both the
 // previous slot (read) and this step's (written). Rows past B read row B-1 and are not stored.
-__kernel void lstm_forward_step(__global const float* Wb, __global float* G, const int g_off,
-                                __global const float* bias_hh, __global float* cs,
-                                const int c_prev_off, const int c_off, __global float* hd,
-                                const int hd_prev_off, const int hd_off,
-                                __global const float* mask_h, __global float* out,
-                                const int out_off, const int ld_out, const int B, const int H) {
+// Two directions' arguments (a BiLSTM's forward and reverse steps of the same index, one
+// launch for both: dimension 2 picks the set); a single LSTM launches dimension 2 of size 1.
+#define LSTM_FORWARD_DIR(n)                                                                       \
+  __global const float *Wb##n, __global float *G##n, const int g_off##n,                          \
+      __global const float *bias_hh##n, __global float *cs##n, const int c_prev_off##n,           \
+      const int c_off##n, __global float *hd##n, const int hd_prev_off##n, const int hd_off##n,   \
+      __global const float *mask_h##n, const int out_off##n
+__kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __global float* out,
+                                const int ld_out, const int B, const int H) {
   const int jb = get_global_id(0);
   const int b0 = get_global_id(1) * 8;
   if (jb * 8 >= H || b0 >= B) return;
+  const int dir = get_global_id(2);
+  __global const float* Wb = dir ? Wb1 : Wb0;
+  __global float* G = dir ? G1 : G0;
+  const int g_off = dir ? g_off1 : g_off0;
+  __global const float* bias_hh = dir ? bias_hh1 : bias_hh0;
+  __global float* cs = dir ? cs1 : cs0;
+  const int c_prev_off = dir ? c_prev_off1 : c_prev_off0, c_off = dir ? c_off1 : c_off0;
+  __global float* hd = dir ? hd1 : hd0;
+  const int hd_prev_off = dir ? hd_prev_off1 : hd_prev_off0, hd_off = dir ? hd_off1 : hd_off0;
+  __global const float* mask_h = dir ? mask_h1 : mask_h0;
+  const int out_off = dir ? out_off1 : out_off0;
   const int G4 = 4 * H, j0 = jb * 8;
   // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
   RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32 * H, 32, H)
@@ -148,17 +162,33 @@ __kernel void lstm_forward_step(__global const float* Wb, __global float* G, con
 // the work-item streams its 32 units' block contiguously instead of reading 32 floats from
 // each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
 // runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
-__kernel void lstm_backward_step(__global const float* Wp, __global float* dG,
-                                 const int next_off, const int has_next, const int g_off,
-                                 __global const float* Gact, __global const float* cs,
-                                 const int c_prev_off, const int c_off,
-                                 __global const float* dH, const int dh_off, const int ld_dh,
-                                 __global const float* dh_extra, __global float* dhrec,
-                                 __global const float* mask_h, __global float* dc_carry,
-                                 const int B, const int H) {
+// Two directions' arguments, as lstm_forward_step.
+#define LSTM_BACKWARD_DIR(n)                                                                     \
+  __global const float *Wp##n, __global float *dG##n, const int next_off##n,                     \
+      const int has_next##n, const int g_off##n, __global const float *Gact##n,                  \
+      __global const float *cs##n, const int c_prev_off##n, const int c_off##n,                  \
+      __global const float *dH##n, const int dh_off##n, const int ld_dh##n,                      \
+      __global const float *dh_extra##n, __global float *dhrec##n,                               \
+      __global const float *mask_h##n, __global float *dc_carry##n
+__kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), const int B,
+                                 const int H) {
   const int j0 = get_global_id(0) * 32;
   const int b0 = get_global_id(1) * 8;
   if (j0 >= H || b0 >= B) return;
+  const int dir = get_global_id(2);
+  __global const float* Wp = dir ? Wp1 : Wp0;
+  __global float* dG = dir ? dG1 : dG0;
+  const int next_off = dir ? next_off1 : next_off0, has_next = dir ? has_next1 : has_next0;
+  const int g_off = dir ? g_off1 : g_off0;
+  __global const float* Gact = dir ? Gact1 : Gact0;
+  __global const float* cs = dir ? cs1 : cs0;
+  const int c_prev_off = dir ? c_prev_off1 : c_prev_off0, c_off = dir ? c_off1 : c_off0;
+  __global const float* dH = dir ? dH1 : dH0;
+  const int dh_off = dir ? dh_off1 : dh_off0, ld_dh = dir ? ld_dh1 : ld_dh0;
+  __global const float* dh_extra = dir ? dh_extra1 : dh_extra0;
+  __global float* dhrec = dir ? dhrec1 : dhrec0;
+  __global const float* mask_h = dir ? mask_h1 : mask_h0;
+  __global float* dc_carry = dir ? dc_carry1 : dc_carry0;
   const int G4 = 4 * H;
   if (has_next) {
     RNN_TILE_8X32(dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)

@@ -38,7 +38,8 @@ TEST(BiLstm, ReferenceBackwardMatchesFiniteDifferences) {
   EXPECT_TRUE(all_close("db_hh_reverse", g.rev.db_hh, finite_difference(pr.b_hh, loss), fd));
 }
 
-void check_bilstm(const RnnCase& c, bool backward) {
+// paired: the directions' fused steps in one launch (BiLstm::paired_steps).
+void check_bilstm(const RnnCase& c, bool backward, bool paired = true) {
   Context& ctx = test_context();
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TB2H = size_t(s.T) * s.B * 2 * s.H, BH = size_t(s.B) * s.H;
@@ -48,6 +49,7 @@ void check_bilstm(const RnnCase& c, bool backward) {
   upload_params(bilstm.forward_direction(), pf);
   upload_params(bilstm.reverse_direction(), pr);
   bilstm.set_dropout({c.p_input, c.p_recurrent});
+  bilstm.paired_steps = paired;
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
   EXPECT_EQ(bilstm.params()[4]->name, "bilstm.weight_ih_l0_reverse");
 
@@ -71,10 +73,44 @@ void check_bilstm(const RnnCase& c, bool backward) {
   expect_param_grads(bilstm.reverse_direction(), g.rev, tol);
 }
 
+// The paired launches compute what the directions one after the other compute, bit for bit:
+// outputs, dx and every parameter gradient.
+void check_paired_is_sequential(const RnnCase& c) {
+  Context& ctx = test_context();
+  const RnnShape& s = c.shape;
+  const size_t TBI = size_t(s.T) * s.B * s.I, TB2H = size_t(s.T) * s.B * 2 * s.H, BH = size_t(s.B) * s.H;
+  const reference::RnnParams pf = random_rnn_params(s, 4, 61), pr = random_rnn_params(s, 4, 71);
+  Buffer<float> x(ctx, to_float(random_values(TBI, 62))), dout(ctx, to_float(random_values(TB2H, 63)));
+  Buffer<float> dh_f(ctx, to_float(random_values(BH, 64))), dh_r(ctx, to_float(random_values(BH, 65)));
+  const bool train = c.p_input > 0 || c.p_recurrent > 0;
+  std::vector<std::vector<float>> results[2];
+  for (int paired = 0; paired < 2; ++paired) {
+    nn::BiLstm bilstm(ctx, "bilstm", s.I, s.H);
+    upload_params(bilstm.forward_direction(), pf);
+    upload_params(bilstm.reverse_direction(), pr);
+    bilstm.set_dropout({c.p_input, c.p_recurrent});
+    bilstm.paired_steps = paired == 1;
+    Buffer<float> out(ctx, TB2H), dx(ctx, TBI);
+    bilstm.forward(x, s.T, s.B, out, train, {5, 2, 40});
+    bilstm.backward(&dout, &dh_f, &dh_r, &dx);
+    results[paired].push_back(out.download());
+    results[paired].push_back(dx.download());
+    for (nn::Param* p : bilstm.params()) results[paired].push_back(p->grad.download());
+  }
+  ASSERT_EQ(results[0].size(), results[1].size());
+  for (size_t i = 0; i < results[0].size(); ++i) EXPECT_EQ(results[1][i], results[0][i]) << "tensor " << i;
+}
+
 class BiLstmSweep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(BiLstmSweep, ForwardMatchesReference) { check_bilstm(GetParam(), false); }
 TEST_P(BiLstmSweep, BackwardMatchesReference) { check_bilstm(GetParam(), true); }
 INSTANTIATE_TEST_SUITE_P(Shapes, BiLstmSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
+
+class BiLstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
+TEST_P(BiLstmFusedStep, BackwardMatchesReference) { check_bilstm(GetParam(), true); }
+TEST_P(BiLstmFusedStep, UnpairedBackwardMatchesReference) { check_bilstm(GetParam(), true, false); }
+TEST_P(BiLstmFusedStep, PairedIsSequentialBitForBit) { check_paired_is_sequential(GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Shapes, BiLstmFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
 
 class BiLstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(BiLstmPaper, BackwardMatchesReference) { check_bilstm(GetParam(), true); }

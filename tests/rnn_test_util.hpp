@@ -37,6 +37,18 @@ inline std::vector<RnnCase> rnn_sweep() {
   };
 }
 
+// Shapes of the fused step kernels (forward: H % 8 == 0; backward: H % 32 == 0), with batch
+// tails (B not a multiple of the tile's 8 rows), B = 1 and dropout; each also with the fused
+// kernels switched off (LSTM), so that both paths of the layer meet the same reference; the
+// BiLSTM also with its directions' steps paired and not.
+inline std::vector<RnnCase> fused_step_shapes() {
+  return {{"T5_B9_I7_H8", {5, 9, 7, 8}},
+          {"T2_B1_I3_H40", {2, 1, 3, 40}},
+          {"T4_B3_I33_H32_dropout", {4, 3, 33, 32}, 0.3f, 0.2f},
+          {"T3_B17_I5_H64", {3, 17, 5, 64}},
+          {"T6_B8_I16_H96_dropout", {6, 8, 16, 96}, 0.5f, 0.4f}};
+}
+
 // The paper's sizes: T = 100, hidden 256, batch 32 and 64.
 inline std::vector<RnnCase> rnn_paper_sizes() {
   return {{"paper_T100_B32_I256_H256", {100, 32, 256, 256}},

@@ -14,46 +14,85 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
 
 void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                    const Buffer<float>* c0, bool train, RngKey key) {
-  const bool fused = fused_step && hidden_size() % 8 == 0;
+  forward_begin(x, T, B, h0, c0, train, key);
+  if (fused_forward()) {
+    // One launch per step; set 1 is unused (dimension 2 has one item) but must hold buffers.
+    forward_step_args(forward_step_, 1, 0, out);
+    for (int s = 0; s < T; ++s) {
+      forward_step_args(forward_step_, 0, s, out);
+      forward_step_.args_from(2 * kForwardStepArgs, *out.buffer, out.ld, B, H_)
+          .launch(step_items(8), Range(1, 1, 1));
+    }
+  } else {
+    for (int s = 0; s < T; ++s) forward_unfused_step(s, out);
+  }
+  forward_end(out);
+}
+
+void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<float>* h0,
+                         const Buffer<float>* c0, bool train, RngKey key) {
+  const bool fused = fused_forward();
   begin_forward(x, T, B, train, key, !fused);
   const int H = H_, BH = B * H, G4 = 4 * H;
   ensure_size(ctx_, cs_, size_t(T + 1) * BH);
   ensure_size(ctx_, hd_, size_t(T + 1) * BH);
   ensure_size(ctx_, c_n_, size_t(BH));
-  const Buffer<float>* mask_h = recurrent_mask();
-  init_state_.args(nullptr, 0, hd_, initial_slot() * BH, cs_, initial_slot() * BH, h0, c0, mask_h, BH)
+  init_state_.args(nullptr, 0, hd_, initial_slot() * BH, cs_, initial_slot() * BH, h0, c0,
+                   recurrent_mask(), BH)
       .launch(BH, 64);
-  if (fused) {
-    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
-    // One work-item per 8 units x 8 sequences, in work-groups of one: with groups of 4 down the
-    // batch (as the GEMM's), the step took 320-430 us instead of 240-300 (B 64, H 256, PoCL,
-    // 2 cores; more, smaller tasks balance the two cores better).
-    const std::size_t row_groups = (static_cast<std::size_t>(B) + 7) / 8;
-    const Range step_items(H / 8, row_groups), step_local(1, 1);
-    for (int s = 0; s < T; ++s) {
-      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
-      forward_step_
-          .args(w_hh_t_, proj_, t * B * G4, bias_hh.value, cs_, prev * BH, slot * BH, hd_,
-                prev * BH, slot * BH, mask_h, *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
-          .launch(step_items, step_local);
-    }
-  }
-  const Range items(H, B), local(std::min(H, 64), 1);
-  for (int s = 0; s < T && !fused; ++s) {
-    const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
-    gemm_.run(GemmForm::NN, B, G4, H, 1.0f, {&hd_, prev * BH, H}, {&w_hh_t_, 0, G4}, 1.0f,
-              {&proj_, t * B * G4, G4}, &bias_hh.value);
-    forward_pointwise_
-        .args(proj_, t * B * G4, cs_, prev * BH, slot * BH, hd_, slot * BH, mask_h, *out.buffer,
-              t * B * out.ld + out.col, out.ld, B, H)
-        .launch(items, local);
-  }
+  if (fused) gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+}
+
+Range Lstm::step_items(int units_per_item) const {
+  // One work-item per units_per_item units x 8 sequences, in work-groups of one: with groups of
+  // 4 down the batch (as the GEMM's), the forward step took 320-430 us instead of 240-300
+  // (B 64, H 256, PoCL, 2 cores; more, smaller tasks balance the two cores better).
+  return Range(static_cast<std::size_t>(H_ / units_per_item), (static_cast<std::size_t>(B_) + 7) / 8, 1);
+}
+
+void Lstm::forward_step_args(Kernel& k, cl_uint set, int s, SeqView out) {
+  const int BH = B_ * H_, t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+  k.args_from(set * kForwardStepArgs, w_hh_t_, proj_, t * B_ * 4 * H_, bias_hh.value, cs_,
+              prev * BH, slot * BH, hd_, prev * BH, slot * BH, recurrent_mask(),
+              t * B_ * out.ld + out.col);
+}
+
+void Lstm::forward_unfused_step(int s, SeqView out) {
+  const int B = B_, H = H_, BH = B * H, G4 = 4 * H;
+  const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+  gemm_.run(GemmForm::NN, B, G4, H, 1.0f, {&hd_, prev * BH, H}, {&w_hh_t_, 0, G4}, 1.0f,
+            {&proj_, t * B * G4, G4}, &bias_hh.value);
+  forward_pointwise_
+      .args(proj_, t * B * G4, cs_, prev * BH, slot * BH, hd_, slot * BH, recurrent_mask(),
+            *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
+      .launch(Range(H, B), Range(std::min(H, 64), 1));
+}
+
+void Lstm::forward_end(SeqView out) {
+  const int B = B_, H = H_;
   ops_.copy_block(h_n_, 0, H, *out.buffer, last_time() * B * out.ld + out.col, out.ld, B, H);
-  ops_.copy_block(c_n_, 0, H, cs_, slot_of(last_time()) * BH, H, B, H);
+  ops_.copy_block(c_n_, 0, H, cs_, slot_of(last_time()) * B * H, H, B, H);
 }
 
 void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>* dc_n,
                     Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0, Buffer<float>* dc0) {
+  backward_begin(dc_n);
+  const int T = T_;
+  if (fused_backward()) {
+    // One launch per step: the product through step t+1's recurrent weights and step t's
+    // update (lstm_backward_step); set 1 unused, as in forward().
+    backward_step_args(backward_step_, 1, T - 1, dout, dh_n);
+    for (int s = T - 1; s >= 0; --s) {
+      backward_step_args(backward_step_, 0, s, dout, dh_n);
+      backward_step_.args_from(2 * kBackwardStepArgs, B_, H_).launch(step_items(32), Range(1, 1, 1));
+    }
+  } else {
+    for (int s = T - 1; s >= 0; --s) backward_unfused_step(s, dout, dh_n);
+  }
+  backward_end(dx, accumulate_dx, dh0, dc0);
+}
+
+void Lstm::backward_begin(const Buffer<float>* dc_n) {
   const int T = T_, B = B_, H = H_, BH = B * H, G4 = 4 * H;
   if (x_ == nullptr) throw BackendError("Lstm::backward before forward");
   ensure_size(ctx_, d_gates_, size_t(T) * B * G4);
@@ -61,40 +100,39 @@ void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
   else ops_.fill(dc_carry_, BH, 0.0f);
-  const Buffer<float>* mask_h = recurrent_mask();
-  if (fused_step && H % 32 == 0) {
-    // One launch per step: the product through step t+1's recurrent weights and step t's
-    // update (lstm_backward_step); dhrec of the first step only when dh0 is wanted.
-    gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels of W_hh
-    const Range items(H / 32, (static_cast<std::size_t>(B) + 7) / 8), local(1, 1);
-    for (int s = T - 1; s >= 0; --s) {
-      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
-      const bool first = s == T - 1;
-      const int next_off = first ? 0 : time_of(s + 1) * B * G4;
-      backward_step_
-          .args(w_hh_panels_, d_gates_, next_off, first ? 0 : 1, t * B * G4, proj_, cs_,
-                prev * BH, slot * BH, dout.buffer, t * B * dout.ld + dout.col, dout.ld,
-                first ? dh_n : nullptr, dhrec_, mask_h, dc_carry_, B, H)
-          .launch(items, local);
-    }
-    if (dh0) {
-      gemm_.run(GemmForm::NN, B, H, G4, 1.0f, {&d_gates_, time_of(0) * B * G4, G4},
-                {&weight_hh.value, 0, H}, 0.0f, {&dhrec_, 0, H});
-    }
-  }
-  const Range items(H, B), local(std::min(H, 64), 1);
-  for (int s = T - 1; s >= 0 && !(fused_step && H % 32 == 0); --s) {
-    const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
-    const bool first = s == T - 1;
-    backward_pointwise_
-        .args(proj_, t * B * G4, cs_, prev * BH, slot * BH, dout.buffer,
-              t * B * dout.ld + dout.col, dout.ld, first ? dh_n : nullptr,
-              first ? nullptr : &dhrec_, mask_h, dc_carry_, d_gates_, B, H)
-        .launch(items, local);
-    gemm_.run(GemmForm::NN, B, H, G4, 1.0f, {&d_gates_, t * B * G4, G4},
+  if (fused_backward()) gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels
+}
+
+void Lstm::backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const Buffer<float>* dh_n) {
+  const int T = T_, B = B_, H = H_, BH = B * H, G4 = 4 * H;
+  const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+  const bool first = s == T - 1;  // dhrec of the first step only when dh0 is wanted (backward_end)
+  const int next_off = first ? 0 : time_of(s + 1) * B * G4;
+  k.args_from(set * kBackwardStepArgs, w_hh_panels_, d_gates_, next_off, first ? 0 : 1, t * B * G4,
+              proj_, cs_, prev * BH, slot * BH, dout.buffer, t * B * dout.ld + dout.col, dout.ld,
+              first ? dh_n : nullptr, dhrec_, recurrent_mask(), dc_carry_);
+}
+
+void Lstm::backward_unfused_step(int s, SeqView dout, const Buffer<float>* dh_n) {
+  const int T = T_, B = B_, H = H_, BH = B * H, G4 = 4 * H;
+  const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+  const bool first = s == T - 1;
+  backward_pointwise_
+      .args(proj_, t * B * G4, cs_, prev * BH, slot * BH, dout.buffer, t * B * dout.ld + dout.col,
+            dout.ld, first ? dh_n : nullptr, first ? nullptr : &dhrec_, recurrent_mask(),
+            dc_carry_, d_gates_, B, H)
+      .launch(Range(H, B), Range(std::min(H, 64), 1));
+  gemm_.run(GemmForm::NN, B, H, G4, 1.0f, {&d_gates_, t * B * G4, G4}, {&weight_hh.value, 0, H},
+            0.0f, {&dhrec_, 0, H});
+}
+
+void Lstm::backward_end(Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0, Buffer<float>* dc0) {
+  const int B = B_, H = H_, BH = B * H, G4 = 4 * H;
+  if (dh0 && fused_backward()) {  // the fused loop leaves out the first step's product
+    gemm_.run(GemmForm::NN, B, H, G4, 1.0f, {&d_gates_, time_of(0) * B * G4, G4},
               {&weight_hh.value, 0, H}, 0.0f, {&dhrec_, 0, H});
   }
-  if (dh0) state_grad_.args(*dh0, nullptr, dhrec_, mask_h, BH).launch(BH, 64);
+  if (dh0) state_grad_.args(*dh0, nullptr, dhrec_, recurrent_mask(), BH).launch(BH, 64);
   if (dc0) ops_.copy_block(*dc0, 0, H, dc_carry_, 0, H, B, H);
   finish_backward(d_gates_, d_gates_, hd_, dx, accumulate_dx);
 }
@@ -106,16 +144,48 @@ BiLstm::BiLstm(Context& ctx, const std::string& prefix, int input_size, int hidd
 void BiLstm::forward(const Buffer<float>& x, int T, int B, Buffer<float>& out, bool train,
                      RngKey key) {
   const int H = fwd_.hidden_size();
-  fwd_.forward(x, T, B, {&out, 2 * H, 0}, nullptr, nullptr, train, key);
-  rev_.forward(x, T, B, {&out, 2 * H, H}, nullptr, nullptr, train,
-               RngKey{key.seed, key.step, key.tensor + 2});
+  const SeqView out_f{&out, 2 * H, 0}, out_r{&out, 2 * H, H};
+  const RngKey key_r{key.seed, key.step, key.tensor + 2};
+  if (!paired_steps || !fwd_.fused_forward() || !rev_.fused_forward()) {
+    fwd_.forward(x, T, B, out_f, nullptr, nullptr, train, key);
+    rev_.forward(x, T, B, out_r, nullptr, nullptr, train, key_r);
+    return;
+  }
+  fwd_.forward_begin(x, T, B, nullptr, nullptr, train, key);
+  rev_.forward_begin(x, T, B, nullptr, nullptr, train, key_r);
+  Kernel& k = fwd_.forward_step_;
+  Range items = fwd_.step_items(8);
+  items.size[2] = 2;
+  for (int s = 0; s < T; ++s) {
+    fwd_.forward_step_args(k, 0, s, out_f);
+    rev_.forward_step_args(k, 1, s, out_r);
+    k.args_from(2 * Lstm::kForwardStepArgs, out, 2 * H, B, H).launch(items, Range(1, 1, 1));
+  }
+  fwd_.forward_end(out_f);
+  rev_.forward_end(out_r);
 }
 
 void BiLstm::backward(const Buffer<float>* dout, const Buffer<float>* dh_n_fwd,
                       const Buffer<float>* dh_n_rev, Buffer<float>* dx, bool accumulate_dx) {
   const int H = fwd_.hidden_size();
-  fwd_.backward({dout, 2 * H, 0}, dh_n_fwd, nullptr, dx, accumulate_dx);
-  rev_.backward({dout, 2 * H, H}, dh_n_rev, nullptr, dx, dx != nullptr || accumulate_dx);
+  const SeqView dout_f{dout, 2 * H, 0}, dout_r{dout, 2 * H, H};
+  if (!paired_steps || !fwd_.fused_backward() || !rev_.fused_backward()) {
+    fwd_.backward(dout_f, dh_n_fwd, nullptr, dx, accumulate_dx);
+    rev_.backward(dout_r, dh_n_rev, nullptr, dx, dx != nullptr || accumulate_dx);
+    return;
+  }
+  fwd_.backward_begin(nullptr);
+  rev_.backward_begin(nullptr);
+  Kernel& k = fwd_.backward_step_;
+  Range items = fwd_.step_items(32);
+  items.size[2] = 2;
+  for (int s = fwd_.T_ - 1; s >= 0; --s) {
+    fwd_.backward_step_args(k, 0, s, dout_f, dh_n_fwd);
+    rev_.backward_step_args(k, 1, s, dout_r, dh_n_rev);
+    k.args_from(2 * Lstm::kBackwardStepArgs, fwd_.B_, H).launch(items, Range(1, 1, 1));
+  }
+  fwd_.backward_end(dx, accumulate_dx, nullptr, nullptr);
+  rev_.backward_end(dx, dx != nullptr || accumulate_dx, nullptr, nullptr);
 }
 
 std::vector<Param*> BiLstm::params() {

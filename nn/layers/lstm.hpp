@@ -38,6 +38,29 @@ class Lstm : public Recurrent {
   const Buffer<float>& c_n() const { return c_n_; }
 
  private:
+  friend class BiLstm;
+  // The passes in parts, so that a BiLstm launches its two directions' fused steps of the same
+  // index together: lstm_forward_step and lstm_backward_step take two argument sets
+  // (kernels/lstm.cl), the launch's dimension 2 picks one, a single LSTM uses set 0 alone.
+  static constexpr cl_uint kForwardStepArgs = 12, kBackwardStepArgs = 16;
+  bool fused_forward() const { return fused_step && H_ % 8 == 0; }
+  bool fused_backward() const { return fused_step && H_ % 32 == 0; }
+  // Everything before the time loop (transposes, masks, input projection, initial state, the
+  // fused step's weight panels).
+  void forward_begin(const Buffer<float>& x, int T, int B, const Buffer<float>* h0,
+                     const Buffer<float>* c0, bool train, RngKey key);
+  // Processing step s: argument set `set` of lstm_forward_step in k (fused), or the GEMM and
+  // the pointwise kernel (unfused).
+  void forward_step_args(Kernel& k, cl_uint set, int s, SeqView out);
+  void forward_unfused_step(int s, SeqView out);
+  void forward_end(SeqView out);  // the final states
+  // (H / 8, row groups) or (H / 32, row groups) work-items of one direction's fused step.
+  Range step_items(int units_per_item) const;
+  void backward_begin(const Buffer<float>* dc_n);
+  void backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const Buffer<float>* dh_n);
+  void backward_unfused_step(int s, SeqView dout, const Buffer<float>* dh_n);
+  void backward_end(Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0, Buffer<float>* dc0);
+
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, backward_step_;
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
   Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
@@ -47,7 +70,9 @@ class Lstm : public Recurrent {
 // Forward and reverse LSTM over the same input, outputs concatenated per step: out (T, B, 2H)
 // with the forward direction in columns [0, H) and the reverse one in [H, 2H); parameters as
 // PyTorch's bidirectional LSTM ("<prefix>.weight_ih_l0" and "<prefix>.weight_ih_l0_reverse").
-// The reverse direction uses RNG tensor ids key.tensor + 2 and + 3.
+// The reverse direction uses RNG tensor ids key.tensor + 2 and + 3. With fused steps, step s of
+// both directions is one launch (twice the work-items, half the launches); the results are
+// those of the two directions run one after the other, bit for bit.
 class BiLstm {
  public:
   BiLstm(Context& ctx, const std::string& prefix, int input_size, int hidden_size);
@@ -60,6 +85,9 @@ class BiLstm {
                 const Buffer<float>* dh_n_rev, Buffer<float>* dx, bool accumulate_dx = false);
 
   std::vector<Param*> params();
+  // Both directions' fused steps of the same index in one launch; false runs the directions one
+  // after the other (tests compare the two, bit for bit; benchmarks measure both).
+  bool paired_steps = true;
   Lstm& forward_direction() { return fwd_; }
   Lstm& reverse_direction() { return rev_; }
   void set_dropout(RnnDropout d) { fwd_.dropout = d; rev_.dropout = d; }
