@@ -90,14 +90,14 @@ __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const
   Wb[(j / 16) * 48 * H + k * 48 + q * 16 + j % 16] = W[row * H + k];
 }
 
-// One forward step of GRU_STEP_ROWS (4, or 1 for batches under 4) sequences b0.. and sixteen
-// hidden units j0..: HR_t = hd_prev (B, H) x panel j0/16 of Wb + b_hh, the tile's 48 gate columns
-// (3 float16 accumulators per row, named so that they stay in registers), stored to HR_t (the
-// backward needs it), then the update of gru_forward_pointwise on float16 vectors. Rows past B
-// read row B-1 and are not stored; the one-row build serves B = 1 (generation), where a 4-row
-// tile computed three rows for nothing.
+// One forward step of GRU_STEP_ROWS sequences b0.. (8; the 4-row build serves batches under 8,
+// the 1-row build batches under 4) and sixteen hidden units j0..: HR_t = hd_prev (B, H) x panel
+// j0/16 of Wb + b_hh, the tile's 48 gate columns (3 float16 accumulators per row, named so that
+// they stay in registers), stored to HR_t (the backward needs it), then the update of
+// gru_forward_pointwise on float16 vectors. Rows past B read row B-1 and are not stored; the
+// one-row build serves B = 1 (generation), where a 4-row tile computed three rows for nothing.
 #ifndef GRU_STEP_ROWS
-#define GRU_STEP_ROWS 4
+#define GRU_STEP_ROWS 8
 #endif
 __kernel void gru_forward_step(__global const float* Wb, __global float* XP, const int xp_off,
                                __global float* HR, __global const float* bias_hh,
@@ -112,12 +112,20 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   // cq_r: gate q (r, z, n) of row r, sixteen units.
   __global const float* a0 = hd + h_prev_off + b0 * H;
   float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f;
-#if GRU_STEP_ROWS == 4
+#if GRU_STEP_ROWS >= 4
   __global const float* a1 = hd + h_prev_off + min(b0 + 1, B - 1) * H;
   __global const float* a2 = hd + h_prev_off + min(b0 + 2, B - 1) * H;
   __global const float* a3 = hd + h_prev_off + min(b0 + 3, B - 1) * H;
   float16 c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f, c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f;
   float16 c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
+#endif
+#if GRU_STEP_ROWS == 8
+  __global const float* a4 = hd + h_prev_off + min(b0 + 4, B - 1) * H;
+  __global const float* a5 = hd + h_prev_off + min(b0 + 5, B - 1) * H;
+  __global const float* a6 = hd + h_prev_off + min(b0 + 6, B - 1) * H;
+  __global const float* a7 = hd + h_prev_off + min(b0 + 7, B - 1) * H;
+  float16 c0_4 = 0.0f, c1_4 = 0.0f, c2_4 = 0.0f, c0_5 = 0.0f, c1_5 = 0.0f, c2_5 = 0.0f;
+  float16 c0_6 = 0.0f, c1_6 = 0.0f, c2_6 = 0.0f, c0_7 = 0.0f, c1_7 = 0.0f, c2_7 = 0.0f;
 #endif
   __global const float* w = Wb + (j0 / 16) * 48 * H;
   for (int k = 0; k < H; ++k) {
@@ -132,8 +140,11 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     c2_##r = fma(a, w2, c2_##r);          \
   }
     GRU_STEP_ROW(0)
-#if GRU_STEP_ROWS == 4
+#if GRU_STEP_ROWS >= 4
     GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
+#endif
+#if GRU_STEP_ROWS == 8
+    GRU_STEP_ROW(4) GRU_STEP_ROW(5) GRU_STEP_ROW(6) GRU_STEP_ROW(7)
 #endif
 #undef GRU_STEP_ROW
   }
@@ -147,8 +158,11 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(c2_##r + bn, 0, hr + 2 * H);                   \
   }
   GRU_STEP_STORE(0)
-#if GRU_STEP_ROWS == 4
+#if GRU_STEP_ROWS >= 4
   GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
+#endif
+#if GRU_STEP_ROWS == 8
+  GRU_STEP_STORE(4) GRU_STEP_STORE(5) GRU_STEP_STORE(6) GRU_STEP_STORE(7)
 #endif
 #undef GRU_STEP_STORE
   for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {

@@ -110,7 +110,7 @@ class BiLstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(BiLstmFusedStep, BackwardMatchesReference) { check_bilstm(GetParam(), true); }
 TEST_P(BiLstmFusedStep, UnpairedBackwardMatchesReference) { check_bilstm(GetParam(), true, false); }
 TEST_P(BiLstmFusedStep, PairedIsSequentialBitForBit) { check_paired_is_sequential(GetParam()); }
-INSTANTIATE_TEST_SUITE_P(Shapes, BiLstmFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
+INSTANTIATE_TEST_SUITE_P(Shapes, BiLstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
 class BiLstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(BiLstmPaper, BackwardMatchesReference) { check_bilstm(GetParam(), true); }

@@ -91,13 +91,14 @@ TEST_P(GruSweep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, 
 INSTANTIATE_TEST_SUITE_P(Shapes, GruSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
 
 // Shapes of the fused forward step (H % 16 == 0), with batch tails (B not a multiple of the
-// tile's 4 rows), B = 1 (generation) and B = 3 (the one-row build, used below 4) and dropout;
-// each also with the fused kernel switched off.
+// tile's 8 rows, or of the 4-row build's, used below 8), B = 1 (generation) and B = 3 (the
+// one-row build, used below 4) and dropout; each also with the fused kernel switched off.
 std::vector<RnnCase> fused_step_shapes() {
   return {{"T5_B1_I7_H16", {5, 1, 7, 16}},
           {"T4_B3_I9_H32", {4, 3, 9, 32}},
           {"T4_B5_I33_H32_dropout", {4, 5, 33, 32}, 0.3f, 0.2f},
           {"T3_B8_I5_H48", {3, 8, 5, 48}},
+          {"T3_B13_I5_H32_dropout", {3, 13, 5, 32}, 0.2f, 0.3f},
           {"T6_B7_I16_H64_dropout", {6, 7, 16, 64}, 0.5f, 0.4f}};
 }
 class GruFusedStep : public ::testing::TestWithParam<RnnCase> {};

@@ -106,7 +106,7 @@ class LstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmFusedStep, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
 TEST_P(LstmFusedStep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true); }
 TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
-INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
+INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
 class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }

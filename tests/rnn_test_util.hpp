@@ -37,11 +37,11 @@ inline std::vector<RnnCase> rnn_sweep() {
   };
 }
 
-// Shapes of the fused step kernels (forward: H % 8 == 0; backward: H % 32 == 0), with batch
-// tails (B not a multiple of the tile's 8 rows), B = 1 and dropout; each also with the fused
-// kernels switched off (LSTM), so that both paths of the layer meet the same reference; the
-// BiLSTM also with its directions' steps paired and not.
-inline std::vector<RnnCase> fused_step_shapes() {
+// Shapes of the LSTM's fused step kernels (forward: H % 8 == 0; backward: H % 32 == 0), with
+// batch tails (B not a multiple of the tile's 8 rows), B = 1 and dropout; each also with the
+// fused kernels switched off (LSTM), so that both paths of the layer meet the same reference;
+// the BiLSTM also with its directions' steps paired and not.
+inline std::vector<RnnCase> lstm_fused_step_shapes() {
   return {{"T5_B9_I7_H8", {5, 9, 7, 8}},
           {"T2_B1_I3_H40", {2, 1, 3, 40}},
           {"T4_B3_I33_H32_dropout", {4, 3, 33, 32}, 0.3f, 0.2f},

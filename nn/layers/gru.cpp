@@ -7,7 +7,8 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
       forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise"),
       backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise"),
       gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks"),
-      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
+      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=8"),
+      forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
       forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
       dhrec_(ctx, 1) {}
@@ -26,10 +27,12 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
       .launch(BH, 64);
   if (fused) {
     gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
-    // One work-item per 16 units x 4 sequences (1 sequence when B < 4), in work-groups of one
-    // (as the LSTM's step).
-    const int rows = B < 4 ? 1 : 4;
-    Kernel& step = rows == 1 ? forward_step_row_ : forward_step_;
+    // One work-item per 16 units x 8 sequences (4 when B < 8, 1 when B < 4), in work-groups of
+    // one (as the LSTM's step). Eight rows instead of four read each panel of W_hh half as
+    // often: the step at H 256 took 119 us instead of 141 at B 32, 228 instead of 265 at B 64
+    // (medians of five alternating runs of the kernel).
+    const int rows = B < 4 ? 1 : B < 8 ? 4 : 8;
+    Kernel& step = rows == 1 ? forward_step_row_ : rows == 4 ? forward_step_rows4_ : forward_step_;
     const Range step_items(H / 16, (static_cast<std::size_t>(B) + rows - 1) / rows), step_local(1, 1);
     for (int s = 0; s < T; ++s) {
       const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);

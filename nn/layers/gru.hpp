@@ -30,7 +30,8 @@ class Gru : public Recurrent {
 
  private:
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
-  Kernel forward_step_row_;  // gru_forward_step built for one row a work-item (B < 4)
+  Kernel forward_step_rows4_;  // gru_forward_step built for four rows a work-item (B < 8)
+  Kernel forward_step_row_;    // and for one (B < 4)
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
   Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
   Buffer<float> d_proj_, d_rec_, carry_, dhrec_;
