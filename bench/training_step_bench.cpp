@@ -4,7 +4,8 @@
 // pretraining step (§5.2, Adam), and a pair of adversarial steps (§7: generate, the four
 // discriminators' steps, the generator's step on eq. 3; one objective step every second step,
 // so a pair holds exactly one), RMSprop as in training. B is the config's [train] batch (32) and
-// 64. Besides the device time, wall time and launches of every case: host_waits (blocking
+// 64; in full mode also "scaling/adversarial_pair/paper/T:<T>/B:<B>", a pair at T 50, 100, 200
+// and B 16 to 128 (one iteration each). Besides the device time, wall time and launches of every case: host_waits (blocking
 // transfers and finishes per call; a step needs none) and device_MiB (the most device memory
 // the case held: the six networks, optimizer states, workspaces and the batch). The PyTorch
 // twin of these steps is `scripts/gesturecl_torch.py time` (README, "Results").
@@ -26,6 +27,7 @@
 #include <memory>
 #include <tuple>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "bench/bench_util.hpp"
@@ -37,9 +39,16 @@ namespace gesturecl::bench {
 
 namespace {
 
+train::Config config_with_frames(int T) {
+  train::Config c = train::default_config();
+  c.networks.frames = T;
+  return c;
+}
+
 struct StepBench {
-  StepBench(Context& ctx, int B)
-      : config(train::default_config()), nets(ctx, config.networks), batch(ctx) {
+  // B sequences of T frames (the paper's 100 unless a scaling case says otherwise).
+  StepBench(Context& ctx, int B, int T = 100)
+      : config(config_with_frames(T)), nets(ctx, config.networks), batch(ctx) {
     nets.init(1);
     norm.speech_mean.assign(27, 0.0f);
     norm.speech_std.assign(27, 1.0f);
@@ -161,10 +170,11 @@ struct AdversarialState {
   long step = 0;
 };
 
-void adversarial_pair_case(benchmark::State& state) {
-  step_case(state, [](Context& ctx, int B) {
+// A pair of adversarial steps at B = state.range(0) and T frames.
+void adversarial_pair_case(benchmark::State& state, int T) {
+  step_case(state, [T](Context& ctx, int B) {
     auto a = std::make_shared<AdversarialState>();
-    a->s = std::make_shared<StepBench>(ctx, B);
+    a->s = std::make_shared<StepBench>(ctx, B, T);
     const auto& c = a->s->config.train.adversarial;
     a->s->nets.generator.set_stage(true);
     a->gen = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
@@ -189,10 +199,20 @@ void register_training_step_benchmarks() {
       ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(iterations);
   benchmark::RegisterBenchmark("train_step/mse_pretrain/paper", mse_step_case)
       ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(iterations);
-  auto* adv = benchmark::RegisterBenchmark("train_step/adversarial_pair/paper", adversarial_pair_case)
+  auto* adv = benchmark::RegisterBenchmark("train_step/adversarial_pair/paper",
+                                           [](benchmark::State& s) { adversarial_pair_case(s, 100); })
                   ->Arg(32)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)
                   ->Iterations(short_mode() ? 1 : 5);
-  if (!short_mode()) adv->Arg(64);
+  if (short_mode()) return;
+  adv->Arg(64);
+  // How a pair's cost grows with T and B (full mode only), beside its oneDNN floor; the
+  // minibatch discriminator's input is all T frames, so its weight grows with T.
+  for (const int T : {50, 100, 200}) {
+    const std::string name = "scaling/adversarial_pair/paper/T:" + std::to_string(T);
+    benchmark::RegisterBenchmark(name.c_str(), [T](benchmark::State& s) { adversarial_pair_case(s, T); })
+        ->Arg(16)->Arg(32)->Arg(64)->Arg(128)->ArgName("B")->UseManualTime()
+        ->Unit(benchmark::kMillisecond)->Iterations(1);
+  }
 }
 
 }  // namespace gesturecl::bench
