@@ -5,10 +5,11 @@
 // discriminators' steps, the generator's step on eq. 3; one objective step every second step,
 // so a pair holds exactly one), RMSprop as in training. B is the config's [train] batch (32) and
 // 64; in full mode also "scaling/adversarial_pair/paper/T:<T>/B:<B>", a pair at T 50, 100, 200
-// and B 16 to 128 (one iteration each). Besides the device time, wall time and launches of every case: host_waits (blocking
-// transfers and finishes per call; a step needs none) and device_MiB (the most device memory
-// the case held: the six networks, optimizer states, workspaces and the batch). The PyTorch
-// twin of these steps is `scripts/gesturecl_torch.py time` (README, "Results").
+// and B 16 to 128 (one iteration each). Besides the device time, wall time and launches of
+// every case: host_waits (blocking transfers and finishes per call; a step needs none) and
+// device_MiB (the most device memory the case held: the six networks, optimizer states,
+// workspaces and the batch). The PyTorch twin of these steps is `scripts/gesturecl_torch.py
+// time` (README, "Results").
 //
 // The lower-bound peer (onednn_recurrent_ms + onednn_gemm_ms, ratio): one call of the case is
 // run under a nn::RecurrentCallLog and a nn::GemmCallLog, and oneDNN's time for the same work
@@ -17,10 +18,11 @@
 // BiLSTM as a unidirectional LSTM). A backward without weight gradients (a frozen network: the
 // discriminators and the classifier in the generator's step) counts that sum less oneDNN's
 // matmuls of the two weight gradients at its shapes (dW_ih, dW_hh as TN products over T*B
-// rows), since oneDNN's RNN backward always computes them; for every other GEMM (dense layers, minibatch
-// discrimination's products) oneDNN's matmul in the same layout. It leaves out batch norm,
-// activations, dropout, minibatch discrimination's L1 stage, losses and optimizers (no oneDNN
-// peer here), so it is a floor, not a twin; ratio = that sum / our device time.
+// rows), since oneDNN's RNN backward always computes them. Every other GEMM (dense layers,
+// minibatch discrimination's products) counts as oneDNN's matmul in the same layout. It leaves
+// out batch norm, activations, dropout, minibatch discrimination's L1 stage, losses and
+// optimizers (no oneDNN peer here), so it is a floor, not a twin; ratio = that sum / our device
+// time.
 #include <algorithm>
 #include <functional>
 #include <map>

@@ -153,8 +153,8 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
     }                                                                                 \
   }
 
-// Backward. dgamma += sum dy * xhat, dbeta += sum dy (each when not null). dx: in training mode the statistics
-// depend on x,
+// Backward. dgamma += sum dy * xhat, dbeta += sum dy (each when not null). dx: in training
+// mode the statistics depend on x,
 //   dx = gamma * inv_std / R * (R dy - sum dy - xhat * sum(dy * xhat)),
 // in inference mode they are constants: dx = gamma * inv_std * dy.
 __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
