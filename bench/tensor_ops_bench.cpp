@@ -20,6 +20,25 @@ void transpose_case(benchmark::State& state) {
   run_device_case(state, 8.0 * kRows * kCols, [&] { ops.transpose(out, in, kRows, kCols); }, 0.0, "GB/s");
 }
 
+// The same transpose over eight inputs and outputs in turn (208 MB in all), so that each call
+// starts from memory rather than from the cache the previous call left: in a training step the
+// gate gradient arrives from the backward loop, not from a transpose of itself.
+void transpose_cold_case(benchmark::State& state) {
+  Context& ctx = bench_context();
+  constexpr int kCopies = 8;
+  std::vector<Buffer<float>> in, out;
+  for (int i = 0; i < kCopies; ++i) {
+    in.emplace_back(ctx, std::vector<float>(size_t(kRows) * kCols, 1.0f));
+    out.emplace_back(ctx, std::vector<float>(size_t(kRows) * kCols, 0.0f));
+  }
+  nn::TensorOps ops(ctx);
+  int i = 0;
+  run_device_case(state, 8.0 * kRows * kCols, [&] {
+    ops.transpose(out[i], in[i], kRows, kCols);
+    i = (i + 1) % kCopies;
+  }, 0.0, "GB/s");
+}
+
 void sum_rows_case(benchmark::State& state) {
   Context& ctx = bench_context();
   Buffer<float> in(ctx, std::vector<float>(size_t(kRows) * kCols, 1.0f)), out(ctx, size_t(kCols));
@@ -32,6 +51,8 @@ void register_tensor_ops_benchmarks() {
   const std::string shape = std::to_string(kRows) + "x" + std::to_string(kCols);
   benchmark::RegisterBenchmark(("transpose/" + shape).c_str(), transpose_case)
       ->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(short_mode() ? 5 : 50);
+  benchmark::RegisterBenchmark(("transpose_cold/" + shape).c_str(), transpose_cold_case)
+      ->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(short_mode() ? 8 : 48);
   benchmark::RegisterBenchmark(("sum_rows/" + shape).c_str(), sum_rows_case)
       ->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(short_mode() ? 5 : 50);
 }

@@ -181,9 +181,24 @@ TEST(TensorOps, SumRowsMatchesReference) {
     }
 }
 
-// Shapes with only edge blocks, one whole 16 x 16 block, and whole blocks beside edges.
+// fill_value: lengths below, at and past a multiple of its work-group of 64, and nothing
+// written past n.
+TEST(TensorOps, FillWritesExactlyN) {
+  Context& ctx = test_context();
+  nn::TensorOps ops(ctx);
+  for (int n : {1, 63, 64, 65, 1000, 4099}) {
+    SCOPED_TRACE(n);
+    GuardedBuffer x(ctx, random_values(size_t(n), 5));
+    ops.fill(*x, n, -2.5f);
+    EXPECT_TRUE(all_close("fill", x.download(), std::vector<double>(size_t(n), -2.5), {0, 0}));
+    EXPECT_TRUE(x.guards_intact("fill"));
+  }
+}
+
+// Shapes with only edge blocks, one whole 16 x 16 block, whole blocks beside edges, and block
+// counts that are not multiples of the 8 x 4 blocks of a work-group (200 x 300: 13 x 19 blocks).
 TEST(TensorOps, TransposeAndCopyBlock) {
-  for (auto [rows, cols] : std::vector<std::pair<int, int>>{{40, 33}}) {
+  for (auto [rows, cols] : std::vector<std::pair<int, int>>{{40, 33}, {1, 1}, {16, 16}, {3, 130}, {200, 300}}) {
   SCOPED_TRACE(std::to_string(rows) + "x" + std::to_string(cols));
   Context& ctx = test_context();
   const auto in = random_values(size_t(rows) * cols, 8);

@@ -1,5 +1,7 @@
 #include "nn/layers/tensor_ops.hpp"
 
+#include <algorithm>
+
 namespace gesturecl::nn {
 
 TensorOps::TensorOps(Context& ctx)
@@ -17,9 +19,15 @@ void TensorOps::fill(Buffer<float>& x, int n, float value) {
 
 void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
                           int in_off, int ld_in) {
-  // One work-item per 16 x 16 block, work-groups of 4 blocks down the rows.
+  // One work-item per 16 x 16 block; a work-group is 8 blocks across by 4 down, a 64 x 128
+  // tile (PoCL runs a work-group as one task): it reads 64 input rows 512 bytes each and writes
+  // 128 output rows 256 bytes each, where a column of 4 blocks wrote 1,024 output rows 64 bytes
+  // each per sweep across the columns. From memory (transpose_cold/3200x1024) that took
+  // 2.9-4.2 ms against 1.6-1.8 for this tile, and 8 x 8 or 16 x 4 blocks no better.
+  const std::size_t col_blocks = (static_cast<std::size_t>(cols) + 15) / 16;
+  const std::size_t row_blocks = (static_cast<std::size_t>(rows) + 15) / 16;
   transpose_.args(out, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
-      .launch(Range((cols + 15) / 16, (rows + 15) / 16), Range(1, 4));
+      .launch(Range(col_blocks, row_blocks), Range(std::min<std::size_t>(8, col_blocks), std::min<std::size_t>(4, row_blocks)));
 }
 
 void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
