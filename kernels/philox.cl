@@ -43,10 +43,23 @@ inline uint4 philox4x32_10(uint4 c, uint2 k) {
   return (uint4)(c0, c1, c2, c3);
 }
 
+// Which Philox output gives element `index` of a tensor: all four words of every call are used.
+// In each block of 64 elements, elements 16w .. 16w+15 take word w of the block's sixteen
+// counters, so a work-item of dropout_mask runs sixteen counters as uint16 vectors and stores
+// each output word's vector with one vstore16 (counter word 0: (index / 64) * 16 + index % 16).
+#define PHILOX_COUNTER_OF(index) (((index) / 64u) * 16u + (index) % 16u)
+#define PHILOX_WORD_OF(index) (((index) % 64u) / 16u)
+
 // A uniform float in [0, 1) for element `index` of tensor `tensor` at training step `step`:
-// counter (index, 0, step, tensor), key (seed low, seed high), 24 bits of the first word.
+// counter (PHILOX_COUNTER_OF(index), 0, step, tensor), key (seed low, seed high), 24 bits of
+// word PHILOX_WORD_OF(index).
 inline float philox_uniform(uint index, uint step, uint tensor, uint seed_lo, uint seed_hi) {
-  uint c0 = index, c1 = 0u, c2 = step, c3 = tensor;
+  uint c0 = PHILOX_COUNTER_OF(index), c1 = 0u, c2 = step, c3 = tensor;
   PHILOX4X32_10(c0, c1, c2, c3, seed_lo, seed_hi, )
-  return (float)(c0 >> 8) * (1.0f / 16777216.0f);
+  // The word through a uint4's components: oclgrind 21.10 returned c3 for w == 0 from the chain
+  // w == 0u ? c0 : w == 1u ? c1 : w == 2u ? c2 : c3 (PoCL and the host agreed on c0).
+  const uint w = PHILOX_WORD_OF(index);
+  const uint4 all = (uint4)(c0, c1, c2, c3);
+  const uint word = w < 2u ? (w == 0u ? all.x : all.y) : (w == 2u ? all.z : all.w);
+  return (float)(word >> 8) * (1.0f / 16777216.0f);
 }

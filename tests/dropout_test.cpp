@@ -68,8 +68,8 @@ TEST(Dropout, MaskIsIndependentOfWorkGroupSizeAndReproducible) {
   const nn::RngKey key{42, 9, 4};
   Kernel mask(ctx, {"philox.cl", "dropout.cl"}, "dropout_mask");
   Buffer<float> a(ctx, n), b(ctx, n), c(ctx, n);
-  // Sixteen values a work-item (the last one takes the scalar tail: 771 = 48 * 16 + 3).
-  const size_t items = (n + 15) / 16;
+  // 64 values a work-item (the last one takes the scalar tail: 771 = 12 * 64 + 3).
+  const size_t items = (n + 63) / 64;
   mask.args(a, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(items, 1);
   mask.args(b, n, 0.3f, cl_uint(42), cl_uint(0), key.step, key.tensor).launch(items, 16);
   nn::Dropout dropout(ctx);
@@ -83,14 +83,15 @@ TEST(Dropout, MaskIsIndependentOfWorkGroupSizeAndReproducible) {
   EXPECT_NE(a.download(), other_tensor.download());
 }
 
-// The vector path (sixteen counters in a uint16) and the scalar tail give the values of the
-// host's Philox one at a time, bit for bit: sizes below one vector, a tail, whole vectors.
+// The vector path (sixteen counters in a uint16, all four output words) and the scalar tail give
+// the values of the host's Philox one at a time, bit for bit: sizes below one work-item's 64,
+// a tail, whole work-items.
 TEST(Dropout, MaskEqualsTheHostReferenceValueByValue) {
   Context& ctx = test_context();
   nn::Dropout dropout(ctx);
   const std::uint64_t seed = 0xfedcba9876543210ULL;
   const float p = 0.35f;
-  for (const int n : {1, 15, 16, 17, 1025, 4096}) {
+  for (const int n : {1, 15, 16, 17, 63, 64, 65, 1025, 4096}) {
     Buffer<float> mask(ctx, n);
     dropout.mask(mask, n, p, {seed, 23, 6});
     const std::vector<float> got = mask.download();
@@ -98,6 +99,29 @@ TEST(Dropout, MaskEqualsTheHostReferenceValueByValue) {
       const float want = reference::philox_uniform(i, 23, 6, seed) < p ? 0.0f : 1.0f / (1.0f - p);
       ASSERT_EQ(got[i], want) << "n = " << n << ", i = " << i;
     }
+  }
+}
+
+// Elements 16 apart in a block of 64 come from different words of the same Philox call: their
+// drops must still be independent. For each lag 16, 32 and 48 the number of elements dropped
+// together with the one that lag before them is n p^2, within five standard deviations.
+TEST(Dropout, WordsOfOneCounterAreIndependent) {
+  Context& ctx = test_context();
+  const int n = 64 * 4096;
+  const float p = 0.5f;
+  nn::Dropout dropout(ctx);
+  Buffer<float> mask(ctx, n);
+  dropout.mask(mask, n, p, {11, 3, 1});
+  const std::vector<float> m = mask.download();
+  for (const int lag : {16, 32, 48}) {
+    int pairs = 0, both = 0;
+    for (int i = 0; i < n; ++i) {
+      if (i % 64 + lag >= 64) continue;  // the partner is in the same block (same counters)
+      ++pairs;
+      if (m[i] == 0.0f && m[i + lag] == 0.0f) ++both;
+    }
+    const double q = double(p) * p, sigma = std::sqrt(pairs * q * (1 - q));
+    EXPECT_NEAR(both, pairs * q, 5 * sigma) << "lag " << lag;
   }
 }
 

@@ -26,12 +26,13 @@ inline Philox4 philox4x32_10(Philox4 c, std::array<std::uint32_t, 2> k) {
   return c;
 }
 
-// The uniform of kernels/philox.cl's philox_uniform.
+// The uniform of kernels/philox.cl's philox_uniform: element `index` takes word (index % 64) / 16
+// of counter ((index / 64) * 16 + index % 16, 0, step, tensor), 24 bits of it.
 inline float philox_uniform(std::uint32_t index, std::uint32_t step, std::uint32_t tensor,
                             std::uint64_t seed) {
-  const Philox4 r = philox4x32_10({index, 0u, step, tensor},
+  const Philox4 r = philox4x32_10({(index / 64u) * 16u + index % 16u, 0u, step, tensor},
                                   {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
-  return static_cast<float>(r[0] >> 8) * (1.0f / 16777216.0f);
+  return static_cast<float>(r[(index % 64u) / 16u] >> 8) * (1.0f / 16777216.0f);
 }
 
 }  // namespace gesturecl::reference

@@ -14,7 +14,7 @@ void Dropout::mask(Buffer<float>& mask, int n, float p, RngKey key) {
   }
   mask_.args(mask, n, p, static_cast<cl_uint>(key.seed & 0xffffffffu),
              static_cast<cl_uint>(key.seed >> 32), key.step, key.tensor)
-      .launch((static_cast<std::size_t>(n) + 15) / 16, 16);  // sixteen values a work-item
+      .launch((static_cast<std::size_t>(n) + 63) / 64, 16);  // 64 values a work-item
 }
 
 void Dropout::apply_seq(Buffer<float>& y, const Buffer<float>& x, const Buffer<float>& mask,
