@@ -4,7 +4,9 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -15,6 +17,13 @@
 #include "backend/error.hpp"
 
 namespace gesturecl {
+
+// A number no buffer write has had before (Buffer::version): process-wide, so that a buffer
+// that replaces another never repeats a version a cache saw.
+inline std::uint64_t next_buffer_version() {
+  static std::atomic<std::uint64_t> last{0};
+  return ++last;
+}
 
 template <typename T>
 class Buffer {
@@ -56,6 +65,14 @@ class Buffer {
     return view;
   }
 
+  // Changes with every write made through this Buffer object: upload() and fill() set it, and
+  // code that writes the buffer with a kernel calls mark_written() (the optimizers, for the
+  // parameters' values). Layers key layouts they derive from a weight on it (nn::WeightLayout),
+  // so that a weight that has not been written since is not laid out again. A sub-buffer view
+  // or a copy of this object shares its memory but has a version of its own.
+  std::uint64_t version() const { return version_; }
+  void mark_written() { version_ = next_buffer_version(); }
+
   std::size_t size() const { return count_; }
   std::size_t bytes() const { return count_ * sizeof(T); }
   bool empty() const { return count_ == 0; }
@@ -65,6 +82,7 @@ class Buffer {
   // Writes count values at element offset `offset`.
   void upload(const T* values, std::size_t count, std::size_t offset = 0) {
     check_range(count, offset, "upload");
+    mark_written();
     ctx_->count_host_wait();
     cl_check(ctx_->queue().enqueueWriteBuffer(buffer_, CL_TRUE, offset * sizeof(T),
                                               count * sizeof(T), values),
@@ -121,6 +139,7 @@ class Buffer {
 
   Context* ctx_ = nullptr;
   std::size_t count_ = 0;
+  std::uint64_t version_ = 0;
   cl::Buffer buffer_;
   std::shared_ptr<Context::Allocation> allocation_;  // none for a sub-buffer
 };

@@ -112,5 +112,28 @@ TEST_P(GruPaper, BackwardMatchesReference) { check_gru(GetParam(), false, true);
 TEST_P(GruPaper, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Sizes, GruPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
 
+// At I 32, H 192, T*B 160: the input projection reads W_ih^T's panels (3H = 576) and the
+// forward step is fused (W_hh's gate blocks).
+TEST(Gru, WeightLayoutsFollowTheWeights) {
+  Context& ctx = test_context();
+  const RnnShape s{4, 40, 32, 192};
+  nn::Gru cached(ctx, "gru", s.I, s.H), fresh(ctx, "gru", s.I, s.H);
+  for (nn::Gru* l : {&cached, &fresh}) {
+    upload_params(*l, random_rnn_params(s, 3, 41));
+    l->dropout = {0.2f, 0.3f};
+  }
+  Buffer<float> x(ctx, to_float(random_values(size_t(s.T) * s.B * s.I, 42)));
+  Buffer<float> dout(ctx, to_float(random_values(size_t(s.T) * s.B * s.H, 43)));
+  Buffer<float> out(ctx, size_t(s.T) * s.B * s.H), dx(ctx, x.size());
+  const auto run = [&](nn::Gru& l) {
+    l.forward(x, s.T, s.B, {&out, s.H, 0}, nullptr, true, {3, 1, 0});
+    l.backward({&dout, s.H, 0}, nullptr, &dx, false, nullptr);
+    std::vector<std::vector<float>> got{out.download(), dx.download()};
+    for (nn::Param* p : l.params()) got.push_back(p->grad.download());
+    return got;
+  };
+  check_weight_layouts_follow_the_weights(ctx, cached, fresh, random_rnn_params(s, 3, 44), run);
+}
+
 }  // namespace
 }  // namespace gesturecl

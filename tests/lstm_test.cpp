@@ -150,6 +150,29 @@ TEST(Lstm, PassesAreLoggedWithTheirShapesAndTheirGemmsAreNot) {
   EXPECT_THROW(nn::GemmCallLog second, BackendError);
 }
 
+// At I 32, H 128, T*B 160: the input projection reads W_ih^T's panels, and both steps are
+// fused (W_hh's gate blocks forward, its panels backward).
+TEST(Lstm, WeightLayoutsFollowTheWeights) {
+  Context& ctx = test_context();
+  const RnnShape s{4, 40, 32, 128};
+  nn::Lstm cached(ctx, "lstm", s.I, s.H), fresh(ctx, "lstm", s.I, s.H);
+  for (nn::Lstm* l : {&cached, &fresh}) {
+    upload_params(*l, random_rnn_params(s, 4, 31));
+    l->dropout = {0.2f, 0.3f};
+  }
+  Buffer<float> x(ctx, to_float(random_values(size_t(s.T) * s.B * s.I, 32)));
+  Buffer<float> dout(ctx, to_float(random_values(size_t(s.T) * s.B * s.H, 33)));
+  Buffer<float> out(ctx, size_t(s.T) * s.B * s.H), dx(ctx, x.size());
+  const auto run = [&](nn::Lstm& l) {
+    l.forward(x, s.T, s.B, {&out, s.H, 0}, nullptr, nullptr, true, {3, 1, 0});
+    l.backward({&dout, s.H, 0}, nullptr, nullptr, &dx, false);
+    std::vector<std::vector<float>> got{out.download(), dx.download()};
+    for (nn::Param* p : l.params()) got.push_back(p->grad.download());
+    return got;
+  };
+  check_weight_layouts_follow_the_weights(ctx, cached, fresh, random_rnn_params(s, 4, 34), run);
+}
+
 TEST(Lstm, BackwardAccumulatesParameterGradients) {
   Context& ctx = test_context();
   const RnnShape s{3, 2, 4, 5};

@@ -2,10 +2,12 @@
 // moving parameters and gradients between a device layer and the reference.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "conformance/rnn_util.hpp"
+#include "nn/layers/optim.hpp"
 #include "nn/layers/recurrent.hpp"
 #include "conformance/reference/rnn_common.hpp"
 #include "tests/test_data.hpp"
@@ -53,6 +55,39 @@ inline std::vector<RnnCase> lstm_fused_step_shapes() {
 inline std::vector<RnnCase> rnn_paper_sizes() {
   return {{"paper_T100_B32_I256_H256", {100, 32, 256, 256}},
           {"paper_T100_B64_I256_H256_dropout", {100, 64, 256, 256}, 0.4f, 0.3f}};
+}
+
+// nn::WeightLayout: a recurrent layer lays its weights out again (W_ih^T and its panels, W_hh's
+// gate blocks and panels) exactly when they changed. `cached` and `fresh` are two layers with
+// the same parameters; run(layer) is a training-mode forward + backward that returns what it
+// computed (outputs, dx, gradients), bit for bit comparable. `fresh` always runs with
+// WeightLayout::enabled = false (every layout remade at every call, the behaviour before the
+// record). Checked: the same bits on the first call; with unchanged weights, the same bits in
+// fewer launches; after an RmsProp step (a kernel write, Buffer::mark_written) and after an
+// upload of new weights (a host write), the same bits again.
+template <typename Layer, typename Run>
+void check_weight_layouts_follow_the_weights(Context& ctx, Layer& cached, Layer& fresh,
+                                             const reference::RnnParams& other, Run run) {
+  const auto run_fresh = [&] {
+    nn::WeightLayout::enabled = false;
+    auto out = run(fresh);
+    nn::WeightLayout::enabled = true;
+    return out;
+  };
+  EXPECT_EQ(run(cached), run_fresh()) << "first call";
+  const std::uint64_t before = ctx.launch_count();
+  const auto again = run(cached);
+  const std::uint64_t cached_launches = ctx.launch_count() - before;
+  const std::uint64_t before_fresh = ctx.launch_count();
+  EXPECT_EQ(again, run_fresh()) << "unchanged weights";
+  EXPECT_LT(cached_launches, ctx.launch_count() - before_fresh) << "unchanged weights were laid out again";
+  nn::RmsProp opt_cached(ctx, cached.params(), 0.05f), opt_fresh(ctx, fresh.params(), 0.05f);
+  opt_cached.step();
+  opt_fresh.step();
+  EXPECT_EQ(run(cached), run_fresh()) << "after an optimizer step";
+  upload_params(cached, other);
+  upload_params(fresh, other);
+  EXPECT_EQ(run(cached), run_fresh()) << "after an upload of other weights";
 }
 
 inline std::string case_name(const ::testing::TestParamInfo<RnnCase>& info) { return info.param.name; }

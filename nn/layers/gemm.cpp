@@ -46,14 +46,30 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
   return run_nn_blocked(M, N, K, alpha, A, B, beta, C, bias);
 }
 
+bool Gemm::packs_b(int M, int N, int K) const {
+  return b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
+}
+
+cl::Event Gemm::run_packed(int M, int N, int K, float alpha, MatView A, const Buffer<float>& panels,
+                           float beta, MatView C, const Buffer<float>* bias) {
+  if (logged) GemmCallLog::record({GemmForm::NN, M, N, K});
+  if (N % kColsPerItem != 0 || panels.size() < size_t(K) * N) {
+    throw BackendError("Gemm::run_packed: panels of " + std::to_string(panels.size()) +
+                       " floats for a (" + std::to_string(K) + ", " + std::to_string(N) + ") B");
+  }
+  return run_k_blocks(M, N, K, alpha, A, {}, &panels, beta, C, bias);
+}
+
 cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
                                MatView C, const Buffer<float>* bias) {
-  const bool panels =
-      b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
-  if (panels) {
-    if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
-    pack_panels(panels_, B, K, N);
-  }
+  if (!packs_b(M, N, K)) return run_k_blocks(M, N, K, alpha, A, B, nullptr, beta, C, bias);
+  if (panels_.size() < size_t(K) * N) panels_ = Buffer<float>(ctx_, size_t(K) * N);
+  pack_panels(panels_, B, K, N);
+  return run_k_blocks(M, N, K, alpha, A, B, &panels_, beta, C, bias);
+}
+
+cl::Event Gemm::run_k_blocks(int M, int N, int K, float alpha, MatView A, MatView B,
+                             const Buffer<float>* panels, float beta, MatView C, const Buffer<float>* bias) {
   // K blocks (one when K <= k_block(N)); beta and the bias with the first.
   const int kb = k_block(N);
   cl::Event e;
@@ -61,7 +77,7 @@ cl::Event Gemm::run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatV
   do {
     const int kc = std::min(kb, K - k0);
     // gemm_nn_panels reads B's panels (ldb: their height K, offset: row k0 of each).
-    const MatView b = panels ? MatView{&panels_, k0 * kColsPerItem, K}
+    const MatView b = panels ? MatView{panels, k0 * kColsPerItem, K}
                              : MatView{B.buffer, B.offset + k0 * B.ld, B.ld};
     e = launch_tiles(panels ? nn_panels_ : nn_, M, N, kc, alpha, {A.buffer, A.offset + k0, A.ld}, b,
                      k0 == 0 ? beta : 1.0f, C, k0 == 0 ? bias : nullptr);

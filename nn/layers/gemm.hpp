@@ -90,11 +90,20 @@ class Gemm {
   // out = the (K, N) matrix B as N / 32 column panels of (K, 32), the layout gemm_nn_panels
   // reads (gemm_pack_panels; N % 32 == 0, K > 0). The LSTM's backward step reads W_hh in it too.
   void pack_panels(Buffer<float>& out, MatView B, int K, int N);
+  // Whether run() copies B into panels for an NN product of this shape (b_panels and the rule
+  // above), and that product from panels packed beforehand by pack_panels(): a layer that
+  // multiplies by the same weight in many calls packs it once (Recurrent's input projection).
+  bool packs_b(int M, int N, int K) const;
+  cl::Event run_packed(int M, int N, int K, float alpha, MatView A, const Buffer<float>& panels,
+                       float beta, MatView C, const Buffer<float>* bias = nullptr);
 
  private:
   void ensure_transposed(std::size_t n);
   cl::Event run_nn_blocked(int M, int N, int K, float alpha, MatView A, MatView B, float beta,
                            MatView C, const Buffer<float>* bias);
+  // The K blocks of an NN product; B is read from panels when `panels` is not null.
+  cl::Event run_k_blocks(int M, int N, int K, float alpha, MatView A, MatView B,
+                         const Buffer<float>* panels, float beta, MatView C, const Buffer<float>* bias);
   // One launch of a tile kernel (gemm_nn, gemm_tn, gemm_nt or gemm_nn_panels) over C.
   cl::Event launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatView A, MatView B,
                          float beta, MatView C, const Buffer<float>* bias);

@@ -26,7 +26,9 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
                    mask_h, BH)
       .launch(BH, 64);
   if (fused) {
-    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
+    if (w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
+      gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
+    }
     // One work-item per 16 units x 8 sequences (4 when B < 8, 1 when B < 4), in work-groups of
     // one (as the LSTM's step). Eight rows instead of four read each panel of W_hh half as
     // often: the step at H 256 took 119 us instead of 141 at B 32, 228 instead of 265 at B 64

@@ -40,7 +40,9 @@ void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<floa
   init_state_.args(nullptr, 0, hd_, initial_slot() * BH, cs_, initial_slot() * BH, h0, c0,
                    recurrent_mask(), BH)
       .launch(BH, 64);
-  if (fused) gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+  if (fused && w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
+    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+  }
 }
 
 Range Lstm::step_items(int units_per_item) const {
@@ -100,7 +102,9 @@ void Lstm::backward_begin(const Buffer<float>* dc_n) {
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
   else ops_.fill(dc_carry_, BH, 0.0f);
-  if (fused_backward()) gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels
+  if (fused_backward() && w_hh_panels_layout_.remake(weight_hh.value, 0)) {
+    gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels
+  }
 }
 
 void Lstm::backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const Buffer<float>* dh_n) {

@@ -65,6 +65,7 @@ class Lstm : public Recurrent {
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
   Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
   Buffer<float> w_hh_panels_;       // W_hh in Gemm::pack_panels' layout, for lstm_backward_step
+  WeightLayout w_hh_panels_layout_;  // made only when W_hh changed (nn::WeightLayout)
 };
 
 // Forward and reverse LSTM over the same input, outputs concatenated per step: out (T, B, 2H)

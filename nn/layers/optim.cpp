@@ -46,6 +46,7 @@ void RmsProp::step() {
   for (std::size_t k = 0; k < params_.size(); ++k) {
     Param& p = *params_[k];
     step_.args(p.value, p.grad, v_[k], as_int(p.count()), lr, rho_, eps_).launch(p.count(), 64);
+    p.value.mark_written();
   }
 }
 
@@ -77,6 +78,7 @@ void Adam::step() {
     Param& p = *params_[k];
     step_.args(p.value, p.grad, m_[k], v_[k], as_int(p.count()), lr, b1_, b2_, eps_, bc1, bc2)
         .launch(p.count(), 64);
+    p.value.mark_written();
   }
 }
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 #include <utility>
@@ -61,6 +62,31 @@ class FrozenParams {
  private:
   std::vector<Param*> params_;
   std::vector<bool> was_;
+};
+
+// A record of what a layer's derived copy of a weight holds (a transpose, gate blocks, panels:
+// the layouts its kernels read) and the weight's Buffer::version it was made from, so that the
+// layer lays the weight out again only after the weight was written: the frozen classifier's
+// weights never change in adversarial training, and a discriminator's change once per update,
+// not once per call. The derived buffer must not be reallocated while the record says it is
+// current (forget() after reallocating it). WeightLayout::enabled = false remakes every layout
+// at every call, as before this record existed (the tests compare the two bit for bit).
+class WeightLayout {
+ public:
+  static inline bool enabled = true;
+  // Whether the derived buffer must be made from w in layout `kind` now; when it must, the
+  // record says from here on that it holds that layout of w's current version.
+  bool remake(const Buffer<float>& w, int kind) {
+    if (enabled && version_ == w.version() && kind_ == kind) return false;
+    version_ = w.version();
+    kind_ = kind;
+    return true;
+  }
+  void forget() { kind_ = -1; }
+
+ private:
+  std::uint64_t version_ = 0;
+  int kind_ = -1;
 };
 
 // Appends a layer's parameters to a network's list.

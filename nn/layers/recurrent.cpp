@@ -26,6 +26,7 @@ Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, in
       reverse_(reverse),
       w_ih_t_(ctx, static_cast<size_t>(gates) * hidden_size * input_size),
       w_hh_t_(ctx, static_cast<size_t>(gates) * hidden_size * hidden_size),
+      w_ih_panels_(ctx, 1),
       input_mask_(ctx, 1),
       recurrent_mask_(ctx, 1),
       xd_(ctx, 1),
@@ -50,8 +51,10 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   x_ = &x;
   RecurrentCallLog::record({G_, T, B, I_, H_, false});
   const int GH = G_ * H_;
-  ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
-  if (transpose_hh) ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
+  if (w_ih_t_layout_.remake(weight_ih.value, kTransposed)) ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
+  if (transpose_hh && w_hh_t_layout_.remake(weight_hh.value, kTransposed)) {
+    ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
+  }
 
   use_input_mask_ = train && dropout.input > 0.0f;
   use_recurrent_mask_ = train && dropout.recurrent > 0.0f;
@@ -69,6 +72,15 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   }
   ensure_size(ctx_, proj_, size_t(T) * B * GH);
   ensure_size(ctx_, h_n_, size_t(B) * H_);
+  if (gemm_.packs_b(T * B, GH, I_)) {  // the panels of W_ih^T, kept while W_ih is unchanged
+    if (w_ih_panels_.size() < size_t(I_) * GH) {
+      w_ih_panels_ = Buffer<float>(ctx_, size_t(I_) * GH);
+      w_ih_panels_layout_.forget();
+    }
+    if (w_ih_panels_layout_.remake(weight_ih.value, 0)) gemm_.pack_panels(w_ih_panels_, {&w_ih_t_, 0, GH}, I_, GH);
+    gemm_.run_packed(T * B, GH, I_, 1.0f, {xin_, 0, I_}, w_ih_panels_, 0.0f, {&proj_, 0, GH}, &bias_ih.value);
+    return;
+  }
   gemm_.run(GemmForm::NN, T * B, GH, I_, 1.0f, {xin_, 0, I_}, {&w_ih_t_, 0, GH}, 0.0f,
             {&proj_, 0, GH}, &bias_ih.value);
 }

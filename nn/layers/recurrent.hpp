@@ -72,8 +72,9 @@ class Recurrent {
   Recurrent(Context& ctx, const std::string& prefix, int input_size, int hidden_size, int gates,
             bool reverse);
 
-  // Transposes the weights, draws the masks, and computes proj_ = Xd W_ih^T + b_ih, (T*B, G*H).
-  // transpose_hh: write W_hh^T into w_hh_t_ (a layer with its own layout of it passes false).
+  // Lays out the weights (each only when it changed since: WeightLayout), draws the masks, and
+  // computes proj_ = Xd W_ih^T + b_ih, (T*B, G*H).
+  // transpose_hh: W_hh^T into w_hh_t_ (a layer with its own layout of it passes false).
   void begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,
                      bool transpose_hh = true);
   // Time of processing step s, and the state slots of time t (see kernels/rnn.cl).
@@ -103,6 +104,12 @@ class Recurrent {
   const Buffer<float>* xin_ = nullptr; // x, or its dropped copy xd_
   bool use_input_mask_ = false, use_recurrent_mask_ = false;
   Buffer<float> w_ih_t_, w_hh_t_;      // (I, G*H), (H, G*H)
+  // Made only when their weight changed (nn::WeightLayout): W_ih^T, and its panels when the input
+  // projection reads panels (Gemm::packs_b); w_hh_t_ holds W_hh^T (kTransposed) or a layer's
+  // own gate blocks of W_hh (kGateBlocks).
+  static constexpr int kTransposed = 0, kGateBlocks = 1;
+  WeightLayout w_ih_t_layout_, w_ih_panels_layout_, w_hh_t_layout_;
+  Buffer<float> w_ih_panels_;
   Buffer<float> input_mask_, recurrent_mask_, xd_, dxd_;
   Buffer<float> proj_;                 // (T, B, G*H)
   Buffer<float> h_n_;                  // (B, H)
