@@ -58,6 +58,10 @@ void register_gemm_benchmarks() {
       {"large", nn::GemmForm::NN, 256, 1024, 512, true},           // the large shape
       {"input_projection", nn::GemmForm::NN, 6400, 1024, 256, false},  // T*B rows
       {"weight_gradient", nn::GemmForm::TN, 1024, 256, 6400, false},   // K = T*B
+      // Minibatch discrimination's forward, x (B, A) times its weight (A, K*C) at the paper's
+      // sizes: NN on the weight as stored, and NT on its transpose (K*C, A).
+      {"minibatch_forward", nn::GemmForm::NN, 32, 1500, 6300, false},
+      {"minibatch_forward", nn::GemmForm::NT, 32, 1500, 6300, false},
       {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false},
       {"minibatch_dx", nn::GemmForm::NT, 32, 6300, 1500, false, true},
       // dX of a dense layer whose weight is stored (out, in): T*B rows, K = out.

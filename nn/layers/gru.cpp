@@ -11,7 +11,7 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
       forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
       forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
-      dhrec_(ctx, 1) {}
+      dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {}
 
 void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                   bool train, RngKey key) {
@@ -69,14 +69,28 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   else ops_.fill(carry_, BH, 0.0f);
   const Buffer<float>* mask_h = recurrent_mask();
   const Range items(H, B), local(std::min(H, 64), 1);
+  // The step's product reads W_hh from column panels where H % 32 == 0, so that a work-item
+  // streams its 32 columns contiguously instead of 128 bytes of rows 4H bytes apart.
+  const bool panels = H % Gemm::kColsPerItem == 0;
+  if (panels) {
+    if (w_hh_panels_.size() < size_t(G3) * H) {
+      w_hh_panels_ = Buffer<float>(ctx_, size_t(G3) * H);
+      w_hh_panels_layout_.forget();
+    }
+    if (w_hh_panels_layout_.remake(weight_hh.value, 0)) gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G3, H);
+  }
   for (int s = T - 1; s >= 0; --s) {
     const int t = time_of(s), prev = prev_slot_of(t);
     backward_pointwise_
         .args(proj_, t * B * G3, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
               dout.ld, s == T - 1 ? nullptr : &dhrec_, mask_h, carry_, d_proj_, d_rec_, B, H)
         .launch(items, local);
-    gemm_.run(GemmForm::NN, B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, {&weight_hh.value, 0, H},
-              0.0f, {&dhrec_, 0, H});
+    if (panels) {
+      gemm_.run_packed(B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, w_hh_panels_, 0.0f, {&dhrec_, 0, H});
+    } else {
+      gemm_.run(GemmForm::NN, B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, {&weight_hh.value, 0, H},
+                0.0f, {&dhrec_, 0, H});
+    }
   }
   if (dh0) state_grad_.args(*dh0, carry_, dhrec_, mask_h, BH).launch(BH, 64);
   finish_backward(d_proj_, d_rec_, hd_, dx, accumulate_dx);

@@ -35,6 +35,10 @@ class Gru : public Recurrent {
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
   Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
   Buffer<float> d_proj_, d_rec_, carry_, dhrec_;
+  // W_hh (3H, H) as H / 32 column panels of (3H, 32) for the backward's per-step product
+  // dh_rec = dG_rec W_hh (Gemm::run_packed), where H % 32 == 0; made when W_hh changed.
+  Buffer<float> w_hh_panels_;
+  WeightLayout w_hh_panels_layout_;
 };
 
 }  // namespace gesturecl::nn
