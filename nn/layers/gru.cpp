@@ -73,11 +73,7 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   // streams its 32 columns contiguously instead of 128 bytes of rows 4H bytes apart.
   const bool panels = H % Gemm::kColsPerItem == 0;
   if (panels) {
-    if (w_hh_panels_.size() < size_t(G3) * H) {
-      w_hh_panels_ = Buffer<float>(ctx_, size_t(G3) * H);
-      w_hh_panels_layout_.forget();
-    }
-    if (w_hh_panels_layout_.remake(weight_hh.value, 0)) gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G3, H);
+    keep_panels(w_hh_panels_, w_hh_panels_layout_, weight_hh.value, {&weight_hh.value, 0, H}, G3, H);
   }
   for (int s = T - 1; s >= 0; --s) {
     const int t = time_of(s), prev = prev_slot_of(t);
@@ -86,7 +82,8 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
               dout.ld, s == T - 1 ? nullptr : &dhrec_, mask_h, carry_, d_proj_, d_rec_, B, H)
         .launch(items, local);
     if (panels) {
-      gemm_.run_packed(B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, w_hh_panels_, 0.0f, {&dhrec_, 0, H});
+      gemm_.run_packed(B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, w_hh_panels_, 0.0f,
+                       {&dhrec_, 0, H});
     } else {
       gemm_.run(GemmForm::NN, B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, {&weight_hh.value, 0, H},
                 0.0f, {&dhrec_, 0, H});

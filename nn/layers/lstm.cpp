@@ -102,8 +102,8 @@ void Lstm::backward_begin(const Buffer<float>* dc_n) {
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
   else ops_.fill(dc_carry_, BH, 0.0f);
-  if (fused_backward() && w_hh_panels_layout_.remake(weight_hh.value, 0)) {
-    gemm_.pack_panels(w_hh_panels_, {&weight_hh.value, 0, H}, G4, H);  // (4H, 32) panels
+  if (fused_backward()) {  // (4H, 32) panels
+    keep_panels(w_hh_panels_, w_hh_panels_layout_, weight_hh.value, {&weight_hh.value, 0, H}, G4, H);
   }
 }
 

@@ -51,7 +51,9 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   x_ = &x;
   RecurrentCallLog::record({G_, T, B, I_, H_, false});
   const int GH = G_ * H_;
-  if (w_ih_t_layout_.remake(weight_ih.value, kTransposed)) ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
+  if (w_ih_t_layout_.remake(weight_ih.value, kTransposed)) {
+    ops_.transpose(w_ih_t_, weight_ih.value, GH, I_);
+  }
   if (transpose_hh && w_hh_t_layout_.remake(weight_hh.value, kTransposed)) {
     ops_.transpose(w_hh_t_, weight_hh.value, GH, H_);
   }
@@ -73,16 +75,22 @@ void Recurrent::begin_forward(const Buffer<float>& x, int T, int B, bool train, 
   ensure_size(ctx_, proj_, size_t(T) * B * GH);
   ensure_size(ctx_, h_n_, size_t(B) * H_);
   if (gemm_.packs_b(T * B, GH, I_)) {  // the panels of W_ih^T, kept while W_ih is unchanged
-    if (w_ih_panels_.size() < size_t(I_) * GH) {
-      w_ih_panels_ = Buffer<float>(ctx_, size_t(I_) * GH);
-      w_ih_panels_layout_.forget();
-    }
-    if (w_ih_panels_layout_.remake(weight_ih.value, 0)) gemm_.pack_panels(w_ih_panels_, {&w_ih_t_, 0, GH}, I_, GH);
-    gemm_.run_packed(T * B, GH, I_, 1.0f, {xin_, 0, I_}, w_ih_panels_, 0.0f, {&proj_, 0, GH}, &bias_ih.value);
+    keep_panels(w_ih_panels_, w_ih_panels_layout_, weight_ih.value, {&w_ih_t_, 0, GH}, I_, GH);
+    gemm_.run_packed(T * B, GH, I_, 1.0f, {xin_, 0, I_}, w_ih_panels_, 0.0f, {&proj_, 0, GH},
+                     &bias_ih.value);
     return;
   }
   gemm_.run(GemmForm::NN, T * B, GH, I_, 1.0f, {xin_, 0, I_}, {&w_ih_t_, 0, GH}, 0.0f,
             {&proj_, 0, GH}, &bias_ih.value);
+}
+
+void Recurrent::keep_panels(Buffer<float>& panels, WeightLayout& layout, const Buffer<float>& weight,
+                            MatView B, int K, int N) {
+  if (panels.size() < size_t(K) * N) {
+    panels = Buffer<float>(ctx_, size_t(K) * N);
+    layout.forget();
+  }
+  if (layout.remake(weight, 0)) gemm_.pack_panels(panels, B, K, N);
 }
 
 void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,

@@ -77,6 +77,10 @@ class Recurrent {
   // transpose_hh: W_hh^T into w_hh_t_ (a layer with its own layout of it passes false).
   void begin_forward(const Buffer<float>& x, int T, int B, bool train, RngKey key,
                      bool transpose_hh = true);
+  // `panels` := Gemm::pack_panels of the (K, N) matrix B, made only when `weight` (which B is
+  // derived from, or is) changed since `layout` recorded it; grows `panels` when it is short.
+  void keep_panels(Buffer<float>& panels, WeightLayout& layout, const Buffer<float>& weight,
+                   MatView B, int K, int N);
   // Time of processing step s, and the state slots of time t (see kernels/rnn.cl).
   int time_of(int s) const { return reverse_ ? T_ - 1 - s : s; }
   int slot_of(int t) const { return reverse_ ? t : t + 1; }

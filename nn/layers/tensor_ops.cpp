@@ -27,7 +27,8 @@ void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows,
   const std::size_t col_blocks = (static_cast<std::size_t>(cols) + 15) / 16;
   const std::size_t row_blocks = (static_cast<std::size_t>(rows) + 15) / 16;
   transpose_.args(out, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
-      .launch(Range(col_blocks, row_blocks), Range(std::min<std::size_t>(8, col_blocks), std::min<std::size_t>(4, row_blocks)));
+      .launch(Range(col_blocks, row_blocks),
+              Range(std::min<std::size_t>(8, col_blocks), std::min<std::size_t>(4, row_blocks)));
 }
 
 void TensorOps::sum_rows(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
