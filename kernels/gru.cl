@@ -82,12 +82,13 @@ __kernel void gru_backward_pointwise(__global const float* XP, const int xp_off,
 // row k of panel p holds W_hh^T[k] for the three gates of units 16p .. 16p+15 (column q * 16 +
 // j % 16 is gate q of unit j), contiguous for the work-item of gru_forward_step that owns them
 // (as columns of one (H, 3H) transpose, 5-10 % slower a step; T 12,000 at B 1: 224 -> 208 ms).
+// Work-item (k, j, q), j / 16 and j % 16 as a shift and a mask, as lstm_gate_blocks.
 __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const int H) {
-  const int k = get_global_id(0);    // input unit (column of W)
-  const int row = get_global_id(1);  // q * H + j (row of W)
-  if (k >= H || row >= 3 * H) return;
-  const int q = row / H, j = row % H;
-  Wb[(j / 16) * 48 * H + k * 48 + q * 16 + j % 16] = W[row * H + k];
+  const int k = get_global_id(0);  // input unit (column of W)
+  const int j = get_global_id(1);  // hidden unit
+  const int q = get_global_id(2);  // gate: row q * H + j of W
+  if (k >= H || j >= H) return;
+  Wb[(j >> 4) * 48 * H + k * 48 + q * 16 + (j & 15)] = W[(q * H + j) * H + k];
 }
 
 // One forward step of GRU_STEP_ROWS sequences b0.. (8; the 4-row build serves batches under 8,
@@ -179,5 +180,64 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(h, 0, hs + h_off + bj);
     vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
     vstore16(h, 0, out + out_off + b * ld_out + j0);
+  }
+}
+
+// ---- The fused backward step (H % 32 == 0): one launch per time step instead of
+// gru_backward_pointwise + the per-step GEMM, as lstm_backward_step.
+//
+// One backward step of eight sequences b0.. and 32 hidden units j0..: first dhrec = dHR_next
+// (B, 3H) x W_hh (3H, H) for the tile, the gradient through the next step's recurrent product
+// (the unfused loop's GEMM after gru_backward_pointwise of step t+1; skipped when has_next == 0,
+// the last time step), stored to dhrec; then gru_backward_pointwise's update of the tile,
+// sixteen units at a time. dHR_next and dHR_t are different time slices of dHR. Wp is W_hh as
+// H / 32 column panels of (3H, 32) (nn::Gemm::pack_panels), so the work-item streams its 32
+// units' block contiguously.
+__kernel void gru_backward_step(__global const float* Wp, __global float* dHR, const int next_off,
+                                const int has_next, const int xp_off,
+                                __global const float* XP, __global const float* HR,
+                                __global const float* hs, const int h_prev_off,
+                                __global const float* dH, const int dh_off, const int ld_dh,
+                                __global float* dhrec, __global const float* mask_h,
+                                __global float* carry, __global float* dXP, const int B,
+                                const int H) {
+  const int j0 = get_global_id(0) * 32;
+  const int b0 = get_global_id(1) * 8;
+  if (j0 >= H || b0 >= B) return;
+  const int G3 = 3 * H;
+  if (has_next) {
+    RNN_TILE_8X32(dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3)
+#define GRU_BACK_STORE(r)                                           \
+  if (b0 + r < B) {                                                 \
+    vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \
+    vstore16(c1##r, 0, dhrec + (b0 + r) * H + j0 + 16);             \
+  }
+    GRU_BACK_STORE(0) GRU_BACK_STORE(1) GRU_BACK_STORE(2) GRU_BACK_STORE(3)
+    GRU_BACK_STORE(4) GRU_BACK_STORE(5) GRU_BACK_STORE(6) GRU_BACK_STORE(7)
+#undef GRU_BACK_STORE
+  }
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    for (int u = j0; u < j0 + 32; u += 16) {
+      const int bj = b * H + u;
+      float16 dh = vload16(0, carry + bj);
+      if (dH) dh += vload16(0, dH + dh_off + b * ld_dh + u);
+      if (has_next) dh += mask_h ? vload16(0, dhrec + bj) * vload16(0, mask_h + bj) : vload16(0, dhrec + bj);
+      __global const float* g = XP + xp_off + b * G3 + u;
+      const float16 r = vload16(0, g), z = vload16(0, g + H), n = vload16(0, g + 2 * H);
+      const float16 hn = vload16(0, HR + xp_off + b * G3 + 2 * H + u);
+      const float16 h_prev = vload16(0, hs + h_prev_off + bj);
+      vstore16(dh * z, 0, carry + bj);
+      const float16 da_n = dh * (1.0f - z) * (1.0f - n * n);
+      const float16 da_r = da_n * hn * r * (1.0f - r);
+      const float16 da_z = dh * (h_prev - n) * z * (1.0f - z);
+      __global float* dx = dXP + xp_off + b * G3 + u;
+      __global float* dr = dHR + xp_off + b * G3 + u;
+      vstore16(da_r, 0, dx);
+      vstore16(da_z, 0, dx + H);
+      vstore16(da_n, 0, dx + 2 * H);
+      vstore16(da_r, 0, dr);
+      vstore16(da_z, 0, dr + H);
+      vstore16(da_n * r, 0, dr + 2 * H);
+    }
   }
 }

@@ -79,12 +79,15 @@ __kernel void lstm_backward_pointwise(__global const float* G, const int g_off,
 // is gate q of unit j), which is what one work-item of lstm_forward_step needs, contiguous: the
 // same values as columns of one (H, 4H) transpose, read 4H floats apart, took 10-20 % longer a
 // step (B 32 and 64, H 256; minima of eight alternating runs 115 -> 102 and 222 -> 198 us).
+// Work-item (k, j, q): a range without divisions by H, and j / 8, j % 8 as a shift and a mask
+// (oclgrind's uninitialised-value check stops at the `freeze` LLVM makes of a paired / and %,
+// as in gemm_pack_panels).
 __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, const int H) {
-  const int k = get_global_id(0);    // input unit (column of W)
-  const int row = get_global_id(1);  // q * H + j (row of W)
-  if (k >= H || row >= 4 * H) return;
-  const int q = row / H, j = row % H;
-  Wb[(j / 8) * 32 * H + k * 32 + q * 8 + j % 8] = W[row * H + k];
+  const int k = get_global_id(0);  // input unit (column of W)
+  const int j = get_global_id(1);  // hidden unit
+  const int q = get_global_id(2);  // gate: row q * H + j of W
+  if (k >= H || j >= H) return;
+  Wb[(j >> 3) * 32 * H + k * 32 + q * 8 + (j & 7)] = W[(q * H + j) * H + k];
 }
 
 // One forward step of eight sequences b0.. and eight hidden units j0..: the recurrent product

@@ -99,7 +99,10 @@ gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndep
 gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*")
 set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
 gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}")
-gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}")
+# The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout). The LSTM's fused
+# forward step stays out: oclgrind 21.10 reports the .hi half of its float16 accumulators as
+# uninitialised (row 0 too, whose values PoCL, rusticl and the references agree on).
+gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}:*GruFusedStep*T4_B5_I33_H32_dropout*")
 gesturecl_add_oclgrind_test(bilstm_oclgrind bilstm_test "${oclgrind_rnn_cases}")
 gesturecl_add_oclgrind_test(dense_oclgrind dense_test "*N3_I7_O3_*:*N7_I3_O33_relu*:*N7_I3_O33_tanh*")
 gesturecl_add_oclgrind_test(batchnorm_oclgrind batchnorm_test "*R3_F7*:*R33_F3*")

@@ -107,6 +107,30 @@ TEST_P(GruFusedStep, ReverseBackwardMatchesReference) { check_gru(GetParam(), tr
 TEST_P(GruFusedStep, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Shapes, GruFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
 
+// Where H % 32 == 0 the backward's time loop is one launch a step (gru_backward_step) instead
+// of the pointwise kernel and the product's GEMM (which the last step needs only for dh0): T - 1
+// launches fewer, with dh0 or without it.
+TEST(Gru, FusedBackwardIsOneLaunchAStep) {
+  Context& ctx = test_context();
+  const RnnShape s{6, 9, 5, 64};
+  Buffer<float> x(ctx, to_float(random_values(size_t(s.T) * s.B * s.I, 51)));
+  Buffer<float> dout(ctx, to_float(random_values(size_t(s.T) * s.B * s.H, 52)));
+  Buffer<float> out(ctx, size_t(s.T) * s.B * s.H), dx(ctx, x.size()), dh0(ctx, size_t(s.B) * s.H);
+  for (const bool want_dh0 : {false, true}) {
+    std::uint64_t launches[2] = {0, 0};
+    for (const bool fused : {false, true}) {
+      nn::Gru gru(ctx, "gru", s.I, s.H);
+      upload_params(gru, random_rnn_params(s, 3, 53));
+      gru.fused_step = fused;
+      gru.forward(x, s.T, s.B, {&out, s.H, 0}, nullptr, false);
+      const std::uint64_t before = ctx.launch_count();
+      gru.backward({&dout, s.H, 0}, nullptr, &dx, false, want_dh0 ? &dh0 : nullptr);
+      launches[fused] = ctx.launch_count() - before;
+    }
+    EXPECT_EQ(launches[0] - launches[1], std::uint64_t(s.T - 1)) << (want_dh0 ? "with dh0" : "without dh0");
+  }
+}
+
 class GruPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(GruPaper, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
 TEST_P(GruPaper, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }

@@ -10,6 +10,7 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
       forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=8"),
       forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
       forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
+      backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step"),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
       dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {}
 
@@ -27,7 +28,7 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
       .launch(BH, 64);
   if (fused) {
     if (w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
-      gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G3), Range(std::min(H, 64), 1));
+      gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, H, 3), Range(std::min(H, 64), 1, 1));
     }
     // One work-item per 16 units x 8 sequences (4 when B < 8, 1 when B < 4), in work-groups of
     // one (as the LSTM's step). Eight rows instead of four read each panel of W_hh half as
@@ -68,25 +69,43 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   if (dh_n) ops_.copy_block(carry_, 0, H, *dh_n, 0, H, B, H);
   else ops_.fill(carry_, BH, 0.0f);
   const Buffer<float>* mask_h = recurrent_mask();
-  const Range items(H, B), local(std::min(H, 64), 1);
   // The step's product reads W_hh from column panels where H % 32 == 0, so that a work-item
   // streams its 32 columns contiguously instead of 128 bytes of rows 4H bytes apart.
   const bool panels = H % Gemm::kColsPerItem == 0;
   if (panels) {
     keep_panels(w_hh_panels_, w_hh_panels_layout_, weight_hh.value, {&weight_hh.value, 0, H}, G3, H);
   }
-  for (int s = T - 1; s >= 0; --s) {
-    const int t = time_of(s), prev = prev_slot_of(t);
-    backward_pointwise_
-        .args(proj_, t * B * G3, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
-              dout.ld, s == T - 1 ? nullptr : &dhrec_, mask_h, carry_, d_proj_, d_rec_, B, H)
-        .launch(items, local);
+  const auto recurrent_product = [&](int t) {  // dhrec = dHR_t W_hh
     if (panels) {
-      gemm_.run_packed(B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, w_hh_panels_, 0.0f,
-                       {&dhrec_, 0, H});
+      gemm_.run_packed(B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, w_hh_panels_, 0.0f, {&dhrec_, 0, H});
     } else {
       gemm_.run(GemmForm::NN, B, H, G3, 1.0f, {&d_rec_, t * B * G3, G3}, {&weight_hh.value, 0, H},
                 0.0f, {&dhrec_, 0, H});
+    }
+  };
+  if (fused_backward()) {
+    // One launch per step: the product through step t+1's recurrent weights and step t's
+    // update (gru_backward_step, work-items of 32 units x 8 sequences in work-groups of one).
+    const Range step_items(H / 32, (static_cast<std::size_t>(B) + 7) / 8);
+    for (int s = T - 1; s >= 0; --s) {
+      const int t = time_of(s), prev = prev_slot_of(t);
+      const bool first = s == T - 1;
+      backward_step_
+          .args(w_hh_panels_, d_rec_, first ? 0 : time_of(s + 1) * B * G3, first ? 0 : 1,
+                t * B * G3, proj_, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
+                dout.ld, dhrec_, mask_h, carry_, d_proj_, B, H)
+          .launch(step_items, Range(1, 1));
+    }
+    if (dh0) recurrent_product(time_of(0));  // the gradient through the first step's product
+  } else {
+    const Range items(H, B), local(std::min(H, 64), 1);
+    for (int s = T - 1; s >= 0; --s) {
+      const int t = time_of(s), prev = prev_slot_of(t);
+      backward_pointwise_
+          .args(proj_, t * B * G3, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
+                dout.ld, s == T - 1 ? nullptr : &dhrec_, mask_h, carry_, d_proj_, d_rec_, B, H)
+          .launch(items, local);
+      if (s > 0 || dh0) recurrent_product(t);
     }
   }
   if (dh0) state_grad_.args(*dh0, carry_, dhrec_, mask_h, BH).launch(BH, 64);

@@ -24,19 +24,23 @@ class Gru : public Recurrent {
   void backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
                 Buffer<float>* dh0 = nullptr);
 
-  // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step);
-  // false keeps the GEMM + pointwise pair (tests compare the two; benchmarks measure both).
+  // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step),
+  // and per backward step where H % 32 == 0 (gru_backward_step); false keeps the GEMM +
+  // pointwise pairs (tests compare the two; benchmarks measure both).
   bool fused_step = true;
 
  private:
+  bool fused_backward() const { return fused_step && H_ % 32 == 0; }
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
   Kernel forward_step_rows4_;  // gru_forward_step built for four rows a work-item (B < 8)
   Kernel forward_step_row_;    // and for one (B < 4)
+  Kernel backward_step_;       // gru_backward_step (H % 32 == 0)
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
   Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
   Buffer<float> d_proj_, d_rec_, carry_, dhrec_;
   // W_hh (3H, H) as H / 32 column panels of (3H, 32) for the backward's per-step product
-  // dh_rec = dG_rec W_hh (Gemm::run_packed), where H % 32 == 0; made when W_hh changed.
+  // dh_rec = dG_rec W_hh (gru_backward_step, or Gemm::run_packed unfused), where H % 32 == 0;
+  // made when W_hh changed.
   Buffer<float> w_hh_panels_;
   WeightLayout w_hh_panels_layout_;
 };

@@ -33,7 +33,7 @@ void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<floa
                          const Buffer<float>* c0, bool train, RngKey key) {
   const bool fused = fused_forward();
   begin_forward(x, T, B, train, key, !fused);
-  const int H = H_, BH = B * H, G4 = 4 * H;
+  const int H = H_, BH = B * H;
   ensure_size(ctx_, cs_, size_t(T + 1) * BH);
   ensure_size(ctx_, hd_, size_t(T + 1) * BH);
   ensure_size(ctx_, c_n_, size_t(BH));
@@ -41,7 +41,7 @@ void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<floa
                    recurrent_mask(), BH)
       .launch(BH, 64);
   if (fused && w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
-    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, G4), Range(std::min(H, 64), 1));
+    gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, H, 4), Range(std::min(H, 64), 1, 1));
   }
 }
 
