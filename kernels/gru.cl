@@ -21,9 +21,9 @@ __kernel void gru_forward_pointwise(__global float* XP, const int xp_off,
   if (j >= H || b >= B) return;
   __global float* x = XP + xp_off + b * 3 * H;
   __global const float* hr = HR + xp_off + b * 3 * H;
-  const float r = sigmoidf(x[j] + hr[j]);
-  const float z = sigmoidf(x[H + j] + hr[H + j]);
-  const float n = tanh(x[2 * H + j] + r * hr[2 * H + j]);
+  const float r = rnn_sigmoid(x[j] + hr[j]);
+  const float z = rnn_sigmoid(x[H + j] + hr[H + j]);
+  const float n = rnn_tanh(x[2 * H + j] + r * hr[2 * H + j]);
   x[j] = r;
   x[H + j] = z;
   x[2 * H + j] = n;
@@ -169,9 +169,9 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {
     __global float* x = XP + xp_off + b * G3 + j0;
     __global const float* hr = HR + xp_off + b * G3 + j0;
-    const float16 r = 1.0f / (1.0f + exp(-(vload16(0, x) + vload16(0, hr))));
-    const float16 z = 1.0f / (1.0f + exp(-(vload16(0, x + H) + vload16(0, hr + H))));
-    const float16 n = tanh(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
+    const float16 r = rnn_sigmoid16(vload16(0, x) + vload16(0, hr));
+    const float16 z = rnn_sigmoid16(vload16(0, x + H) + vload16(0, hr + H));
+    const float16 n = rnn_tanh16(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
     vstore16(r, 0, x);
     vstore16(z, 0, x + H);
     vstore16(n, 0, x + 2 * H);

@@ -19,10 +19,10 @@ __kernel void lstm_forward_pointwise(__global float* G, const int g_off, __globa
   const int b = get_global_id(1);
   if (j >= H || b >= B) return;
   __global float* g = G + g_off + b * 4 * H;
-  const float i_g = sigmoidf(g[j]);
-  const float f_g = sigmoidf(g[H + j]);
-  const float g_g = tanh(g[2 * H + j]);
-  const float o_g = sigmoidf(g[3 * H + j]);
+  const float i_g = rnn_sigmoid(g[j]);
+  const float f_g = rnn_sigmoid(g[H + j]);
+  const float g_g = rnn_tanh(g[2 * H + j]);
+  const float o_g = rnn_sigmoid(g[3 * H + j]);
   g[j] = i_g;
   g[H + j] = f_g;
   g[2 * H + j] = g_g;
@@ -30,7 +30,7 @@ __kernel void lstm_forward_pointwise(__global float* G, const int g_off, __globa
   const int bj = b * H + j;
   const float c = f_g * cs[c_prev_off + bj] + i_g * g_g;
   cs[c_off + bj] = c;
-  const float h = o_g * tanh(c);
+  const float h = o_g * rnn_tanh(c);
   out[out_off + b * ld_out + j] = h;
   hd[hd_off + bj] = mask_h ? h * mask_h[bj] : h;
 }
@@ -57,7 +57,7 @@ __kernel void lstm_backward_pointwise(__global const float* G, const int g_off,
 
   __global const float* g = G + g_off + b * 4 * H;
   const float i_g = g[j], f_g = g[H + j], g_g = g[2 * H + j], o_g = g[3 * H + j];
-  const float tc = tanh(cs[c_off + bj]);
+  const float tc = rnn_tanh(cs[c_off + bj]);
   const float dc = dc_carry[bj] + dh * o_g * (1.0f - tc * tc);
   const float d_o = dh * tc;
   const float d_i = dc * g_g;
@@ -139,10 +139,10 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
 #undef LSTM_STEP_STORE
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     __global float* g = G + g_off + b * G4 + j0;
-    const float8 i_g = (1.0f / (1.0f + exp(-vload8(0, g))));
-    const float8 f_g = (1.0f / (1.0f + exp(-vload8(0, g + H))));
-    const float8 g_g = tanh(vload8(0, g + 2 * H));
-    const float8 o_g = (1.0f / (1.0f + exp(-vload8(0, g + 3 * H))));
+    const float8 i_g = rnn_sigmoid8(vload8(0, g));
+    const float8 f_g = rnn_sigmoid8(vload8(0, g + H));
+    const float8 g_g = rnn_tanh8(vload8(0, g + 2 * H));
+    const float8 o_g = rnn_sigmoid8(vload8(0, g + 3 * H));
     vstore8(i_g, 0, g);
     vstore8(f_g, 0, g + H);
     vstore8(g_g, 0, g + 2 * H);
@@ -150,7 +150,7 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
     const int bj = b * H + j0;
     const float8 c = f_g * vload8(0, cs + c_prev_off + bj) + i_g * g_g;
     vstore8(c, 0, cs + c_off + bj);
-    const float8 h = o_g * tanh(c);
+    const float8 h = o_g * rnn_tanh8(c);
     vstore8(h, 0, out + out_off + b * ld_out + j0);
     vstore8(mask_h ? h * vload8(0, mask_h + bj) : h, 0, hd + hd_off + bj);
   }
@@ -213,7 +213,7 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
       __global const float* g = Gact + g_off + b * G4 + u;
       const float16 i_g = vload16(0, g), f_g = vload16(0, g + H);
       const float16 g_g = vload16(0, g + 2 * H), o_g = vload16(0, g + 3 * H);
-      const float16 tc = tanh(vload16(0, cs + c_off + bj));
+      const float16 tc = rnn_tanh16(vload16(0, cs + c_off + bj));
       const float16 dc = vload16(0, dc_carry + bj) + dh * o_g * (1.0f - tc * tc);
       vstore16(dc * f_g, 0, dc_carry + bj);
       __global float* dg = dG + g_off + b * G4 + u;

@@ -32,7 +32,52 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
   dh0[i] = carry ? carry[i] + rec : rec;
 }
 
-inline float sigmoidf(const float x) { return 1.0f / (1.0f + exp(-x)); }
+// ---- The gates' activations, scalar and 8- and 16-wide (rnn_sigmoid8, rnn_tanh16, ...).
+// exp(x) = 2^n e^r: n = x log2(e) rounded to the nearest integer by adding and subtracting
+// 1.5 * 2^23, r = x - n ln 2 (ln 2 in two parts, so r is exact to float), e^r (|r| <= ln2 / 2) by
+// its degree-7 Taylor polynomial (error below 1e-8, so the result is within about 2 ulp), and 2^n
+// by writing n + 127 into the exponent bits. x is clamped to +-126 ln 2, where sigmoid and tanh
+// have saturated in float anyway (no overflow to inf, no denormal scale); the comparisons let NaN
+// through. PoCL's exp is a library routine with a software rint, about twice the instructions:
+// with it the LSTM's fused forward step at B 32, H 256 took 104.5-120.5 us, with these
+// 93.8-102.5 (seven alternating runs), most of the 16-19 us that the activations cost a step.
+// sigmoid(x) = 1 / (1 + exp(-x)); tanh(x) = 2 sigmoid(2x) - 1 (absolute error about 1e-7, so
+// relative error grows below |x| of about 1e-5, where tanh(x) = x to float precision anyway).
+#define RNN_ACTIVATIONS(N)                                                                 \
+  inline float##N rnn_exp##N(float##N x) {                                                \
+    x = x > 87.33654475f ? (float##N)87.33654475f : x;                                     \
+    x = x < -87.33654475f ? (float##N)-87.33654475f : x;                                   \
+    const float##N t = fma(x, 1.44269504f, 12582912.0f); /* 1.5 * 2^23 + n */              \
+    const float##N n = t - 12582912.0f;                                                    \
+    float##N r = fma(n, -0.693145751953125f, x);                                           \
+    r = fma(n, -1.428606765330187e-6f, r);                                                 \
+    float##N p = fma(r, 1.98412698e-4f, 1.38888889e-3f);                                   \
+    p = fma(p, r, 8.33333333e-3f);                                                         \
+    p = fma(p, r, 4.16666667e-2f);                                                         \
+    p = fma(p, r, 1.66666667e-1f);                                                         \
+    p = fma(p, r, 0.5f);                                                                   \
+    p = fma(p, r, 1.0f);                                                                   \
+    p = fma(p, r, 1.0f);                                                                   \
+    /* (n + 127) << 23: the bits of t above n shift out */                                 \
+    return p * as_float##N((as_uint##N(t) + 127u) << 23);                                  \
+  }                                                                                        \
+  inline float##N rnn_sigmoid##N(const float##N x) { return 1.0f / (1.0f + rnn_exp##N(-x)); } \
+  inline float##N rnn_tanh##N(const float##N x) {                                         \
+    return 2.0f / (1.0f + rnn_exp##N(-2.0f * x)) - 1.0f;                                   \
+  }
+RNN_ACTIVATIONS()
+RNN_ACTIVATIONS(8)
+RNN_ACTIVATIONS(16)
+#undef RNN_ACTIVATIONS
+
+// The activations at n points, for tests/rnn_activation_test.cpp: out = [exp | sigmoid | tanh].
+__kernel void rnn_activations(__global float* out, __global const float* x, const int n) {
+  const int i = get_global_id(0);
+  if (i >= n) return;
+  out[i] = rnn_exp(x[i]);
+  out[n + i] = rnn_sigmoid(x[i]);
+  out[2 * n + i] = rnn_tanh(x[i]);
+}
 
 // The 8 x 32 register tile of the fused LSTM step kernels (lstm.cl): rows b0 .. b0+7 of A (row
 // stride lda; rows past B read row B-1) times the 32 columns W[k * ldw .. k * ldw + 31] for
