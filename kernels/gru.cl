@@ -4,6 +4,7 @@
 //   forward, once:   XP = Xd * W_ih^T + b_ih                     (T*B rows, 3H wide)
 //   forward, step t: HR_t = Hd_prev * W_hh^T + b_hh;  gru_forward_pointwise
 //   backward, step t (reverse order): gru_backward_pointwise; dhrec = dHR_t * W_hh
+//                    (gru_backward_step: step t+1's product and step t's update, one launch)
 //   backward, once:  dW_ih += dXP^T Xd, dW_hh += dHR^T Hd_prev, db += column sums, dX = dXP W_ih
 // Recurrent dropout applies to the copy of h that enters the product (Keras); the carry term
 // z * h_{t-1} uses the undropped state.

@@ -38,9 +38,10 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
 // its degree-7 Taylor polynomial (error below 1e-8, so the result is within about 2 ulp), and 2^n
 // by writing n + 127 into the exponent bits. x is clamped to +-126 ln 2, where sigmoid and tanh
 // have saturated in float anyway (no overflow to inf, no denormal scale); the comparisons let NaN
-// through. PoCL's exp is a library routine with a software rint, about twice the instructions:
-// with it the LSTM's fused forward step at B 32, H 256 took 104.5-120.5 us, with these
-// 93.8-102.5 (seven alternating runs), most of the 16-19 us that the activations cost a step.
+// through. PoCL's exp is a library routine with a software rint, about twice the instructions
+// (and a polynomial rounded with rint() or convert_int_rte() was no faster): with it the LSTM's
+// fused forward step at B 32, H 256 took 147-158 us, with these 114-144 (minima and medians of
+// nine alternating runs), most of what the activations cost a step.
 // sigmoid(x) = 1 / (1 + exp(-x)); tanh(x) = 2 sigmoid(2x) - 1 (absolute error about 1e-7, so
 // relative error grows below |x| of about 1e-5, where tanh(x) = x to float precision anyway).
 #define RNN_ACTIVATIONS(N)                                                                 \

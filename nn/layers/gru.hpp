@@ -3,7 +3,7 @@
 // GEMM per step. Keras dropout (nn/layers/recurrent.hpp). Launches per forward: 2 transposes + 1 input
 // GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout. When H % 16 == 0 (and
 // fused_step), each forward step is one launch: gru_forward_step does the recurrent product and
-// the pointwise update of its tile.
+// the pointwise update of its tile; when H % 32 == 0 each backward step too (gru_backward_step).
 #pragma once
 
 #include "nn/layers/recurrent.hpp"
