@@ -21,11 +21,12 @@ __kernel void fill_value(__global float* x, const int n, const float value) {
             p[8 * ld_in + c], p[9 * ld_in + c], p[10 * ld_in + c], p[11 * ld_in + c], \
             p[12 * ld_in + c], p[13 * ld_in + c], p[14 * ld_in + c], p[15 * ld_in + c])
 
-__kernel void transpose(__global float* out, __global const float* in, const int in_off,
-                        const int ld_in, const int rows, const int cols) {
+__kernel void transpose(__global float* out, const int out_off, __global const float* in,
+                        const int in_off, const int ld_in, const int rows, const int cols) {
   const int c0 = get_global_id(0) * 16;
   const int r0 = get_global_id(1) * 16;
   if (c0 >= cols || r0 >= rows) return;
+  out += out_off;
   in += in_off;
   if (c0 + 16 <= cols && r0 + 16 <= rows) {
     __global const float* p = in + r0 * ld_in + c0;

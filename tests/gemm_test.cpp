@@ -220,5 +220,40 @@ TEST(TensorOps, TransposeAndCopyBlock) {
   }
 }
 
+// transpose with an output offset writes its (cols, rows) block there and nothing else; the
+// GEMM's transposed_block puts a second transpose over rows of the first (the GRU's dHR^T from
+// dXP^T), and refuses rows outside the workspace.
+TEST(TensorOps, TransposeIntoAnOffsetKeepsTheRest) {
+  Context& ctx = test_context();
+  const int rows = 37, cols = 21, off = 5 * rows + 3;
+  const auto in = random_values(size_t(rows) * cols, 12);
+  GuardedBuffer src(ctx, in), t(ctx, size_t(off) + size_t(rows) * cols + 40);
+  t->fill(-2.0f);
+  nn::TensorOps(ctx).transpose(*t, *src, rows, cols, 0, 0, off);
+  std::vector<double> want(size_t(off) + size_t(rows) * cols + 40, -2.0);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) want[size_t(off) + size_t(c) * rows + r] = in[size_t(r) * cols + c];
+  EXPECT_TRUE(all_close("transpose at an offset", t.download(), want, {0, 0}));
+  EXPECT_TRUE(t.guards_intact("transpose at an offset"));
+}
+
+TEST(Gemm, TransposedBlockReplacesRowsOfTheWorkspace) {
+  Context& ctx = test_context();
+  const int rows = 40, cols = 24, S = 16;  // A (rows, cols); then its last cols - S columns from C
+  const auto a = random_values(size_t(rows) * cols, 13), c = random_values(size_t(rows) * cols, 14);
+  Buffer<float> A(ctx, to_float(a)), Cm(ctx, to_float(c));
+  nn::Gemm gemm(ctx);
+  gemm.transposed({&A, 0, cols}, rows, cols);
+  const nn::MatView t = gemm.transposed_block({&Cm, S, cols}, rows, cols - S, S);
+  EXPECT_EQ(t.ld, rows);
+  std::vector<float> got = t.buffer->download();
+  got.resize(size_t(rows) * cols);
+  std::vector<double> want(size_t(rows) * cols);
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < cols; ++k) want[size_t(k) * rows + r] = (k < S ? a : c)[size_t(r) * cols + k];
+  EXPECT_TRUE(all_close("transposed_block", got, want, {0, 0}));
+  EXPECT_THROW(gemm.transposed_block({&Cm, 0, cols}, rows, cols, 1), BackendError);
+}
+
 }  // namespace
 }  // namespace gesturecl

@@ -97,6 +97,17 @@ MatView Gemm::transposed(MatView A, int rows, int cols) {
   return {&transposed_, 0, rows};
 }
 
+MatView Gemm::transposed_block(MatView A, int rows, int cols, int first_row) {
+  if (transposed_.size() < size_t(first_row + cols) * rows) {
+    throw BackendError("Gemm::transposed_block: rows " + std::to_string(first_row) + ".." +
+                       std::to_string(first_row + cols) + " of " + std::to_string(rows) +
+                       " columns are outside the workspace (" + std::to_string(transposed_.size()) +
+                       " floats)");
+  }
+  ops_.transpose(transposed_, *A.buffer, rows, cols, A.offset, A.ld, first_row * rows);
+  return {&transposed_, 0, rows};
+}
+
 int Gemm::k_block(int N) {
   return std::clamp(kBlockFloats / std::max(N, 1), kMinKBlock, kMaxKBlock);
 }

@@ -65,6 +65,11 @@ class Gemm {
   // NN products: two TN products with the same A (an LSTM's two weight gradients from one gate
   // gradient) transpose it once. Valid until the next TN or NT run() or transposed() call.
   MatView transposed(MatView A, int rows, int cols);
+  // The transpose of the rows x cols matrix A written into rows [first_row, first_row + cols)
+  // of the workspace that transposed() filled with a matrix of `rows` columns, keeping its
+  // other rows; the view is of the whole workspace from row 0. The GRU's dHR^T is dXP^T with its
+  // n rows replaced. Throws when the workspace does not hold those rows.
+  MatView transposed_block(MatView A, int rows, int cols, int first_row);
   // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl).
   static constexpr int kRowsPerItem = 8;
   static constexpr int kColsPerItem = 32;

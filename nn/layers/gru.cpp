@@ -109,7 +109,8 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
     }
   }
   if (dh0) state_grad_.args(*dh0, carry_, dhrec_, mask_h, BH).launch(BH, 64);
-  finish_backward(d_proj_, d_rec_, hd_, dx, accumulate_dx);
+  // dHR's r and z columns are dXP's (gru_backward_pointwise and gru_backward_step write both).
+  finish_backward(d_proj_, d_rec_, hd_, dx, accumulate_dx, 2 * H);
 }
 
 }  // namespace gesturecl::nn

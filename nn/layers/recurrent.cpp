@@ -94,7 +94,8 @@ void Recurrent::keep_panels(Buffer<float>& panels, WeightLayout& layout, const B
 }
 
 void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
-                                const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx) {
+                                const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx,
+                                int rec_equal_cols) {
   const int GH = G_ * H_, TB = T_ * B_;
   const bool d_wih = !weight_ih.frozen, d_whh = !weight_hh.frozen;
   const bool d_bih = !bias_ih.frozen, d_bhh = !bias_hh.frozen;
@@ -112,12 +113,19 @@ void Recurrent::finish_backward(const Buffer<float>& d_proj, const Buffer<float>
       }
     }
   } else {
+    // Where d_rec's first S = rec_equal_cols columns are d_proj's (the GRU), d_rec^T is
+    // d_proj^T, already made for dW_ih, with its last GH - S rows transposed from d_rec over it
+    // (after dW_ih's product read them: queue order): one transpose of (T*B, GH) and one of
+    // (T*B, GH - S) instead of two of (T*B, GH).
     if (d_wih) {
-      gemm_.run(GemmForm::TN, GH, I_, TB, 1.0f, {&d_proj, 0, GH}, {xin_, 0, I_}, 1.0f,
-                {&weight_ih.grad, 0, I_});
+      const MatView dp_t = gemm_.transposed({&d_proj, 0, GH}, TB, GH);
+      gemm_.run(GemmForm::NN, GH, I_, TB, 1.0f, dp_t, {xin_, 0, I_}, 1.0f, {&weight_ih.grad, 0, I_});
     }
     if (d_whh) {
-      gemm_.run(GemmForm::TN, GH, H_, TB, 1.0f, {&d_rec, 0, GH}, {&hd, first_prev, H_}, 1.0f,
+      const int S = d_wih ? rec_equal_cols : 0;
+      const MatView dr_t = S > 0 ? gemm_.transposed_block({&d_rec, S, GH}, TB, GH - S, S)
+                                 : gemm_.transposed({&d_rec, 0, GH}, TB, GH);
+      gemm_.run(GemmForm::NN, GH, H_, TB, 1.0f, dr_t, {&hd, first_prev, H_}, 1.0f,
                 {&weight_hh.grad, 0, H_});
     }
   }

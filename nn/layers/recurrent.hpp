@@ -91,9 +91,12 @@ class Recurrent {
   // After the backward time loop: dW_ih += d_proj^T Xd, dW_hh += d_rec^T Hd_prev,
   // db_ih += colsum(d_proj), db_hh += colsum(d_rec) (each unless that parameter is frozen), and
   // dx (=, or += when accumulate) = (d_proj W_ih) * input mask. d_proj and d_rec are
-  // (T*B, G*H); hd holds the slots.
+  // (T*B, G*H); hd holds the slots. When d_rec's first rec_equal_cols columns equal d_proj's
+  // (the GRU's r and z gradients), dW_hh's first rows come from d_proj's transpose, and only
+  // the rest of d_rec is transposed.
   void finish_backward(const Buffer<float>& d_proj, const Buffer<float>& d_rec,
-                       const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx);
+                       const Buffer<float>& hd, Buffer<float>* dx, bool accumulate_dx,
+                       int rec_equal_cols = 0);
 
   Context& ctx_;
   Gemm gemm_;

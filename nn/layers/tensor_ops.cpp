@@ -18,7 +18,7 @@ void TensorOps::fill(Buffer<float>& x, int n, float value) {
 }
 
 void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols,
-                          int in_off, int ld_in) {
+                          int in_off, int ld_in, int out_off) {
   // One work-item per 16 x 16 block; a work-group is 8 blocks across by 4 down, a 64 x 128
   // tile (PoCL runs a work-group as one task): it reads 64 input rows 512 bytes each and writes
   // 128 output rows 256 bytes each, where a column of 4 blocks wrote 1,024 output rows 64 bytes
@@ -26,7 +26,7 @@ void TensorOps::transpose(Buffer<float>& out, const Buffer<float>& in, int rows,
   // 2.9-4.2 ms against 1.6-1.8 for this tile, and 8 x 8 or 16 x 4 blocks no better.
   const std::size_t col_blocks = (static_cast<std::size_t>(cols) + 15) / 16;
   const std::size_t row_blocks = (static_cast<std::size_t>(rows) + 15) / 16;
-  transpose_.args(out, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
+  transpose_.args(out, out_off, in, in_off, ld_in > 0 ? ld_in : cols, rows, cols)
       .launch(Range(col_blocks, row_blocks),
               Range(std::min<std::size_t>(8, col_blocks), std::min<std::size_t>(4, row_blocks)));
 }

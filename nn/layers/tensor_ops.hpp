@@ -12,8 +12,10 @@ class TensorOps {
   void fill(Buffer<float>& x, int n, float value);
   // out (cols, rows) = in (rows, cols)^T; in starts at element in_off with row stride ld_in
   // (ld_in 0 means cols).
+  // out (cols, rows), from element out_off on, = the (rows, cols) matrix in (element in_off on,
+  // row stride ld_in, or cols when 0) transposed.
   void transpose(Buffer<float>& out, const Buffer<float>& in, int rows, int cols, int in_off = 0,
-                 int ld_in = 0);
+                 int ld_in = 0, int out_off = 0);
   // out[j] = beta * out[j] + sum_r in[r, j]; deterministic (a fixed order). out2, when
   // given, receives the same (one pass over in for two equal gradients). From 2 x
   // kSumRowsBlock rows, blocks of kSumRowsBlock rows are summed first (sum_row_blocks, in
