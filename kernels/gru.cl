@@ -208,14 +208,7 @@ __kernel void gru_backward_step(__global const float* Wp, __global float* dHR, c
   const int G3 = 3 * H;
   if (has_next) {
     RNN_TILE_8X32(dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3)
-#define GRU_BACK_STORE(r)                                           \
-  if (b0 + r < B) {                                                 \
-    vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \
-    vstore16(c1##r, 0, dhrec + (b0 + r) * H + j0 + 16);             \
-  }
-    GRU_BACK_STORE(0) GRU_BACK_STORE(1) GRU_BACK_STORE(2) GRU_BACK_STORE(3)
-    GRU_BACK_STORE(4) GRU_BACK_STORE(5) GRU_BACK_STORE(6) GRU_BACK_STORE(7)
-#undef GRU_BACK_STORE
+    RNN_TILE_STORE_8X32(dhrec, H, j0, b0, B)
   }
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     for (int u = j0; u < j0 + 32; u += 16) {

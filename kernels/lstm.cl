@@ -195,14 +195,7 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
   const int G4 = 4 * H;
   if (has_next) {
     RNN_TILE_8X32(dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
-#define LSTM_BACK_STORE(r)                                          \
-  if (b0 + r < B) {                                                 \
-    vstore16(c0##r, 0, dhrec + (b0 + r) * H + j0);                  \
-    vstore16(c1##r, 0, dhrec + (b0 + r) * H + j0 + 16);             \
-  }
-    LSTM_BACK_STORE(0) LSTM_BACK_STORE(1) LSTM_BACK_STORE(2) LSTM_BACK_STORE(3)
-    LSTM_BACK_STORE(4) LSTM_BACK_STORE(5) LSTM_BACK_STORE(6) LSTM_BACK_STORE(7)
-#undef LSTM_BACK_STORE
+    RNN_TILE_STORE_8X32(dhrec, H, j0, b0, B)
   }
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     for (int u = j0; u < j0 + 32; u += 16) {

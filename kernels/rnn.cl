@@ -107,3 +107,16 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
     RNN_TILE_ROW(0) RNN_TILE_ROW(1) RNN_TILE_ROW(2) RNN_TILE_ROW(3)                                \
     RNN_TILE_ROW(4) RNN_TILE_ROW(5) RNN_TILE_ROW(6) RNN_TILE_ROW(7)                                \
   }
+
+// Stores the tile of RNN_TILE_8X32 to rows b0 .. of C (row stride ldc), columns col ..
+// col + 31; rows past B are not stored (the backward steps' dhrec).
+#define RNN_TILE_STORE_ROW(C, ldc, col, b0, B, r)                 \
+  if ((b0) + r < (B)) {                                           \
+    vstore16(c0##r, 0, (C) + ((b0) + r) * (ldc) + (col));         \
+    vstore16(c1##r, 0, (C) + ((b0) + r) * (ldc) + (col) + 16);    \
+  }
+#define RNN_TILE_STORE_8X32(C, ldc, col, b0, B)                                                \
+  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 0) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 1)         \
+  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 2) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 3)         \
+  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 4) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 5)         \
+  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 6) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 7)
