@@ -41,7 +41,9 @@ int run_devices(const GlobalOptions& global) {
               << "      " << d.compute_units << " compute units, " << gib(d.global_mem_bytes)
               << " global memory (max allocation " << gib(d.max_alloc_bytes) << "), "
               << kib(d.local_mem_bytes) << " local memory, max work-group "
-              << d.max_work_group_size << ", fp64 " << (d.fp64 ? "yes" : "no") << "\n";
+              << d.max_work_group_size << ", fp64 " << (d.fp64 ? "yes" : "no")
+              << ", " << d.native_float_width << " floats a vector register (register tiles: "
+              << (d.native_float_width >= 16 ? "wide" : "passes") << ")\n";
   }
   // Resolve the selection the other subcommands would use, so a bad --device or
   // GESTURECL_DEVICE fails here too (with the listing in the message).

@@ -30,6 +30,15 @@ Context::Context(DeviceInfo device) : device_(std::move(device)) {
   base_options_ += device_.fp64 ? " -DGESTURECL_HAS_FP64=1" : " -DGESTURECL_HAS_FP64=0";
   if (device_.type == "CPU") base_options_ += " -DGESTURECL_DEVICE_CPU=1";
   if (device_.type == "GPU") base_options_ += " -DGESTURECL_DEVICE_GPU=1";
+  wide_vectors_ = device_.native_float_width >= 16;
+  if (const char* tile = std::getenv("GESTURECL_REGISTER_TILE"); tile != nullptr && *tile != '\0') {
+    const std::string t = tile;
+    if (t != "wide" && t != "passes") {
+      throw BackendError("GESTURECL_REGISTER_TILE='" + t + "': expected 'wide' or 'passes'");
+    }
+    wide_vectors_ = t == "wide";
+  }
+  base_options_ += wide_vectors_ ? " -DGESTURECL_WIDE_VECTORS=1" : " -DGESTURECL_WIDE_VECTORS=0";
 }
 
 cl::Program Context::build_source(const std::string& label, const std::string& source,

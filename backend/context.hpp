@@ -39,6 +39,15 @@ class Context {
   // The device-derived options every program is built with.
   const std::string& build_options() const { return base_options_; }
 
+  // Which register tiles the GEMM and the fused recurrent steps are built with
+  // (-DGESTURECL_WIDE_VECTORS=1 or 0 in build_options()): true where a SIMD register holds 16
+  // floats (native_float_width >= 16: AVX-512), where one pass over a tile of 8 rows x 32
+  // columns keeps its 16 float16 accumulators in 16 of the 32 registers; false otherwise
+  // (AVX2, GPUs), where the tiles are computed in passes of 16 columns whose accumulators fit
+  // (kernels/gemm.cl, kernels/rnn.cl). $GESTURECL_REGISTER_TILE = "wide" or "passes" overrides
+  // the choice (the tests run both on any machine); any other value throws.
+  bool wide_vectors() const { return wide_vectors_; }
+
   // The program made of the given kernel files (concatenated in order, so a file of shared
   // helpers can come first), built with build_options() + " " + extra_options. Throws BuildError
   // with the full log on failure.
@@ -101,6 +110,7 @@ class Context {
   cl::Context context_;
   cl::CommandQueue queue_;
   std::string base_options_;
+  bool wide_vectors_ = false;
   std::uint64_t launches_ = 0;
   LaunchProfile* profile_ = nullptr;
   mutable std::atomic<std::uint64_t> host_waits_{0};

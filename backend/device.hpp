@@ -50,6 +50,10 @@ struct DeviceInfo {
   std::uint32_t mem_base_addr_align_bits = 0;  // sub-buffer origins must be multiples of this
   bool fp64 = false;  // cl_khr_fp64 or a double FP config: kernels never assume it
   bool simulator = false;  // oclgrind: a simulator, never the default
+  // CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT: floats per SIMD register (PoCL: 8 with AVX2, 16 with
+  // AVX-512; GPUs 1). It picks the register tiles of the GEMM and the fused recurrent steps
+  // (Context::wide_vectors).
+  std::uint32_t native_float_width = 1;
 
   cl::Platform platform;
   cl::Device device;

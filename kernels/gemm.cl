@@ -9,28 +9,41 @@
 // added to every row when has_bias != 0. When beta == 0, C is not read (it may be uninitialised).
 //
 // Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (ng, mg) computes a
-// register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .. : 2 x GEMM_TM
-// float16 accumulators; per k two float16 of B (vload16 when B is contiguous along n and the
-// tile is whole), GEMM_TM broadcasts of A and 2 x GEMM_TM 16-wide FMAs (GEMM_TM must be 8).
+// register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .., in one of two
+// forms that the host picks by the device's SIMD width (Context::wide_vectors, which sets
+// GEMM_TM through nn::Gemm::rows_per_item):
+//   GEMM_TM 8 (wide vectors, AVX-512): one pass over 8 rows x 32 columns, 2 x 8 float16
+//     accumulators, per k two float16 of B, 8 broadcasts of A and 16 16-wide FMAs. A float16 is
+//     one of 32 zmm registers, so the 16 accumulators stay in registers.
+//   GEMM_TM 6 (otherwise: AVX2, GPUs): two passes over 6 rows x 16 columns, 6 float16
+//     accumulators, per k one float16 of B, 6 broadcasts and 6 FMAs. On AVX2 a float16 is two
+//     of 16 ymm registers: 12 accumulators + 2 of B + 1 broadcast. The 8 x 32 pass there held
+//     32 accumulators, LLVM kept about 22 of them on the stack with a load and a store beside
+//     most FMAs, and it ran at about half the speed (medians of three alternating runs on a
+//     Zen 3, 2 cores, 256x1024x512 / 6400x1024x256 / the weight gradient 1024x256x6400: one
+//     pass of 8 x 32 4.57 / 52.9 / 56.1 ms, passes of 4 x 16 2.16 / 22.8 / 35.2, of 8 x 16
+//     (still 19 registers) 3.03 / 34.1 / 39.0; then 4 x 16 against 6 x 16, three more:
+//     1.92 / 22.9 / 35.3 against 2.07 / 21.8 / 28.8).
 // Explicit vectors, because PoCL's work-item-loop vectoriser reached about 19 GFLOP/s on the
 // one-column-per-work-item form; one float16 per row about 70, two about 90, and two held in
-// named registers 150-240 (64x1024x256 to 6400x1024x256, 2 cores). Column tails and NT (B
-// strided along n) use the same tile with B gathered lane by lane. No local memory, no
-// barriers. Rows past M read row M-1 and columns past N read column N-1 (always in bounds);
-// neither is stored.
+// named registers 150-240 (AVX-512, 64x1024x256 to 6400x1024x256, 2 cores): LLVM keeps arrays
+// of accumulators in memory. Column tails and NT (B strided along n) use the same tile with B
+// gathered lane by lane. No local memory, no barriers. Rows past M read row M-1 and columns past
+// N read column N-1 (always in bounds); neither is stored.
 
 #ifndef GEMM_TM
-#define GEMM_TM 8
+#define GEMM_TM 6
 #endif
 #define GEMM_TN 32
-#if GEMM_TM != 8
-#error "gemm_tile holds 8 named rows of accumulators: GEMM_TM must be 8"
+#if GEMM_TM != 8 && GEMM_TM != 6
+#error "gemm_tile has named accumulators for 8 rows (one pass) or 6 (two passes): GEMM_TM must be 8 or 6"
 #endif
 
 // The body the three forms share: op(A)(m, k) = A[m * a_ms + k * a_ks] and
 // op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides with a literal 1 where
 // memory is contiguous, so after inlining the compiler sees unit strides and folds the
 // b_ns == 1 test.
+#if GEMM_TM == 8
 inline void gemm_tile(const int M, const int N, const int K, const float alpha,
                       __global const float* A, const int a_ms, const int a_ks,
                       __global const float* B, const int b_ks, const int b_ns, const float beta,
@@ -130,6 +143,88 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
     }
   }
 }
+
+#else  // GEMM_TM == 6
+inline void gemm_tile(const int M, const int N, const int K, const float alpha,
+                      __global const float* A, const int a_ms, const int a_ks,
+                      __global const float* B, const int b_ks, const int b_ns, const float beta,
+                      __global float* C, const int ldc, __global const float* bias,
+                      const int has_bias) {
+  const int n0 = get_global_id(0) * GEMM_TN;
+  const int m0 = get_global_id(1) * GEMM_TM;
+  if (n0 >= N || m0 >= M) return;
+  __global const float* a0 = A + min(m0 + 0, M - 1) * a_ms;
+  __global const float* a1 = A + min(m0 + 1, M - 1) * a_ms;
+  __global const float* a2 = A + min(m0 + 2, M - 1) * a_ms;
+  __global const float* a3 = A + min(m0 + 3, M - 1) * a_ms;
+  __global const float* a4 = A + min(m0 + 4, M - 1) * a_ms;
+  __global const float* a5 = A + min(m0 + 5, M - 1) * a_ms;
+#define GEMM_ROW(r)                        \
+  {                                        \
+    const float16 a = (float16)(a##r[ka]); \
+    c##r = fma(a, b, c##r);                \
+  }
+#define GEMM_ROWS GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5)
+
+  for (int h = 0; h < 2; ++h) {  // the two passes, columns n0 + 16h ..
+    const int nh = n0 + 16 * h;
+    if (nh >= N) break;
+    float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f, c3 = 0.0f, c4 = 0.0f, c5 = 0.0f;
+    const int full = nh + 16 <= N;
+    if (b_ns == 1 && full) {
+      for (int k = 0; k < K; ++k) {
+        const float16 b = vload16(0, B + k * b_ks + nh);
+        const int ka = k * a_ks;
+        GEMM_ROWS
+      }
+    } else {
+      // Column tails, and B strided along n (NT): B gathered a lane at a time, columns past N
+      // clamped to N - 1 (in bounds, never stored). One loop over k with nothing nested in it:
+      // llvmpipe ends a work-item's loops after 65,535 iterations in all
+      // (tests/drivers/llvmpipe_loop_limit), which two passes over K pass up to K of 32,767
+      // (run() blocks K by at most 512).
+      const int nl = N - 1;
+#define GEMM_COL(i) const int j##i = min(nh + i, nl) * b_ns;
+      GEMM_COL(0) GEMM_COL(1) GEMM_COL(2) GEMM_COL(3) GEMM_COL(4) GEMM_COL(5) GEMM_COL(6)
+      GEMM_COL(7) GEMM_COL(8) GEMM_COL(9) GEMM_COL(10) GEMM_COL(11) GEMM_COL(12) GEMM_COL(13)
+      GEMM_COL(14) GEMM_COL(15)
+#undef GEMM_COL
+      for (int k = 0; k < K; ++k) {
+        __global const float* bk = B + k * b_ks;
+        const float16 b = (float16)(bk[j0], bk[j1], bk[j2], bk[j3], bk[j4], bk[j5], bk[j6],
+                                    bk[j7], bk[j8], bk[j9], bk[j10], bk[j11], bk[j12], bk[j13],
+                                    bk[j14], bk[j15]);
+        const int ka = k * a_ks;
+        GEMM_ROWS
+      }
+    }
+    const float16 acc[GEMM_TM] = {c0, c1, c2, c3, c4, c5};
+    const int n_count = min(16, N - nh);
+    for (int r = 0; r < GEMM_TM; ++r) {
+      const int m = m0 + r;
+      if (m >= M) break;
+      __global float* c_row = C + m * ldc + nh;
+      if (full) {
+        float16 v = alpha * acc[r];
+        if (has_bias) v += vload16(0, bias + nh);
+        if (beta != 0.0f) v += beta * vload16(0, c_row);
+        vstore16(v, 0, c_row);
+      } else {
+        float t[16];
+        vstore16(acc[r], 0, t);
+        for (int j = 0; j < n_count; ++j) {
+          float c = alpha * t[j];
+          if (has_bias) c += bias[nh + j];
+          if (beta != 0.0f) c += beta * c_row[j];
+          c_row[j] = c;
+        }
+      }
+    }
+  }
+#undef GEMM_ROWS
+#undef GEMM_ROW
+}
+#endif
 
 #define GEMM_ARGS                                                                          \
   const int M, const int N, const int K, const float alpha, __global const float* A,       \

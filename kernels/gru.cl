@@ -94,8 +94,9 @@ __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const
 
 // One forward step of GRU_STEP_ROWS sequences b0.. (8; the 4-row build serves batches under 8,
 // the 1-row build batches under 4) and sixteen hidden units j0..: HR_t = hd_prev (B, H) x panel
-// j0/16 of Wb + b_hh, the tile's 48 gate columns (3 float16 accumulators per row, named so that
-// they stay in registers), stored to HR_t (the backward needs it), then the update of
+// j0/16 of Wb + b_hh, the tile's 48 gate columns (3 float16 accumulators per row in one pass with
+// wide vectors; otherwise passes of 4 rows x 16 columns, one per gate, rnn.cl; the one-row build
+// in one pass, 6 ymm registers), stored to HR_t (the backward needs it), then the update of
 // gru_forward_pointwise on float16 vectors. Rows past B read row B-1 and are not stored; the
 // one-row build serves B = 1 (generation), where a 4-row tile computed three rows for nothing.
 #ifndef GRU_STEP_ROWS
@@ -111,6 +112,7 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   const int b0 = get_global_id(1) * GRU_STEP_ROWS;
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
+#if GESTURECL_WIDE_VECTORS
   // cq_r: gate q (r, z, n) of row r, sixteen units.
   __global const float* a0 = hd + h_prev_off + b0 * H;
   float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f;
@@ -167,6 +169,35 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   GRU_STEP_STORE(4) GRU_STEP_STORE(5) GRU_STEP_STORE(6) GRU_STEP_STORE(7)
 #endif
 #undef GRU_STEP_STORE
+#elif GRU_STEP_ROWS == 1
+  // One row: its 48 gate columns as three float16 accumulators (6 ymm registers), one pass.
+  __global const float* a0 = hd + h_prev_off + b0 * H;
+  float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f;
+  __global const float* w = Wb + (j0 / 16) * 48 * H;
+  for (int k = 0; k < H; ++k) {
+    const float16 a = (float16)(a0[k]);
+    c0 = fma(a, vload16(0, w + k * 48), c0);
+    c1 = fma(a, vload16(0, w + k * 48 + 16), c1);
+    c2 = fma(a, vload16(0, w + k * 48 + 32), c2);
+  }
+  {
+    __global float* hr = HR + xp_off + b0 * G3 + j0;
+    vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
+    vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
+    vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
+  }
+#else
+  // Passes of 4 rows x 16 columns (rnn.cl), one per gate q (r, z, n) and group of 4 rows.
+  for (int rb = b0; rb < b0 + GRU_STEP_ROWS; rb += 4)
+  for (int q = 0; q < 3; ++q) {
+    RNN_PASS_4X16(hd + h_prev_off, H, rb, B, Wb + (j0 / 16) * 48 * H + q * 16, 48, H)
+    const float16 bq = vload16(0, bias_hh + q * H + j0);
+#define GRU_STEP_STORE(r) \
+    if (rb + r < B) vstore16(q##r + bq, 0, HR + xp_off + (rb + r) * G3 + q * H + j0);
+    GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
+#undef GRU_STEP_STORE
+  }
+#endif
   for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {
     __global float* x = XP + xp_off + b * G3 + j0;
     __global const float* hr = HR + xp_off + b * G3 + j0;
@@ -207,8 +238,7 @@ __kernel void gru_backward_step(__global const float* Wp, __global float* dHR, c
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
   if (has_next) {
-    RNN_TILE_8X32(dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3)
-    RNN_TILE_STORE_8X32(dhrec, H, j0, b0, B)
+    RNN_TILE_8X32_INTO(dhrec, H, j0, dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3)
   }
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     for (int u = j0; u < j0 + 32; u += 16) {

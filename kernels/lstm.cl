@@ -91,9 +91,9 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
 }
 
 // One forward step of eight sequences b0.. and eight hidden units j0..: the recurrent product
-// hd_prev (B, H) x panel jb of Wb (H, 32), the tile's 32 gate columns (8 x 32 register tile, as in
-// gemm.cl: two float16 accumulators per row, named so that they stay in registers), then the
-// update of lstm_forward_pointwise on float8 vectors. G_t holds the input projection (with
+// hd_prev (B, H) x panel jb of Wb (H, 32), the tile's 32 gate columns (an 8 x 32 register tile in
+// one pass with wide vectors, or in four passes of 4 x 16, rnn.cl), then the update of
+// lstm_forward_pointwise on float8 vectors. G_t holds the input projection (with
 // b_ih) on entry and the activated gates on exit; b_hh is added here. hd holds both the
 // previous slot (read) and this step's (written). Rows past B read row B-1 and are not stored.
 // Two directions' arguments (a BiLSTM's forward and reverse steps of the same index, one
@@ -120,6 +120,7 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   __global const float* mask_h = dir ? mask_h1 : mask_h0;
   const int out_off = dir ? out_off1 : out_off0;
   const int G4 = 4 * H, j0 = jb * 8;
+#if GESTURECL_WIDE_VECTORS
   // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
   RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32 * H, 32, H)
   const float8 bi = vload8(0, bias_hh + j0), bf = vload8(0, bias_hh + H + j0);
@@ -137,6 +138,25 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   LSTM_STEP_STORE(0) LSTM_STEP_STORE(1) LSTM_STEP_STORE(2) LSTM_STEP_STORE(3)
   LSTM_STEP_STORE(4) LSTM_STEP_STORE(5) LSTM_STEP_STORE(6) LSTM_STEP_STORE(7)
 #undef LSTM_STEP_STORE
+#else
+  // The product in four passes of 4 rows x 16 columns (rnn.cl): columns 0-15 of the panel are
+  // gates i | f of the eight units, 16-31 gates g | o. Each pass adds its pre-activations and
+  // b_hh into G_t; the update below reads them back.
+  for (int pass = 0; pass < 4; ++pass) {
+    const int rb = b0 + (pass >> 1) * 4, h = pass & 1;
+    RNN_PASS_4X16(hd + hd_prev_off, H, rb, B, Wb + jb * 32 * H + h * 16, 32, H)
+    const int q = 2 * h * H;  // first gate of this half: i (h 0) or g (h 1)
+    const float8 b_lo = vload8(0, bias_hh + q + j0), b_hi = vload8(0, bias_hh + q + H + j0);
+#define LSTM_STEP_STORE(r)                                         \
+    if (rb + r < B) {                                              \
+      __global float* g = G + g_off + (rb + r) * G4 + q + j0;      \
+      vstore8(q##r.lo + vload8(0, g) + b_lo, 0, g);                \
+      vstore8(q##r.hi + vload8(0, g + H) + b_hi, 0, g + H);        \
+    }
+    LSTM_STEP_STORE(0) LSTM_STEP_STORE(1) LSTM_STEP_STORE(2) LSTM_STEP_STORE(3)
+#undef LSTM_STEP_STORE
+  }
+#endif
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     __global float* g = G + g_off + b * G4 + j0;
     const float8 i_g = rnn_sigmoid8(vload8(0, g));
@@ -194,8 +214,7 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
   __global float* dc_carry = dir ? dc_carry1 : dc_carry0;
   const int G4 = 4 * H;
   if (has_next) {
-    RNN_TILE_8X32(dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
-    RNN_TILE_STORE_8X32(dhrec, H, j0, b0, B)
+    RNN_TILE_8X32_INTO(dhrec, H, j0, dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
   }
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     for (int u = j0; u < j0 + 32; u += 16) {

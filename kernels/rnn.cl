@@ -80,6 +80,10 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
   out[2 * n + i] = rnn_tanh(x[i]);
 }
 
+// The register tiles of the fused step kernels (lstm.cl, gru.cl), in the two forms of gemm.cl
+// (GESTURECL_WIDE_VECTORS, from Context::wide_vectors): one pass over 8 rows x 32 columns where
+// a register holds 16 floats (AVX-512), passes of 4 rows x 16 columns otherwise (AVX2, GPUs).
+#if GESTURECL_WIDE_VECTORS
 // The 8 x 32 register tile of the fused LSTM step kernels (lstm.cl): rows b0 .. b0+7 of A (row
 // stride lda; rows past B read row B-1) times the 32 columns W[k * ldw .. k * ldw + 31] for
 // k < K. Declares c0r (columns 0-15) and c1r (16-31) of row r, as named float16 variables so
@@ -120,3 +124,46 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
   RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 2) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 3)         \
   RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 4) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 5)         \
   RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 6) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 7)
+
+// C (row stride ldc), rows b0 .. b0+7 (rows past B not stored), columns col .. col + 31 =
+// rows b0 .. of A times the 32 columns W[k * ldw ..] for k < K: the backward steps' dhrec.
+#define RNN_TILE_8X32_INTO(C, ldc, col, A, lda, b0, B, W, ldw, K) \
+  {                                                                \
+    RNN_TILE_8X32(A, lda, b0, B, W, ldw, K)                        \
+    RNN_TILE_STORE_8X32(C, ldc, col, b0, B)                        \
+  }
+#else  // passes of 4 x 16
+// RNN_PASS_4X16 declares q0 .. q3, rows rb .. rb+3 of A (row stride lda;
+// rows past B read row B-1) times the 16 columns W[k * ldw .. k * ldw + 15] for k < K. Four
+// float16 accumulators are 8 of AVX2's 16 ymm registers. There, one pass over 8 rows x 32
+// columns (16 float16, 32 registers; the GRU's forward 8 x 48, 48) kept most of its accumulators
+// on the stack, with a load and a store beside each FMA, as gemm.cl's did.
+#define RNN_PASS_4X16(A, lda, rb, B, W, ldw, K)                                  \
+  __global const float* p0 = (A) + min((rb) + 0, (B) - 1) * (lda);              \
+  __global const float* p1 = (A) + min((rb) + 1, (B) - 1) * (lda);              \
+  __global const float* p2 = (A) + min((rb) + 2, (B) - 1) * (lda);              \
+  __global const float* p3 = (A) + min((rb) + 3, (B) - 1) * (lda);              \
+  float16 q0 = 0.0f, q1 = 0.0f, q2 = 0.0f, q3 = 0.0f;                           \
+  for (int k = 0; k < (K); ++k) {                                               \
+    const float16 w = vload16(0, (W) + k * (ldw));                              \
+    q0 = fma((float16)(p0[k]), w, q0);                                          \
+    q1 = fma((float16)(p1[k]), w, q1);                                          \
+    q2 = fma((float16)(p2[k]), w, q2);                                          \
+    q3 = fma((float16)(p3[k]), w, q3);                                          \
+  }
+
+// C (row stride ldc), rows b0 .. b0+7 (rows past B not stored), columns col .. col + 31 =
+// rows b0 .. of A times the 32 columns W[k * ldw ..] for k < K, in four passes of 4 x 16: the
+// backward steps' dhrec.
+#define RNN_PASS_STORE(C, ldc, col, rb, B, r) \
+  if ((rb) + r < (B)) vstore16(q##r, 0, (C) + ((rb) + r) * (ldc) + (col));
+#define RNN_TILE_8X32_INTO(C, ldc, col, A, lda, b0, B, W, ldw, K)            \
+  for (int pass = 0; pass < 4; ++pass) {                                     \
+    const int rb = (b0) + (pass >> 1) * 4, h = (pass & 1) * 16;              \
+    RNN_PASS_4X16(A, lda, rb, B, (W) + h, ldw, K)                            \
+    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 0)                              \
+    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 1)                              \
+    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 2)                              \
+    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 3)                              \
+  }
+#endif

@@ -88,7 +88,7 @@ gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LAB
 # The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small
 # GEMM and minibatch shapes, and the RNG.
 gesturecl_add_oclgrind_test(backend_oclgrind backend_test "*")
-# M33_N93_K33 runs whole 8 x 32 GEMM tiles and whole 16 x 16 transpose blocks beside edges.
+# M33_N93_K33 runs whole 6 x 32 GEMM tiles and whole 16 x 16 transpose blocks beside edges.
 gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:*Nn*panels_M128_N512_K9*:Gemm.*:TensorOps.*:-*NtDot*")
 # gemm_nt_dot with oclgrind's uninitialised-value check off: that check crashes (a segfault in
 # oclgrind 21.10's Uninitialized plugin) on this kernel's loop; bounds and races stay checked.
@@ -149,6 +149,18 @@ foreach(t gemm_test lstm_test bilstm_test gru_test minibatch_test dense_test bat
   add_test(NAME ${t}_workgroups_of_8 COMMAND ${t} "--gtest_filter=${small_workgroup_filter}")
   set_tests_properties(${t}_workgroups_of_8 PROPERTIES LABELS "kernels;small_workgroups"
                        ENVIRONMENT "GESTURECL_MAX_WORK_GROUP_SIZE=8" TIMEOUT 600)
+endforeach()
+
+# The two register-tile forms of the GEMM and the fused recurrent steps (Context::wide_vectors:
+# one pass over 8 x 32 where a register holds 16 floats, passes of 16 columns otherwise): the
+# ordinary run takes the machine's form, these take each form whatever the machine (an AVX2
+# machine builds the wide one too, in emulated vectors), on the same shapes as above.
+foreach(t gemm_test lstm_test bilstm_test gru_test)
+  foreach(form wide passes)
+    add_test(NAME ${t}_tile_${form} COMMAND ${t} "--gtest_filter=${small_workgroup_filter}")
+    set_tests_properties(${t}_tile_${form} PROPERTIES LABELS "kernels;register_tiles"
+                         ENVIRONMENT "GESTURECL_REGISTER_TILE=${form}" TIMEOUT 600)
+  endforeach()
 endforeach()
 
 # The llvmpipe loop limit's reproducer (tests/drivers/README.md): it passes on PoCL, and on

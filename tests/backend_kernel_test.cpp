@@ -229,5 +229,36 @@ TEST(Timestamps, TheTimerFallsBackToWallTimeWhenTheyAreUnusable) {
   EXPECT_EQ(s.launches, 1u);
 }
 
+TEST(RegisterTile, FollowsTheDeviceWidthUnlessOverridden) {
+  const DeviceInfo& device = test_context().device();
+  {
+    ScopedEnv unset("GESTURECL_REGISTER_TILE", nullptr);
+    Context ctx(device);
+    EXPECT_EQ(ctx.wide_vectors(), device.native_float_width >= 16) << device.native_float_width;
+  }
+  {
+    ScopedEnv wide("GESTURECL_REGISTER_TILE", "wide");
+    Context ctx(device);
+    EXPECT_TRUE(ctx.wide_vectors());
+    EXPECT_NE(ctx.build_options().find("-DGESTURECL_WIDE_VECTORS=1"), std::string::npos)
+        << ctx.build_options();
+  }
+  {
+    ScopedEnv passes("GESTURECL_REGISTER_TILE", "passes");
+    Context ctx(device);
+    EXPECT_FALSE(ctx.wide_vectors());
+    EXPECT_NE(ctx.build_options().find("-DGESTURECL_WIDE_VECTORS=0"), std::string::npos)
+        << ctx.build_options();
+  }
+  ScopedEnv bad("GESTURECL_REGISTER_TILE", "narrow");
+  try {
+    Context ctx(device);
+    FAIL() << "GESTURECL_REGISTER_TILE=narrow was accepted";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("GESTURECL_REGISTER_TILE='narrow'"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gesturecl

@@ -5,19 +5,21 @@
 namespace gesturecl::nn {
 
 namespace {
-const std::string kTileOption = "-DGEMM_TM=" + std::to_string(Gemm::kRowsPerItem);
+std::string tile_option(const Context& ctx) {
+  return "-DGEMM_TM=" + std::to_string(Gemm::rows_per_item(ctx));
+}
 static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
 }
 
 Gemm::Gemm(Context& ctx)
     : ctx_(ctx),
       ops_(ctx),
-      nn_(ctx, {"gemm.cl"}, "gemm_nn", kTileOption),
-      tn_(ctx, {"gemm.cl"}, "gemm_tn", kTileOption),
-      nt_(ctx, {"gemm.cl"}, "gemm_nt", kTileOption),
-      nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", kTileOption),
-      nn_panels_(ctx, {"gemm.cl"}, "gemm_nn_panels", kTileOption),
-      pack_panels_(ctx, {"gemm.cl"}, "gemm_pack_panels", kTileOption),
+      nn_(ctx, {"gemm.cl"}, "gemm_nn", tile_option(ctx)),
+      tn_(ctx, {"gemm.cl"}, "gemm_tn", tile_option(ctx)),
+      nt_(ctx, {"gemm.cl"}, "gemm_nt", tile_option(ctx)),
+      nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", tile_option(ctx)),
+      nn_panels_(ctx, {"gemm.cl"}, "gemm_nn_panels", tile_option(ctx)),
+      pack_panels_(ctx, {"gemm.cl"}, "gemm_pack_panels", tile_option(ctx)),
       transposed_(ctx, 1), panels_(ctx, 1) {}
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
@@ -126,10 +128,11 @@ cl::Event Gemm::launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatVie
                              float beta, MatView C, const Buffer<float>* bias) {
   k.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer,
          C.offset, C.ld, bias, bias ? 1 : 0);
-  // One work-item per tile of kRowsPerItem rows x kColsPerItem columns; work-groups of 4 tiles
+  // One work-item per tile of rows_per_item rows x kColsPerItem columns; work-groups of 4 tiles
   // down the rows (a PoCL work-group is one task; the vectors are explicit in the kernel).
   const std::size_t col_groups = (static_cast<std::size_t>(N) + kColsPerItem - 1) / kColsPerItem;
-  const std::size_t row_groups = (static_cast<std::size_t>(M) + kRowsPerItem - 1) / kRowsPerItem;
+  const std::size_t rows = static_cast<std::size_t>(rows_per_item(ctx_));
+  const std::size_t row_groups = (static_cast<std::size_t>(M) + rows - 1) / rows;
   return k.launch(Range(col_groups, row_groups),
                   Range(1, std::min<std::size_t>(4, k.max_work_group_size())));
 }

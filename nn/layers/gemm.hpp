@@ -70,8 +70,10 @@ class Gemm {
   // other rows; the view is of the whole workspace from row 0. The GRU's dHR^T is dXP^T with its
   // n rows replaced. Throws when the workspace does not hold those rows.
   MatView transposed_block(MatView A, int rows, int cols, int first_row);
-  // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl).
-  static constexpr int kRowsPerItem = 8;
+  // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl): 8 x 32 in one pass
+  // where the context has wide vectors (AVX-512), else 6 x 32 in two passes of 16 columns
+  // (Context::wide_vectors, kernels/gemm.cl).
+  static int rows_per_item(const Context& ctx) { return ctx.wide_vectors() ? 8 : 6; }
   static constexpr int kColsPerItem = 32;
   // run() splits a long K into blocks whose slice of B (k_block(N) x N floats) stays in a
   // core's L2 cache (1 MiB, half of the development machine's 2 MiB), accumulating with
