@@ -2,6 +2,8 @@
 """The benchmarks' regression verdict, on the ours/peer ratio (issue 20).
 
   bench_compare.py BASELINE CURRENT [--summary OUT.md] [--threshold T] [--fail-on-regression]
+  bench_compare.py BASELINE_DIR CURRENT ...   (the baseline in the folder measured on CURRENT's device)
+  bench_compare.py --which BASELINE_DIR CURRENT   (prints that baseline's path)
   bench_compare.py --make-baseline RUN.json [RUN.json ...] -o BASELINE
 
 Files are `gesturecl bench --json` outputs (Google Benchmark's JSON with our counters and
@@ -15,7 +17,10 @@ The threshold of a case is the larger of --threshold (default 0.25) and twice th
 its ratio that the baseline recorded (the largest |r / median - 1| over the runs it was made
 from). Cases without a peer (no ratio) are listed with their device time only.
 A case in the baseline but not in CURRENT is "missing"; a new case is "new". Files measured on
-different devices or drivers are refused (exit 2): their ratios do not compare.
+different devices or drivers are refused (exit 2): their ratios do not compare. Given a folder
+(bench/baselines/), the script takes the one .json file in it made on CURRENT's device, platform
+and driver, and refuses (exit 2, listing the devices it holds) when none or several were: CI
+machines differ (the baselines hold an AVX-512 Xeon's and an AVX2 EPYC's), and each gets its own.
 
 Exit status: 0, or 1 with --fail-on-regression when a case is slower or missing, 2 on bad input.
 The absolute-time view is Google Benchmark's own tool: /usr/share/benchmark/compare.py
@@ -23,6 +28,7 @@ The absolute-time view is Google Benchmark's own tool: /usr/share/benchmark/comp
 """
 import argparse
 import json
+import os
 import statistics
 import sys
 
@@ -178,10 +184,36 @@ def make_baseline(paths, out):
     print(f"bench_compare: baseline of {len(runs)} runs, {len(benchmarks)} cases, written to {out}")
 
 
+def baseline_for(folder, cur, cur_path):
+    """The path of the one baseline in folder made on cur's device (IDENTITY_KEYS)."""
+    try:
+        names = sorted(n for n in os.listdir(folder) if n.endswith(".json"))
+    except OSError as e:
+        raise BadInput(f"{folder}: cannot list ({e.strerror})")
+    want = tuple(cur["context"].get(k) for k in IDENTITY_KEYS)
+    matches, seen = [], []
+    for name in names:
+        path = os.path.join(folder, name)
+        ctx = load(path)["context"]
+        ident = tuple(ctx.get(k) for k in IDENTITY_KEYS)
+        seen.append(f"{name}: '{ident[0]}'")
+        if ident == want:
+            matches.append(path)
+    if len(matches) != 1:
+        held = "; ".join(seen) if seen else "no .json files"
+        what = "no baseline" if not matches else f"{len(matches)} baselines ({', '.join(matches)})"
+        raise BadInput(f"{folder} holds {what} made on the device of {cur_path} ('{want[0]}', "
+                       f"driver '{want[2]}'); it holds {held} "
+                       f"(make a baseline for this device with --make-baseline)")
+    return matches[0]
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("files", nargs="+")
     ap.add_argument("--make-baseline", action="store_true", help="make a baseline from the runs given")
+    ap.add_argument("--which", action="store_true",
+                    help="print the path of the baseline in BASELINE_DIR made on CURRENT's device")
     ap.add_argument("-o", "--output", help="the baseline to write (with --make-baseline)")
     ap.add_argument("--summary", help="write the Markdown summary to this file")
     ap.add_argument("--threshold", type=float, default=DEFAULT_THRESHOLD,
@@ -198,7 +230,17 @@ def main(argv):
         if len(args.files) != 2:
             raise BadInput("give BASELINE and CURRENT")
         base_path, cur_path = args.files
-        base, cur = load(base_path), load(cur_path)
+        if args.which:
+            if not os.path.isdir(base_path):
+                raise BadInput(f"--which needs a folder of baselines, not {base_path}")
+            print(baseline_for(base_path, load(cur_path), cur_path))
+            return 0
+        if os.path.isdir(base_path):
+            cur = load(cur_path)
+            base_path = baseline_for(base_path, cur, cur_path)
+            base = load(base_path)
+        else:
+            base, cur = load(base_path), load(cur_path)
         same_device(base, cur, base_path, cur_path)
         rows = compare(base, cur, args.threshold)
     except BadInput as e:

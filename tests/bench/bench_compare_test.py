@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """scripts/bench_compare.py on hand-made result files: the same figures, a case slower beyond
 its threshold, one faster, a case missing on either side, a case without a peer, a different
-device (refused), the threshold widened by the baseline's spread, and a baseline made from runs."""
+device (refused), a folder of baselines (the one of this device), the threshold widened by the baseline's spread, and a baseline made from runs."""
 import json
 import os
 import subprocess
@@ -91,6 +91,32 @@ class BenchCompare(unittest.TestCase):
         self.assertEqual(code, 2)
         self.assertIn("another device", err)
         self.assertIn("NVIDIA H100", err)
+
+    def test_a_folder_of_baselines_gives_the_one_of_this_device(self):
+        folder = os.path.join(self.dir, "baselines")
+        os.mkdir(folder)
+        with open(os.path.join(folder, "xeon.json"), "w") as f:
+            json.dump(result({"a": (1.0, 0.8)}, dict(CONTEXT, gesturecl_device="xeon")), f)
+        with open(os.path.join(folder, "epyc.json"), "w") as f:
+            json.dump(result({"a": (1.0, 0.4)}, dict(CONTEXT, gesturecl_device="epyc")), f)
+        cur = self.write("cur.json", result({"a": (1.0, 0.8)}, dict(CONTEXT, gesturecl_device="xeon")))
+        code, out, err = self.run_script(folder, cur, "--fail-on-regression")
+        self.assertEqual(code, 0, err)
+        self.assertEqual(self.verdicts(out)["a"], "same")  # against xeon.json's 0.8, not epyc's 0.4
+        self.assertIn("xeon.json", out)
+        cur = self.write("cur2.json", result({"a": (1.0, 0.8)}, dict(CONTEXT, gesturecl_device="epyc")))
+        code, out, _ = self.run_script(folder, cur)
+        self.assertEqual(self.verdicts(out)["a"], "faster")  # 0.8 against epyc.json's 0.4
+        code, out, _ = self.run_script("--which", folder, cur)
+        self.assertEqual((code, out.strip()), (0, os.path.join(folder, "epyc.json")))
+        other = self.write("cur3.json", result({"a": (1.0, 0.8)}, dict(CONTEXT, gesturecl_device="NVIDIA H100")))
+        code, _, err = self.run_script(folder, other)
+        self.assertEqual(code, 2)
+        self.assertIn("no baseline", err)
+        code, out, _ = self.run_script("--which", folder, other)
+        self.assertEqual((code, out), (2, ""))
+        self.assertIn("NVIDIA H100", err)
+        self.assertIn("epyc.json: 'epyc'", err)
 
     def test_bad_files_are_named(self):
         bad = self.write("bad.json", {"x": 1})
