@@ -22,6 +22,11 @@
 
 namespace gesturecl {
 
+// llvmpipe (Mesa's rusticl on the CPU) ends a work-item's loops after this many iterations in
+// all, without an error (tests/drivers/llvmpipe_loop_limit.c): every kernel keeps each
+// work-item's loop count within it, at every size a config allows.
+constexpr long kWorkItemLoopBudget = 65535;
+
 // Up to three dimensions; unused dimensions are 1. Local {0,0,0} lets the driver choose.
 struct Range {
   std::array<std::size_t, 3> size{1, 1, 1};

@@ -192,6 +192,11 @@ foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
   add_test(NAME rusticl_${binary} COMMAND "${rusticl}" $<TARGET_FILE:${binary}> "--gtest_filter=${filter}")
   list(APPEND rusticl_tests rusticl_${binary})
 endforeach()
+# The widest LSTM a config allows (H 4096), where the fused backward step of the passes form
+# would loop past llvmpipe's budget (Lstm::backward_step_fits): its own entry, because at that
+# width llvmpipe takes minutes (161 s with a warm cache), so it runs beside the other suites.
+add_test(NAME rusticl_lstm_widest COMMAND "${rusticl}" $<TARGET_FILE:lstm_test> "--gtest_filter=LstmWidest.*")
+list(APPEND rusticl_tests rusticl_lstm_widest)
 # llvmpipe compiles each kernel variant at its first launch, and the GEMM tiles take minutes
 # each with a cold Mesa shader cache (~/.cache/mesa_shader_cache): on a fresh machine the
 # gemm_test run below took 536 s, beside 29 s once the cache was warm. The conformance run

@@ -108,6 +108,18 @@ TEST_P(LstmFusedStep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), 
 TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
+// The widest layer a config allows (train/config.cpp: H up to 4096). In the passes form one
+// work-item of the fused backward step would loop past llvmpipe's budget there, and rusticl
+// returned wrong gradients; the layer takes the unfused steps instead (Lstm::backward_step_fits).
+TEST(LstmWidest, BackwardStepStaysWithinTheLoopBudget) {
+  EXPECT_TRUE(nn::Lstm::backward_step_fits(4064, false));
+  EXPECT_FALSE(nn::Lstm::backward_step_fits(4096, false));
+  EXPECT_TRUE(nn::Lstm::backward_step_fits(4096, true));
+}
+TEST(LstmWidest, BackwardMatchesReference) {
+  check_lstm({"T2_B5_I3_H4096", {2, 5, 3, 4096}}, false, true);
+}
+
 class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
 TEST_P(LstmPaper, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }

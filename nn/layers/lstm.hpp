@@ -34,6 +34,14 @@ class Lstm : public Recurrent {
   // pointwise pairs (tests compare the two; benchmarks measure both).
   bool fused_step = true;
 
+  // Whether one work-item of lstm_backward_step stays within kWorkItemLoopBudget at width H:
+  // its product loops over K = 4H once in the wide form, four times in the passes form (four
+  // 4 x 16 passes), then 24 times over its rows. In the passes form H = 4096 (the config's
+  // width cap) would loop 65,564 times, so the widest layers take the unfused steps there.
+  static bool backward_step_fits(int H, bool wide_vectors) {
+    return (wide_vectors ? 4L : 16L) * H + 28 <= kWorkItemLoopBudget;
+  }
+
   // Final cell state (B, H) of the last forward.
   const Buffer<float>& c_n() const { return c_n_; }
 
@@ -44,7 +52,9 @@ class Lstm : public Recurrent {
   // (kernels/lstm.cl), the launch's dimension 2 picks one, a single LSTM uses set 0 alone.
   static constexpr cl_uint kForwardStepArgs = 12, kBackwardStepArgs = 16;
   bool fused_forward() const { return fused_step && H_ % 8 == 0; }
-  bool fused_backward() const { return fused_step && H_ % 32 == 0; }
+  bool fused_backward() const {
+    return fused_step && H_ % 32 == 0 && backward_step_fits(H_, ctx_.wide_vectors());
+  }
   // Everything before the time loop (transposes, masks, input projection, initial state, the
   // fused step's weight panels).
   void forward_begin(const Buffer<float>& x, int T, int B, const Buffer<float>* h0,
