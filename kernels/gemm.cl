@@ -39,6 +39,22 @@
 #error "gemm_tile has named accumulators for 8 rows (one pass) or 6 (two passes): GEMM_TM must be 8 or 6"
 #endif
 
+// Pieces both tile forms use. GEMM_A_ROW(r): the pointer a<r> to row m0 + r of op(A), rows past
+// M clamped to M - 1. GEMM_COLS16(s, n): the offsets j<s>0 .. j<s>15 in a row of B of the 16
+// columns n .., columns past N clamped to N - 1 (nl); GEMM_GATHER16(bk, s) loads them from row
+// bk into one float16.
+#define GEMM_A_ROW(r) __global const float* a##r = A + min(m0 + (r), M - 1) * a_ms;
+#define GEMM_COL(s, i, n) const int j##s##i = min((n) + i, nl) * b_ns;
+#define GEMM_COLS16(s, n)                                                                   \
+  GEMM_COL(s, 0, n) GEMM_COL(s, 1, n) GEMM_COL(s, 2, n) GEMM_COL(s, 3, n) GEMM_COL(s, 4, n) \
+  GEMM_COL(s, 5, n) GEMM_COL(s, 6, n) GEMM_COL(s, 7, n) GEMM_COL(s, 8, n) GEMM_COL(s, 9, n) \
+  GEMM_COL(s, 10, n) GEMM_COL(s, 11, n) GEMM_COL(s, 12, n) GEMM_COL(s, 13, n)               \
+  GEMM_COL(s, 14, n) GEMM_COL(s, 15, n)
+#define GEMM_GATHER16(bk, s)                                                               \
+  (float16)(bk[j##s##0], bk[j##s##1], bk[j##s##2], bk[j##s##3], bk[j##s##4], bk[j##s##5], \
+            bk[j##s##6], bk[j##s##7], bk[j##s##8], bk[j##s##9], bk[j##s##10], bk[j##s##11], \
+            bk[j##s##12], bk[j##s##13], bk[j##s##14], bk[j##s##15])
+
 // The body the three forms share: op(A)(m, k) = A[m * a_ms + k * a_ks] and
 // op(B)(k, n) = B[k * b_ks + n * b_ns]. Each kernel passes its strides with a literal 1 where
 // memory is contiguous, so after inlining the compiler sees unit strides and folds the
@@ -57,14 +73,8 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
   // (bench: gemm_nn, 2 cores).
   float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f;
   float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f;
-  __global const float* a0 = A + min(m0 + 0, M - 1) * a_ms;
-  __global const float* a1 = A + min(m0 + 1, M - 1) * a_ms;
-  __global const float* a2 = A + min(m0 + 2, M - 1) * a_ms;
-  __global const float* a3 = A + min(m0 + 3, M - 1) * a_ms;
-  __global const float* a4 = A + min(m0 + 4, M - 1) * a_ms;
-  __global const float* a5 = A + min(m0 + 5, M - 1) * a_ms;
-  __global const float* a6 = A + min(m0 + 6, M - 1) * a_ms;
-  __global const float* a7 = A + min(m0 + 7, M - 1) * a_ms;
+  GEMM_A_ROW(0) GEMM_A_ROW(1) GEMM_A_ROW(2) GEMM_A_ROW(3)
+  GEMM_A_ROW(4) GEMM_A_ROW(5) GEMM_A_ROW(6) GEMM_A_ROW(7)
 #define GEMM_ROW(r)                        \
   {                                        \
     const float16 a = (float16)(a##r[ka]); \
@@ -89,21 +99,10 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
     // iterations in all (tests/drivers/llvmpipe_loop_limit), which the former column-by-column
     // loop (32 columns x K x 8 rows) passed at K of about 200.
     const int nl = N - 1;
-#define GEMM_COL(i) const int j##i = min(n0 + i, nl) * b_ns;
-    GEMM_COL(0) GEMM_COL(1) GEMM_COL(2) GEMM_COL(3) GEMM_COL(4) GEMM_COL(5) GEMM_COL(6) GEMM_COL(7)
-    GEMM_COL(8) GEMM_COL(9) GEMM_COL(10) GEMM_COL(11) GEMM_COL(12) GEMM_COL(13) GEMM_COL(14)
-    GEMM_COL(15) GEMM_COL(16) GEMM_COL(17) GEMM_COL(18) GEMM_COL(19) GEMM_COL(20) GEMM_COL(21)
-    GEMM_COL(22) GEMM_COL(23) GEMM_COL(24) GEMM_COL(25) GEMM_COL(26) GEMM_COL(27) GEMM_COL(28)
-    GEMM_COL(29) GEMM_COL(30) GEMM_COL(31)
-#undef GEMM_COL
+    GEMM_COLS16(lo, n0) GEMM_COLS16(hi, n0 + 16)
     for (int k = 0; k < K; ++k) {
       __global const float* bk = B + k * b_ks;
-      const float16 b0 = (float16)(bk[j0], bk[j1], bk[j2], bk[j3], bk[j4], bk[j5], bk[j6], bk[j7],
-                                   bk[j8], bk[j9], bk[j10], bk[j11], bk[j12], bk[j13], bk[j14],
-                                   bk[j15]);
-      const float16 b1 = (float16)(bk[j16], bk[j17], bk[j18], bk[j19], bk[j20], bk[j21], bk[j22],
-                                   bk[j23], bk[j24], bk[j25], bk[j26], bk[j27], bk[j28], bk[j29],
-                                   bk[j30], bk[j31]);
+      const float16 b0 = GEMM_GATHER16(bk, lo), b1 = GEMM_GATHER16(bk, hi);
       const int ka = k * a_ks;
       GEMM_ROWS
     }
@@ -153,12 +152,7 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
   const int n0 = get_global_id(0) * GEMM_TN;
   const int m0 = get_global_id(1) * GEMM_TM;
   if (n0 >= N || m0 >= M) return;
-  __global const float* a0 = A + min(m0 + 0, M - 1) * a_ms;
-  __global const float* a1 = A + min(m0 + 1, M - 1) * a_ms;
-  __global const float* a2 = A + min(m0 + 2, M - 1) * a_ms;
-  __global const float* a3 = A + min(m0 + 3, M - 1) * a_ms;
-  __global const float* a4 = A + min(m0 + 4, M - 1) * a_ms;
-  __global const float* a5 = A + min(m0 + 5, M - 1) * a_ms;
+  GEMM_A_ROW(0) GEMM_A_ROW(1) GEMM_A_ROW(2) GEMM_A_ROW(3) GEMM_A_ROW(4) GEMM_A_ROW(5)
 #define GEMM_ROW(r)                        \
   {                                        \
     const float16 a = (float16)(a##r[ka]); \
@@ -184,16 +178,10 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
       // (tests/drivers/llvmpipe_loop_limit), which two passes over K pass up to K of 32,767
       // (run() blocks K by at most 512).
       const int nl = N - 1;
-#define GEMM_COL(i) const int j##i = min(nh + i, nl) * b_ns;
-      GEMM_COL(0) GEMM_COL(1) GEMM_COL(2) GEMM_COL(3) GEMM_COL(4) GEMM_COL(5) GEMM_COL(6)
-      GEMM_COL(7) GEMM_COL(8) GEMM_COL(9) GEMM_COL(10) GEMM_COL(11) GEMM_COL(12) GEMM_COL(13)
-      GEMM_COL(14) GEMM_COL(15)
-#undef GEMM_COL
+      GEMM_COLS16(lo, nh)
       for (int k = 0; k < K; ++k) {
         __global const float* bk = B + k * b_ks;
-        const float16 b = (float16)(bk[j0], bk[j1], bk[j2], bk[j3], bk[j4], bk[j5], bk[j6],
-                                    bk[j7], bk[j8], bk[j9], bk[j10], bk[j11], bk[j12], bk[j13],
-                                    bk[j14], bk[j15]);
+        const float16 b = GEMM_GATHER16(bk, lo);
         const int ka = k * a_ks;
         GEMM_ROWS
       }
@@ -225,6 +213,10 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
 #undef GEMM_ROW
 }
 #endif
+#undef GEMM_GATHER16
+#undef GEMM_COLS16
+#undef GEMM_COL
+#undef GEMM_A_ROW
 
 #define GEMM_ARGS                                                                          \
   const int M, const int N, const int K, const float alpha, __global const float* A,       \

@@ -112,17 +112,33 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   const int b0 = get_global_id(1) * GRU_STEP_ROWS;
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
-#if GESTURECL_WIDE_VECTORS
-  // cq_r: gate q (r, z, n) of row r, sixteen units.
+#if GRU_STEP_ROWS == 1
+  // One row (either form): its 48 gate columns as three float16 accumulators, one pass (6 ymm
+  // registers on AVX2).
+  __global const float* a0 = hd + h_prev_off + b0 * H;
+  float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f;
+  __global const float* w = Wb + (j0 / 16) * 48 * H;
+  for (int k = 0; k < H; ++k) {
+    const float16 a = (float16)(a0[k]);
+    c0 = fma(a, vload16(0, w + k * 48), c0);
+    c1 = fma(a, vload16(0, w + k * 48 + 16), c1);
+    c2 = fma(a, vload16(0, w + k * 48 + 32), c2);
+  }
+  {
+    __global float* hr = HR + xp_off + b0 * G3 + j0;
+    vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
+    vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
+    vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
+  }
+#elif GESTURECL_WIDE_VECTORS
+  // 4 or 8 rows in one pass; cq_r: gate q (r, z, n) of row r, sixteen units.
   __global const float* a0 = hd + h_prev_off + b0 * H;
   float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f;
-#if GRU_STEP_ROWS >= 4
   __global const float* a1 = hd + h_prev_off + min(b0 + 1, B - 1) * H;
   __global const float* a2 = hd + h_prev_off + min(b0 + 2, B - 1) * H;
   __global const float* a3 = hd + h_prev_off + min(b0 + 3, B - 1) * H;
   float16 c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f, c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f;
   float16 c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
-#endif
 #if GRU_STEP_ROWS == 8
   __global const float* a4 = hd + h_prev_off + min(b0 + 4, B - 1) * H;
   __global const float* a5 = hd + h_prev_off + min(b0 + 5, B - 1) * H;
@@ -143,10 +159,7 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     c1_##r = fma(a, w1, c1_##r);          \
     c2_##r = fma(a, w2, c2_##r);          \
   }
-    GRU_STEP_ROW(0)
-#if GRU_STEP_ROWS >= 4
-    GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
-#endif
+    GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
 #if GRU_STEP_ROWS == 8
     GRU_STEP_ROW(4) GRU_STEP_ROW(5) GRU_STEP_ROW(6) GRU_STEP_ROW(7)
 #endif
@@ -161,34 +174,14 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(c1_##r + bz, 0, hr + H);                       \
     vstore16(c2_##r + bn, 0, hr + 2 * H);                   \
   }
-  GRU_STEP_STORE(0)
-#if GRU_STEP_ROWS >= 4
-  GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
-#endif
+  GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
 #if GRU_STEP_ROWS == 8
   GRU_STEP_STORE(4) GRU_STEP_STORE(5) GRU_STEP_STORE(6) GRU_STEP_STORE(7)
 #endif
 #undef GRU_STEP_STORE
-#elif GRU_STEP_ROWS == 1
-  // One row: its 48 gate columns as three float16 accumulators (6 ymm registers), one pass.
-  __global const float* a0 = hd + h_prev_off + b0 * H;
-  float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f;
-  __global const float* w = Wb + (j0 / 16) * 48 * H;
-  for (int k = 0; k < H; ++k) {
-    const float16 a = (float16)(a0[k]);
-    c0 = fma(a, vload16(0, w + k * 48), c0);
-    c1 = fma(a, vload16(0, w + k * 48 + 16), c1);
-    c2 = fma(a, vload16(0, w + k * 48 + 32), c2);
-  }
-  {
-    __global float* hr = HR + xp_off + b0 * G3 + j0;
-    vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
-    vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
-    vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
-  }
 #else
   // Passes of 4 rows x 16 columns (rnn.cl), one per gate q (r, z, n) and group of 4 rows.
-  for (int rb = b0; rb < b0 + GRU_STEP_ROWS; rb += 4)
+  for (int rb = b0; rb < min(b0 + GRU_STEP_ROWS, B); rb += 4)
   for (int q = 0; q < 3; ++q) {
     RNN_PASS_4X16(hd + h_prev_off, H, rb, B, Wb + (j0 / 16) * 48 * H + q * 16, 48, H)
     const float16 bq = vload16(0, bias_hh + q * H + j0);

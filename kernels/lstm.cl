@@ -144,6 +144,7 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   // b_hh into G_t; the update below reads them back.
   for (int pass = 0; pass < 4; ++pass) {
     const int rb = b0 + (pass >> 1) * 4, h = pass & 1;
+    if (rb >= B) break;  // rows 4-7 of a tile past the batch's end
     RNN_PASS_4X16(hd + hd_prev_off, H, rb, B, Wb + jb * 32 * H + h * 16, 32, H)
     const int q = 2 * h * H;  // first gate of this half: i (h 0) or g (h 1)
     const float8 b_lo = vload8(0, bias_hh + q + j0), b_hi = vload8(0, bias_hh + q + H + j0);

@@ -160,6 +160,7 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
 #define RNN_TILE_8X32_INTO(C, ldc, col, A, lda, b0, B, W, ldw, K)            \
   for (int pass = 0; pass < 4; ++pass) {                                     \
     const int rb = (b0) + (pass >> 1) * 4, h = (pass & 1) * 16;              \
+    if (rb >= (B)) break; /* rows 4-7 of a tile past the batch's end */     \
     RNN_PASS_4X16(A, lda, rb, B, (W) + h, ldw, K)                            \
     RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 0)                              \
     RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 1)                              \
