@@ -3,9 +3,12 @@
 #ifdef GESTURECL_HAVE_ONEDNN
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <oneapi/dnnl/dnnl.hpp>
 #include <unordered_map>
 #include <vector>
@@ -26,6 +29,36 @@ memory filled(const memory::desc& md, const engine& eng) {
   auto* p = static_cast<float*>(m.get_data_handle());
   std::fill(p, p + n, 0.01f);
   return m;
+}
+
+// Weights of dims (1, D, in, G, H) in the layout the primitive chose: filled in PyTorch-like
+// ldigo and reordered. Filling the chosen memory directly is wrong where it is not a plain
+// layout: forward_inference picks rnn_packed for the iteration weights (a packed GEMM format
+// with its own header), and there oneDNN read the constant floats as a packed matrix and left
+// dst_layer untouched (it had measured 10-13 ms at T 100, B 32, I = H = 256, where the full
+// LSTM takes 24 ms), so every forward-alone peer timed almost no work.
+memory weights(const memory::desc& chosen, const memory::dims& dims, const engine& eng, stream& s) {
+  memory user({dims, dt::f32, tag::ldigo}, eng);
+  auto* p = static_cast<float*>(user.get_data_handle());
+  std::fill(p, p + user.get_desc().get_size() / sizeof(float), 0.01f);
+  if (chosen == user.get_desc()) return user;
+  memory m(chosen, eng);
+  reorder(user, m).execute(s, user, m);
+  s.wait();
+  return m;
+}
+
+// A peer that leaves its output at the fill value computed nothing (as the packed weights did):
+// refuse to report its time.
+void check_computed(const memory& dst, const char* what) {
+  const auto* p = static_cast<const float*>(dst.get_data_handle());
+  const size_t n = dst.get_desc().get_size() / sizeof(float);
+  bool changed = false;
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(p[i])) throw std::runtime_error(std::string("oneDNN peer ") + what + ": non-finite output");
+    changed = changed || p[i] != 0.01f;
+  }
+  if (!changed) throw std::runtime_error(std::string("oneDNN peer ") + what + ": the output was not computed");
 }
 
 double best_of(int repeats, const std::function<void()>& f) {
@@ -51,8 +84,9 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
   const auto dir = D == 2 ? rnn_direction::bidirectional_concat : rnn_direction::unidirectional_left2right;
   const memory::desc src_layer({T, B, I}, dt::f32, tag::tnc);
   const memory::desc iter({1, D, B, H}, dt::f32, tag::ldnc);
-  const memory::desc w_layer({1, D, I, G, H}, dt::f32, tag::any);
-  const memory::desc w_iter({1, D, H, G, H}, dt::f32, tag::any);
+  const memory::dims wl_dims{1, D, I, G, H}, wi_dims{1, D, H, G, H};
+  const memory::desc w_layer(wl_dims, dt::f32, tag::any);
+  const memory::desc w_iter(wi_dims, dt::f32, tag::any);
   const memory::desc bias({1, D, G_bias, H}, dt::f32, tag::ldgo);
   const memory::desc dst_layer({T, B, D * H}, dt::f32, tag::tnc);
   const prop_kind fwd_kind = train ? prop_kind::forward_training : prop_kind::forward_inference;
@@ -64,8 +98,8 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
         lstm_forward::desc(fwd_kind, dir, src_layer, iter, iter, w_layer, w_iter, bias, dst_layer, iter, iter), eng);
     fwd = lstm_forward(pd);
     fwd_args = {{DNNL_ARG_SRC_LAYER, filled(pd.src_layer_desc(), eng)}, {DNNL_ARG_SRC_ITER, filled(pd.src_iter_desc(), eng)},
-                {DNNL_ARG_SRC_ITER_C, filled(pd.src_iter_c_desc(), eng)}, {DNNL_ARG_WEIGHTS_LAYER, filled(pd.weights_layer_desc(), eng)},
-                {DNNL_ARG_WEIGHTS_ITER, filled(pd.weights_iter_desc(), eng)}, {DNNL_ARG_BIAS, filled(pd.bias_desc(), eng)},
+                {DNNL_ARG_SRC_ITER_C, filled(pd.src_iter_c_desc(), eng)}, {DNNL_ARG_WEIGHTS_LAYER, weights(pd.weights_layer_desc(), wl_dims, eng, s)},
+                {DNNL_ARG_WEIGHTS_ITER, weights(pd.weights_iter_desc(), wi_dims, eng, s)}, {DNNL_ARG_BIAS, filled(pd.bias_desc(), eng)},
                 {DNNL_ARG_DST_LAYER, filled(pd.dst_layer_desc(), eng)}, {DNNL_ARG_DST_ITER, filled(pd.dst_iter_desc(), eng)},
                 {DNNL_ARG_DST_ITER_C, filled(pd.dst_iter_c_desc(), eng)}};
     if (train) {
@@ -76,8 +110,8 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
           eng, pd);
       bwd = lstm_backward(bpd);
       bwd_args = fwd_args;
-      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = filled(bpd.weights_layer_desc(), eng);
-      bwd_args[DNNL_ARG_WEIGHTS_ITER] = filled(bpd.weights_iter_desc(), eng);
+      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = weights(bpd.weights_layer_desc(), wl_dims, eng, s);
+      bwd_args[DNNL_ARG_WEIGHTS_ITER] = weights(bpd.weights_iter_desc(), wi_dims, eng, s);
       bwd_args.insert({{DNNL_ARG_DIFF_SRC_LAYER, filled(bpd.diff_src_layer_desc(), eng)},
                        {DNNL_ARG_DIFF_SRC_ITER, filled(bpd.diff_src_iter_desc(), eng)},
                        {DNNL_ARG_DIFF_SRC_ITER_C, filled(bpd.diff_src_iter_c_desc(), eng)},
@@ -93,7 +127,7 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
         lbr_gru_forward::desc(fwd_kind, dir, src_layer, iter, w_layer, w_iter, bias, dst_layer, iter), eng);
     fwd = lbr_gru_forward(pd);
     fwd_args = {{DNNL_ARG_SRC_LAYER, filled(pd.src_layer_desc(), eng)}, {DNNL_ARG_SRC_ITER, filled(pd.src_iter_desc(), eng)},
-                {DNNL_ARG_WEIGHTS_LAYER, filled(pd.weights_layer_desc(), eng)}, {DNNL_ARG_WEIGHTS_ITER, filled(pd.weights_iter_desc(), eng)},
+                {DNNL_ARG_WEIGHTS_LAYER, weights(pd.weights_layer_desc(), wl_dims, eng, s)}, {DNNL_ARG_WEIGHTS_ITER, weights(pd.weights_iter_desc(), wi_dims, eng, s)},
                 {DNNL_ARG_BIAS, filled(pd.bias_desc(), eng)}, {DNNL_ARG_DST_LAYER, filled(pd.dst_layer_desc(), eng)},
                 {DNNL_ARG_DST_ITER, filled(pd.dst_iter_desc(), eng)}};
     if (train) {
@@ -104,8 +138,8 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
           eng, pd);
       bwd = lbr_gru_backward(bpd);
       bwd_args = fwd_args;
-      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = filled(bpd.weights_layer_desc(), eng);
-      bwd_args[DNNL_ARG_WEIGHTS_ITER] = filled(bpd.weights_iter_desc(), eng);
+      bwd_args[DNNL_ARG_WEIGHTS_LAYER] = weights(bpd.weights_layer_desc(), wl_dims, eng, s);
+      bwd_args[DNNL_ARG_WEIGHTS_ITER] = weights(bpd.weights_iter_desc(), wi_dims, eng, s);
       bwd_args.insert({{DNNL_ARG_DIFF_SRC_LAYER, filled(bpd.diff_src_layer_desc(), eng)},
                        {DNNL_ARG_DIFF_SRC_ITER, filled(bpd.diff_src_iter_desc(), eng)},
                        {DNNL_ARG_DIFF_WEIGHTS_LAYER, filled(bpd.diff_weights_layer_desc(), eng)},
@@ -115,11 +149,13 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
                        {DNNL_ARG_DIFF_DST_ITER, filled(bpd.diff_dst_iter_desc(), eng)}});
     }
   }
-  return best_of(repeats, [&] {
+  const double seconds = best_of(repeats, [&] {
     fwd.execute(s, fwd_args);
     if (train) bwd.execute(s, bwd_args);
     s.wait();
   });
+  check_computed(fwd_args.at(DNNL_ARG_DST_LAYER), train ? "RNN forward_training" : "RNN forward_inference");
+  return seconds;
 }
 
 double onednn_matmul_seconds(int form, int M, int N, int K, int repeats) {

@@ -12,7 +12,8 @@ bool onednn_available();
 
 // Best wall seconds over `repeats` calls (after a warm-up) of forward (train = false:
 // forward_inference) or forward_training + backward (train = true), x (T, B, I), hidden H.
-// Weight reorders are done once outside the timing. 0 when oneDNN is not available.
+// Weights are reordered into the primitive's layouts once, outside the timing; throws when the
+// output was not computed (left at its fill value). 0 when oneDNN is not available.
 double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats);
 
 // Best wall seconds of oneDNN's f32 matmul C(M,N) = op(A) op(B) in the same layout as our GEMM
