@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `gesturecl bench --json OUT`: the file is Google Benchmark's JSON with our counters per case
 # and the context block (device, driver, platform, CPU, build, compiler, version, commit,
-# timing); it appears only when the run completes; a bad --json is refused.
+# timing); it appears only when the run completes; a bad --json is refused. The LSTM forward
+# case runs oneDNN's forward_inference peer, which fails the run if it computed nothing.
 #   tests/bench/bench_json_test.sh path/to/gesturecl
 set -euo pipefail
 exe=$1
@@ -9,7 +10,7 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$exe" bench --short --json "$dir/bench.json" --benchmark_filter='smoke_axpy|gemm_nn/recurrent' >"$dir/out" 2>&1 ||
+"$exe" bench --short --json "$dir/bench.json" --benchmark_filter='smoke_axpy|gemm_nn/recurrent|^lstm_forward/T100_I256_H256/B:64' >"$dir/out" 2>&1 ||
   { cat "$dir/out"; fail "bench --json exited $?"; }
 [ -s "$dir/bench.json" ] || fail "no $dir/bench.json"
 [ ! -e "$dir/bench.json.tmp" ] || fail "the temporary file was left behind"
@@ -34,6 +35,12 @@ assert gemm, "no gemm case"
 for key in ["GFLOP/s", "peer_GFLOP/s", "peer_ms", "ratio"]:
     assert key in gemm[0], f"gemm lacks {key}"
 assert gemm[0]["ratio"] > 0 and gemm[0]["peer_ms"] > 0
+# oneDNN's LSTM forward_inference (packed iteration weights): the peer refuses to report a time
+# when its output was not computed (bench/onednn_peer.cpp), so the run above would have failed.
+lstm = [c for c in cases if c["name"].startswith("lstm_forward/")]
+assert lstm, "no lstm_forward case"
+if "peer_ms" in lstm[0]:
+    assert lstm[0]["peer_ms"] > 0 and lstm[0]["ratio"] > 0
 print(f"bench_json_test: {len(cases)} cases, context of {ctx['gesturecl_device']}")
 PY
 
