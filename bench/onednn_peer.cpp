@@ -38,9 +38,7 @@ memory filled(const memory::desc& md, const engine& eng) {
 // dst_layer untouched (it had measured 10-13 ms at T 100, B 32, I = H = 256, where the full
 // LSTM takes 24 ms), so every forward-alone peer timed almost no work.
 memory weights(const memory::desc& chosen, const memory::dims& dims, const engine& eng, stream& s) {
-  memory user({dims, dt::f32, tag::ldigo}, eng);
-  auto* p = static_cast<float*>(user.get_data_handle());
-  std::fill(p, p + user.get_desc().get_size() / sizeof(float), 0.01f);
+  memory user = filled({dims, dt::f32, tag::ldigo}, eng);
   if (chosen == user.get_desc()) return user;
   memory m(chosen, eng);
   reorder(user, m).execute(s, user, m);
