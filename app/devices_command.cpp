@@ -43,7 +43,8 @@ int run_devices(const GlobalOptions& global) {
               << kib(d.local_mem_bytes) << " local memory, max work-group "
               << d.max_work_group_size << ", fp64 " << (d.fp64 ? "yes" : "no")
               << ", " << d.native_float_width << " floats a vector register (register tiles: "
-              << (d.native_float_width >= 16 ? "wide" : "passes") << ")\n";
+              << (d.native_float_width >= 16 ? "wide" : "passes") << "), fused multiply-add "
+              << (d.fp32_fma ? "yes (kernels use fma)" : "no (kernels use mad)") << "\n";
   }
   // Resolve the selection the other subcommands would use, so a bad --device or
   // GESTURECL_DEVICE fails here too (with the listing in the message).

@@ -39,6 +39,12 @@ Context::Context(DeviceInfo device) : device_(std::move(device)) {
     wide_vectors_ = t == "wide";
   }
   base_options_ += wide_vectors_ ? " -DGESTURECL_WIDE_VECTORS=1" : " -DGESTURECL_WIDE_VECTORS=0";
+  // The kernels' multiply-adds (GESTURECL_FMA(a, b, c) = a * b + c): fma() where the device
+  // fuses in hardware (CL_FP_FMA), mad() where it does not. There fma() must give the correctly
+  // rounded result and is emulated lane by lane: on Mesa's llvmpipe, creating the GRU's fused
+  // forward step took 211 s with fma() and 0.1 s with mad(), which lets the driver multiply and
+  // add. PoCL's mad() does not fuse: on the AVX2 CPU it made the LSTM's forward 21 % slower.
+  base_options_ += device_.fp32_fma ? " -DGESTURECL_FMA=fma" : " -DGESTURECL_FMA=mad";
 }
 
 cl::Program Context::build_source(const std::string& label, const std::string& source,

@@ -84,6 +84,8 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
   info.max_work_item_sizes = device_value<CL_DEVICE_MAX_WORK_ITEM_SIZES, std::vector<size_t>>(device);
   info.mem_base_addr_align_bits = device_value<CL_DEVICE_MEM_BASE_ADDR_ALIGN, cl_uint>(device);
   info.native_float_width = device_value<CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, cl_uint>(device);
+  info.fp32_fma =
+      (device_value<CL_DEVICE_SINGLE_FP_CONFIG, cl_device_fp_config>(device) & CL_FP_FMA) != 0;
   // A device has fp64 when it reports a double FP config (OpenCL 1.2) or the extension.
   const auto double_config = device_value<CL_DEVICE_DOUBLE_FP_CONFIG, cl_device_fp_config>(device);
   const std::string extensions = device_string<CL_DEVICE_EXTENSIONS>(device);

@@ -54,6 +54,10 @@ struct DeviceInfo {
   // AVX-512; GPUs 1). It picks the register tiles of the GEMM and the fused recurrent steps
   // (Context::wide_vectors).
   std::uint32_t native_float_width = 1;
+  // CL_FP_FMA in CL_DEVICE_SINGLE_FP_CONFIG: the device fuses a multiply-add in hardware. Where
+  // it does not (Mesa's llvmpipe), an OpenCL fma() is emulated in software, and the kernels'
+  // multiply-adds take mad() instead (Context, GESTURECL_FMA).
+  bool fp32_fma = false;
 
   cl::Platform platform;
   cl::Device device;

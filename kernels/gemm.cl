@@ -78,8 +78,8 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
 #define GEMM_ROW(r)                        \
   {                                        \
     const float16 a = (float16)(a##r[ka]); \
-    c0##r = fma(a, b0, c0##r);             \
-    c1##r = fma(a, b1, c1##r);             \
+    c0##r = GESTURECL_FMA(a, b0, c0##r);   \
+    c1##r = GESTURECL_FMA(a, b1, c1##r);   \
   }
 #define GEMM_ROWS \
   GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5) GEMM_ROW(6) GEMM_ROW(7)
@@ -156,7 +156,7 @@ inline void gemm_tile(const int M, const int N, const int K, const float alpha,
 #define GEMM_ROW(r)                        \
   {                                        \
     const float16 a = (float16)(a##r[ka]); \
-    c##r = fma(a, b, c##r);                \
+    c##r = GESTURECL_FMA(a, b, c##r);      \
   }
 #define GEMM_ROWS GEMM_ROW(0) GEMM_ROW(1) GEMM_ROW(2) GEMM_ROW(3) GEMM_ROW(4) GEMM_ROW(5)
 
@@ -300,18 +300,22 @@ __kernel void gemm_nt_dot(GEMM_ARGS) {
                   x3 = vload16(0, a3 + k);
     const float16 y0 = vload16(0, b0 + k), y1 = vload16(0, b1 + k), y2 = vload16(0, b2 + k),
                   y3 = vload16(0, b3 + k);
-    c00 = fma(x0, y0, c00); c01 = fma(x0, y1, c01); c02 = fma(x0, y2, c02); c03 = fma(x0, y3, c03);
-    c10 = fma(x1, y0, c10); c11 = fma(x1, y1, c11); c12 = fma(x1, y2, c12); c13 = fma(x1, y3, c13);
-    c20 = fma(x2, y0, c20); c21 = fma(x2, y1, c21); c22 = fma(x2, y2, c22); c23 = fma(x2, y3, c23);
-    c30 = fma(x3, y0, c30); c31 = fma(x3, y1, c31); c32 = fma(x3, y2, c32); c33 = fma(x3, y3, c33);
+    c00 = GESTURECL_FMA(x0, y0, c00); c01 = GESTURECL_FMA(x0, y1, c01);
+    c02 = GESTURECL_FMA(x0, y2, c02); c03 = GESTURECL_FMA(x0, y3, c03);
+    c10 = GESTURECL_FMA(x1, y0, c10); c11 = GESTURECL_FMA(x1, y1, c11);
+    c12 = GESTURECL_FMA(x1, y2, c12); c13 = GESTURECL_FMA(x1, y3, c13);
+    c20 = GESTURECL_FMA(x2, y0, c20); c21 = GESTURECL_FMA(x2, y1, c21);
+    c22 = GESTURECL_FMA(x2, y2, c22); c23 = GESTURECL_FMA(x2, y3, c23);
+    c30 = GESTURECL_FMA(x3, y0, c30); c31 = GESTURECL_FMA(x3, y1, c31);
+    c32 = GESTURECL_FMA(x3, y2, c32); c33 = GESTURECL_FMA(x3, y3, c33);
   }
   float4 t0 = 0.0f, t1 = 0.0f, t2 = 0.0f, t3 = 0.0f;  // row r of A x the 4 rows of B, k >= K16
   for (int k = K16; k < K; ++k) {
     const float4 y = (float4)(b0[k], b1[k], b2[k], b3[k]);
-    t0 = fma((float4)(a0[k]), y, t0);
-    t1 = fma((float4)(a1[k]), y, t1);
-    t2 = fma((float4)(a2[k]), y, t2);
-    t3 = fma((float4)(a3[k]), y, t3);
+    t0 = GESTURECL_FMA((float4)(a0[k]), y, t0);
+    t1 = GESTURECL_FMA((float4)(a1[k]), y, t1);
+    t2 = GESTURECL_FMA((float4)(a2[k]), y, t2);
+    t3 = GESTURECL_FMA((float4)(a3[k]), y, t3);
   }
   const float4 r0 = (float4)(GEMM_HSUM(c00), GEMM_HSUM(c01), GEMM_HSUM(c02), GEMM_HSUM(c03)) + t0;
   const float4 r1 = (float4)(GEMM_HSUM(c10), GEMM_HSUM(c11), GEMM_HSUM(c12), GEMM_HSUM(c13)) + t1;

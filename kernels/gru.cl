@@ -120,9 +120,9 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   __global const float* w = Wb + (j0 / 16) * 48 * H;
   for (int k = 0; k < H; ++k) {
     const float16 a = (float16)(a0[k]);
-    c0 = fma(a, vload16(0, w + k * 48), c0);
-    c1 = fma(a, vload16(0, w + k * 48 + 16), c1);
-    c2 = fma(a, vload16(0, w + k * 48 + 32), c2);
+    c0 = GESTURECL_FMA(a, vload16(0, w + k * 48), c0);
+    c1 = GESTURECL_FMA(a, vload16(0, w + k * 48 + 16), c1);
+    c2 = GESTURECL_FMA(a, vload16(0, w + k * 48 + 32), c2);
   }
   {
     __global float* hr = HR + xp_off + b0 * G3 + j0;
@@ -155,9 +155,9 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
 #define GRU_STEP_ROW(r)                   \
   {                                       \
     const float16 a = (float16)(a##r[k]); \
-    c0_##r = fma(a, w0, c0_##r);          \
-    c1_##r = fma(a, w1, c1_##r);          \
-    c2_##r = fma(a, w2, c2_##r);          \
+    c0_##r = GESTURECL_FMA(a, w0, c0_##r);          \
+    c1_##r = GESTURECL_FMA(a, w1, c1_##r);          \
+    c2_##r = GESTURECL_FMA(a, w2, c2_##r);          \
   }
     GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
 #if GRU_STEP_ROWS == 8

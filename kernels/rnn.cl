@@ -42,23 +42,26 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
 // (and a polynomial rounded with rint() or convert_int_rte() was no faster): with it the LSTM's
 // fused forward step at B 32, H 256 took 147-158 us, with these 114-144 (minima and medians of
 // nine alternating runs), most of what the activations cost a step.
+// The multiply-adds are GESTURECL_FMA (fma, or mad on a device without fused multiply-add,
+// Context). Unfused, n times the first part of ln 2 is still exact (7 bits times 15) and so is
+// the difference with x (Sterbenz), so only the polynomial's roundings add, about an ulp.
 // sigmoid(x) = 1 / (1 + exp(-x)); tanh(x) = 2 sigmoid(2x) - 1 (absolute error about 1e-7, so
 // relative error grows below |x| of about 1e-5, where tanh(x) = x to float precision anyway).
 #define RNN_ACTIVATIONS(N)                                                                 \
   inline float##N rnn_exp##N(float##N x) {                                                \
     x = x > 87.33654475f ? (float##N)87.33654475f : x;                                     \
     x = x < -87.33654475f ? (float##N)-87.33654475f : x;                                   \
-    const float##N t = fma(x, 1.44269504f, 12582912.0f); /* 1.5 * 2^23 + n */              \
+    const float##N t = GESTURECL_FMA(x, 1.44269504f, 12582912.0f); /* 1.5 * 2^23 + n */    \
     const float##N n = t - 12582912.0f;                                                    \
-    float##N r = fma(n, -0.693145751953125f, x);                                           \
-    r = fma(n, -1.428606765330187e-6f, r);                                                 \
-    float##N p = fma(r, 1.98412698e-4f, 1.38888889e-3f);                                   \
-    p = fma(p, r, 8.33333333e-3f);                                                         \
-    p = fma(p, r, 4.16666667e-2f);                                                         \
-    p = fma(p, r, 1.66666667e-1f);                                                         \
-    p = fma(p, r, 0.5f);                                                                   \
-    p = fma(p, r, 1.0f);                                                                   \
-    p = fma(p, r, 1.0f);                                                                   \
+    float##N r = GESTURECL_FMA(n, -0.693145751953125f, x);                                 \
+    r = GESTURECL_FMA(n, -1.428606765330187e-6f, r);                                       \
+    float##N p = GESTURECL_FMA(r, 1.98412698e-4f, 1.38888889e-3f);                         \
+    p = GESTURECL_FMA(p, r, 8.33333333e-3f);                                               \
+    p = GESTURECL_FMA(p, r, 4.16666667e-2f);                                               \
+    p = GESTURECL_FMA(p, r, 1.66666667e-1f);                                               \
+    p = GESTURECL_FMA(p, r, 0.5f);                                                         \
+    p = GESTURECL_FMA(p, r, 1.0f);                                                         \
+    p = GESTURECL_FMA(p, r, 1.0f);                                                         \
     /* (n + 127) << 23: the bits of t above n shift out */                                 \
     return p * as_float##N((as_uint##N(t) + 127u) << 23);                                  \
   }                                                                                        \
@@ -91,8 +94,8 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
 #define RNN_TILE_ROW(r)                   \
   {                                       \
     const float16 a = (float16)(a##r[k]); \
-    c0##r = fma(a, w0, c0##r);            \
-    c1##r = fma(a, w1, c1##r);            \
+    c0##r = GESTURECL_FMA(a, w0, c0##r);  \
+    c1##r = GESTURECL_FMA(a, w1, c1##r);  \
   }
 #define RNN_TILE_8X32(A, lda, b0, B, W, ldw, K)                                                    \
   __global const float* a0 = (A) + min((b0) + 0, (B) - 1) * (lda);                                \
@@ -146,10 +149,10 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
   float16 q0 = 0.0f, q1 = 0.0f, q2 = 0.0f, q3 = 0.0f;                           \
   for (int k = 0; k < (K); ++k) {                                               \
     const float16 w = vload16(0, (W) + k * (ldw));                              \
-    q0 = fma((float16)(p0[k]), w, q0);                                          \
-    q1 = fma((float16)(p1[k]), w, q1);                                          \
-    q2 = fma((float16)(p2[k]), w, q2);                                          \
-    q3 = fma((float16)(p3[k]), w, q3);                                          \
+    q0 = GESTURECL_FMA((float16)(p0[k]), w, q0);                                \
+    q1 = GESTURECL_FMA((float16)(p1[k]), w, q1);                                \
+    q2 = GESTURECL_FMA((float16)(p2[k]), w, q2);                                \
+    q3 = GESTURECL_FMA((float16)(p3[k]), w, q3);                                \
   }
 
 // C (row stride ldc), rows b0 .. b0+7 (rows past B not stored), columns col .. col + 31 =

@@ -193,20 +193,19 @@ foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
   list(APPEND rusticl_tests rusticl_${binary})
 endforeach()
 # The widest LSTM a config allows (H 4096), where the fused backward step of the passes form
-# would loop past llvmpipe's budget (Lstm::backward_step_fits): its own entry, because at that
-# width llvmpipe takes minutes (161 s with a warm cache), so it runs beside the other suites.
+# would loop past llvmpipe's budget (Lstm::backward_step_fits): its own entry, the longest of the
+# rusticl tests (31 s with a cold Mesa cache).
 add_test(NAME rusticl_lstm_widest COMMAND "${rusticl}" $<TARGET_FILE:lstm_test> "--gtest_filter=LstmWidest.*")
 list(APPEND rusticl_tests rusticl_lstm_widest)
-# llvmpipe compiles each kernel variant at its first launch, and the GEMM tiles take minutes
-# each with a cold Mesa shader cache (~/.cache/mesa_shader_cache): on a fresh machine the
-# gemm_test run below took 536 s, beside 29 s once the cache was warm. The conformance run
-# needs the same kernels, so it waits for the kernel suites and finds them in the cache (run
-# side by side, both compiled the same kernels at once: 873 s for the conformance run, near its
-# former 900 s limit). The limit leaves room for a cold cache on a slower machine.
+# llvmpipe compiles each kernel variant at its first launch and caches it (Mesa's shader cache).
+# The conformance run needs the kernels of the suites, so it waits for them and finds them in
+# the cache. With a cold cache the label took 45 s on the 2-core AVX2 machine (2026-12-22), since
+# the kernels' multiply-adds are mad() there (Context, GESTURECL_FMA); with fma(), which llvmpipe
+# emulates, its tests took 29 minutes in all (rusticl_gru_test alone 677 s).
 set(rusticl_kernel_suites ${rusticl_tests})
 list(REMOVE_ITEM rusticl_kernel_suites rusticl_conformance_quick rusticl_loop_limit_bug)
 set_tests_properties(rusticl_conformance_quick PROPERTIES DEPENDS "${rusticl_kernel_suites}")
-set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 1800)
+set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # `gesturecl bench --json` (issue 20): the file, its context block and counters.
 if(GESTURECL_BUILD_BENCH)

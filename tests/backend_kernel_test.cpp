@@ -229,6 +229,29 @@ TEST(Timestamps, TheTimerFallsBackToWallTimeWhenTheyAreUnusable) {
   EXPECT_EQ(s.launches, 1u);
 }
 
+// The kernels' multiply-adds are fma() where the device reports fused multiply-add, mad() where
+// fma() would be emulated (context.cpp), and GESTURECL_FMA computes a * b + c either way.
+TEST(FusedMultiplyAdd, FollowsTheDeviceFpConfig) {
+  Context& ctx = test_context();
+  const cl_device_fp_config config =
+      ctx.device().device.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>();
+  EXPECT_EQ(ctx.device().fp32_fma, (config & CL_FP_FMA) != 0);
+  const std::string expected = ctx.device().fp32_fma ? "-DGESTURECL_FMA=fma" : "-DGESTURECL_FMA=mad";
+  EXPECT_NE(ctx.build_options().find(expected), std::string::npos) << ctx.build_options();
+
+  cl::Program program = ctx.build_source(
+      "fma probe", "__kernel void probe(__global float* y, __global const float* x) {\n"
+                   "  const int i = get_global_id(0);\n"
+                   "  y[i] = GESTURECL_FMA(x[i], 3.0f, 0.5f);\n"
+                   "}\n");
+  Kernel k = Kernel::from_program(ctx, program, "probe");
+  const std::vector<float> x{0.0f, 1.0f, -2.0f, 0.25f};
+  Buffer<float> xb(ctx, x), yb(ctx, x.size());
+  k.args(yb, xb).launch(x.size(), 1);
+  const std::vector<float> y = yb.download();
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(y[i], x[i] * 3.0f + 0.5f) << i;
+}
+
 TEST(RegisterTile, FollowsTheDeviceWidthUnlessOverridden) {
   const DeviceInfo& device = test_context().device();
   {

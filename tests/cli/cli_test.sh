@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The checkpoint commands end to end: `gesturecl init` with a small config, `gesturecl inspect`
+# `gesturecl devices`, and the checkpoint commands end to end: `gesturecl init` with a small config, `gesturecl inspect`
 # on its checkpoint (layers, counts, metadata), and the errors for a bad config and a
 # truncated checkpoint (exit status 1, the file named).
 #   tests/cli/cli_test.sh path/to/gesturecl
@@ -8,6 +8,12 @@ exe=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# `gesturecl devices`: every device line says whether the kernels' multiply-adds are fma or mad.
+out=$("$exe" devices)
+echo "$out"
+[[ $out == *"fused multiply-add yes (kernels use fma)"* || $out == *"fused multiply-add no (kernels use mad)"* ]] ||
+  fail "devices: the fused multiply-add"
 
 cat > "$dir/small.toml" <<'TOML'
 [generator]
