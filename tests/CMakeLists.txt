@@ -174,18 +174,18 @@ set_tests_properties(llvmpipe_loop_limit_reproducer_on_pocl PROPERTIES LABELS "b
 
 # Mesa's rusticl on llvmpipe through a private vendors folder (tests/drivers/run_rusticl.sh;
 # skipped where mesa-opencl-icd is missing): the conformance command's quick run and the
-# kernel suites on reduced shapes (llvmpipe runs our CPU-tuned kernels far slower than PoCL).
+# kernel suites, whole but for the recurrent layers' B 64 paper shapes (llvmpipe runs our
+# CPU-tuned kernels 30-100 times slower than PoCL: the LSTM suite took 113 s whole, 59 s
+# without them; the B 32 paper shapes stay).
 set(rusticl "${CMAKE_CURRENT_SOURCE_DIR}/drivers/run_rusticl.sh")
 add_test(NAME rusticl_conformance_quick COMMAND "${rusticl}" $<TARGET_FILE:gesturecl> conformance --quick --no-peer)
 add_test(NAME rusticl_loop_limit_bug COMMAND "${rusticl}" $<TARGET_FILE:llvmpipe_loop_limit> rusticl)
 set_tests_properties(rusticl_loop_limit_bug PROPERTIES WILL_FAIL TRUE)
 set(rusticl_tests rusticl_conformance_quick rusticl_loop_limit_bug)
-foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
-             "dense_test|-*6400*" "softmax_test|*" "loss_test|*" "sequence_test|*" "reduce_test|*"
-             "optim_test|Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.TwoHundred*" "batchnorm_test|-*R6400*" "dropout_test|*"
-             "minibatch_test|-*paper*" "lstm_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*LstmFusedStep*T2_B1_I3_H40*"
-             "gru_test|*T3_B3_I7_H3*:*T4_B3_I257_H93*:*GruFusedStep*T4_B3_I9_H32*"
-             "bilstm_test|*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
+foreach(spec "backend_test|*" "gemm_test|*" "dense_test|*" "softmax_test|*" "loss_test|*"
+             "sequence_test|*" "reduce_test|*" "optim_test|*" "batchnorm_test|*" "dropout_test|*"
+             "minibatch_test|*" "lstm_test|-*_B64_I256_*:LstmWidest.*" "gru_test|-*_B64_I256_*"
+             "bilstm_test|-*_B64_I256_*")
   string(REPLACE "|" ";" parts "${spec}")
   list(GET parts 0 binary)
   list(GET parts 1 filter)
@@ -193,8 +193,8 @@ foreach(spec "backend_test|*" "gemm_test|*M1_*:*M7_*:*M33_N93*:Gemm.*"
   list(APPEND rusticl_tests rusticl_${binary})
 endforeach()
 # The widest LSTM a config allows (H 4096), where the fused backward step of the passes form
-# would loop past llvmpipe's budget (Lstm::backward_step_fits): its own entry, the longest of the
-# rusticl tests (31 s with a cold Mesa cache).
+# would loop past llvmpipe's budget (Lstm::backward_step_fits): its own entry, so that it runs
+# beside the LSTM suite (31 s with a cold Mesa cache).
 add_test(NAME rusticl_lstm_widest COMMAND "${rusticl}" $<TARGET_FILE:lstm_test> "--gtest_filter=LstmWidest.*")
 list(APPEND rusticl_tests rusticl_lstm_widest)
 # llvmpipe compiles each kernel variant at its first launch and caches it (Mesa's shader cache).

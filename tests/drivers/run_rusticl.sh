@@ -22,6 +22,10 @@ for pocl in /etc/OpenCL/vendors/pocl.icd; do
   [ -e "$pocl" ] && cp "$pocl" "$dir/pocl.icd"
 done
 export OCL_ICD_VENDORS="$dir" RUSTICL_ENABLE=llvmpipe GESTURECL_DEVICE=rusticl
+# Mesa caches what llvmpipe compiles only where the cache folder's parent exists: a
+# MESA_SHADER_CACHE_DIR under a missing folder turns the cache off without a word, and every
+# test compiles its kernels anew (the label's suites then ran past their 600 s limits).
+if [ -n "${MESA_SHADER_CACHE_DIR:-}" ]; then mkdir -p "$MESA_SHADER_CACHE_DIR"; fi
 # The command's own status (PIPESTATUS right after the pipeline: an `|| status=$?` would
 # replace it with that assignment's 0, and a failing command would pass).
 set +e
