@@ -99,6 +99,7 @@ __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const
 // in one pass, 6 ymm registers), stored to HR_t (the backward needs it), then the update of
 // gru_forward_pointwise on float16 vectors. Rows past B read row B-1 and are not stored; the
 // one-row build serves B = 1 (generation), where a 4-row tile computed three rows for nothing.
+// Dimension 0 is the group of sequences, 1 the panel, as lstm_forward_step.
 #ifndef GRU_STEP_ROWS
 #define GRU_STEP_ROWS 8
 #endif
@@ -108,8 +109,8 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
                                const int h_off, __global const float* mask_h,
                                __global float* out, const int out_off, const int ld_out,
                                const int B, const int H) {
-  const int j0 = get_global_id(0) * 16;
-  const int b0 = get_global_id(1) * GRU_STEP_ROWS;
+  const int j0 = get_global_id(1) * 16;
+  const int b0 = get_global_id(0) * GRU_STEP_ROWS;
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
 #if GRU_STEP_ROWS == 1
@@ -226,8 +227,8 @@ __kernel void gru_backward_step(__global const float* Wp, __global float* dHR, c
                                 __global float* dhrec, __global const float* mask_h,
                                 __global float* carry, __global float* dXP, const int B,
                                 const int H) {
-  const int j0 = get_global_id(0) * 32;
-  const int b0 = get_global_id(1) * 8;
+  const int j0 = get_global_id(1) * 32;
+  const int b0 = get_global_id(0) * 8;
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
   if (has_next) {

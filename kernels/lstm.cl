@@ -98,6 +98,7 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
 // previous slot (read) and this step's (written). Rows past B read row B-1 and are not stored.
 // Two directions' arguments (a BiLSTM's forward and reverse steps of the same index, one
 // launch for both: dimension 2 picks the set); a single LSTM launches dimension 2 of size 1.
+// Dimension 0 is the group of 8 sequences, 1 the panel (Lstm::step_items says why).
 #define LSTM_FORWARD_DIR(n)                                                                       \
   __global const float *Wb##n, __global float *G##n, const int g_off##n,                          \
       __global const float *bias_hh##n, __global float *cs##n, const int c_prev_off##n,           \
@@ -105,8 +106,8 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
       __global const float *mask_h##n, const int out_off##n
 __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __global float* out,
                                 const int ld_out, const int B, const int H) {
-  const int jb = get_global_id(0);
-  const int b0 = get_global_id(1) * 8;
+  const int jb = get_global_id(1);
+  const int b0 = get_global_id(0) * 8;
   if (jb * 8 >= H || b0 >= B) return;
   const int dir = get_global_id(2);
   __global const float* Wb = dir ? Wb1 : Wb0;
@@ -186,7 +187,7 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
 // the work-item streams its 32 units' block contiguously instead of reading 32 floats from
 // each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
 // runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
-// Two directions' arguments, as lstm_forward_step.
+// Two directions' arguments and the work-items' order, as lstm_forward_step.
 #define LSTM_BACKWARD_DIR(n)                                                                     \
   __global const float *Wp##n, __global float *dG##n, const int next_off##n,                     \
       const int has_next##n, const int g_off##n, __global const float *Gact##n,                  \
@@ -196,8 +197,8 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
       __global const float *mask_h##n, __global float *dc_carry##n
 __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), const int B,
                                  const int H) {
-  const int j0 = get_global_id(0) * 32;
-  const int b0 = get_global_id(1) * 8;
+  const int j0 = get_global_id(1) * 32;
+  const int b0 = get_global_id(0) * 8;
   if (j0 >= H || b0 >= B) return;
   const int dir = get_global_id(2);
   __global const float* Wp = dir ? Wp1 : Wp0;

@@ -33,10 +33,12 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
     // One work-item per 16 units x 8 sequences (4 when B < 8, 1 when B < 4), in work-groups of
     // one (as the LSTM's step). Eight rows instead of four read each panel of W_hh half as
     // often: the step at H 256 took 119 us instead of 141 at B 32, 228 instead of 265 at B 64
-    // (medians of five alternating runs of the kernel).
+    // (medians of five alternating runs of the kernel). The batch's groups are dimension 0, as
+    // the LSTM's (Lstm::step_items): the forward at T 100 took 19.4 ms instead of 22.7 at B 32,
+    // 37.9 instead of 43.7 at B 64 (minima of five alternating runs).
     const int rows = B < 4 ? 1 : B < 8 ? 4 : 8;
     Kernel& step = rows == 1 ? forward_step_row_ : rows == 4 ? forward_step_rows4_ : forward_step_;
-    const Range step_items(H / 16, (static_cast<std::size_t>(B) + rows - 1) / rows), step_local(1, 1);
+    const Range step_items((static_cast<std::size_t>(B) + rows - 1) / rows, H / 16), step_local(1, 1);
     for (int s = 0; s < T; ++s) {
       const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
       step
@@ -85,8 +87,9 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   };
   if (fused_backward()) {
     // One launch per step: the product through step t+1's recurrent weights and step t's
-    // update (gru_backward_step, work-items of 32 units x 8 sequences in work-groups of one).
-    const Range step_items(H / 32, (static_cast<std::size_t>(B) + 7) / 8);
+    // update (gru_backward_step, work-items of 32 units x 8 sequences in work-groups of one,
+    // the batch's groups first, as the forward's).
+    const Range step_items((static_cast<std::size_t>(B) + 7) / 8, H / 32);
     for (int s = T - 1; s >= 0; --s) {
       const int t = time_of(s), prev = prev_slot_of(t);
       const bool first = s == T - 1;

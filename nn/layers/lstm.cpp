@@ -49,7 +49,13 @@ Range Lstm::step_items(int units_per_item) const {
   // One work-item per units_per_item units x 8 sequences, in work-groups of one: with groups of
   // 4 down the batch (as the GEMM's), the forward step took 320-430 us instead of 240-300
   // (B 64, H 256, PoCL, 2 cores; more, smaller tasks balance the two cores better).
-  return Range(static_cast<std::size_t>(H_ / units_per_item), (static_cast<std::size_t>(B_) + 7) / 8, 1);
+  // The batch's groups are dimension 0, so the work-items that read the same panel of W_hh come
+  // one after another (PoCL hands out work-groups in order, dimension 0 fastest) and find it in
+  // cache; with the units first, each panel was read again from L3 for every group of 8
+  // sequences. Minima of five alternating runs (AVX2, T 100, H 256), units first -> batch first:
+  // forward 33.5 -> 29.6 ms at B 32, 61.7 -> 54.6 at B 64; forward+backward 96.8 -> 83.5 and
+  // 180 -> 157; the GRU's steps likewise (Gru::forward, Gru::backward).
+  return Range((static_cast<std::size_t>(B_) + 7) / 8, static_cast<std::size_t>(H_ / units_per_item), 1);
 }
 
 void Lstm::forward_step_args(Kernel& k, cl_uint set, int s, SeqView out) {
