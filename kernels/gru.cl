@@ -153,12 +153,12 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     const float16 w0 = vload16(0, w + k * 48);
     const float16 w1 = vload16(0, w + k * 48 + 16);
     const float16 w2 = vload16(0, w + k * 48 + 32);
-#define GRU_STEP_ROW(r)                   \
-  {                                       \
-    const float16 a = (float16)(a##r[k]); \
-    c0_##r = GESTURECL_FMA(a, w0, c0_##r);          \
-    c1_##r = GESTURECL_FMA(a, w1, c1_##r);          \
-    c2_##r = GESTURECL_FMA(a, w2, c2_##r);          \
+#define GRU_STEP_ROW(r)                    \
+  {                                        \
+    const float16 a = (float16)(a##r[k]);  \
+    c0_##r = GESTURECL_FMA(a, w0, c0_##r); \
+    c1_##r = GESTURECL_FMA(a, w1, c1_##r); \
+    c2_##r = GESTURECL_FMA(a, w2, c2_##r); \
   }
     GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
 #if GRU_STEP_ROWS == 8

@@ -199,9 +199,10 @@ add_test(NAME rusticl_lstm_widest COMMAND "${rusticl}" $<TARGET_FILE:lstm_test> 
 list(APPEND rusticl_tests rusticl_lstm_widest)
 # llvmpipe compiles each kernel variant at its first launch and caches it (Mesa's shader cache).
 # The conformance run needs the kernels of the suites, so it waits for them and finds them in
-# the cache. With a cold cache the label took 45 s on the 2-core AVX2 machine (2026-12-22), since
+# the cache. With a cold cache the label took 136 s on the 2-core AVX2 machine (2026-12-22), since
 # the kernels' multiply-adds are mad() there (Context, GESTURECL_FMA); with fma(), which llvmpipe
-# emulates, its tests took 29 minutes in all (rusticl_gru_test alone 677 s).
+# emulates, its tests on the former reduced shapes took 29 minutes in all (rusticl_gru_test
+# alone 677 s).
 set(rusticl_kernel_suites ${rusticl_tests})
 list(REMOVE_ITEM rusticl_kernel_suites rusticl_conformance_quick rusticl_loop_limit_bug)
 set_tests_properties(rusticl_conformance_quick PROPERTIES DEPENDS "${rusticl_kernel_suites}")

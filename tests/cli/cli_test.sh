@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# `gesturecl devices`, and the checkpoint commands end to end: `gesturecl init` with a small config, `gesturecl inspect`
-# on its checkpoint (layers, counts, metadata), and the errors for a bad config and a
-# truncated checkpoint (exit status 1, the file named).
+# `gesturecl devices`, and the checkpoint commands end to end: `gesturecl init` with a small
+# config, `gesturecl inspect` on its checkpoint (layers, counts, metadata), and the errors for a
+# bad config and a truncated checkpoint (exit status 1, the file named).
 #   tests/cli/cli_test.sh path/to/gesturecl
 set -euo pipefail
 exe=$1
