@@ -15,7 +15,7 @@ void smoke_axpy(benchmark::State& state, int n) {
   Buffer<float> x(ctx, std::vector<float>(n, 1.0f)), y(ctx, std::vector<float>(n, 0.0f));
   Kernel axpy(ctx, {"smoke.cl"}, "smoke_axpy");
   axpy.args(n, 1e-3f, x, y);
-  run_device_case(state, 12.0 * n, [&] { axpy.launch(n, 64); }, 0.0, "GB/s");
+  run_device_case(state, 12.0 * n, [&] { axpy.launch(n, 64); }, nullptr, "GB/s");
 }
 }  // namespace
 

@@ -28,23 +28,28 @@ double device_seconds(const std::function<void()>& work) {
   return measure_seconds(bench_context(), work);
 }
 
-double best_wall_seconds(const std::function<void()>& work, int repeats) {
+PeerCall wall_timer(std::function<void()> work) {
   work();
-  double best = 1e30;
-  for (int i = 0; i < repeats; ++i) best = std::min(best, wall_seconds(work));
-  return best;
+  return [work = std::move(work)] { return wall_seconds(work); };
 }
 
 void run_device_case(benchmark::State& state, double amount, const std::function<void()>& work,
-                     double peer_seconds, const std::string& unit) {
+                     const PeerCall& peer, const std::string& unit) {
   Context& ctx = bench_context();
   device_seconds(work);  // warm-up: program builds, workspace allocation
-  double device_total = 0.0, wall_total = 0.0;
+  double device_total = 0.0, wall_total = 0.0, best = 1e30, peer_best = 1e30, peer_calls = 0.0;
   const std::uint64_t launches_before = ctx.launch_count(), waits_before = ctx.host_wait_count();
   for (auto _ : state) {
     double s = 0.0;
     wall_total += wall_seconds([&] { s = device_seconds(work); });
     device_total += s;
+    best = std::min(best, s);
+    if (peer) {
+      state.PauseTiming();
+      peer_best = std::min(peer_best, peer());
+      peer_calls += 1.0;
+      state.ResumeTiming();
+    }
     state.SetIterationTime(s);
   }
   const double n = static_cast<double>(state.iterations());
@@ -52,10 +57,12 @@ void run_device_case(benchmark::State& state, double amount, const std::function
   state.counters["wall_ms"] = wall_total / n * 1e3;
   state.counters["launches"] = static_cast<double>(ctx.launch_count() - launches_before) / n;
   state.counters["host_waits"] = static_cast<double>(ctx.host_wait_count() - waits_before) / n;
-  if (peer_seconds > 0.0) {
-    state.counters["peer_" + unit] = amount / peer_seconds / 1e9;
-    state.counters["peer_ms"] = peer_seconds * 1e3;
-    state.counters["ratio"] = (n / device_total) / (1.0 / peer_seconds);
+  state.counters["best_ms"] = best * 1e3;
+  if (peer) {
+    state.counters["peer_" + unit] = amount / peer_best / 1e9;
+    state.counters["peer_ms"] = peer_best * 1e3;
+    state.counters["peer_calls"] = peer_calls;
+    state.counters["ratio"] = peer_best / best;  // best against best, interleaved: bench_util.hpp
   }
   if (kernel_profile_mode()) {
     LaunchProfile profile(ctx, kernel_profile_by_range());

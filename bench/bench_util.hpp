@@ -44,16 +44,28 @@ inline double wall_seconds(const std::function<void()>& work) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The best of `repeats` wall timings, after one warm-up call: the peer's figure.
-double best_wall_seconds(const std::function<void()>& work, int repeats);
+// One timed call of a peer: its wall seconds (the peer waits for its own completion). Peers
+// are made outside the timing (primitives, layouts, a warm-up call); an empty PeerCall is no
+// peer (oneDNN not built in).
+using PeerCall = std::function<double()>;
+
+// The PeerCall of `work` (a warm-up call runs first, when the timer is made).
+PeerCall wall_timer(std::function<void()> work);
 
 // Runs the benchmark loop: each iteration's manual time is the device time of `work`. Sets
 // the counters <unit> (amount per iteration, in units of 1e9 per second of device time:
 // FLOPs for GFLOP/s, bytes for GB/s), wall_ms (host time per iteration, enqueue included),
-// launches (kernel launches per iteration), and, when peer_seconds > 0, peer_<unit> and ratio
-// (ours / peer, ours by device time).
+// launches (kernel launches per iteration), best_ms (the fastest iteration's device time), and,
+// with a peer, peer_<unit>, peer_ms, peer_calls (as many as our iterations) and
+// ratio = peer_ms / best_ms.
+//
+// The peer is timed side by side with us: one call of it after each of our iterations (outside
+// the benchmark's timing), so both sides run as many times, interleaved, and both are judged
+// by their best. A shared 2-core machine has slow phases of seconds (the other vCPU taken
+// from us); interleaving spreads them over both sides. Until issue 16's last round the peer
+// ran its calls before ours and the ratio put our mean against the peer's best.
 void run_device_case(benchmark::State& state, double amount, const std::function<void()>& work,
-                     double peer_seconds = 0.0, const std::string& unit = "GFLOP/s");
+                     const PeerCall& peer = nullptr, const std::string& unit = "GFLOP/s");
 
 // Registration functions of the bench/*.cpp files (called by bench_main.cpp).
 void register_backend_benchmarks();

@@ -15,14 +15,14 @@ void dropout_mask_case(benchmark::State& state, int n) {
   Buffer<float> mask(ctx, size_t(n));
   nn::Dropout drop(ctx);
   std::uint32_t step = 0;
-  run_device_case(state, 4.0 * n, [&] { drop.mask(mask, n, 0.2f, {1, step++, 3}); }, 0.0, "GB/s");
+  run_device_case(state, 4.0 * n, [&] { drop.mask(mask, n, 0.2f, {1, step++, 3}); }, nullptr, "GB/s");
 }
 
 void dropout_apply_case(benchmark::State& state, int n) {
   Context& ctx = bench_context();
   Buffer<float> x(ctx, std::vector<float>(size_t(n), 1.0f)), y(ctx, size_t(n)), mask(ctx, std::vector<float>(size_t(n), 1.25f));
   nn::Dropout drop(ctx);
-  run_device_case(state, 12.0 * n, [&] { drop.apply_seq(y, x, mask, 1, n); }, 0.0, "GB/s");
+  run_device_case(state, 12.0 * n, [&] { drop.apply_seq(y, x, mask, 1, n); }, nullptr, "GB/s");
 }
 }  // namespace
 

@@ -1,6 +1,7 @@
 // The GEMM kernels (kernels/gemm.cl) at the shapes the networks use, beside Eigen's GEMM
 // (OpenMP, 2 threads) on the same shapes in the same run.
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "bench/bench_util.hpp"
@@ -13,19 +14,22 @@ namespace {
 
 using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-// Eigen computing the same product in the same layout.
-double eigen_seconds(nn::GemmForm form, int M, int N, int K) {
+// Eigen computing the same product in the same layout: the timer of one call (the matrices
+// live as long as it does).
+PeerCall eigen_peer(nn::GemmForm form, int M, int N, int K) {
   Eigen::setNbThreads(2);
-  const RowMatrix A = RowMatrix::Constant(form == nn::GemmForm::TN ? K : M, form == nn::GemmForm::TN ? M : K, 0.5f);
-  const RowMatrix B = RowMatrix::Constant(form == nn::GemmForm::NT ? N : K, form == nn::GemmForm::NT ? K : N, 0.25f);
-  RowMatrix C(M, N);
-  return best_wall_seconds(
-      [&] {
-        if (form == nn::GemmForm::NN) C.noalias() = A * B;
-        else if (form == nn::GemmForm::TN) C.noalias() = A.transpose() * B;
-        else C.noalias() = A * B.transpose();
-      },
-      short_mode() ? 2 : 5);
+  struct Operands {
+    RowMatrix A, B, C;
+  };
+  auto m = std::make_shared<Operands>();
+  m->A = RowMatrix::Constant(form == nn::GemmForm::TN ? K : M, form == nn::GemmForm::TN ? M : K, 0.5f);
+  m->B = RowMatrix::Constant(form == nn::GemmForm::NT ? N : K, form == nn::GemmForm::NT ? K : N, 0.25f);
+  m->C = RowMatrix(M, N);
+  return wall_timer([m, form] {
+    if (form == nn::GemmForm::NN) m->C.noalias() = m->A * m->B;
+    else if (form == nn::GemmForm::TN) m->C.noalias() = m->A.transpose() * m->B;
+    else m->C.noalias() = m->A * m->B.transpose();
+  });
 }
 
 void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K, bool nt_by_transpose) {
@@ -36,7 +40,7 @@ void gemm_case(benchmark::State& state, nn::GemmForm form, int M, int N, int K, 
   Buffer<float> C(ctx, size_t(M) * N);
   nn::Gemm gemm(ctx);
   if (nt_by_transpose) gemm.nt_path = nn::Gemm::NtPath::Transpose;
-  const double peer = eigen_seconds(form, M, N, K);
+  const PeerCall peer = eigen_peer(form, M, N, K);
   run_device_case(state, gemm_flops(M, N, K), [&] {
     gemm.run(form, M, N, K, 1.0f, {&A, 0, a_t ? M : K}, {&B, 0, b_t ? K : N}, 0.0f, {&C, 0, N});
   }, peer);

@@ -36,7 +36,7 @@ void generator_forward_case(benchmark::State& state) {
   Buffer<float> x(ctx, unit_normal(size_t(T) * B * c.speech_features));
   const double flops = rnn_forward_flops(3, T, B, c.dense, c.gru) +
                        gemm_flops(T * B, c.dense, c.speech_features) + gemm_flops(T * B, 3 * c.joints, c.gru);
-  const double floor = onednn_rnn_seconds(RnnKind::Gru, false, T, B, c.dense, c.gru, short_mode() ? 1 : 3);
+  const PeerCall floor = onednn_rnn_peer(RnnKind::Gru, false, T, B, c.dense, c.gru);
   run_device_case(state, flops, [&] { g.forward(x, T, B, false); }, floor);
 }
 
@@ -46,7 +46,7 @@ void gru_forward_long_case(benchmark::State& state) {
   nn::Gru gru(ctx, "gru", I, H);
   for (nn::Param* p : gru.params()) p->value.upload(std::vector<float>(p->count(), 0.01f));
   Buffer<float> x(ctx, std::vector<float>(size_t(T) * B * I, 0.1f)), out(ctx, size_t(T) * B * H);
-  const double peer = onednn_rnn_seconds(RnnKind::Gru, false, T, B, I, H, short_mode() ? 1 : 3);
+  const PeerCall peer = onednn_rnn_peer(RnnKind::Gru, false, T, B, I, H);
   run_device_case(state, rnn_forward_flops(3, T, B, I, H),
                   [&] { gru.forward(x, T, B, {&out, H, 0}, nullptr, false); }, peer);
 }

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <oneapi/dnnl/dnnl.hpp>
@@ -59,24 +59,50 @@ void check_computed(const memory& dst, const char* what) {
   if (!changed) throw std::runtime_error(std::string("oneDNN peer ") + what + ": the output was not computed");
 }
 
-double best_of(int repeats, const std::function<void()>& f) {
-  f();
-  double best = 1e30;
-  for (int i = 0; i < repeats; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
+// A timer of one call of `run` (which waits for its own completion), holding what the call
+// needs; the warm-up has run already (it is also the check that the peer computed).
+template <typename State>
+PeerCall timer(std::shared_ptr<State> state) {
+  return [state] { return wall_seconds([&] { state->run(); }); };
 }
+
+struct RnnPeer {
+  engine eng{engine::kind::cpu, 0};
+  stream s{eng};
+  bool train = false;
+  std::unordered_map<int, memory> fwd_args, bwd_args;
+  primitive fwd, bwd;
+  void run() {
+    fwd.execute(s, fwd_args);
+    if (train) bwd.execute(s, bwd_args);
+    s.wait();
+  }
+};
+
+struct MatmulPeer {
+  engine eng{engine::kind::cpu, 0};
+  stream s{eng};
+  std::unordered_map<int, memory> args;
+  primitive mm;
+  void run() {
+    mm.execute(s, args);
+    s.wait();
+  }
+};
 
 }  // namespace
 
 bool onednn_available() { return true; }
 
-double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats) {
-  engine eng(engine::kind::cpu, 0);
-  stream s(eng);
+PeerCall onednn_rnn_peer(RnnKind kind, bool train, int T, int B, int I, int H) {
+  auto peer = std::make_shared<RnnPeer>();
+  peer->train = train;
+  engine& eng = peer->eng;
+  stream& s = peer->s;
+  auto& fwd_args = peer->fwd_args;
+  auto& bwd_args = peer->bwd_args;
+  primitive& fwd = peer->fwd;
+  primitive& bwd = peer->bwd;
   const bool gru = kind == RnnKind::Gru;
   const int D = kind == RnnKind::BiLstm ? 2 : 1, G = gru ? 3 : 4, G_bias = 4;  // lbr_gru: 4 biases
   const auto dir = D == 2 ? rnn_direction::bidirectional_concat : rnn_direction::unidirectional_left2right;
@@ -89,8 +115,6 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
   const memory::desc dst_layer({T, B, D * H}, dt::f32, tag::tnc);
   const prop_kind fwd_kind = train ? prop_kind::forward_training : prop_kind::forward_inference;
 
-  std::unordered_map<int, memory> fwd_args, bwd_args;
-  primitive fwd, bwd;
   if (!gru) {
     lstm_forward::primitive_desc pd(
         lstm_forward::desc(fwd_kind, dir, src_layer, iter, iter, w_layer, w_iter, bias, dst_layer, iter, iter), eng);
@@ -147,32 +171,27 @@ double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, 
                        {DNNL_ARG_DIFF_DST_ITER, filled(bpd.diff_dst_iter_desc(), eng)}});
     }
   }
-  const double seconds = best_of(repeats, [&] {
-    fwd.execute(s, fwd_args);
-    if (train) bwd.execute(s, bwd_args);
-    s.wait();
-  });
+  peer->run();  // the warm-up, and the check that it computed
   check_computed(fwd_args.at(DNNL_ARG_DST_LAYER), train ? "RNN forward_training" : "RNN forward_inference");
-  return seconds;
+  return timer(peer);
 }
 
-double onednn_matmul_seconds(int form, int M, int N, int K, int repeats) {
-  engine eng(engine::kind::cpu, 0);
-  stream s(eng);
+PeerCall onednn_matmul_peer(int form, int M, int N, int K) {
+  auto peer = std::make_shared<MatmulPeer>();
+  const engine& eng = peer->eng;
   const memory::dims a_dims{M, K}, b_dims{K, N}, c_dims{M, N};
   // A transposed operand is the same matrix stored the other way round: format tag ba.
   const memory::desc a(a_dims, dt::f32, form == 1 ? tag::ba : tag::ab);
   const memory::desc b(b_dims, dt::f32, form == 2 ? tag::ba : tag::ab);
   const memory::desc c(c_dims, dt::f32, tag::ab);
   const matmul::primitive_desc pd(matmul::desc(a, b, c), eng);
-  const matmul mm(pd);
-  std::unordered_map<int, memory> args{{DNNL_ARG_SRC, filled(pd.src_desc(), eng)},
-                                       {DNNL_ARG_WEIGHTS, filled(pd.weights_desc(), eng)},
-                                       {DNNL_ARG_DST, filled(pd.dst_desc(), eng)}};
-  return best_of(repeats, [&] {
-    mm.execute(s, args);
-    s.wait();
-  });
+  peer->mm = matmul(pd);
+  peer->args = {{DNNL_ARG_SRC, filled(pd.src_desc(), eng)},
+                {DNNL_ARG_WEIGHTS, filled(pd.weights_desc(), eng)},
+                {DNNL_ARG_DST, filled(pd.dst_desc(), eng)}};
+  peer->run();  // the warm-up
+  check_computed(peer->args.at(DNNL_ARG_DST), "matmul");
+  return timer(peer);
 }
 
 }  // namespace gesturecl::bench
@@ -181,8 +200,8 @@ double onednn_matmul_seconds(int form, int M, int N, int K, int repeats) {
 
 namespace gesturecl::bench {
 bool onednn_available() { return false; }
-double onednn_rnn_seconds(RnnKind, bool, int, int, int, int, int) { return 0.0; }
-double onednn_matmul_seconds(int, int, int, int, int) { return 0.0; }
+PeerCall onednn_rnn_peer(RnnKind, bool, int, int, int, int) { return nullptr; }
+PeerCall onednn_matmul_peer(int, int, int, int) { return nullptr; }
 }  // namespace gesturecl::bench
 
 #endif

@@ -4,21 +4,24 @@
 // Built when CMake finds oneDNN (Debian libdnnl-dev); otherwise onednn_available() is false.
 #pragma once
 
+#include "bench/bench_util.hpp"
+
 namespace gesturecl::bench {
 
 enum class RnnKind { Lstm, BiLstm, Gru };
 
 bool onednn_available();
 
-// Best wall seconds over `repeats` calls (after a warm-up) of forward (train = false:
+// The timer of one call (wall seconds; bench_util.hpp's PeerCall) of forward (train = false:
 // forward_inference) or forward_training + backward (train = true), x (T, B, I), hidden H.
-// Weights are reordered into the primitive's layouts once, outside the timing; throws when the
-// output was not computed (left at its fill value). 0 when oneDNN is not available.
-double onednn_rnn_seconds(RnnKind kind, bool train, int T, int B, int I, int H, int repeats);
+// The primitives are made, their weights reordered into their layouts and one warm-up call
+// run when the timer is made, outside the timing; throws when that call left the output at
+// its fill value (computed nothing). Empty when oneDNN is not available.
+PeerCall onednn_rnn_peer(RnnKind kind, bool train, int T, int B, int I, int H);
 
-// Best wall seconds of oneDNN's f32 matmul C(M,N) = op(A) op(B) in the same layout as our GEMM
-// form (row-major; TN reads A stored (K, M), NT reads B stored (N, K)), after a warm-up; 0
-// when oneDNN is not available. `form`: 0 NN, 1 TN, 2 NT (nn::GemmForm's order).
-double onednn_matmul_seconds(int form, int M, int N, int K, int repeats);
+// The timer of one call of oneDNN's f32 matmul C(M,N) = op(A) op(B) in the same layout as our
+// GEMM form (row-major; TN reads A stored (K, M), NT reads B stored (N, K)), made and warmed up
+// as above; empty when oneDNN is not available. `form`: 0 NN, 1 TN, 2 NT (nn::GemmForm's order).
+PeerCall onednn_matmul_peer(int form, int M, int N, int K);
 
 }  // namespace gesturecl::bench

@@ -53,7 +53,7 @@ void recurrent_case(benchmark::State& state, RnnKind kind, bool train, int T, in
     }
   };
   const double flops = D * (rnn_forward_flops(G, T, B, kI, kH) + (train ? rnn_backward_flops(G, T, B, kI, kH) : 0.0));
-  const double peer = onednn_rnn_seconds(kind, train, T, B, kI, kH, short_mode() ? 1 : 3);
+  const PeerCall peer = onednn_rnn_peer(kind, train, T, B, kI, kH);
   run_device_case(state, flops, work, peer);
 }
 

@@ -17,7 +17,7 @@ void transpose_case(benchmark::State& state) {
   Context& ctx = bench_context();
   Buffer<float> in(ctx, std::vector<float>(size_t(kRows) * kCols, 1.0f)), out(ctx, size_t(kRows) * kCols);
   nn::TensorOps ops(ctx);
-  run_device_case(state, 8.0 * kRows * kCols, [&] { ops.transpose(out, in, kRows, kCols); }, 0.0, "GB/s");
+  run_device_case(state, 8.0 * kRows * kCols, [&] { ops.transpose(out, in, kRows, kCols); }, nullptr, "GB/s");
 }
 
 // The same transpose over eight inputs and outputs in turn (208 MB in all), so that each call
@@ -36,14 +36,14 @@ void transpose_cold_case(benchmark::State& state) {
   run_device_case(state, 8.0 * kRows * kCols, [&] {
     ops.transpose(out[i], in[i], kRows, kCols);
     i = (i + 1) % kCopies;
-  }, 0.0, "GB/s");
+  }, nullptr, "GB/s");
 }
 
 void sum_rows_case(benchmark::State& state) {
   Context& ctx = bench_context();
   Buffer<float> in(ctx, std::vector<float>(size_t(kRows) * kCols, 1.0f)), out(ctx, size_t(kCols));
   nn::TensorOps ops(ctx);
-  run_device_case(state, 4.0 * kRows * kCols, [&] { ops.sum_rows(out, in, kRows, kCols, 0.0f); }, 0.0, "GB/s");
+  run_device_case(state, 4.0 * kRows * kCols, [&] { ops.sum_rows(out, in, kRows, kCols, 0.0f); }, nullptr, "GB/s");
 }
 }  // namespace
 

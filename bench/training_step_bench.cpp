@@ -22,7 +22,7 @@
 // minibatch discrimination's products) counts as oneDNN's matmul in the same layout. It leaves
 // out batch norm, activations, dropout, minibatch discrimination's L1 stage, losses and
 // optimizers (no oneDNN peer here), so it is a floor, not a twin; ratio = that sum / our device
-// time.
+// time, each side's best of as many calls, interleaved (bench_util.hpp).
 #include <algorithm>
 #include <functional>
 #include <map>
@@ -78,13 +78,27 @@ struct StepBench {
   std::unique_ptr<train::Steps> steps;
 };
 
-// The oneDNN floor of one call of `work` (see the top of the file): recurrent passes and the
-// other GEMMs, in seconds.
+// The oneDNN floor of one call of `work` (see the top of the file): timers of oneDNN's calls
+// for its recurrent passes and its other GEMMs, each with its count. One call of the floor
+// (call()) runs every timer once and sums count x seconds; run_device_case interleaves it with
+// our iterations, and the parts of its best call are kept for the counters.
 struct OnednnFloor {
-  double recurrent = 0.0, gemm = 0.0;
+  std::vector<PeerCall> recurrent, gemm;  // each: its share of one floor call
+  double best = 1e30, best_recurrent = 0.0, best_gemm = 0.0;
+  double call() {
+    double r = 0.0, g = 0.0;
+    for (const auto& f : recurrent) r += f();
+    for (const auto& f : gemm) g += f();
+    if (r + g < best) {
+      best = r + g;
+      best_recurrent = r;
+      best_gemm = g;
+    }
+    return r + g;
+  }
 };
-OnednnFloor onednn_floor(Context& ctx, const std::function<void()>& work) {
-  OnednnFloor floor;
+std::shared_ptr<OnednnFloor> onednn_floor(Context& ctx, const std::function<void()>& work) {
+  auto floor = std::make_shared<OnednnFloor>();
   if (!onednn_available()) return floor;
   struct Passes {
     int forwards = 0, backwards = 0, frozen_backwards = 0;  // frozen: without weight gradients
@@ -102,45 +116,53 @@ OnednnFloor onednn_floor(Context& ctx, const std::function<void()>& work) {
     }
     for (const nn::GemmCall& c : gemm_log.calls) ++products[{static_cast<int>(c.form), c.M, c.N, c.K}];
   }
-  const int repeats = short_mode() ? 1 : 3;
   for (const auto& [shape, n] : passes) {
     const auto [gates, T, B, I, H] = shape;
     const RnnKind kind = gates == 3 ? RnnKind::Gru : RnnKind::Lstm;
     const int backwards = n.backwards + n.frozen_backwards;
     const int forward_only = std::max(0, n.forwards - backwards);
-    const double train = backwards > 0 ? onednn_rnn_seconds(kind, true, T, B, I, H, repeats) : 0.0;
-    const double infer =
-        forward_only + n.frozen_backwards > 0 ? onednn_rnn_seconds(kind, false, T, B, I, H, repeats) : 0.0;
-    floor.recurrent += n.backwards * train + forward_only * infer;
+    const PeerCall train = backwards > 0 ? onednn_rnn_peer(kind, true, T, B, I, H) : nullptr;
+    const PeerCall infer =
+        forward_only + n.frozen_backwards > 0 ? onednn_rnn_peer(kind, false, T, B, I, H) : nullptr;
+    PeerCall dw_ih, dw_hh;
     if (n.frozen_backwards > 0) {
       const int GH = gates * H, TB = T * B;
-      const double weight_grads = onednn_matmul_seconds(1, GH, I, TB, repeats) +
-                                  onednn_matmul_seconds(1, GH, H, TB, repeats);
-      floor.recurrent += n.frozen_backwards * std::max(infer, train - weight_grads);
+      dw_ih = onednn_matmul_peer(1, GH, I, TB);
+      dw_hh = onednn_matmul_peer(1, GH, H, TB);
     }
+    floor->recurrent.push_back([n, forward_only, train, infer, dw_ih, dw_hh] {
+      const double t = train ? train() : 0.0, i = infer ? infer() : 0.0;
+      double seconds = n.backwards * t + forward_only * i;
+      if (n.frozen_backwards > 0) seconds += n.frozen_backwards * std::max(i, t - dw_ih() - dw_hh());
+      return seconds;
+    });
   }
   for (const auto& [shape, n] : products) {
     const auto [form, M, N, K] = shape;
-    floor.gemm += n * onednn_matmul_seconds(form, M, N, K, repeats);
+    const PeerCall mm = onednn_matmul_peer(form, M, N, K);
+    const int count = n;
+    floor->gemm.push_back([mm, count] { return count * mm(); });
   }
   return floor;
 }
 
 // Builds a case (the networks, optimizers and batch, owned by the returned work), runs it as a
-// device case and adds device_MiB: the case's peak over what the context held before; and the
-// oneDNN floor of its recurrent passes (onednn_recurrent_ms, ratio).
+// device case beside its oneDNN floor and adds device_MiB (the case's peak over what the
+// context held before) and the floor's parts of its best call (onednn_recurrent_ms,
+// onednn_gemm_ms).
 void step_case(benchmark::State& state, const std::function<std::function<void()>(Context&, int)>& build) {
   Context& ctx = bench_context();
   ctx.reset_peak_allocated_bytes();
   const std::uint64_t before = ctx.allocated_bytes();
   const std::function<void()> work = build(ctx, int(state.range(0)));
-  const OnednnFloor floor = onednn_floor(ctx, work);
-  run_device_case(state, 0.0, work, floor.recurrent + floor.gemm);
+  const std::shared_ptr<OnednnFloor> floor = onednn_floor(ctx, work);
+  const bool has_floor = !floor->recurrent.empty() || !floor->gemm.empty();
+  run_device_case(state, 0.0, work, has_floor ? PeerCall([floor] { return floor->call(); }) : nullptr);
   state.counters.erase("GFLOP/s");
   state.counters.erase("peer_GFLOP/s");
-  if (floor.recurrent + floor.gemm > 0.0) {
-    state.counters["onednn_recurrent_ms"] = floor.recurrent * 1e3;
-    state.counters["onednn_gemm_ms"] = floor.gemm * 1e3;
+  if (has_floor) {
+    state.counters["onednn_recurrent_ms"] = floor->best_recurrent * 1e3;
+    state.counters["onednn_gemm_ms"] = floor->best_gemm * 1e3;
   }
   state.counters["device_MiB"] = double(ctx.peak_allocated_bytes() - before) / double(1 << 20);
 }
