@@ -45,6 +45,10 @@ Context::Context(DeviceInfo device) : device_(std::move(device)) {
   // forward step took 211 s with fma() and 0.1 s with mad(), which lets the driver multiply and
   // add. PoCL's mad() does not fuse: on the AVX2 CPU it made the LSTM's forward 21 % slower.
   base_options_ += device_.fp32_fma ? " -DGESTURECL_FMA=fma" : " -DGESTURECL_FMA=mad";
+  // __builtin_prefetch in the LSTM's fused steps (rnn.cl, RNN_PREFETCH) on PoCL's CPU
+  // device only (DeviceInfo::native_prefetch).
+  base_options_ += device_.native_prefetch ? " -DGESTURECL_NATIVE_PREFETCH=1"
+                                           : " -DGESTURECL_NATIVE_PREFETCH=0";
 }
 
 cl::Program Context::build_source(const std::string& label, const std::string& source,

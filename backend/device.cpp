@@ -91,6 +91,7 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
   const std::string extensions = device_string<CL_DEVICE_EXTENSIONS>(device);
   info.fp64 = double_config != 0 || extensions.find("cl_khr_fp64") != std::string::npos;
   info.simulator = is_simulator(info.platform_name, info.device_name);
+  info.native_prefetch = info.platform_name == "Portable Computing Language" && info.type == "CPU";
   return info;
 }
 

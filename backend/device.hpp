@@ -58,6 +58,12 @@ struct DeviceInfo {
   // it does not (Mesa's llvmpipe), an OpenCL fma() is emulated in software, and the kernels'
   // multiply-adds take mad() instead (Context, GESTURECL_FMA).
   bool fp32_fma = false;
+  // PoCL's CPU device, which compiles kernels with clang to the host's code: there
+  // __builtin_prefetch becomes a prefetch instruction (PoCL's OpenCL prefetch() is a no-op),
+  // and the LSTM's fused steps prefetch their update's operands (Context,
+  // GESTURECL_NATIVE_PREFETCH; rnn.cl, RNN_PREFETCH). Elsewhere (SPIR-V paths, GPU compilers)
+  // the builtin is not assumed to exist.
+  bool native_prefetch = false;
 
   cl::Platform platform;
   cl::Device device;

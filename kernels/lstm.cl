@@ -121,6 +121,13 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   __global const float* mask_h = dir ? mask_h1 : mask_h0;
   const int out_off = dir ? out_off1 : out_off0;
   const int G4 = 4 * H, j0 = jb * 8;
+  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the tile's input projection (RNN_PREFETCH)
+    __global const float* g = G + g_off + b * G4 + j0;
+    RNN_PREFETCH(g);
+    RNN_PREFETCH(g + H);
+    RNN_PREFETCH(g + 2 * H);
+    RNN_PREFETCH(g + 3 * H);
+  }
 #if GESTURECL_WIDE_VECTORS
   // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
   RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32 * H, 32, H)
@@ -215,6 +222,18 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
   __global const float* mask_h = dir ? mask_h1 : mask_h0;
   __global float* dc_carry = dir ? dc_carry1 : dc_carry0;
   const int G4 = 4 * H;
+  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the update's gates, cells and dH (RNN_PREFETCH)
+    for (int u = j0; u < j0 + 32; u += 16) {
+      __global const float* g = Gact + g_off + b * G4 + u;
+      RNN_PREFETCH(g);
+      RNN_PREFETCH(g + H);
+      RNN_PREFETCH(g + 2 * H);
+      RNN_PREFETCH(g + 3 * H);
+      RNN_PREFETCH(cs + c_off + b * H + u);
+      RNN_PREFETCH(cs + c_prev_off + b * H + u);
+      if (dH) RNN_PREFETCH(dH + dh_off + b * ld_dh + u);
+    }
+  }
   if (has_next) {
     RNN_TILE_8X32_INTO(dhrec, H, j0, dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
   }

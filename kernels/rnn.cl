@@ -32,6 +32,20 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
   dh0[i] = carry ? carry[i] + rec : rec;
 }
 
+// RNN_PREFETCH(p): a hint to bring the cache line of p in now. The LSTM's fused steps'
+// pointwise update reads gates and cells that the input projection or the forward wrote long
+// before (13 MB of gates at B 32, T 100, H 256), and its misses waited one after another after
+// the recurrent product; hinted before the product, they overlap it (the LSTM's steps 5-20 %
+// faster per launch on the AVX2 CPU; the GRU's steps measured slower with the same hints and
+// have none). __builtin_prefetch where the host set GESTURECL_NATIVE_PREFETCH (PoCL's CPU
+// device: clang to native code, prefetcht0; PoCL's OpenCL prefetch() does nothing); nothing
+// elsewhere.
+#if GESTURECL_NATIVE_PREFETCH
+#define RNN_PREFETCH(p) __builtin_prefetch(p)
+#else
+#define RNN_PREFETCH(p)
+#endif
+
 // ---- The gates' activations, scalar and 8- and 16-wide (rnn_sigmoid8, rnn_tanh16, ...).
 // exp(x) = 2^n e^r: n = x log2(e) rounded to the nearest integer by adding and subtracting
 // 1.5 * 2^23, r = x - n ln 2 (ln 2 in two parts, so r is exact to float), e^r (|r| <= ln2 / 2) by

@@ -231,6 +231,16 @@ TEST(Timestamps, TheTimerFallsBackToWallTimeWhenTheyAreUnusable) {
 
 // The kernels' multiply-adds are fma() where the device reports fused multiply-add, mad() where
 // fma() would be emulated (context.cpp), and GESTURECL_FMA computes a * b + c either way.
+// The build-option probes below: kernel `probe(y, x)` of `program`, one work-item per element
+// of kProbeInput; returns y.
+const std::vector<float> kProbeInput{0.0f, 1.0f, -2.0f, 0.25f};
+std::vector<float> run_probe(Context& ctx, const cl::Program& program) {
+  Kernel k = Kernel::from_program(ctx, program, "probe");
+  Buffer<float> xb(ctx, kProbeInput), yb(ctx, kProbeInput.size());
+  k.args(yb, xb).launch(kProbeInput.size(), 1);
+  return yb.download();
+}
+
 TEST(FusedMultiplyAdd, FollowsTheDeviceFpConfig) {
   Context& ctx = test_context();
   const cl_device_fp_config config =
@@ -244,12 +254,30 @@ TEST(FusedMultiplyAdd, FollowsTheDeviceFpConfig) {
                    "  const int i = get_global_id(0);\n"
                    "  y[i] = GESTURECL_FMA(x[i], 3.0f, 0.5f);\n"
                    "}\n");
-  Kernel k = Kernel::from_program(ctx, program, "probe");
-  const std::vector<float> x{0.0f, 1.0f, -2.0f, 0.25f};
-  Buffer<float> xb(ctx, x), yb(ctx, x.size());
-  k.args(yb, xb).launch(x.size(), 1);
-  const std::vector<float> y = yb.download();
+  const std::vector<float> x = kProbeInput, y = run_probe(ctx, program);
   for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(y[i], x[i] * 3.0f + 0.5f) << i;
+}
+
+// The LSTM's steps prefetch with __builtin_prefetch only on PoCL's CPU device, where clang
+// compiles to native code (rnn.cl, RNN_PREFETCH); a hint never changes what a kernel computes.
+TEST(NativePrefetch, FollowsThePlatform) {
+  Context& ctx = test_context();
+  const DeviceInfo& d = ctx.device();
+  EXPECT_EQ(d.native_prefetch, d.platform_name == "Portable Computing Language" && d.type == "CPU");
+  const std::string expected =
+      d.native_prefetch ? "-DGESTURECL_NATIVE_PREFETCH=1" : "-DGESTURECL_NATIVE_PREFETCH=0";
+  EXPECT_NE(ctx.build_options().find(expected), std::string::npos) << ctx.build_options();
+
+  cl::Program program = ctx.build_source(
+      "prefetch probe", "__kernel void probe(__global float* y, __global const float* x) {\n"
+                        "  const int i = get_global_id(0);\n"
+                        "#if GESTURECL_NATIVE_PREFETCH\n"
+                        "  __builtin_prefetch(x + i);\n"
+                        "#endif\n"
+                        "  y[i] = 2.0f * x[i];\n"
+                        "}\n");
+  const std::vector<float> x = kProbeInput, y = run_probe(ctx, program);
+  for (size_t i = 0; i < x.size(); ++i) EXPECT_EQ(y[i], 2.0f * x[i]) << i;
 }
 
 TEST(RegisterTile, FollowsTheDeviceWidthUnlessOverridden) {
