@@ -229,8 +229,6 @@ TEST(Timestamps, TheTimerFallsBackToWallTimeWhenTheyAreUnusable) {
   EXPECT_EQ(s.launches, 1u);
 }
 
-// The kernels' multiply-adds are fma() where the device reports fused multiply-add, mad() where
-// fma() would be emulated (context.cpp), and GESTURECL_FMA computes a * b + c either way.
 // The build-option probes below: kernel `probe(y, x)` of `program`, one work-item per element
 // of kProbeInput; returns y.
 const std::vector<float> kProbeInput{0.0f, 1.0f, -2.0f, 0.25f};
@@ -241,6 +239,8 @@ std::vector<float> run_probe(Context& ctx, const cl::Program& program) {
   return yb.download();
 }
 
+// The kernels' multiply-adds are fma() where the device reports fused multiply-add, mad() where
+// fma() would be emulated (context.cpp), and GESTURECL_FMA computes a * b + c either way.
 TEST(FusedMultiplyAdd, FollowsTheDeviceFpConfig) {
   Context& ctx = test_context();
   const cl_device_fp_config config =
