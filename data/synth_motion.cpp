@@ -120,6 +120,7 @@ struct Key {
 
 struct Planner {
   std::mt19937_64& rng;
+  double take_end;  // the take's length (s): no phase reaches past it
   std::vector<Key> keys;
   std::vector<PhaseSegment> phases;
   V3 rest[2], rest_hold[2];
@@ -187,6 +188,7 @@ struct Planner {
     const double pre = uniform(rng, 0, 1) < 0.12 ? uniform(rng, 0.1, 0.25) : 0.0;
     const double prep_start = s0 - pre - pd;
     if (prep_start < t + 0.05) return;  // too close to the previous gesture
+    if (s1 > take_end) return;          // its stroke would end after the take
     settle(prep_start, true);
     const double r = uniform(rng, 0, 1);
     // Right alone below 0.45, left alone below 0.70, both above.
@@ -221,7 +223,7 @@ struct Planner {
       t = s0;
     }
     if (uniform(rng, 0, 1) < 0.04) {  // an independent hold: a held pose without a stroke
-      const double until = s1 + uniform(rng, 0.3, 0.8);
+      const double until = std::min(s1 + uniform(rng, 0.3, 0.8), take_end);
       stay(until);
       label(t, until, Phase::IndependentHold);
       t = until;
@@ -265,7 +267,6 @@ std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c,
   std::vector<float> f0 = pitch(a.samples, c, F);
   clean_pitch(f0, c);
   std::vector<double> energy(static_cast<size_t>(F));
-  double top = -200;
   for (int i = 0; i < F; ++i) {
     double e = 0;
     for (int n = 0; n < c.window; ++n) {
@@ -274,8 +275,15 @@ std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c,
       e += v * v;
     }
     energy[size_t(i)] = 10 * std::log10(e / c.window + 1e-12);
-    top = std::max(top, energy[size_t(i)]);
   }
+  return prosodic_peaks(energy, f0, double(c.hop) / c.sample_rate, c.window / 2.0 / c.sample_rate, active_out);
+}
+
+std::vector<ProsodicPeak> prosodic_peaks(const std::vector<double>& energy, const std::vector<float>& f0,
+                                         double frame_seconds, double time0, std::vector<bool>* active_out) {
+  const int F = int(std::min(energy.size(), f0.size()));
+  double top = -200;
+  for (int i = 0; i < F; ++i) top = std::max(top, energy[size_t(i)]);
   std::vector<bool> active(static_cast<size_t>(F));
   double sum_e = 0, sq_e = 0, sum_f = 0, sq_f = 0;
   int n_e = 0, n_f = 0;
@@ -317,7 +325,7 @@ std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c,
   }
   std::sort(cand.rbegin(), cand.rend());
   for (const auto& [s, i] : cand) {
-    const double t = (i * c.hop + c.window / 2.0) / c.sample_rate;
+    const double t = time0 + i * frame_seconds;
     bool far = true;
     for (const ProsodicPeak& p : peaks) far = far && std::abs(p.time - t) >= 0.45;
     if (far) peaks.push_back({t, s});
@@ -339,7 +347,7 @@ SynthMotion synthesize_motion(const Audio& speech16k, double seconds, std::mt199
   fc.sample_rate = speech16k.sample_rate;
   std::vector<bool> active;
   out.peaks = prosodic_peaks(speech16k, fc, &active);
-  Planner plan{rng, {}, {}, {}, {}};
+  Planner plan{rng, seconds, {}, {}, {}, {}};
   for (int s = 0; s < 2; ++s) {
     const double x = s == 0 ? 1.0 : -1.0;
     plan.rest[s] = {20 * x, 90, 3};

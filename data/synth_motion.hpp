@@ -47,6 +47,12 @@ BvhMotion synthetic_skeleton();
 // the loudest frame).
 std::vector<ProsodicPeak> prosodic_peaks(const Audio& speech16k, const FeatureConfig& features,
                                          std::vector<bool>* active = nullptr);
+// The same peak picking on per-frame energy (dB) and F0 (Hz, 0 unvoiced) that are already
+// computed (`gesturecl eval` takes them from a cache's features: F0, and the first MFCC as the
+// mean log mel energy): frame i is at time_of_frame0 + i * frame_seconds.
+std::vector<ProsodicPeak> prosodic_peaks(const std::vector<double>& energy_db, const std::vector<float>& f0,
+                                         double frame_seconds, double time_of_frame0,
+                                         std::vector<bool>* active = nullptr);
 
 // The motion for a take of `seconds`, from its 16 kHz speech.
 SynthMotion synthesize_motion(const Audio& speech16k, double seconds, std::mt19937_64& rng, double fps = 120.0);
