@@ -263,19 +263,25 @@ void gru_family(Runner& r) {
 
 // ---- Minibatch discrimination (eq. 2): out = [x, o(x)], dx and dW.
 void minibatch_family(Runner& r) {
-  std::vector<reference::MinibatchShape> shapes{{1, 1, 1, 1}, {3, 7, 3, 5}, {7, 33, 7, 3}, {3, 257, 93, 1}};
-  if (!r.quick) shapes.push_back({32, 6300, 300, 5});  // the paper's minibatch discriminator
+  // Groups: the per-frame discriminator's time steps (7 of 3 frames here, 100 of 32 at the paper's).
+  std::vector<reference::MinibatchShape> shapes{{1, 1, 1, 1}, {3, 7, 3, 5}, {7, 33, 7, 3}, {3, 257, 93, 1},
+                                                {21, 7, 3, 5, 7}};
+  if (!r.quick) {
+    shapes.push_back({32, 6300, 300, 5});        // the paper's minibatch discriminator, windows
+    shapes.push_back({3200, 63, 300, 5, 100});   // ... per frame
+  }
   for (const auto& s : shapes) {
-    const std::string shape = dims({{"N", s.N}, {"A", s.A}, {"K", s.K}, {"C", s.C}});
+    std::string shape = dims({{"N", s.N}, {"A", s.A}, {"K", s.K}, {"C", s.C}});
+    if (s.groups > 1) shape += "_groups" + std::to_string(s.groups);
     const double k = 1.0 / std::sqrt(static_cast<double>(s.A));
-    const auto x = random_values(size_t(s.N) * s.A, 11), W = random_values(size_t(s.A) * s.K * s.C, 12, -k, k);
+    const auto W = random_values(size_t(s.A) * s.K * s.C, 12, -k, k), x = reference::minibatch_inputs(s, W, 11);
     const auto dout = random_values(size_t(s.N) * (s.A + s.K), 13);
     nn::MinibatchDiscrimination mbd(r.ctx, "minibatch", s.A, s.K, s.C);
     mbd.weight.value.upload(to_float(W));
     Buffer<float> x_dev(r.ctx, to_float(x)), out(r.ctx, size_t(s.N) * (s.A + s.K));
     Buffer<float> dout_dev(r.ctx, to_float(dout)), dx(r.ctx, size_t(s.N) * s.A);
     r.time([&] {
-      mbd.forward(x_dev, s.N, out);
+      mbd.forward(x_dev, s.N, out, s.groups);
       mbd.backward(dout_dev, &dx);
     });
     r.check(shape, "out", out.download(), reference::minibatch_forward(s, x, W), {1e-5 * s.N, 1e-4});

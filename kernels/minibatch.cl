@@ -8,6 +8,10 @@
 // them (out and dM hold those rows only). One process: row0 = 0, rows = N. In data-parallel
 // training (nn/layers/replicas.hpp) M is every replica's rows in replica order and a replica computes
 // its own rows: each sample is still compared with every other sample of the global batch.
+// Groups: the rows are P blocks (one per replica; 1 in one process) of G groups of S
+// consecutive rows, N = P * G * S, and a sample is compared only with the samples of its own
+// group in every block (G = 1: with all of them). The per-frame minibatch discriminator
+// compares the frames of one time step (rows t * B .. t * B + B - 1 of a time-major batch).
 
 inline float mbd_distance(__global const float* M, const int i, const int j, const int k,
                           const int C, const int KC) {
@@ -16,18 +20,26 @@ inline float mbd_distance(__global const float* M, const int i, const int j, con
   return d;
 }
 
+// The first row of sample i's group in block p.
+inline int mbd_group_row(const int i, const int p, const int S, const int G) {
+  return (p * G + (i / S) % G) * S;
+}
+
 // Work-item (k, r): row i = row0 + r. Writes o[i,k] to out[r * ld_out + out_off + k].
 __kernel void minibatch_forward(__global float* out, const int out_off, const int ld_out,
-                                __global const float* M, const int N, const int K,
-                                const int C, const int row0, const int rows) {
+                                __global const float* M, const int S, const int G, const int P,
+                                const int K, const int C, const int row0, const int rows) {
   const int k = get_global_id(0);
   const int r = get_global_id(1);
   if (k >= K || r >= rows) return;
   const int i = row0 + r;
   const int KC = K * C;
   float o = 0.0f;
-  for (int j = 0; j < N; ++j) {
-    if (j != i) o += exp(-mbd_distance(M, i, j, k, C, KC));
+  for (int p = 0; p < P; ++p) {
+    const int first = mbd_group_row(i, p, S, G);
+    for (int j = first; j < first + S; ++j) {
+      if (j != i) o += exp(-mbd_distance(M, i, j, k, C, KC));
+    }
   }
   out[r * ld_out + out_off + k] = o;
 }
@@ -40,8 +52,8 @@ __kernel void minibatch_forward(__global float* out, const int out_off, const in
 // (this work-item's own C floats) and take the same additions in the same order as before.
 __kernel void minibatch_backward(__global float* dM, __global const float* M,
                                  __global const float* dout, const int dout_off,
-                                 const int ld_dout, const int N, const int K, const int C,
-                                 const int row0, const int rows) {
+                                 const int ld_dout, const int S, const int G, const int P,
+                                 const int K, const int C, const int row0, const int rows) {
   const int k = get_global_id(0);
   const int r = get_global_id(1);
   if (k >= K || r >= rows) return;
@@ -51,10 +63,13 @@ __kernel void minibatch_backward(__global float* dM, __global const float* M,
   __global const float* mi = M + i * KC + k * C;
   __global float* dm = dM + r * KC + k * C;
   for (int c = 0; c < C; ++c) dm[c] = 0.0f;
-  for (int j = 0; j < N; ++j) {
-    if (j == i) continue;
-    const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
-    __global const float* mj = M + j * KC + k * C;
-    for (int c = 0; c < C; ++c) dm[c] -= w * sign(mi[c] - mj[c]);
+  for (int p = 0; p < P; ++p) {
+    const int first = mbd_group_row(i, p, S, G);
+    for (int j = first; j < first + S; ++j) {
+      if (j == i) continue;
+      const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
+      __global const float* mj = M + j * KC + k * C;
+      for (int c = 0; c < C; ++c) dm[c] -= w * sign(mi[c] - mj[c]);
+    }
   }
 }

@@ -83,6 +83,12 @@ gesturecl_add_test(hostile_input_test SOURCES hostile_input_test.cpp LABELS data
 target_link_libraries(hostile_input_test PRIVATE gesturecl::train PkgConfig::SNDFILE)
 gesturecl_add_test(synth_test SOURCES synth_test.cpp LABELS data)
 target_link_libraries(synth_test PRIVATE gesturecl::train)
+# The sweep of synthetic takes over seeds and lengths (about 4 minutes whole): ctest runs its
+# first 14 seeds; `build/tests/synth_sweep_test` alone runs all 50.
+add_executable(synth_sweep_test synth_sweep_test.cpp)
+target_link_libraries(synth_sweep_test PRIVATE gesturecl::data GTest::gtest_main gesturecl::warnings)
+add_test(NAME synth_sweep COMMAND synth_sweep_test)
+set_tests_properties(synth_sweep PROPERTIES LABELS "data;slow" ENVIRONMENT "GESTURECL_SYNTH_SEEDS=14" TIMEOUT 600)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 
 # The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small
@@ -97,7 +103,7 @@ if(TARGET gemm_test AND OCLGRIND_EXECUTABLE)
   set_tests_properties(gemm_nt_dot_oclgrind PROPERTIES ENVIRONMENT "OCLGRIND_UNINITIALIZED=0")
 endif()
 gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
-gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*")
+gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*:*N21_A7_K3_C5_groups7*")
 set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
 gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}")
 # The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout). The LSTM's fused

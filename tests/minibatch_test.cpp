@@ -23,36 +23,55 @@ struct MbdCase {
 std::vector<MbdCase> mbd_cases() {
   return {{"N1_A1_K1_C1", {1, 1, 1, 1}},       {"N3_A7_K3_C5", {3, 7, 3, 5}},
           {"N7_A33_K7_C3", {7, 33, 7, 3}},     {"N33_A93_K33_C5", {33, 93, 33, 5}},
-          {"N3_A257_K93_C1", {3, 257, 93, 1}}, {"paper_N32_A6300_K300_C5", {32, 6300, 300, 5}}};
+          {"N3_A257_K93_C1", {3, 257, 93, 1}}, {"paper_N32_A6300_K300_C5", {32, 6300, 300, 5}},
+          // Groups (the per-frame discriminator: T time steps of B frames): 7 groups of 3, 33 of 1
+          // (nothing to compare: o = 0), and the paper's frames (100 steps of 32).
+          {"N21_A7_K3_C5_groups7", {21, 7, 3, 5, 7}}, {"N33_A5_K3_C2_groups33", {33, 5, 3, 2, 33}},
+          {"paper_frames_N3200_A63_K300_C5_groups100", {3200, 63, 300, 5, 100}}};
 }
 
-// W scaled so that projections are O(1) and exp(-d) stays away from 0 and 1.
+// W scaled so that projections are O(1) and exp(-d) stays away from 0 and 1. (The inputs x keep
+// away from dM's kinks: reference::minibatch_inputs.)
 std::vector<double> mbd_weight(const MinibatchShape& s, std::uint32_t seed) {
   const double k = 1.0 / std::sqrt(static_cast<double>(s.A));
   return random_values(size_t(s.A) * s.K * s.C, seed, -k, k);
 }
 
 TEST(MinibatchDiscrimination, ReferenceBackwardMatchesFiniteDifferences) {
-  const MinibatchShape s{4, 3, 2, 3};
-  std::vector<double> x = random_values(size_t(s.N) * s.A, 1), W = mbd_weight(s, 2);
-  const auto R = random_values(size_t(s.N) * (s.A + s.K), 3);
-  const auto loss = [&] { return dot(reference::minibatch_forward(s, x, W), R); };
-  const auto g = reference::minibatch_backward(s, x, W, R);
-  const Tolerance fd{1e-7, 1e-5};  // random inputs keep every |M_i - M_j| away from the kink at 0
-  EXPECT_TRUE(all_close("dx", g.dx, finite_difference(x, loss), fd));
-  EXPECT_TRUE(all_close("dW", g.dW, finite_difference(W, loss), fd));
+  // Without groups, and 2 groups of 3.
+  for (const MinibatchShape s : {MinibatchShape{4, 3, 2, 3}, MinibatchShape{6, 3, 2, 3, 2}}) {
+    std::vector<double> x = random_values(size_t(s.N) * s.A, 1), W = mbd_weight(s, 2);
+    const auto R = random_values(size_t(s.N) * (s.A + s.K), 3);
+    const auto loss = [&] { return dot(reference::minibatch_forward(s, x, W), R); };
+    const auto g = reference::minibatch_backward(s, x, W, R);
+    const Tolerance fd{1e-7, 1e-5};  // random inputs keep every |M_i - M_j| away from the kink at 0
+    EXPECT_TRUE(all_close("dx", g.dx, finite_difference(x, loss), fd));
+    EXPECT_TRUE(all_close("dW", g.dW, finite_difference(W, loss), fd));
+  }
+}
+
+// Groups compare within themselves: the groups' outputs are those of each group alone.
+TEST(MinibatchDiscrimination, GroupsAreSeparateBatches) {
+  const MinibatchShape all{6, 4, 3, 2, 2}, one{3, 4, 3, 2};
+  const auto x = random_values(size_t(all.N) * all.A, 5), W = mbd_weight(all, 6);
+  const auto out = reference::minibatch_forward(all, x, W);
+  for (int g = 0; g < 2; ++g) {
+    const std::vector<double> xg(x.begin() + g * 3 * all.A, x.begin() + (g + 1) * 3 * all.A);
+    const auto want = reference::minibatch_forward(one, xg, W);
+    for (size_t i = 0; i < want.size(); ++i) EXPECT_DOUBLE_EQ(out[size_t(g) * want.size() + i], want[i]);
+  }
 }
 
 class MbdSweep : public ::testing::TestWithParam<MbdCase> {};
 
 void check_mbd(const MinibatchShape& s, bool backward) {
   Context& ctx = test_context();
-  const auto x = random_values(size_t(s.N) * s.A, 11), W = mbd_weight(s, 12);
+  const auto W = mbd_weight(s, 12), x = reference::minibatch_inputs(s, W, 11);
   nn::MinibatchDiscrimination mbd(ctx, "minibatch", s.A, s.K, s.C);
   EXPECT_EQ(mbd.weight.name, "minibatch.weight");
   mbd.weight.value.upload(to_float(W));
   GuardedBuffer x_dev(ctx, x), out(ctx, size_t(s.N) * (s.A + s.K));
-  mbd.forward(*x_dev, s.N, *out);
+  mbd.forward(*x_dev, s.N, *out, s.groups);
   EXPECT_TRUE(out.guards_intact("out"));
   // o sums N-1 exponentials of A-term projections.
   const Tolerance tol{1e-5 * s.N, 1e-4};

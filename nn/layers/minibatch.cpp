@@ -22,9 +22,15 @@ MinibatchDiscrimination::MinibatchDiscrimination(Context& ctx, const std::string
       g_(ctx, 1),
       g_all_(ctx, 1) {}
 
-void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<float>& out) {
+void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<float>& out, int groups) {
   const int KC = K_ * C_, W = A_ + K_;
+  if (groups < 1 || N % groups != 0) {
+    throw BackendError("minibatch discrimination: " + std::to_string(N) + " samples do not make " +
+                       std::to_string(groups) + " equal groups");
+  }
   N_ = N;
+  G_ = groups;
+  const int S = N / groups;
   x_ = &x;
   ensure_size(ctx_, m_, size_t(N) * KC);
   gemm_.run(GemmForm::NN, N, KC, A_, 1.0f, {&x, 0, A_}, {&weight.value, 0, KC}, 0.0f, {&m_, 0, KC});
@@ -33,17 +39,17 @@ void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<floa
     const int P = replicas_->count();
     ensure_size(ctx_, m_all_, size_t(P) * N * KC);
     replicas_->gather(m_, size_t(N) * KC, m_all_);
-    forward_.args(out, A_, W, m_all_, P * N, K_, C_, replicas_->index() * N, N)
+    forward_.args(out, A_, W, m_all_, S, G_, P, K_, C_, replicas_->index() * N, N)
         .launch(Range(K_, N), Range(std::min(K_, 64), 1));
     return;
   }
-  forward_.args(out, A_, W, m_, N, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
+  forward_.args(out, A_, W, m_, S, G_, 1, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
 }
 
 void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>* dx,
                                        bool accumulate_dx) {
   if (x_ == nullptr) throw BackendError("MinibatchDiscrimination::backward before forward");
-  const int N = N_, KC = K_ * C_, W = A_ + K_;
+  const int N = N_, KC = K_ * C_, W = A_ + K_, S = N / G_;
   ensure_size(ctx_, dm_, size_t(N) * KC);
   if (distributed(replicas_)) {
     // Every replica's g = dL/do: the backward of a row sums over all the rows it was compared with.
@@ -52,10 +58,10 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
     ensure_size(ctx_, g_all_, size_t(P) * N * K_);
     ops_.copy_block(g_, 0, K_, dout, A_, W, N, K_);
     replicas_->gather(g_, size_t(N) * K_, g_all_);
-    backward_.args(dm_, m_all_, g_all_, 0, K_, P * N, K_, C_, replicas_->index() * N, N)
+    backward_.args(dm_, m_all_, g_all_, 0, K_, S, G_, P, K_, C_, replicas_->index() * N, N)
         .launch(Range(K_, N), Range(std::min(K_, 64), 1));
   } else {
-    backward_.args(dm_, m_, dout, A_, W, N, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
+    backward_.args(dm_, m_, dout, A_, W, S, G_, 1, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
   }
   if (!weight.frozen) {
     gemm_.run(GemmForm::TN, A_, KC, N, 1.0f, {x_, 0, A_}, {&dm_, 0, KC}, 1.0f, {&weight.grad, 0, KC});

@@ -27,8 +27,10 @@ class MinibatchDiscrimination {
   // Compare with every replica's samples (null: this process's batch alone).
   void set_replicas(Replicas* r) { replicas_ = r; }
 
-  // x (N, A) -> out (N, A + K). Keeps a reference to x for backward.
-  void forward(const Buffer<float>& x, int N, Buffer<float>& out);
+  // x (N, A) -> out (N, A + K). Keeps a reference to x for backward. groups G: the N rows are
+  // G groups of N / G consecutive rows, and a sample is compared with its own group alone (with
+  // replicas, with its group in every replica's rows); N must be a multiple of G.
+  void forward(const Buffer<float>& x, int N, Buffer<float>& out, int groups = 1);
   // dout (N, A + K) -> weight.grad += ..., dx (N, A) written (or added to).
   void backward(const Buffer<float>& dout, Buffer<float>* dx, bool accumulate_dx = false);
 
@@ -40,7 +42,7 @@ class MinibatchDiscrimination {
   TensorOps ops_;
   Kernel forward_, backward_;
   int A_, K_, C_;
-  int N_ = 0;
+  int N_ = 0, G_ = 1;
   const Buffer<float>* x_ = nullptr;
   Buffer<float> m_, dm_;          // (N, K*C)
   Buffer<float> dm_t_, dx_t_, dx_tmp_;  // dm^T (K*C, N), dx^T (A, N), dx (N, A) when accumulating
