@@ -161,15 +161,16 @@ int main(int argc, char** argv) {
   generate->add_option("-o,--output", gen_args.output, "motion file to write")->required()->check(kNonEmptyPath);
   generate->add_option("--format", gen_args.format, "bvh, csv, json or npy (default: the output's extension)")
       ->check(CLI::IsMember({"bvh", "csv", "json", "npy"}));
-  generate->add_option("--fps", gen_args.fps, "100 (the five 20 fps offsets interleaved, §3.1) or 20 (default 100)")
+  generate->add_option("--fps", gen_args.fps, "100 (the one 20 fps motion through a Catmull-Rom spline, passing through its frames) or 20 (default 100)")
       ->check(CLI::IsMember({100, 20}));
   generate->add_flag("--allow-narrowband", gen_args.allow_narrowband,
                      "accept speech recorded below 16 kHz (its top mel filters are empty; warned)");
 
   CLI::App* eval = cli.add_subcommand(
       "eval", "Measure a finished run on held-out data: classifier F1 (Table 2), discriminator accuracies, "
-              "generated vs real motion (spread, velocity and acceleration histograms, jerk, eq. 4 and 5 on "
-              "held-out data), phase structure, a kinematic Fréchet distance");
+              "generated vs real motion on windows (spread, velocity and acceleration histograms, jerk, eq. 4 and 5), "
+              "phase structure, a kinematic Fréchet distance; and the output view: whole held-out sequences "
+              "through generate's path at 100 and 20 fps (kinematics, GENEA measures, beats, phases)");
   app::EvalArgs eval_args;
   eval->add_option("run_dir", eval_args.run_dir, "a run folder of gesturecl train")->required()->check(CLI::ExistingDirectory);
   eval->add_option("--data", eval_args.cache, "the prepared dataset (default: the one the run was trained on)")

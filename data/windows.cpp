@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 namespace gesturecl::data {
 
@@ -156,15 +158,30 @@ std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows
   return out;
 }
 
+void speech_frame(const std::vector<float>& features, int frames, int S, int f, SpeechFrames how, float* out) {
+  if (how == SpeechFrames::Pick) {
+    std::copy(features.begin() + long(size_t(f) * S), features.begin() + long(size_t(f + 1) * S), out);
+    return;
+  }
+  for (int k = 0; k < S; ++k) out[k] = 0.0f;
+  for (int d = -2; d <= 2; ++d) {
+    const float* row = &features[size_t(std::clamp(f + d, 0, frames - 1)) * S];
+    for (int k = 0; k < S; ++k) out[k] += 0.2f * row[k];
+  }
+}
+
 Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTake>& takes,
                  const Normalisation& z, int classes, const WindowOptions& o) {
   Batch out;
   out.T = o.frames;
   out.B = static_cast<int>(batch.size());
-  const int T = out.T, B = out.B;
+  out.P = o.warmup;
+  const int T = out.T, B = out.B, P = out.P;
   out.speech.resize(size_t(T) * B * kSpeech);
   out.motion.resize(size_t(T) * B * kMotion);
   out.labels.resize(size_t(T) * B);
+  if (P > 0) out.context.resize(size_t(P + T) * B * kSpeech);
+  float frame[kSpeech];
   for (int b = 0; b < B; ++b) {
     const Window& w = batch[size_t(b)];
     const PreparedTake& take = takes[size_t(w.take)];
@@ -172,13 +189,48 @@ Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTak
     for (int t = 0; t < T; ++t) {
       const int f = w.offset + o.step * (w.start + t);
       const size_t row = size_t(t) * B + b;
-      for (int k = 0; k < kSpeech; ++k) {
-        out.speech[row * kSpeech + k] = z.speech(take.speech[size_t(f) * kSpeech + k], int(k));
-      }
+      speech_frame(take.speech, take.frames, kSpeech, f, o.speech, frame);
+      for (int k = 0; k < kSpeech; ++k) out.speech[row * kSpeech + k] = z.speech(frame[k], int(k));
       for (int k = 0; k < kMotion; ++k) {
         out.motion[row * kMotion + k] = z.motion(take.motion[size_t(f) * kMotion + k], int(k));
       }
       out.labels[row] = labels[size_t(f)];
+    }
+    for (int t = -P; t < T && P > 0; ++t) {
+      const int f = w.offset + o.step * std::max(w.start + t, 0);
+      const size_t row = size_t(t + P) * B + b;
+      speech_frame(take.speech, take.frames, kSpeech, f, o.speech, frame);
+      for (int k = 0; k < kSpeech; ++k) out.context[row * kSpeech + k] = z.speech(frame[k], int(k));
+    }
+  }
+  return out;
+}
+
+std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V, int step) {
+  if (T < 1 || V < 1 || step < 1 || y.size() != size_t(T) * V) {
+    throw std::invalid_argument("interpolate_stream: " + std::to_string(y.size()) + " values are not " +
+                                std::to_string(T) + " frames of " + std::to_string(V));
+  }
+  const int n = step * (T - 1) + 1;
+  std::vector<float> out(size_t(n) * V);
+  // Stream frame k, for k in [-1, T]: the ends extended linearly (p[-1] = 2 p[0] - p[1]).
+  const auto at = [&](int k, int v) -> double {
+    if (T == 1) return y[size_t(v)];
+    if (k < 0) return 2.0 * y[size_t(v)] - y[size_t(V) + v];
+    if (k >= T) return 2.0 * y[size_t(T - 1) * V + v] - y[size_t(T - 2) * V + v];
+    return y[size_t(k) * V + v];
+  };
+  for (int i = 0; i < n; ++i) {
+    const int k = i / step, r = i % step;
+    if (r == 0) {
+      std::copy(y.begin() + long(size_t(k) * V), y.begin() + long(size_t(k + 1) * V), out.begin() + long(size_t(i) * V));
+      continue;
+    }
+    const double s = double(r) / step, s2 = s * s, s3 = s2 * s;
+    for (int v = 0; v < V; ++v) {
+      const double p0 = at(k - 1, v), p1 = at(k, v), p2 = at(k + 1, v), p3 = at(k + 2, v);
+      out[size_t(i) * V + v] = float(0.5 * (2 * p1 + (p2 - p0) * s + (2 * p0 - 5 * p1 + 4 * p2 - p3) * s2 +
+                                            (3 * p1 - p0 - 3 * p2 + p3) * s3));
     }
   }
   return out;

@@ -34,10 +34,20 @@ struct Segment {
   int start = 0, end = 0;  // 100 fps frames, [start, end)
 };
 
+// How a 20 fps speech frame comes from the 100 fps features: Pick takes 100 fps frame 5t + o
+// (our reading of §3.1), Mean the mean of the five frames centred on it (a low-pass before the
+// decimation, as Kucherenko et al.'s 20 fps features are averaged; the ends repeat the edge frame).
+enum class SpeechFrames { Pick, Mean };
+
 struct WindowOptions {
   int frames = 100;  // T at 20 fps
   int step = 5;      // 100 fps -> 20 fps
+  SpeechFrames speech = SpeechFrames::Pick;
+  int warmup = 0;    // P: 20 fps speech frames before each window for the generator to run over first
 };
+
+// The raw 20 fps speech frame centred on 100 fps frame f of features (frames, S) into out (S).
+void speech_frame(const std::vector<float>& features, int frames, int S, int f, SpeechFrames how, float* out);
 
 struct Window {
   int take = 0, offset = 0;
@@ -64,13 +74,30 @@ std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows
                                               const WindowOptions& o = {});
 
 // A batch as time-major tensors: speech (T, B, 27), motion (T, B, 63), labels (T, B) of the
-// given scheme (6 or 4), normalised.
+// given scheme (6 or 4), normalised; with warm-up P > 0 also context (P + T, B, 27): the P
+// speech frames before each window, then the window's (frames before the take's first repeat
+// its first frame of that offset).
 struct Batch {
-  int T = 0, B = 0;
-  std::vector<float> speech, motion;
+  int T = 0, B = 0, P = 0;
+  std::vector<float> speech, motion, context;
   std::vector<int> labels;
 };
 Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTake>& takes,
                  const Normalisation& norm, int classes, const WindowOptions& o = {});
+
+// Generation's motion at 100 fps from the one 20 fps stream the model computes (the five
+// offsets are training augmentation; interleaving them into an output would jump between five
+// independent motions every 10 ms): the uniform Catmull-Rom spline through the stream's frames.
+// Frame step * t of the result is frame t of the stream exactly, so the 20 fps and the 100 fps
+// output describe the same motion; between two frames the cubic of frames t-1 .. t+2 (the ends
+// extended linearly), so the velocity is continuous and each output frame needs one stream
+// frame of lookahead. Its kernel is zero at every multiple of 20 Hz and below 0.3 % of its DC
+// gain within 2 Hz of one, so the result holds no 20 Hz line. Chosen over linear
+// interpolation (velocity steps every 50 ms: on real motion subsampled to 20 fps and
+// interpolated back, 4.9x the 100 fps jerk) and a natural cubic spline (0.74x, but each frame
+// depends on the whole recording): Catmull-Rom gives 1.01x the speed, 1.05x the acceleration
+// and 1.2x the jerk of the real 100 fps motion (docs in the README's "Generation").
+// y (T, V) -> (step (T - 1) + 1, V); T = 1 gives the one frame.
+std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V, int step = 5);
 
 }  // namespace gesturecl::data

@@ -353,6 +353,79 @@ TEST(Windows, TwentyFpsFromFiveOffsetsAndConsecutiveBatches) {
     }
 }
 
+// The generator's warm-up (WindowOptions::warmup P): context holds the P speech frames of the
+// same offset before each window, then the window's own (its last T frames are speech), and a
+// window at the take's start repeats its first frame; SpeechFrames::Mean averages the five
+// 100 fps frames centred on each 20 fps one (the take's edges repeat the edge frame).
+TEST(Windows, WarmUpContextAndMeanSpeechFrames) {
+  const std::vector<data::PreparedTake> takes = {synthetic_take(0, 2000)};
+  const auto windows = data::make_windows(takes, {}, data::Split::Train);
+  data::Normalisation z;
+  z.speech_mean.assign(27, 0.0f);
+  z.speech_std.assign(27, 1.0f);
+  z.motion_mean.assign(63, 0.0f);
+  z.motion_std.assign(63, 1.0f);
+  std::vector<data::Window> batch;
+  for (const data::Window& w : windows)
+    if (w.offset == 2 && (w.start == 0 || w.start == 100)) batch.push_back(w);
+  ASSERT_EQ(batch.size(), 2u);
+  data::WindowOptions o;
+  o.warmup = 7;
+  const data::Batch b = data::fill_batch(batch, takes, z, 6, o);
+  ASSERT_EQ(b.P, 7);
+  ASSERT_EQ(b.context.size(), size_t(107) * 2 * 27);
+  for (int t = -7; t < 100; ++t)
+    for (int k = 0; k < 2; ++k) {
+      const int f = 2 + 5 * std::max(batch[size_t(k)].start + t, 0);
+      EXPECT_EQ(b.context[(size_t(t + 7) * 2 + k) * 27 + 4], float(f + 4)) << "t " << t << ", window " << k;
+      if (t >= 0) {
+        EXPECT_EQ(b.context[(size_t(t + 7) * 2 + k) * 27 + 4], b.speech[(size_t(t) * 2 + k) * 27 + 4]);
+      }
+    }
+  EXPECT_TRUE(data::fill_batch(batch, takes, z, 6).context.empty());
+  // Mean: the values are linear in the frame, so the mean of f-2 .. f+2 is f's own away from the
+  // edges; at the take's first frame the edge repeats: (0 + 0 + 0 + 1 + 2) / 5.
+  float frame[27];
+  data::speech_frame(takes[0].speech, 2000, 27, 500, data::SpeechFrames::Mean, frame);
+  EXPECT_NEAR(frame[3], 503.0f, 1e-3);
+  data::speech_frame(takes[0].speech, 2000, 27, 0, data::SpeechFrames::Mean, frame);
+  EXPECT_NEAR(frame[0], 0.6f, 1e-5);
+  data::speech_frame(takes[0].speech, 2000, 27, 1999, data::SpeechFrames::Pick, frame);
+  EXPECT_EQ(frame[0], 1999.0f);
+}
+
+// Generation's 100 fps motion from one 20 fps stream (data::interpolate_stream): it passes
+// through every stream frame, reproduces a straight path everywhere and a parabola between its
+// second and next-to-last frames (Catmull-Rom's tangents are exact there), and refuses a
+// stream whose size is not its frames.
+TEST(Windows, TheOneHundredFpsMotionPassesThroughItsTwentyFpsFrames) {
+  const int T = 9, V = 2;
+  std::vector<float> line(size_t(T) * V), parabola(size_t(T) * V);
+  for (int t = 0; t < T; ++t) {
+    line[size_t(t) * V] = 3.0f * t - 4.0f;
+    line[size_t(t) * V + 1] = -0.5f * t;
+    parabola[size_t(t) * V] = float(t * t);
+    parabola[size_t(t) * V + 1] = float(2 * t * t - 7 * t);
+  }
+  const std::vector<float> a = data::interpolate_stream(line, T, V), b = data::interpolate_stream(parabola, T, V);
+  ASSERT_EQ(a.size(), size_t(5 * (T - 1) + 1) * V);
+  for (int i = 0; i < 5 * (T - 1) + 1; ++i) {
+    const double u = i / 5.0;
+    EXPECT_NEAR(a[size_t(i) * V], 3.0 * u - 4.0, 1e-5) << i;
+    EXPECT_NEAR(a[size_t(i) * V + 1], -0.5 * u, 1e-5) << i;
+    if (i % 5 == 0) {
+      EXPECT_EQ(b[size_t(i) * V], parabola[size_t(i / 5) * V]) << "frame " << i << " is stream frame " << i / 5;
+      EXPECT_EQ(b[size_t(i) * V + 1], parabola[size_t(i / 5) * V + 1]);
+    }
+    if (i >= 5 && i <= 5 * (T - 2)) {
+      EXPECT_NEAR(b[size_t(i) * V], u * u, 1e-4) << i;
+      EXPECT_NEAR(b[size_t(i) * V + 1], 2 * u * u - 7 * u, 1e-4) << i;
+    }
+  }
+  EXPECT_EQ(data::interpolate_stream({1.0f, 2.0f}, 1, 2), (std::vector<float>{1.0f, 2.0f}));
+  EXPECT_THROW(data::interpolate_stream({1.0f, 2.0f, 3.0f}, 2, 2), std::invalid_argument);
+}
+
 TEST(Windows, ValidationSegmentsAndNormalisationFromTrainingFramesOnly) {
   const std::vector<data::PreparedTake> takes = {synthetic_take(0, 60000), synthetic_take(1, 40000)};
   const auto segs = data::choose_validation(takes, 13, 30.0, 7);

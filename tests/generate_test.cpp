@@ -1,9 +1,11 @@
 // Generation (train/generate.hpp, data/motion_export.hpp, `gesturecl generate`): a small model
 // saved as a run would save it generates from real speech (pocketsphinx-testdata's LibriVox
-// recordings); the output is the generator's, run offset by offset by hand, interleaved and
-// de-normalised; a 10-minute recording works and its first 50 s equal a 50 s prefix's (no
-// windows, so no seams); every format reads back (BVH through assimp); bad input is refused
-// with the file and the problem.
+// recordings); the 20 fps output is the generator's one stream, run by hand and de-normalised,
+// and the 100 fps output passes through it every fifth frame; the 100 fps motion is smooth (no
+// faster than its 20 fps frames say, no 20 Hz line), where interleaving the five offsets was
+// not; a 10-minute recording works and its first 50 s equal a 50 s prefix's (no windows, so no
+// seams); every format reads back (BVH through assimp); bad input is refused with the file and
+// the problem.
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
@@ -22,6 +24,7 @@
 #include "tests/test_files.hpp"
 #include "train/dataset_cache.hpp"
 #include "train/generate.hpp"
+#include "train/motion_metrics.hpp"
 
 namespace gesturecl {
 namespace {
@@ -82,7 +85,7 @@ class GenerateTest : public ::testing::Test {
   ScratchDir dir{"gesturecl_generate"};
 };
 
-TEST_F(GenerateTest, TheGeneratorsMotionOffsetByOffsetDenormalised) {
+TEST_F(GenerateTest, OneStreamOfTheGeneratorDenormalised) {
   Context& ctx = test_context();
   train::Model m = train::load_model(ctx, dir.path().string());  // the run folder works too
   const std::string wav = kSpeech + "0870.wav";
@@ -91,33 +94,103 @@ TEST_F(GenerateTest, TheGeneratorsMotionOffsetByOffsetDenormalised) {
   o20.fps = 20;
   const train::Generated g20 = train::generate_motion(ctx, m, wav, o20);
 
-  // By hand: the features, each offset k alone as a batch of one, de-normalised.
+  // By hand: the features, offset 0 (100 fps frames 0, 5, 10, ...) as a batch of one, de-normalised.
   const data::SpeechFeatures f = data::extract_features(data::load_speech(wav, 16000), m.config.features, wav);
-  const int T = f.frames / 5, S = 27, J = 63;
-  ASSERT_EQ(g100.frames, 5 * T);
+  const int T = (f.frames + 4) / 5, S = 27, J = 63;
   ASSERT_EQ(g20.frames, T);
+  ASSERT_EQ(g100.frames, 5 * (T - 1) + 1) << "the 100 fps output ends at the last 20 fps frame";
+  EXPECT_LE(g100.frames, f.frames);
   EXPECT_EQ(g100.fps, 100);
+  EXPECT_EQ(g20.fps, 20);
   EXPECT_NEAR(g100.speech_seconds, 7.1, 0.05);
   const data::Normalisation z = some_normalisation();
+  std::vector<float> x(size_t(T) * S);
+  for (int t = 0; t < T; ++t)
+    data::speech_frame(f.values, f.frames, S, 5 * t, m.config.speech_frames, &x[size_t(t) * S]);
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < S; ++j) x[size_t(t) * S + j] = (x[size_t(t) * S + j] - z.speech_mean[size_t(j)]) / z.speech_std[size_t(j)];
+  m.generator->forward(Buffer<float>(ctx, x), T, 1, false);
+  const std::vector<float> y = m.generator->output().download();
   double worst = 0;
-  for (int k = 0; k < 5; ++k) {
-    std::vector<float> x(size_t(T) * S);
-    for (int t = 0; t < T; ++t)
-      for (int j = 0; j < S; ++j) x[size_t(t) * S + j] = (f.at(5 * t + k, j) - z.speech_mean[size_t(j)]) / z.speech_std[size_t(j)];
-    m.generator->forward(Buffer<float>(ctx, x), T, 1, false);
-    const std::vector<float> y = m.generator->output().download();
-    for (int t = 0; t < T; ++t)
-      for (int j = 0; j < J; ++j) {
-        const double want = double(y[size_t(t) * J + j]) * z.motion_std[size_t(j)] + z.motion_mean[size_t(j)];
-        worst = std::max(worst, std::abs(g100.positions[size_t(5 * t + k) * J + j] - want));
-        if (k == 0) worst = std::max(worst, std::abs(g20.positions[size_t(t) * J + j] - want));
-      }
+  for (int t = 0; t < T; ++t)
+    for (int j = 0; j < J; ++j) {
+      const double want = double(y[size_t(t) * J + j]) * z.motion_std[size_t(j)] + z.motion_mean[size_t(j)];
+      worst = std::max(worst, std::abs(g20.positions[size_t(t) * J + j] - want));
+      // --fps 20 and --fps 100 describe one motion: every fifth 100 fps frame is the 20 fps one.
+      ASSERT_EQ(g100.positions[size_t(5 * t) * J + j], g20.positions[size_t(t) * J + j]) << "frame " << 5 * t;
+    }
+  EXPECT_LT(worst, 1e-3) << "cm: the 20 fps output is offset 0's stream";
+}
+
+// The speed and spectrum of a 100 fps motion (frames, 21 joints) at its wrists: the mean speed
+// over the mean speed of the same motion at every fifth frame, and the 20 Hz line
+// (train/motion_metrics.hpp: about 1 or below where there is none).
+struct Smoothness {
+  double speed_ratio = 0, line_20hz = 0;
+};
+Smoothness smoothness(const std::vector<float>& positions, int frames) {
+  train::Windows w100;
+  w100.count = 1;
+  w100.T = frames;
+  w100.values = 63;
+  w100.fps = 100;
+  w100.x = positions;
+  train::Windows w20 = w100;
+  w20.T = (frames + 4) / 5;
+  w20.fps = 20;
+  w20.x.clear();
+  for (int t = 0; t < w20.T; ++t)
+    w20.x.insert(w20.x.end(), positions.begin() + long(size_t(5 * t) * 63), positions.begin() + long(size_t(5 * t + 1) * 63));
+  Smoothness s;
+  double v100 = 0, v20 = 0;
+  for (const char* name : {"left_wrist", "right_wrist"}) {
+    const int j = data::model_joint(name);
+    for (double v : train::joint_speeds(w100, j)) v100 += v / (frames - 1);
+    for (double v : train::joint_speeds(w20, j)) v20 += v / (w20.T - 1);
+    s.line_20hz = std::max(s.line_20hz, train::spectral_line(w100, j, 20.0));
   }
-  EXPECT_LT(worst, 1e-3) << "cm: frame 5t + k is offset k's frame t";
+  s.speed_ratio = v100 / v20;
+  return s;
+}
+
+// One smooth motion at 100 fps: the wrists move no faster than the same file at every fifth
+// frame says (<= 1.1x) and their velocity holds no 20 Hz line. The output of five offset streams
+// interleaved into one 100 fps file (what generate wrote before) fails the first, on the same
+// model and speech (about 3.8x; this untrained model's streams differ at random, so their
+// interleaving is broadband; a trained model's streams sit apart and make the line, which
+// eval_test's spectral-line case covers).
+TEST_F(GenerateTest, OneSmoothMotionAtOneHundredFramesASecond) {
+  Context& ctx = test_context();
+  train::Model m = train::load_model(ctx, model_path());
+  for (const char* clip : {"0870.wav", "0880.wav"}) {
+    const train::Generated g = train::generate_motion(ctx, m, kSpeech + clip, {});
+    const Smoothness s = smoothness(g.positions, g.frames);
+    std::cout << "  " << clip << ": 100 fps / 20 fps wrist speed " << s.speed_ratio << ", 20 Hz line " << s.line_20hz << "\n";
+    EXPECT_LE(s.speed_ratio, 1.1) << clip;
+    EXPECT_LT(s.line_20hz, 2.0) << clip;
+
+    // The five offsets' streams (offset k: 100 fps frames k, k + 5, ...), interleaved.
+    const data::SpeechFeatures f = data::extract_features(data::load_speech(kSpeech + clip, 16000), m.config.features);
+    std::vector<std::vector<float>> shifted(5);
+    for (int k = 0; k < 5; ++k) shifted[size_t(k)].assign(f.values.begin() + long(size_t(k) * 27), f.values.end());
+    const auto streams = train::generate_streams(ctx, *m.generator, m.normalisation,
+                                                 {&shifted[0], &shifted[1], &shifted[2], &shifted[3], &shifted[4]},
+                                                 m.config.speech_frames);
+    const int T = int(streams[4].size() / 63);
+    std::vector<float> interleaved;
+    for (int t = 0; t < T; ++t)
+      for (int k = 0; k < 5; ++k)
+        interleaved.insert(interleaved.end(), streams[size_t(k)].begin() + long(size_t(t) * 63),
+                           streams[size_t(k)].begin() + long(size_t(t + 1) * 63));
+    const Smoothness bad = smoothness(interleaved, 5 * T);
+    std::cout << "  " << clip << " interleaved: " << bad.speed_ratio << ", 20 Hz line " << bad.line_20hz << "\n";
+    EXPECT_GT(bad.speed_ratio, 1.1) << "the measure tells an interleaved output";
+  }
 }
 
 // A 10-minute recording in one pass; its first 50 s are those of a 50 s recording (up to the
-// features' last frames before the cut, which see the cut), since nothing is windowed.
+// features' last frames before the cut, which see the cut, and the interpolation's one frame of
+// lookahead), since nothing is windowed.
 TEST_F(GenerateTest, TenMinutesInOnePassWithoutSeams) {
   Context& ctx = test_context();
   train::Model m = train::load_model(ctx, model_path());
@@ -128,8 +201,8 @@ TEST_F(GenerateTest, TenMinutesInOnePassWithoutSeams) {
   write_wav(dir.file("fifty.wav"), std::vector<float>(ten.begin(), ten.begin() + 50 * 16000), 16000);
   const train::Generated a = train::generate_motion(ctx, m, dir.file("ten.wav"), {});
   const train::Generated b = train::generate_motion(ctx, m, dir.file("fifty.wav"), {});
-  EXPECT_EQ(a.frames, 60000);
-  EXPECT_EQ(b.frames, 5000);
+  EXPECT_EQ(a.frames, 59996);  // 12,000 frames at 20 fps, the last at 100 fps frame 59,995
+  EXPECT_EQ(b.frames, 4996);
   double worst = 0;
   for (size_t i = 0; i < size_t(4900) * 63; ++i) worst = std::max(worst, double(std::abs(a.positions[i] - b.positions[i])));
   EXPECT_LT(worst, 1e-3) << "cm over the first 49 s";

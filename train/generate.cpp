@@ -62,24 +62,43 @@ Generated generate_motion(Context& ctx, Model& model, const std::string& speech,
     out.warnings.push_back(narrow);
   }
   const data::SpeechFeatures f = data::extract_features(data::resample(source, fc.sample_rate), fc, speech);
-  const int S = f.mfcc + 1, J = model.generator->output_features();
-  const int step = 5;  // 100 fps -> 20 fps (§3.1)
-  const int T = f.frames / step, B = o.fps == 100 ? step : 1;
-  if (T < 1) throw data::DataError(speech + ": too short for one 20 fps frame");
-  std::vector<float> x(size_t(T) * B * S);
-  for (int t = 0; t < T; ++t)
-    for (int k = 0; k < B; ++k)
-      for (int j = 0; j < S; ++j)
-        x[(size_t(t) * B + k) * S + j] = model.normalisation.speech(f.at(step * t + k, j), j);
-  const Buffer<float> xd(ctx, x);
-  model.generator->forward(xd, T, B, false);
-  std::vector<float> y = model.generator->output().download();
-  out.frames = T * B;
+  if (f.frames < 1) throw data::DataError(speech + ": too short for one 20 fps frame");
+  const int T = stream_frames(f.frames), V = model.generator->output_features();
+  std::vector<float> y = std::move(generate_streams(ctx, *model.generator, model.normalisation, {&f.values}, model.config.speech_frames)[0]);
   out.fps = o.fps;
-  out.positions.resize(size_t(out.frames) * J);
-  // Row (t, k) of the output is 100 fps frame step * t + k, which is t * B + k for B = step.
-  for (int r = 0; r < out.frames; ++r)
-    for (int j = 0; j < J; ++j) out.positions[size_t(r) * J + j] = model.normalisation.motion_value(y[size_t(r) * J + j], j);
+  out.positions = o.fps == 20 ? std::move(y) : data::interpolate_stream(y, T, V);
+  out.frames = int(out.positions.size() / size_t(V));
+  return out;
+}
+
+std::vector<std::vector<float>> generate_streams(Context& ctx, nn::Generator& generator,
+                                                 const data::Normalisation& z,
+                                                 const std::vector<const std::vector<float>*>& features,
+                                                 data::SpeechFrames speech) {
+  const int S = generator.input_features(), V = generator.output_features(), B = int(features.size());
+  const int step = 5;  // 100 fps -> 20 fps (§3.1): offset 0's frames
+  int T = 0;
+  for (const std::vector<float>* f : features) T = std::max(T, stream_frames(int(f->size() / size_t(S))));
+  if (B == 0 || T == 0) return std::vector<std::vector<float>>(size_t(B));
+  std::vector<float> x(size_t(T) * B * S, 0.0f);
+  for (int b = 0; b < B; ++b) {
+    const std::vector<float>& f = *features[size_t(b)];
+    const int frames = int(f.size() / size_t(S)), Tb = stream_frames(frames);
+    std::vector<float> frame(static_cast<size_t>(S));
+    for (int t = 0; t < Tb; ++t) {
+      data::speech_frame(f, frames, S, step * t, speech, frame.data());
+      for (int j = 0; j < S; ++j) x[(size_t(t) * B + b) * S + j] = z.speech(frame[size_t(j)], j);
+    }
+  }
+  generator.forward(Buffer<float>(ctx, x), T, B, false);
+  const std::vector<float> y = generator.output().download();
+  std::vector<std::vector<float>> out(static_cast<size_t>(B));
+  for (int b = 0; b < B; ++b) {
+    const int Tb = stream_frames(int(features[size_t(b)]->size() / size_t(S)));
+    out[size_t(b)].resize(size_t(Tb) * V);
+    for (int t = 0; t < Tb; ++t)
+      for (int v = 0; v < V; ++v) out[size_t(b)][size_t(t) * V + v] = z.motion_value(y[(size_t(t) * B + b) * V + v], v);
+  }
   return out;
 }
 
