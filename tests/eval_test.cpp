@@ -143,5 +143,69 @@ TEST(MotionMetrics, FrechetDistanceOfKnownGaussians) {
   EXPECT_NEAR(train::frechet_distance(fr, fg, dims), 0.0, 1e-9);
 }
 
+// One joint along x at 100 fps for 10 s: a slow sine (0.7 Hz, 10 cm), and the same with a
+// period-5 sawtooth of 1 cm on top (five streams 0.25 cm apart, interleaved).
+Windows sine_motion(bool sawtooth) {
+  Windows w;
+  w.count = 1;
+  w.T = 1000;
+  w.values = 3;
+  w.fps = 100;
+  for (int t = 0; t < w.T; ++t) {
+    const double x = 10 * std::sin(2 * M_PI * 0.7 * t / 100.0) + (sawtooth ? 0.25 * (t % 5) : 0.0);
+    w.x.insert(w.x.end(), {float(x), 0.0f, 0.0f});
+  }
+  return w;
+}
+
+TEST(MotionMetrics, ASpectralLineAtTwentyHertz) {
+  const double smooth = train::spectral_line(sine_motion(false), 0, 20.0), saw = train::spectral_line(sine_motion(true), 0, 20.0);
+  std::cout << "  20 Hz line: sine " << smooth << ", sine + sawtooth " << saw << "\n";
+  EXPECT_LT(smooth, 2.0);
+  EXPECT_GT(saw, 100.0);
+  Windows short_one = sine_motion(false);
+  short_one.T = 50;
+  EXPECT_EQ(train::spectral_line(short_one, 0, 20.0), 0.0) << "no window of a second";
+}
+
+// One empty window of T frames of `values` values at fps, to fill.
+Windows one_window(int T, int values, double fps) {
+  Windows w;
+  w.count = 1;
+  w.T = T;
+  w.values = values;
+  w.fps = fps;
+  return w;
+}
+
+TEST(MotionMetrics, GeneaAveragesOverJoints) {
+  // Two joints at 10 fps: one along x as t^2 (cm, t in frames), one still: acceleration
+  // |2| * fps^2 for the first, 0 for the second; their mean over joints and frames is 100.
+  Windows w = one_window(5, 6, 10);
+  for (int t = 0; t < w.T; ++t) w.x.insert(w.x.end(), {float(t * t), 0, 0, 1, 1, 1});
+  EXPECT_NEAR(train::mean_joint_derivative(w, 2), 100.0, 1e-9);
+  EXPECT_NEAR(train::mean_joint_derivative(w, 3), 0.0, 1e-9);
+}
+
+TEST(MotionMetrics, BeatsOnPeaksAndLabelOnsets) {
+  // Two wrists at 100 fps moving together, still (speed 0) at 1.0 s and 2.5 s and fast between.
+  Windows w = one_window(400, 6, 100);
+  double x = 0;
+  for (int t = 0; t < w.T; ++t) {
+    const double s = t / 100.0;
+    const double speed = std::min(std::abs(s - 1.0), std::abs(s - 2.5)) * 200;  // cm/s
+    x += speed / 100;
+    w.x.insert(w.x.end(), {float(x), 0, 0, float(x), 0, 0});
+  }
+  const std::vector<double> beats = train::speed_minima(w, 0, 0, 1);
+  ASSERT_EQ(beats.size(), 2u) << "the two still moments, not the sequence's ends";
+  EXPECT_NEAR(beats[0], 1.0, 0.02);
+  EXPECT_NEAR(beats[1], 2.5, 0.02);
+  // Audio beats at 1.0 and 2.6 s: exp(0) and exp(-0.1^2 / 0.02).
+  EXPECT_NEAR(train::beat_consistency({1.0, 2.5}, {1.0, 2.6}), 0.5 * (1 + std::exp(-0.5)), 1e-3);
+  EXPECT_EQ(train::beat_consistency({}, {1.0}), 0.0);
+  EXPECT_EQ(train::label_onsets({1, 1, 0, 1, 1, 2, 1}, 1, 10.0), (std::vector<double>{0.3, 0.6}));
+}
+
 }  // namespace
 }  // namespace gesturecl

@@ -13,6 +13,7 @@ add_library(gesturecl_train STATIC
     motion_pretrain.cpp
     adversarial.cpp
     generate.cpp
+    held_out.cpp
     motion_metrics.cpp
     evaluate.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)

@@ -1,7 +1,10 @@
 // `gesturecl eval RUN_DIR`: a finished run measured on held-out data, as the paper reports it
 // (classifier F1 in Table 2's layout, discriminator accuracies over adversarial training) and
-// beyond (train/motion_metrics.hpp): generated vs real motion on the validation windows (or all
-// windows), each 5 s window generated from a zero state as in training, compared at 20 fps in cm.
+// beyond (train/motion_metrics.hpp), in two views: the window view, generated vs real motion on
+// the validation windows (or all windows), each window generated as in training (from a zero
+// state, or after the config's warm-up frames), compared at 20 fps in cm; and the output view,
+// each held-out sequence whole (a validation segment, or every take) through generate's own
+// path (train/held_out.hpp: one 20 fps stream from a zero state, interpolated to 100 fps).
 //
 // The report (JSON, and a text table):
 //   classifier       per-class and weighted F1 of the frozen classifier on real motion
@@ -16,6 +19,12 @@
 //   frechet          the kinematic Fréchet distance: Gaussians fitted to per-frame positions and
 //                    velocities of the 16 arm joints (each standardised by the real motion's
 //                    deviation), not the learned-encoder FGD
+//   output           the output view at 100 and 20 fps: wrist kinematics and their histograms'
+//                    Hellinger distances, the arms' spread, the GENEA numerical measures (average
+//                    jerk and acceleration over all joints, per-joint speed Hellinger), the 100 /
+//                    20 fps speed ratio and the 20 Hz line; beats (beat consistency of motion
+//                    beats against the speech's prosodic peaks, stroke onsets on peaks) and the
+//                    classifier's phases of real and generated motion against the annotation
 #pragma once
 
 #include <nlohmann/json.hpp>

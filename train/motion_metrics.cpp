@@ -73,6 +73,92 @@ std::vector<double> joint_speeds(const Windows& w, int joint) { return differenc
 std::vector<double> joint_accelerations(const Windows& w, int joint) { return differences(w, joint, 2); }
 std::vector<double> joint_jerks(const Windows& w, int joint) { return differences(w, joint, 3); }
 
+double mean_joint_derivative(const Windows& w, int order) {
+  double s = 0;
+  long n = 0;
+  for (int j = 0; j < w.values / 3; ++j)
+    for (double v : differences(w, j, order)) {
+      s += v;
+      ++n;
+    }
+  return n ? s / double(n) : 0.0;
+}
+
+double spectral_line(const Windows& w, int joint, double hz) {
+  const int L = int(std::lround(w.fps));  // one second: 1 Hz bins
+  const int top = int(std::lround(hz)) + 5;
+  if (L < 4 || top >= L / 2) throw std::invalid_argument("spectral_line: " + std::to_string(hz) + " Hz at " + std::to_string(w.fps) + " fps");
+  std::vector<double> power(size_t(top + 1), 0.0);
+  std::vector<double> hann(static_cast<size_t>(L));
+  for (int i = 0; i < L; ++i) hann[size_t(i)] = 0.5 - 0.5 * std::cos(2 * M_PI * i / L);
+  int segments = 0;
+  for (int win = 0; win < w.count; ++win)
+    for (int start = 1; start + L <= w.T; start += L / 2) {
+      ++segments;
+      for (int k = 0; k < 3; ++k)
+        for (int f = 0; f <= top; ++f) {
+          double re = 0, im = 0;
+          for (int i = 0; i < L; ++i) {
+            const int t = start + i;
+            const double v = (w.at(win, t, 3 * joint + k) - w.at(win, t - 1, 3 * joint + k)) * hann[size_t(i)];
+            re += v * std::cos(2 * M_PI * f * i / L);
+            im -= v * std::sin(2 * M_PI * f * i / L);
+          }
+          power[size_t(f)] += re * re + im * im;
+        }
+    }
+  if (segments == 0) return 0.0;
+  const int at = int(std::lround(hz));
+  std::vector<double> around;
+  for (int d = 2; d <= 5; ++d) {
+    around.push_back(power[size_t(at - d)]);
+    around.push_back(power[size_t(at + d)]);
+  }
+  std::nth_element(around.begin(), around.begin() + long(around.size() / 2), around.end());
+  const double median = 0.5 * (around[around.size() / 2] + *std::max_element(around.begin(), around.begin() + long(around.size() / 2)));
+  return median > 0 ? power[size_t(at)] / median : (power[size_t(at)] > 0 ? 1e30 : 0.0);
+}
+
+std::vector<double> speed_minima(const Windows& w, int win, int ja, int jb) {
+  std::vector<double> speed(size_t(std::max(w.T, 1)), 0.0);
+  for (int t = 1; t < w.T; ++t) speed[size_t(t)] = 0.5 * (norm3(w, win, t, ja, 1) + norm3(w, win, t, jb, 1)) * w.fps;
+  if (w.T > 1) speed[0] = speed[1];
+  const int near = std::max(1, int(std::lround(0.05 * w.fps))), around = std::max(near, int(std::lround(0.25 * w.fps)));
+  std::vector<double> beats;
+  for (int t = 1; t + 1 < w.T; ++t) {
+    bool minimum = true;
+    for (int d = -near; d <= near && minimum; ++d) {
+      const int u = t + d;
+      if (u >= 0 && u < w.T && u != t) minimum = speed[size_t(t)] < speed[size_t(u)] || (speed[size_t(t)] == speed[size_t(u)] && u > t);
+    }
+    if (!minimum) continue;
+    double before = 0, after = 0;
+    for (int u = std::max(0, t - around); u < t; ++u) before = std::max(before, speed[size_t(u)]);
+    for (int u = t + 1; u <= std::min(w.T - 1, t + around); ++u) after = std::max(after, speed[size_t(u)]);
+    const double need = 2 * speed[size_t(t)] + 5.0;
+    if (before >= need || after >= need) beats.push_back(t / w.fps);
+  }
+  return beats;
+}
+
+double beat_consistency(const std::vector<double>& motion, const std::vector<double>& audio, double sigma) {
+  if (motion.empty() || audio.empty()) return 0.0;
+  double s = 0;
+  for (double m : motion) {
+    double d = 1e300;
+    for (double a : audio) d = std::min(d, std::abs(m - a));
+    s += std::exp(-d * d / (2 * sigma * sigma));
+  }
+  return s / double(motion.size());
+}
+
+std::vector<double> label_onsets(const std::vector<int>& labels, int c, double fps) {
+  std::vector<double> out;
+  for (size_t t = 0; t < labels.size(); ++t)
+    if (t > 0 && labels[t] == c && labels[t - 1] != c) out.push_back(double(t) / fps);
+  return out;
+}
+
 std::vector<double> histogram(const std::vector<double>& values, int bins, double top) {
   std::vector<double> h(size_t(bins), 0.0);
   if (values.empty() || !(top > 0)) return h;

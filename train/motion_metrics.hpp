@@ -25,6 +25,30 @@ std::vector<double> joint_speeds(const Windows& w, int joint);
 std::vector<double> joint_accelerations(const Windows& w, int joint);
 std::vector<double> joint_jerks(const Windows& w, int joint);
 
+// The GENEA challenges' kinematic measures (genea_numerical_evaluations: average jerk and
+// acceleration): the mean over every joint and every frame of |order-th difference| * fps^order
+// (order 2: cm/s^2, order 3: cm/s^3).
+double mean_joint_derivative(const Windows& w, int order);
+
+// Whether a joint's velocity holds a spectral line at `hz` (a 100 fps output interleaving five
+// 20 fps streams puts one at 20 Hz): Welch's estimate of the velocity's power (Hann windows of
+// `fps` frames, 1 Hz bins, half overlapping, within each window of w; x, y and z summed), and
+// the power of the bin at hz over the median of the bins 2 to 5 Hz either side. About 1 (or
+// below) where there is no line. 0 when w has no window of a second.
+double spectral_line(const Windows& w, int joint, double hz);
+
+// Beat alignment in the field's form (beat consistency, Li et al. 2021; sigma 0.1 s as in
+// BEAT): motion beats are the frames where the mean speed of two joints (the wrists) is a
+// local minimum within +-50 ms that the motion around it, within +-250 ms, exceeds by twice its
+// speed plus 5 cm/s (so that stillness and jitter of a few cm/s make no beats); the score is
+// the mean over motion beats of exp(-d^2 / 2 sigma^2), d the distance to the nearest audio
+// beat. Times in seconds from the window's start.
+std::vector<double> speed_minima(const Windows& w, int window, int joint_a, int joint_b);
+double beat_consistency(const std::vector<double>& motion_beats, const std::vector<double>& audio_beats,
+                        double sigma = 0.1);
+// The times (s) where labels (one sequence of frames at fps) turn to class c (not at frame 0).
+std::vector<double> label_onsets(const std::vector<int>& labels, int c, double fps);
+
 // Normalised histogram of values over `bins` equal bins of [0, top] (values above top land in
 // the last bin).
 std::vector<double> histogram(const std::vector<double>& values, int bins, double top);

@@ -36,7 +36,10 @@ void run_pretrain(TrainRun& run) {
     run.load_batch(order, run.train_batches, s, b, run.nets.phase_classifier.classes());
     run.steps.mse_step(g, opt, b, {run.config.seed, std::uint32_t(s), 200000u});
     const std::vector<float> v = run.read_checked(stage, s, {{kMseLoss, "MSE"}});
-    run.dir.log({{"stage", stage}, {"step", s + 1}, {"mse", v[kMseLoss]}, {"lr", opt.lr}, {"wall_s", progress.seconds()}});
+    nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"mse", v[kMseLoss]}, {"lr", opt.lr}, {"wall_s", progress.seconds()}};
+    std::string val;
+    if (progress.due(s)) line["validation"] = run.validate(g, val);
+    run.dir.log(line);
     const bool last = s + 1 == c.steps;
     if ((s + 1) % c.history_every == 0 || last) {
       const int k = int((s + 1 + c.history_every - 1) / c.history_every);
@@ -44,7 +47,7 @@ void run_pretrain(TrainRun& run) {
     }
     if (progress.due(s)) {
       std::ostringstream nums;
-      nums << "MSE " << v[kMseLoss];
+      nums << "MSE " << v[kMseLoss] << (val.empty() ? "" : "  ") << val;
       progress.line(s, nums.str());
     }
     if ((s + 1) % run.config.train.checkpoint_every == 0 && !last) {

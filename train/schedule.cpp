@@ -50,16 +50,24 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
       dir(run_dir, rank() == 0),
       options(options_),
       nets(ctx_, config_.networks),
-      steps(ctx_, nets, config_, cache.normalisation, replicas) {
+      steps(ctx_, nets, config_, cache.normalisation, replicas),
+      held_out(cache.takes, cache.validation, cache.normalisation, window_options(config_)) {
   nets.init(config.seed);
   nets.set_replicas(replicas);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
   validation = validation_batches(cache.takes, cache.validation, B, T);
 }
 
+nlohmann::json TrainRun::validate(nn::Generator& g, std::string& line) {
+  line.clear();
+  if (held_out.empty()) return nullptr;
+  nlohmann::json m = held_out.measure(ctx, g);
+  line = Validation::line(m);
+  return m;
+}
+
 void TrainRun::load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes) {
-  data::WindowOptions o;
-  o.frames = T;
+  const data::WindowOptions o = window_options(config);
   const std::vector<data::Window>& all = list[order.at(step)];
   if (replicas == nullptr) {
     b.upload(ctx, data::fill_batch(all, cache.takes, cache.normalisation, classes, o));

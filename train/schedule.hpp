@@ -25,6 +25,7 @@
 #include "nn/formats/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
 #include "train/dataset_cache.hpp"
+#include "train/held_out.hpp"
 #include "train/metrics.hpp"
 #include "train/run_dir.hpp"
 #include "train/steps.hpp"
@@ -64,6 +65,11 @@ struct TrainRun {
   nn::Networks nets;
   Steps steps;
   BatchList classifier_batches, validation;
+  // The generator measured on the validation segments as `generate` would write them, at every
+  // log step of the stages that train it (train/held_out.hpp).
+  Validation held_out;
+  // held_out's measures as a log field and a progress-line part ("" when there is no validation).
+  nlohmann::json validate(nn::Generator& g, std::string& line);
 
   // The batch of step `step` of a stage drawn from `list` into the device: this rank's share.
   void load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes);

@@ -93,6 +93,24 @@ for k in ("spread_ratio_arms", "finger_error_cm2"):
     assert math.isfinite(m[k]) and m[k] >= 0, k
 assert 0 <= m["wrist_speed_cm_s"]["hellinger"] <= 1
 assert 0 <= r["phases"]["share_distance"] <= 1 and r["frechet"]["distance"] >= 0
+# The output view: whole validation segments through generate's path, at 100 and 20 fps.
+o = r["output"]
+assert o["sequences"] > 0 and o["seconds"] > 0
+for rate, fps in (("at_100fps", 100), ("at_20fps", 20)):
+    k = o[rate]
+    assert k["fps"] == fps, rate
+    for key in ("wrist_speed_cm_s", "wrist_acceleration_cm_s2", "wrist_jerk_cm_s3"):
+        assert k[key]["real"] > 0 and math.isfinite(k[key]["generated"]), (rate, key)
+    assert 0 <= k["wrist_speed_cm_s"]["hellinger"] <= 1 and 0 <= k["genea"]["speed_hellinger"] <= 1
+    assert k["genea"]["jerk_cm_s3"]["real"] > 0 and k["genea"]["acceleration_cm_s2"]["real"] > 0
+assert 0.9 < o["speed_ratio_100_to_20"] < 1.1, o["speed_ratio_100_to_20"]
+assert o["line_20hz"]["generated"] < 2, o["line_20hz"]
+b = o["beats"]
+assert b["prosodic_peaks_per_s"] > 0
+for who in ("real", "generated"):
+    assert 0 <= b["beat_consistency"][who] <= 1, who
+    assert 0 <= o["phases_vs_annotation"]["weighted_f1"][who] <= 1, who
+assert 0 <= b["stroke_onsets_on_peaks"]["annotated"] <= 1
 PY
 # The pictures (matplotlib): eval's training curves and velocity histograms, and Fig. 1's panels
 # of a take against the run's motion generated for it.
