@@ -152,23 +152,35 @@ class MinibatchDiscrimination(nn.Module):
 
 
 class MinibatchDiscriminator(nn.Module):
-    """All frames flattened -> minibatch discrimination -> Dense(relu) -> (dropout) ->
-    Dense(relu) -> Dense(1) (Figure 6 b's caption)."""
+    """Minibatch discrimination -> Dense(relu) -> (dropout) -> Dense(relu) -> Dense(1) (Figure 6
+    b's caption). Its samples ([minibatch_discriminator] input): each sequence's frames flattened
+    ("window"), or each frame, compared with the other sequences' frames of its time step, the
+    hidden features averaged over the frames before the output ("frames": the first layer's
+    weight has one frame's 63 rows). The first dense layer sees [x | o] (raw_input) or o alone
+    (its weight then has as many columns as there are kernels)."""
 
     def __init__(self, sd):
         super().__init__()
         self.minibatch = MinibatchDiscrimination(*sd["minibatch.weight"].shape)
         dense, wide = sd["fc_in.weight"].shape
         hidden = sd["fc_hidden.weight"].shape[0]
+        self.raw = wide != sd["minibatch.weight"].shape[1]
         self.fc_in = nn.Linear(wide, dense)
         self.fc_hidden = nn.Linear(dense, hidden)
         self.fc_out = nn.Linear(hidden, 1)
 
+    def _features(self, rows):
+        f = self.minibatch(rows)
+        if not self.raw:
+            f = f[:, rows.shape[1]:]
+        return torch.relu(self.fc_hidden(torch.relu(self.fc_in(f))))
+
     def forward(self, x):
         T, B, F = x.shape
+        if self.minibatch.weight.shape[0] == F:  # per frame
+            return self.fc_out(torch.stack([self._features(x[t]) for t in range(T)]).mean(dim=0)).squeeze(1)
         rows = x.permute(1, 0, 2).reshape(B, T * F)
-        a = torch.relu(self.fc_in(self.minibatch(rows)))
-        return self.fc_out(torch.relu(self.fc_hidden(a))).squeeze(1)
+        return self.fc_out(self._features(rows)).squeeze(1)
 
 
 def frame_offsets(x):
@@ -271,7 +283,7 @@ def compare(path, inputs_path, outputs_path, abs_tol, rel_tol):
 
 # train/steps.hpp's Slot.
 SLOT_CLASSIFIER, SLOT_MSE, SLOT_CONTINUITY, SLOT_FINGER = 0, 1, 2, 3
-SLOT_DISC_LOSS, SLOT_DISC_ACC, SLOT_GEN_LOSS = 4, 12, 20
+SLOT_DISC_LOSS, SLOT_DISC_ACC, SLOT_GEN_LOSS, SLOT_VELOCITY = 4, 12, 20, 24
 ADVERSARIES = ["phase", "motion", "minibatch", "displacement"]
 DISCRIMINATOR = {"phase": "phase_discriminator", "motion": "motion_discriminator",
                  "minibatch": "minibatch_discriminator", "displacement": "displacement_discriminator"}
@@ -287,6 +299,8 @@ class StepTwin:
         self.lr = float(meta["lr"])
         self.w_mse, self.w_cont, self.w_finger = (float(meta[k]) for k in
                                                   ("mse_weight", "continuity_weight", "finger_weight"))
+        # The velocity terms of the MSE step ([train.pretrain]) and the objective step.
+        self.w_vel_pre, self.w_vel = (float(meta.get(k, "0")) for k in ("pretrain_velocity_weight", "velocity_weight"))
         self.speech, self.motion = self.batch["speech"], self.batch["motion"]
         self.labels = self.batch["labels"].long()
         self.columns = self.batch["arm_columns"].long()
@@ -327,6 +341,9 @@ class StepTwin:
             return y.sum() * 0
         return ((y[0, 1:] - y[-1, :-1]) ** 2).mean()
 
+    def velocity(self, y):
+        return ((frame_offsets(y) - frame_offsets(self.motion)) ** 2).mean()
+
     def finger(self, y):
         fake, real = y * self.std, self.motion * self.std
         tips, wrists = self.pairs[:, 0], self.pairs[:, 1]
@@ -350,9 +367,12 @@ class StepTwin:
         # MSE (§5.2, eq. 1).
         nets = self.fresh()
         g = nets["generator"]
-        loss = ((g(self.speech) - self.motion) ** 2).mean()
-        self.sgd(g, loss, "mse", 0, "generator", grads)
-        values["mse"] = {SLOT_MSE: loss.item()}
+        y = g(self.speech)
+        mse, vel = ((y - self.motion) ** 2).mean(), self.velocity(y)
+        self.sgd(g, mse + self.w_vel_pre * vel, "mse", 0, "generator", grads)
+        values["mse"] = {SLOT_MSE: mse.item()}
+        if self.w_vel_pre > 0:
+            values["mse"][SLOT_VELOCITY] = vel.item()
         # Each discriminator (§6): real windows against 1, one update; generated ones against 0.
         for k, adversary in enumerate(ADVERSARIES):
             nets = self.fresh()
@@ -386,9 +406,12 @@ class StepTwin:
         nets = self.fresh()
         g = nets["generator"]
         y = g(self.speech)
-        mse, cont, fing = ((y - self.motion) ** 2).mean(), self.continuity(y), self.finger(y)
-        self.sgd(g, self.w_mse * mse + self.w_cont * cont + self.w_finger * fing, "objective", 0, "generator", grads)
+        mse, cont, fing, vel = ((y - self.motion) ** 2).mean(), self.continuity(y), self.finger(y), self.velocity(y)
+        self.sgd(g, self.w_mse * mse + self.w_cont * cont + self.w_finger * fing + self.w_vel * vel, "objective", 0,
+                 "generator", grads)
         values["objective"] = {SLOT_MSE: mse.item(), SLOT_CONTINUITY: cont.item(), SLOT_FINGER: fing.item()}
+        if self.w_vel > 0:
+            values["objective"][SLOT_VELOCITY] = vel.item()
         return grads, values
 
 

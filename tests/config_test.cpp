@@ -19,7 +19,7 @@ std::string describe(const train::Config& c) {
   const nn::NetworksConfig& n = c.networks;
   std::ostringstream s;
   const auto& g = n.generator;
-  s << n.frames << " " << c.seed << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
+  s << n.frames << " " << c.seed << " " << int(c.speech_frames) << " " << c.warmup_frames << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
     << g.joints << " " << g.dropout_pretrain << " " << g.dropout_adversarial << " " << g.gru_dropout_pretrain
     << " " << g.gru_dropout_adversarial << " " << g.gru_recurrent_dropout << " | ";
   const auto& p = n.phase_classifier;
@@ -30,7 +30,8 @@ std::string describe(const train::Config& c) {
     s << m->inputs << " " << m->dense << " " << m->lstm << " " << m->dropout << " " << m->rnn_dropout << " "
       << m->rnn_recurrent_dropout << " | ";
   const auto& b = n.minibatch_discriminator;
-  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout << " " << b.hidden << " | ";
+  s << b.features << " " << b.kernels << " " << b.dims << " " << b.dense << " " << b.dropout << " " << b.hidden << " " << b.raw_input << " "
+    << int(b.input) << " | ";
   const auto& f = c.features;
   s << f.sample_rate << " " << f.window << " " << f.hop << " " << f.preemphasis << " " << f.fft_size << " "
     << f.mel_filters << " " << f.coefficients << " " << f.lifter << " " << f.mel_low << " " << f.mel_high << " "
@@ -42,14 +43,15 @@ std::string describe(const train::Config& c) {
   const auto& t = c.train;
   s << t.batch << " " << t.log_every << " " << t.checkpoint_every << " " << t.classifier.steps << " "
     << t.classifier.learning_rate << " " << t.classifier.class_weights << " " << t.classifier.validate_every << " "
-    << t.pretrain.steps << " " << t.pretrain.learning_rate << " " << t.pretrain.history_every << " "
+    << t.pretrain.steps << " " << t.pretrain.learning_rate << " " << t.pretrain.history_every << " " << t.pretrain.velocity_weight << " "
     << t.phase_pretrain.learning_rate << " " << t.phase_pretrain.accuracy << " " << t.phase_pretrain.streak << " "
     << t.phase_pretrain.max_steps << " " << t.motion_pretrain.steps << " " << t.motion_pretrain.discriminator_learning_rate
     << " " << t.motion_pretrain.generator_learning_rate << " ";
   const auto& a = t.adversarial;
   s << a.steps << " " << a.generator_learning_rate << " " << a.discriminator_learning_rate << " " << a.weight_phase << " "
     << a.weight_motion << " " << a.weight_minibatch << " " << a.weight_displacement << " " << a.objective_every << " "
-    << a.mse_weight << " " << a.continuity_weight << " " << a.finger_weight << " |";
+    << a.mse_weight << " " << a.continuity_weight << " " << a.finger_weight << " " << a.velocity_weight << " "
+    << a.discriminator_ceiling << " " << int(a.objective_optimizer) << " |";
   for (int j : c.skeleton.arm_joints) s << " " << j;
   s << " |";
   for (int j : c.skeleton.finger_pairs) s << " " << j;
@@ -104,6 +106,10 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
                "the four discriminator weights add up to 0");
   expect_error("[train]\nbatch = 0\n", "[train] batch must be in [1, 4096]");
   expect_error("[train.classifier]\nclass_weights = \"inverse\"\n", "class_weights must be one of none, balanced");
+  expect_error("[minibatch_discriminator]\ninput = \"frame\"\n", "input must be one of window, frames, got 'frame'");
+  expect_error("[train.adversarial]\nobjective_optimizer = 1\n", "[train.adversarial] objective_optimizer must be a string");
+  expect_error("[train.adversarial]\ndiscriminator_ceiling = 0.4\n", "discriminator_ceiling must be in");
+  expect_error("[model]\nwarmup_frames = -1\n", "warmup_frames");
   EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
 }
 
@@ -112,8 +118,9 @@ TEST(Config, TrainTablesOverrideTheirKeys) {
   EXPECT_EQ(c.train.batch, 8);
   EXPECT_EQ(c.train.adversarial.steps, 7);
   EXPECT_EQ(c.train.pretrain.steps, train::default_config().train.pretrain.steps);
-  // configs/demo.toml is a valid config.
+  // configs/demo.toml and configs/mid.toml are valid configs.
   EXPECT_NO_THROW(train::load_config(GESTURECL_SOURCE_DIR "/configs/demo.toml"));
+  EXPECT_NO_THROW(train::load_config(GESTURECL_SOURCE_DIR "/configs/mid.toml"));
 }
 
 // Table 3: the classifier without pitch takes the 48 offsets alone.
@@ -129,7 +136,7 @@ TEST(Config, ClassifierWithoutPitch) {
 // (Figure 4 and Figure 6 b are lost from its text; §3.1 gives only the window, hop and counts).
 TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
   const std::vector<std::string> guessed = {
-      "[model] seed", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier", "[data] allow_narrowband",
+      "[model] seed", "[model] speech_frames", "[model] warmup_frames", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier", "[data] allow_narrowband",
       "[features] sample_rate", "[features] preemphasis", "[features] fft_size", "[features] mel_filters",
       "[features] lifter", "[features] mel_low", "[features] mel_high", "[features] pitch_method",
       "[features] pitch_buffer", "[features] pitch_tolerance", "[features] pitch_silence",
@@ -138,14 +145,18 @@ TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
       "[generator] gru_recurrent_dropout", "[phase_classifier] dense", "[phase_classifier] lstm",
       "[phase_classifier] bilstm", "[phase_classifier] dropout", "[minibatch_discriminator] dims",
       "[minibatch_discriminator] dense", "[minibatch_discriminator] dropout", "[minibatch_discriminator] hidden",
+      "[minibatch_discriminator] input", "[minibatch_discriminator] raw_input",
       "[train] batch", "[train] log_every", "[train] checkpoint_every", "[train.classifier] steps",
       "[train.classifier] learning_rate", "[train.classifier] class_weights", "[train.classifier] validate_every",
       "[train.pretrain] steps", "[train.pretrain] learning_rate", "[train.pretrain] history_every",
+      "[train.pretrain] velocity_weight",
       "[train.phase_pretrain] learning_rate", "[train.phase_pretrain] max_steps", "[train.motion_pretrain] steps",
       "[train.motion_pretrain] discriminator_learning_rate", "[train.motion_pretrain] generator_learning_rate",
       "[train.adversarial] steps", "[train.adversarial] generator_learning_rate",
       "[train.adversarial] discriminator_learning_rate", "[train.adversarial] mse_weight",
-      "[train.adversarial] continuity_weight", "[train.adversarial] finger_weight"};
+      "[train.adversarial] continuity_weight", "[train.adversarial] finger_weight",
+      "[train.adversarial] velocity_weight", "[train.adversarial] objective_optimizer", "[train.adversarial] objective_every",
+      "[train.adversarial] discriminator_ceiling"};
   std::ifstream in(GESTURECL_SOURCE_DIR "/configs/paper.toml");
   std::map<std::string, std::string> comment;  // "[table] key" -> its line's comment
   std::string table, line;

@@ -193,6 +193,47 @@ TEST_P(NetworkTest, TrainAndInferenceModes) {
   }
 }
 
+// The generator's warm-up ([model] warmup_frames): a forward over P + T frames with warm-up P
+// outputs the last T frames of the plain forward over the same P + T frames, in both modes, and
+// its backward from dy (T frames) gives the plain backward's gradients from dy with zeros over
+// the first P frames.
+TEST(Generator, WarmUpIsTheLastFramesOfOneLongerForward) {
+  Context& ctx = test_context();
+  const int P = 4, T = kT, B = kB;
+  nn::Networks warm(ctx, tiny_config(T)), plain(ctx, tiny_config(T));
+  warm.init(11);
+  plain.init(11);
+  const int S = warm.generator.input_features(), J = warm.generator.output_features();
+  const Buffer<float> x(ctx, to_float(random_values(size_t(P + T) * B * S, 12)));
+  const std::vector<float> dy = to_float(random_values(size_t(T) * B * J, 13));
+  std::vector<float> dy_long(size_t(P) * B * J, 0.0f);
+  dy_long.insert(dy_long.end(), dy.begin(), dy.end());
+  const Buffer<float> dy_t(ctx, dy), dy_all(ctx, dy_long);
+  for (bool train : {false, true}) {
+    const nn::RngKey key{5, 2, 0};
+    warm.generator.forward(x, T, B, train, key, P);
+    plain.generator.forward(x, P + T, B, train, key);
+    const std::vector<float> got = warm.generator.output().download();
+    std::vector<float> want = plain.generator.output().download();
+    want.erase(want.begin(), want.begin() + long(P) * B * J);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t i = 0; i < got.size(); ++i) ASSERT_NEAR(got[i], want[i], 1e-6) << "train " << train << ", value " << i;
+    if (!train) continue;
+    for (nn::Networks* n : {&warm, &plain})
+      for (nn::Param* p : n->generator.params()) p->grad.upload(std::vector<float>(p->count(), 0.0f));
+    warm.generator.backward(dy_t, nullptr);
+    plain.generator.backward(dy_all, nullptr);
+    const std::vector<nn::Param*> pw = warm.generator.params(), pp = plain.generator.params();
+    for (size_t k = 0; k < pw.size(); ++k) {
+      const std::vector<float> a = pw[k]->grad.download(), b = pp[k]->grad.download();
+      double norm = 0;
+      for (float v : b) norm = std::max(norm, double(std::fabs(v)));
+      EXPECT_GT(norm, 0.0) << pw[k]->name;
+      for (size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-5 * (1 + norm)) << pw[k]->name << " " << i;
+    }
+  }
+}
+
 // Save -> load into networks initialised from another seed -> the same outputs, bit for bit,
 // in inference mode (which uses the loaded running statistics).
 TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {

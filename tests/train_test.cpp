@@ -200,8 +200,19 @@ TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
   const auto adv = log_of(a, "adversarial");
   ASSERT_EQ(adv.size(), 20u);
   for (const auto& l : adv) EXPECT_TRUE(std::isfinite(l.at("generator_loss").get<double>()));
-  EXPECT_TRUE(adv[1].contains("mse")) << "the objective step after every second step";
-  EXPECT_FALSE(adv[0].contains("mse"));
+  for (const auto& l : adv) EXPECT_TRUE(l.contains("mse")) << "the objective step after every step (objective_every 1)";
+  // The validation measures at the log steps: the output view's wrist speed, jerk and eq. 4.
+  int validated = 0;
+  for (const auto& l : adv) {
+    if (!l.contains("validation")) continue;
+    ++validated;
+    for (const char* k : {"wrist_speed_cm_s", "wrist_jerk_cm_s3", "window_jump_cm2"}) {
+      ASSERT_TRUE(l["validation"].contains(k)) << k;
+      EXPECT_GT(l["validation"][k]["real"].get<double>(), 0.0) << k;
+      EXPECT_TRUE(std::isfinite(l["validation"][k]["generated"].get<double>())) << k;
+    }
+  }
+  EXPECT_GE(validated, 1);
 
   // The classifier is frozen: bit-identical from its stage to the final model.
   const std::string w = "phase_classifier.bilstm.weight_hh_l0";

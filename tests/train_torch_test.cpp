@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <sstream>
 
 #include "data/model_skeleton.hpp"
 #include "nn/formats/checkpoint.hpp"
@@ -85,11 +86,39 @@ testing::RecordingSgd recording_sgd(nn::Network& net, const std::string& tag, nn
   });
 }
 
-TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
-  if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "python3-torch is not installed for /usr/bin/python3 (scripts/install-deps.sh installs it)";
+// The choices of [minibatch_discriminator] and the smoothness terms that are not the paper's,
+// set back to the paper's reading (the defaults are chosen by measurement, README "Training").
+const char* kPaperChoices = R"(
+[minibatch_discriminator]
+input = "window"
+raw_input = true
+[train.pretrain]
+velocity_weight = 0.0
+[train.adversarial]
+velocity_weight = 0.0
+)";
+
+// kConfig with `choices` merged in (a table given in both: choices' keys appended to kConfig's).
+std::string with_choices(const std::string& choices) {
+  std::string text = kConfig;
+  std::string table;
+  std::istringstream in(choices);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      table = line;
+      if (text.find(table + "\n") == std::string::npos) text += table + "\n";
+      continue;
+    }
+    const size_t at = text.find(table + "\n") + table.size() + 1;
+    text.insert(at, line + "\n");
+  }
+  return text;
+}
+
+void every_step_against_torch(const std::string& config_text) {
   Context& ctx = test_context();
-  const train::Config config = train::parse_config(kConfig, "train_torch_test.toml");
+  const train::Config config = train::parse_config(config_text, "train_torch_test.toml");
   const int T = config.networks.frames, B = 4, S = 27, J = 63;
   const int C = config.networks.phase_classifier.classes;
   ScratchDir dir("gesturecl_steps_torch");
@@ -126,6 +155,8 @@ TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
   batch.metadata["mse_weight"] = std::to_string(config.train.adversarial.mse_weight);
   batch.metadata["continuity_weight"] = std::to_string(config.train.adversarial.continuity_weight);
   batch.metadata["finger_weight"] = std::to_string(config.train.adversarial.finger_weight);
+  batch.metadata["velocity_weight"] = std::to_string(config.train.adversarial.velocity_weight);
+  batch.metadata["pretrain_velocity_weight"] = std::to_string(config.train.pretrain.velocity_weight);
 
   // The starting point: initialised networks whose batch-norm statistics have moved.
   const std::string before = dir.file("before.safetensors");
@@ -141,7 +172,7 @@ TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
       no_update.lr = 0.0f;
       steps.classifier_step(no_update, b, {9, s, 0}, nullptr);  // the classifier's statistics
     }
-    nn::save_checkpoint(before, nets.all(), checkpoint_info(kConfig, "test", 0));
+    nn::save_checkpoint(before, nets.all(), checkpoint_info(config_text, "test", 0));
   }
 
   nn::TensorFile ours;
@@ -188,6 +219,24 @@ TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
                           before + " " + dir.file("batch.safetensors") + " " + dir.file("ours.safetensors") +
                           " --abs 1e-6 --rel 1e-4";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+bool have_torch() { return std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") == 0; }
+#define SKIP_WITHOUT_TORCH()                                                                       \
+  if (!have_torch())                                                                               \
+  GTEST_SKIP() << "python3-torch is not installed for /usr/bin/python3 (scripts/install-deps.sh installs it)"
+
+// The built-in defaults: the per-frame minibatch discriminator on the similarities alone, the
+// velocity terms of pretraining and of the objective step.
+TEST(StepsTorch, EveryTrainingStepMatchesPyTorch) {
+  SKIP_WITHOUT_TORCH();
+  every_step_against_torch(kConfig);
+}
+
+// The paper's reading: the flattened window beside its similarities, no velocity terms.
+TEST(StepsTorch, EveryTrainingStepMatchesPyTorchWithThePapersChoices) {
+  SKIP_WITHOUT_TORCH();
+  every_step_against_torch(with_choices(kPaperChoices));
 }
 
 }  // namespace

@@ -32,6 +32,11 @@ void run_adversarial(TrainRun& run) {
   nn::RmsProp gopt(run.ctx, n.generator.params(), c.generator_learning_rate);
   std::vector<std::unique_ptr<nn::RmsProp>> dopt(kAdversaries);
   std::vector<nn::StateTensor> extra = gopt.state("optim.generator");
+  std::unique_ptr<nn::RmsProp> oopt;
+  if (c.objective_optimizer == AdversarialConfig::ObjectiveOptimizer::Own) {
+    oopt = std::make_unique<nn::RmsProp>(run.ctx, n.generator.params(), c.generator_learning_rate);
+    for (const nn::StateTensor& t : oopt->state("optim.objective")) extra.push_back(t);
+  }
   for (int k = 0; k < kAdversaries; ++k) {
     if (!active[size_t(k)]) continue;
     nn::Discriminator& d = run.steps.discriminator(static_cast<Adversary>(k));
@@ -40,7 +45,13 @@ void run_adversarial(TrainRun& run) {
   }
   std::array<nn::Optimizer*, kAdversaries> disc_opts{};
   for (int k = 0; k < kAdversaries; ++k) disc_opts[size_t(k)] = dopt[size_t(k)].get();
-  const long first = run.resume_point(stage, n.all(), extra, nullptr);
+  // Which discriminators sit this step out (their accuracy on the last step's batches was above
+  // the ceiling); the resume checkpoint keeps it.
+  std::array<bool, kAdversaries> held{};
+  nlohmann::json state;
+  const long first = run.resume_point(stage, n.all(), extra, &state);
+  if (state.contains("held"))
+    for (int k = 0; k < kAdversaries; ++k) held[size_t(k)] = state["held"][size_t(k)].get<bool>();
   BatchOrder order(run.train_batches.size(), run.config.seed, 5);
   DeviceBatch b(run.ctx);
   Progress progress(stage, c.steps, first, run.config.train.log_every);
@@ -58,7 +69,7 @@ void run_adversarial(TrainRun& run) {
   }
   for (long s = first; s < c.steps; ++s) {
     run.load_batch(order, run.train_batches, s, b, n.phase_classifier.classes());
-    const bool objective = run.steps.adversarial_step(n.generator, gopt, disc_opts, b, weights, s);
+    const bool objective = run.steps.adversarial_step(n.generator, gopt, disc_opts, b, weights, s, oopt.get(), held);
     const std::vector<float> v = run.read_checked(stage, s, watched);
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"lr_g", gopt.lr}, {"lr_d", c.discriminator_learning_rate},
                            {"wall_s", progress.seconds()}};
@@ -72,6 +83,7 @@ void run_adversarial(TrainRun& run) {
       line[name] = {{"loss_real", v[size_t(kDiscLossReal + 2 * k)]}, {"loss_fake", v[size_t(kDiscLossFake + 2 * k)]},
                     {"acc_real", v[size_t(kDiscAccReal + 2 * k)]}, {"acc_fake", v[size_t(kDiscAccFake + 2 * k)]},
                     {"generator_loss", v[size_t(kGenLossPer + k)]}};
+      if (held[size_t(k)]) line[name]["held"] = true;
       nums << "  " << name << " " << v[size_t(kDiscAccReal + 2 * k)] << "/" << v[size_t(kDiscAccFake + 2 * k)];
     }
     line["generator_loss"] = g_loss;
@@ -80,15 +92,21 @@ void run_adversarial(TrainRun& run) {
       line["continuity"] = v[kContinuityLoss];
       line["finger"] = v[kFingerLoss];
     }
+    std::string val;
+    if (progress.due(s)) line["validation"] = run.validate(n.generator, val);
     run.dir.log(line);
     if (progress.due(s)) {
       std::ostringstream head;
       head.precision(3);
-      head << "G " << g_loss << "  MSE " << v[kMseLoss] << "  D acc real/gen" << nums.str();
+      head << "G " << g_loss << "  MSE " << v[kMseLoss] << "  D acc real/gen" << nums.str() << (val.empty() ? "" : "  ") << val;
       progress.line(s, head.str());
     }
+    for (int k = 0; k < kAdversaries; ++k) {
+      const double accuracy = 0.5 * (v[size_t(kDiscAccReal + 2 * k)] + v[size_t(kDiscAccFake + 2 * k)]);
+      held[size_t(k)] = active[size_t(k)] && accuracy > c.discriminator_ceiling;
+    }
     if ((s + 1) % run.config.train.checkpoint_every == 0 && s + 1 < c.steps) {
-      run.save_resume(stage, s + 1, n.all(), extra, nlohmann::json::object());
+      run.save_resume(stage, s + 1, n.all(), extra, {{"held", held}});
     }
   }
   run.finish_stage(stage, n.all());

@@ -64,6 +64,11 @@ std::size_t BatchOrder::at(long step) {
 void DeviceBatch::upload(Context& ctx, const data::Batch& b) {
   T = b.T;
   B = b.B;
+  P = b.P;
+  if (P > 0) {
+    if (context.size() != b.context.size()) context = Buffer<float>(ctx, b.context.size());
+    context.upload(b.context);
+  }
   if (speech.size() != b.speech.size()) speech = Buffer<float>(ctx, b.speech.size());
   if (motion.size() != b.motion.size()) motion = Buffer<float>(ctx, b.motion.size());
   if (labels.size() != b.labels.size()) labels = Buffer<int>(ctx, b.labels.size());

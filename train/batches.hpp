@@ -39,12 +39,14 @@ class BatchOrder {
 };
 
 // A batch on the device, time-major: speech (T, B, 27), motion (T, B, 63), labels (T, B) of the
-// classifier's class scheme (-1 unannotated); normalised.
+// classifier's class scheme (-1 unannotated); normalised. With warm-up P > 0, context (P + T,
+// B, 27) is what the generator reads (data::Batch); generator_input() is it, or speech.
 struct DeviceBatch {
-  explicit DeviceBatch(Context& ctx) : speech(ctx, 1), motion(ctx, 1), labels(ctx, 1) {}
+  explicit DeviceBatch(Context& ctx) : speech(ctx, 1), motion(ctx, 1), context(ctx, 1), labels(ctx, 1) {}
   void upload(Context& ctx, const data::Batch& b);
-  int T = 0, B = 0;
-  Buffer<float> speech, motion;
+  const Buffer<float>& generator_input() const { return P > 0 ? context : speech; }
+  int T = 0, B = 0, P = 0;
+  Buffer<float> speech, motion, context;
   Buffer<int> labels;
 };
 

@@ -16,8 +16,7 @@ Confusion evaluate_classifier(TrainRun& run) {
   const int C = cls.classes();
   Confusion conf(C);
   DeviceBatch b(run.ctx);
-  data::WindowOptions o;
-  o.frames = run.T;
+  const data::WindowOptions o = window_options(run.config);
   for (const auto& windows : run.validation) {
     const data::Batch host = data::fill_batch(windows, run.cache.takes, run.cache.normalisation, C, o);
     b.upload(run.ctx, host);

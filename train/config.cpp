@@ -78,6 +78,21 @@ class Keys {
     };
     return *this;
   }
+  // A string key that names one of an enum's values.
+  template <class E>
+  Keys& choice(const char* key, E& field, std::vector<std::pair<std::string, E>> allowed) {
+    setters_[key] = [key, &field, allowed](const Keys& self, const toml::node& v) {
+      const auto text = v.value_exact<std::string>();
+      if (!text) self.fail(v, std::string(key) + " must be a string");
+      std::string list;
+      for (const auto& [name, value] : allowed) {
+        if (*text == name) { field = value; return; }
+        list += (list.empty() ? "" : ", ") + name;
+      }
+      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + *text + "'");
+    };
+    return *this;
+  }
   Keys& choice(const char* key, std::string& field, std::vector<std::string> allowed) {
     setters_[key] = [key, &field, allowed](const Keys& self, const toml::node& v) {
       const auto text = v.value_exact<std::string>();
@@ -185,6 +200,14 @@ Keys motion_keys(const std::string& source, const std::string& table, nn::Motion
 
 }  // namespace
 
+data::WindowOptions window_options(const Config& c) {
+  data::WindowOptions o;
+  o.frames = c.networks.frames;
+  o.speech = c.speech_frames;
+  o.warmup = c.warmup_frames;
+  return o;
+}
+
 Config default_config() {
   Config c;
   c.source = "<defaults>";
@@ -252,7 +275,9 @@ Config parse_config(const std::string& text, const std::string& source) {
   c.source = source;
   nn::NetworksConfig& n = c.networks;
   std::map<std::string, Keys> tables;
-  tables.emplace("model", Keys(source, "model").size("frames", n.frames, kMaxFrames).seed("seed", c.seed));
+  tables.emplace("model", Keys(source, "model").size("frames", n.frames, kMaxFrames).seed("seed", c.seed)
+                              .choice("speech_frames", c.speech_frames, {{"pick", data::SpeechFrames::Pick}, {"mean", data::SpeechFrames::Mean}})
+                              .nonnegative("warmup_frames", c.warmup_frames));
   {
     auto& g = n.generator;
     Keys k(source, "generator");
@@ -285,7 +310,9 @@ Config parse_config(const std::string& text, const std::string& source) {
     auto& m = n.minibatch_discriminator;
     Keys k(source, "minibatch_discriminator");
     k.size("features", m.features).size("kernels", m.kernels).size("dims", m.dims)
-        .size("dense", m.dense).probability("dropout", m.dropout).size("hidden", m.hidden);
+        .size("dense", m.dense).probability("dropout", m.dropout).size("hidden", m.hidden)
+        .boolean("raw_input", m.raw_input).choice("input", m.input, {{"window", nn::MinibatchDiscriminatorConfig::Input::Window},
+                                   {"frames", nn::MinibatchDiscriminatorConfig::Input::Frames}});
     tables.emplace("minibatch_discriminator", k);
   }
 
@@ -333,7 +360,8 @@ Config parse_config(const std::string& text, const std::string& source) {
     tables.emplace("train.classifier", kc);
     Keys kp(source, "train.pretrain");
     kp.nonnegative("steps", t.pretrain.steps).number("learning_rate", t.pretrain.learning_rate, 1e-9, 10.0)
-        .positive("history_every", t.pretrain.history_every);
+        .positive("history_every", t.pretrain.history_every)
+        .number("velocity_weight", t.pretrain.velocity_weight, 0.0, 1e6);
     tables.emplace("train.pretrain", kp);
     Keys kf(source, "train.phase_pretrain");
     kf.number("learning_rate", t.phase_pretrain.learning_rate, 1e-9, 10.0)
@@ -353,7 +381,11 @@ Config parse_config(const std::string& text, const std::string& source) {
         .number("weight_minibatch", a.weight_minibatch, 0.0, 1e6)
         .number("weight_displacement", a.weight_displacement, 0.0, 1e6)
         .positive("objective_every", a.objective_every).number("mse_weight", a.mse_weight, 0.0, 1e6)
-        .number("continuity_weight", a.continuity_weight, 0.0, 1e6).number("finger_weight", a.finger_weight, 0.0, 1e6);
+        .number("continuity_weight", a.continuity_weight, 0.0, 1e6).number("finger_weight", a.finger_weight, 0.0, 1e6)
+        .number("velocity_weight", a.velocity_weight, 0.0, 1e6)
+        .choice("objective_optimizer", a.objective_optimizer,
+                {{"shared", AdversarialConfig::ObjectiveOptimizer::Shared}, {"own", AdversarialConfig::ObjectiveOptimizer::Own}})
+        .number("discriminator_ceiling", a.discriminator_ceiling, 0.5, 1.0);
     tables.emplace("train.adversarial", ka);
   }
 

@@ -11,6 +11,7 @@
 
 #include "data/features.hpp"
 #include "data/joint_map.hpp"
+#include "data/windows.hpp"
 #include "nn/networks/network_config.hpp"
 
 namespace gesturecl::train {
@@ -46,6 +47,7 @@ struct PretrainConfig {            // [train.pretrain], §5.2
   int steps = 4000;
   float learning_rate = 1e-3f;     // Adam
   int history_every = 250;         // a generator snapshot every N steps: h0 .. hK
+  float velocity_weight = 10.0f;   // + weight * MSE of the frame offsets; not in the paper
 };
 struct PhasePretrainConfig {       // [train.phase_pretrain], §6.1
   float learning_rate = 1e-4f;     // RMSprop
@@ -63,10 +65,18 @@ struct AdversarialConfig {         // [train.adversarial], §7
   float generator_learning_rate = 5e-5f;      // RMSprop
   float discriminator_learning_rate = 1e-4f;  // RMSprop
   float weight_phase = 2, weight_motion = 4, weight_minibatch = 4, weight_displacement = 1;  // eq. 3
-  int objective_every = 2;         // one objective step per two adversarial steps (§7.2)
+  int objective_every = 1;         // the paper: one objective step per two adversarial steps (§7.2); 1 measured
   float mse_weight = 1.0f;         // the objective step: MSE (eq. 1) ...
   float continuity_weight = 1.0f;  // ... + continuity (eq. 4) ...
   float finger_weight = 0.01f;     // ... + fingers (eq. 5, on positions in the skeleton's units)
+  float velocity_weight = 10.0f;   // ... + the MSE of the frame offsets (not in the paper)
+  // A discriminator whose accuracy (the mean of real and generated) on a step's batches was
+  // above this is not updated on the next step (1: always updated, the paper's); not in the paper.
+  float discriminator_ceiling = 0.8f;
+  // Whether the objective step keeps its own RMSprop state (Own) or shares the adversarial
+  // generator updates' (Shared, one Keras optimizer for both compiled models); not in the paper.
+  enum class ObjectiveOptimizer { Shared, Own };
+  ObjectiveOptimizer objective_optimizer = ObjectiveOptimizer::Own;
 };
 struct TrainConfig {               // [train]
   int batch = 32;                  // B consecutive windows of one take and offset
@@ -81,6 +91,8 @@ struct TrainConfig {               // [train]
 
 struct Config {
   nn::NetworksConfig networks;
+  data::SpeechFrames speech_frames = data::SpeechFrames::Mean;  // [model] speech_frames; not in the paper
+  int warmup_frames = 20;  // [model] warmup_frames: speech before each training window; not in the paper
   TrainConfig train;
   SkeletonConfig skeleton;
   data::FeatureConfig features;
@@ -104,6 +116,8 @@ Config load_config(const std::string& path);
 Config parse_config(const std::string& text, const std::string& source);
 // The built-in defaults (the paper's settings).
 Config default_config();
+// The windows of a config: T frames at 20 fps, its speech frames.
+data::WindowOptions window_options(const Config& config);
 
 // A joint map file (configs/joint_maps/*.toml): name, root, scale and a [joints] table that maps
 // each of the 21 model joints to a name or a list of candidate names. Every model joint must be

@@ -58,7 +58,8 @@ Steps::Steps(Context& ctx, nn::Networks& nets, const Config& config, const data:
       motion_std_(ctx, norm.motion_std.empty() ? std::vector<float>(kJointValues, 1.0f) : norm.motion_std),
       finger_pairs_(ctx, config.skeleton.finger_pairs),
       c_in_(ctx, 1), dc_in_(ctx, 1), dprob_(ctx, 1), d_in_(ctx, 1), dd_in_(ctx, 1), dlogits_(ctx, 1), dy_(ctx, 1),
-      dclass_(ctx, 1), scaled_fake_(ctx, 1), scaled_real_(ctx, 1), d_scaled_(ctx, 1), y_gathered_(ctx, 1),
+      dclass_(ctx, 1), scaled_fake_(ctx, 1), scaled_real_(ctx, 1), d_scaled_(ctx, 1), v_fake_(ctx, 1), v_real_(ctx, 1),
+      dv_(ctx, 1), y_gathered_(ctx, 1),
       y_global_(ctx, 1), dy_global_(ctx, 1) {
   loss_.set_replicas(replicas_);
   if (motion_std_.size() != size_t(kJointValues)) {
@@ -117,6 +118,16 @@ void Steps::continuity(const Buffer<float>& y, int T, int B, int J, float weight
   ops_.copy_block(dy_, 0, BJ, dy_global_, r * BJ, P * BJ, T, BJ, true);
 }
 
+void Steps::velocity(const Buffer<float>& y, const DeviceBatch& b, int J, float weight) {
+  if (!(weight > 0)) return;
+  const int BJ = b.B * J, n = b.T * BJ;
+  for (Buffer<float>* buf : {&v_fake_, &v_real_, &dv_}) nn::ensure_size(ctx_, *buf, size_t(n));
+  seq_.frame_offsets(v_fake_, y, b.T, BJ);
+  seq_.frame_offsets(v_real_, b.motion, b.T, BJ);
+  loss_.mse(values_, kVelocityLoss, dv_, v_fake_, v_real_, n, {weight, false});
+  seq_.frame_offsets_backward(dy_, dv_, b.T, BJ, true);
+}
+
 void Steps::classifier_step(nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
                             const Buffer<float>* class_weights) {
   nn::PhaseClassifier& cls = nets_.phase_classifier;
@@ -136,15 +147,16 @@ void Steps::mse_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b,
   const int n = b.T * b.B * g.output_features();
   grads_.zero(g.params());
   nn::ensure_size(ctx_, dy_, size_t(n));
-  g.forward(b.speech, b.T, b.B, true, replica_key(key));
+  g.forward(b.generator_input(), b.T, b.B, true, replica_key(key), b.P);
   loss_.mse(values_, kMseLoss, dy_, g.output(), b.motion, n);
+  velocity(g.output(), b, g.output_features(), config_.train.pretrain.velocity_weight);
   g.backward(dy_, nullptr);
   average_gradients(g.params());
   opt.step();
 }
 
 void Steps::generate(nn::Generator& g, const DeviceBatch& b, nn::RngKey key, bool train) {
-  g.forward(b.speech, b.T, b.B, train, replica_key(key));
+  g.forward(b.generator_input(), b.T, b.B, train, replica_key(key), b.P);
   last_generator_ = &g;
 }
 
@@ -186,7 +198,8 @@ const Buffer<float>& Steps::classify(const Buffer<float>& y, const DeviceBatch& 
   return cls.probabilities();
 }
 
-void Steps::discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key) {
+void Steps::discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
+                               bool update) {
   nn::Discriminator& d = discriminator(a);
   nn::ensure_size(ctx_, dlogits_, size_t(b.B));
   // Real windows, target 1; then generated ones, target 0: separate batches, one update each.
@@ -197,6 +210,7 @@ void Steps::discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatc
     const float target = fake ? 0.0f : 1.0f;
     loss_.bce_logits(values_, disc_slot(kDiscLossReal, a) + fake, dlogits_, d.logits(), b.B, target);
     reduce_.binary_accuracy(values_, disc_slot(kDiscAccReal, a) + fake, d.logits(), b.B, target);
+    if (!update) continue;
     d.backward(dlogits_, nullptr);
     average_gradients(d.params());
     opt.step();
@@ -255,9 +269,10 @@ void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
   const int P = static_cast<int>(config_.skeleton.finger_pairs.size() / 2);
   grads_.zero(g.params());
   for (Buffer<float>* buf : {&dy_, &scaled_fake_, &scaled_real_, &d_scaled_}) nn::ensure_size(ctx_, *buf, size_t(n));
-  g.forward(b.speech, b.T, b.B, true, replica_key(key));
+  g.forward(b.generator_input(), b.T, b.B, true, replica_key(key), b.P);
   const Buffer<float>& y = g.output();
   loss_.mse(values_, kMseLoss, dy_, y, b.motion, n, {c.mse_weight, false});
+  velocity(y, b, J, c.velocity_weight);
   continuity(y, b.T, b.B, J, c.continuity_weight);
   // eq. 5 on positions in the skeleton's units: x * deviation (the means cancel in the
   // fingertip-minus-wrist offsets), and the gradient back through the same scaling.
@@ -274,14 +289,17 @@ void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
 
 bool Steps::adversarial_step(nn::Generator& g, nn::Optimizer& gen_opt,
                              const std::array<nn::Optimizer*, kAdversaries>& disc_opts, const DeviceBatch& b,
-                             const std::array<float, kAdversaries>& weights, long step) {
+                             const std::array<float, kAdversaries>& weights, long step, nn::Optimizer* objective_opt,
+                             const std::array<bool, kAdversaries>& held) {
   const nn::RngKey key{config_.seed, std::uint32_t(step), 500000u};
   generate(g, b, key);
   for (int k = 0; k < kAdversaries; ++k)
-    if (disc_opts[size_t(k)] != nullptr) discriminator_step(Adversary(k), *disc_opts[size_t(k)], b, key);
+    if (disc_opts[size_t(k)] != nullptr) discriminator_step(Adversary(k), *disc_opts[size_t(k)], b, key, !held[size_t(k)]);
   generator_step(g, gen_opt, b, weights, key);
   const bool objective = (step + 1) % config_.train.adversarial.objective_every == 0;
-  if (objective) objective_step(g, gen_opt, b, {config_.seed, std::uint32_t(step), 550000u});
+  if (objective) {
+    objective_step(g, objective_opt ? *objective_opt : gen_opt, b, {config_.seed, std::uint32_t(step), 550000u});
+  }
   return objective;
 }
 

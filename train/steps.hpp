@@ -64,7 +64,8 @@ enum Slot : int {
   kDiscAccFake = kDiscAccReal + 1,
   kGenLossPer = kDiscAccReal + 2 * kAdversaries,    // + adversary: BCE of the generated vs 1
                                                     // (eq. 3's loss: their weighted sum)
-  kSlots = kGenLossPer + kAdversaries
+  kVelocityLoss = kGenLossPer + kAdversaries,       // the MSE of frame offsets (velocity_weight > 0)
+  kSlots
 };
 inline int disc_slot(Slot base, Adversary a) { return base + 2 * int(a); }
 
@@ -91,8 +92,10 @@ class Steps {
   // The frozen classifier on motion y (T, B, 63) in inference mode: its probabilities (T, B, C).
   const Buffer<float>& classify(const Buffer<float>& y, const DeviceBatch& b);
 
-  // One discriminator: real windows (target 1), then the last generated ones (target 0).
-  void discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key);
+  // One discriminator: real windows (target 1), then the last generated ones (target 0). With
+  // update false its losses and accuracies are measured and nothing is updated.
+  void discriminator_step(Adversary a, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key,
+                          bool update = true);
   // eq. 3 through the active discriminators (weight > 0), into generator g, one update.
   void generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b,
                       const std::array<float, kAdversaries>& weights, nn::RngKey key);
@@ -101,10 +104,14 @@ class Steps {
   // One iteration of adversarial training (§7), as `gesturecl train` runs it and the
   // benchmarks time it: generate; each active discriminator's step (disc_opts[k], null for an
   // inactive one); the generator step on eq. 3; and, when step + 1 is a multiple of the
-  // config's objective_every, the objective step. Returns whether the objective step ran.
+  // config's objective_every, the objective step (with objective_opt, or gen_opt when null).
+  // A discriminator with held[k] set is measured but not updated this step (the ceiling of
+  // [train.adversarial] discriminator_ceiling). Returns whether the objective step ran.
   bool adversarial_step(nn::Generator& g, nn::Optimizer& gen_opt,
                         const std::array<nn::Optimizer*, kAdversaries>& disc_opts, const DeviceBatch& b,
-                        const std::array<float, kAdversaries>& weights, long step);
+                        const std::array<float, kAdversaries>& weights, long step,
+                        nn::Optimizer* objective_opt = nullptr,
+                        const std::array<bool, kAdversaries>& held = {});
 
   // Losses and accuracies by Slot, on the device.
   const Buffer<float>& values() const { return values_; }
@@ -135,6 +142,10 @@ class Steps {
   Buffer<int> finger_pairs_;
   Buffer<float> c_in_, dc_in_, dprob_, d_in_, dd_in_, dlogits_, dy_, dclass_;
   Buffer<float> scaled_fake_, scaled_real_, d_scaled_;
+  Buffer<float> v_fake_, v_real_, dv_;  // frame offsets of the generated and real motion, the gradient
+  // The velocity term: weight * MSE of the frame offsets of y against the batch's motion, its
+  // gradient added to dy_ (nothing for a weight of 0).
+  void velocity(const Buffer<float>& y, const DeviceBatch& b, int J, float weight);
   Buffer<float> y_gathered_, y_global_, dy_global_;  // with replicas: continuity's global batch
   std::vector<float> grad_host_;
 };

@@ -17,7 +17,8 @@ Generator::Generator(Context& ctx, const GeneratorConfig& c)
       fc_out(ctx, "generator.fc_out", c.gru, 3 * c.joints, Activation::Linear),
       ctx_(ctx),
       config_(c),
-      a1_(ctx, 1), a2_(ctx, 1), h_(ctx, 1), y_(ctx, 1),
+      ops_(ctx),
+      a1_(ctx, 1), a2_(ctx, 1), h_(ctx, 1), y_(ctx, 1), y_all_(ctx, 1), dy_all_(ctx, 1),
       dh_(ctx, 1), da2_(ctx, 1), da1d_(ctx, 1) {
   set_stage(false);
 }
@@ -28,28 +29,42 @@ void Generator::set_stage(bool adversarial) {
                  config_.gru_recurrent_dropout};
 }
 
-void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey key) {
+void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey key, int warmup) {
   T_ = T;
   B_ = B;
-  const int N = T * B, D = config_.dense;
+  P_ = warmup;
+  const int S = P_ + T, N = S * B, D = config_.dense, J = output_features();
   ensure_size(ctx_, a1_, size_t(N) * D);
   ensure_size(ctx_, a2_, size_t(N) * D);
   ensure_size(ctx_, h_, size_t(N) * config_.gru);
-  ensure_size(ctx_, y_, size_t(N) * output_features());
+  ensure_size(ctx_, y_, size_t(T) * B * J);
   fc_in.forward(x, N, a1_);
   const Buffer<float>& a1d = drop.forward(a1_, N * D, train, site_key(key, 0));
   bn.forward(a1d, N, a2_, train);
-  gru.forward(a2_, T, B, {&h_, config_.gru, 0}, nullptr, train, site_key(key, 1));
-  fc_out.forward(h_, N, y_);
+  gru.forward(a2_, S, B, {&h_, config_.gru, 0}, nullptr, train, site_key(key, 1));
+  if (P_ == 0) {
+    fc_out.forward(h_, N, y_);
+    return;
+  }
+  ensure_size(ctx_, y_all_, size_t(N) * J);
+  fc_out.forward(h_, N, y_all_);
+  ops_.copy_block(y_, 0, T * B * J, y_all_, P_ * B * J, N * J, 1, T * B * J);  // the window's frames
 }
 
 void Generator::backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx) {
-  const int N = T_ * B_, D = config_.dense;
+  const int N = (P_ + T_) * B_, D = config_.dense, J = output_features();
   ensure_size(ctx_, dh_, size_t(N) * config_.gru);
   ensure_size(ctx_, da2_, size_t(N) * D);
   ensure_size(ctx_, da1d_, size_t(N) * D);
-  fc_out.backward(dy, &dh_);
-  gru.backward({&dh_, config_.gru, 0}, nullptr, &da2_, false);
+  if (P_ == 0) {
+    fc_out.backward(dy, &dh_);
+  } else {
+    ensure_size(ctx_, dy_all_, size_t(N) * J);
+    ops_.fill(dy_all_, P_ * B_ * J, 0.0f);
+    ops_.copy_block(dy_all_, P_ * B_ * J, N * J, dy, 0, T_ * B_ * J, 1, T_ * B_ * J);
+    fc_out.backward(dy_all_, &dh_);
+  }
+  gru.backward({&dh_, config_.gru, 0}, nullptr, &da2_, false);  // over all P + T frames
   bn.backward(da2_, &da1d_);
   fc_in.backward(drop.backward(da1d_), dx, accumulate_dx);
 }

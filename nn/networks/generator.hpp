@@ -8,6 +8,7 @@
 #include "nn/layers/batchnorm.hpp"
 #include "nn/layers/dense.hpp"
 #include "nn/layers/gru.hpp"
+#include "nn/layers/tensor_ops.hpp"
 #include "nn/networks/network.hpp"
 #include "nn/networks/network_config.hpp"
 
@@ -23,8 +24,11 @@ class Generator : public Network {
   // The dropout rates of MSE pretraining (adversarial = false) or of adversarial training.
   void set_stage(bool adversarial);
 
-  // x (T, B, 27) -> output() (T, B, 63).
-  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {});
+  // x (T, B, 27) -> output() (T, B, 63). With warmup P > 0, x is (P + T, B, 27): P frames of
+  // the speech before the window, over which the GRU runs first, so that the window starts from
+  // the state the speech before it leaves (as in generation over a whole recording) instead of
+  // a zero state; output() is the last T frames, and the warm-up frames get no gradient.
+  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}, int warmup = 0);
   // dy (T, B, 63) -> parameter gradients +=; dx (T, B, 27) written (or added) when not null.
   void backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx = false);
   const Buffer<float>& output() const { return y_; }
@@ -42,8 +46,10 @@ class Generator : public Network {
  private:
   Context& ctx_;
   GeneratorConfig config_;
-  int T_ = 0, B_ = 0;
-  Buffer<float> a1_, a2_, h_, y_;  // (T*B, 256) fc_in out, bn out; (T, B, 256) gru out; (T*B, 63)
+  TensorOps ops_;
+  int T_ = 0, B_ = 0, P_ = 0;  // P_: warm-up frames
+  Buffer<float> a1_, a2_, h_, y_;  // ((P+T)*B, 256) fc_in out, bn out; (P+T, B, 256) gru out; (T*B, 63)
+  Buffer<float> y_all_, dy_all_;   // with warm-up: ((P+T)*B, 63) fc_out over every frame, its gradient
   Buffer<float> dh_, da2_, da1d_;
 };
 

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "nn/layers/dense.hpp"
+#include "nn/layers/gemm.hpp"
 #include "nn/layers/minibatch.hpp"
 #include "nn/networks/network.hpp"
 #include "nn/networks/network_config.hpp"
@@ -39,13 +40,16 @@ class MinibatchDiscriminator : public Discriminator {
 
  private:
   Context& ctx_;
+  Gemm gemm_;
   SequenceOps seq_;
   TensorOps ops_;
   MinibatchDiscriminatorConfig config_;
   int frames_;
-  int B_ = 0;
-  Buffer<float> rows_, m_, a1_, a2_, logits_;
-  Buffer<float> da2_, da1d_, dm_, drows_, dx_tmp_;
+  bool per_frame_;  // config input Frames
+  int B_ = 0, N_ = 0;  // N_: the samples eq. 2 compares (B, or T * B per frame)
+  Buffer<float> rows_, m_, f_, a1_, a2_, pooled_, logits_;  // f_: the similarities alone (raw_input false)
+  Buffer<float> da2_, dpooled_, da1d_, df_, dm_, drows_, dx_tmp_;
+  Buffer<float> ones_;  // (T): the mean over frames as a product
 };
 
 }  // namespace gesturecl::nn

@@ -58,6 +58,16 @@ struct MinibatchDiscriminatorConfig {
   int dense = 256;     // the input transformation, relu; not in the paper (Figure 6 a's size)
   float dropout = 0.5f;  // not in the paper (Figure 6 b is lost; Figure 6 a's rate)
   int hidden = 256;    // the second feed-forward layer, relu; not in the paper
+  // Whether the input transformation sees the flattened frames beside eq. 2's similarities
+  // (Salimans et al.'s concat(x, f)); false: the similarities alone. Not in the paper.
+  bool raw_input = false;
+  // What eq. 2 compares: Window ("window"), each sequence's T frames flattened to one sample (the
+  // sequences of the batch compared); Frames ("frames"), each frame's 63 joint values a sample (every
+  // frame compared with the other sequences' frames of the same time step), the transformations applied per frame and
+  // their output averaged over the frames before the sigmoid output. Not in the paper (its
+  // Figure 6 b is lost; §6.3 says the discriminator receives the 63 joint values).
+  enum class Input { Window, Frames };
+  Input input = Input::Frames;
 };
 
 struct NetworksConfig {
