@@ -264,7 +264,8 @@ TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {
 // with): the mean loss of the last 5 steps is at most kFactor times the first step's.
 // The problems are learnable from the input: the generator's target is a fixed linear map of
 // its input, the classifier's label is the largest of the first 4 input features, and the
-// discriminators tell inputs in [0, 1) ("real") from inputs in [-1, 0) ("fake").
+// discriminators tell inputs in [0, 1) ("real") from inputs in [-1, 0) ("fake"), the minibatch
+// one (which sees only similarities) a diverse real batch from a collapsed fake one.
 constexpr double kFactor = 0.5;
 nn::NetworksConfig smoke_config(int T) {
   nn::NetworksConfig c = tiny_config(T);
@@ -291,7 +292,10 @@ TEST_P(NetworkTest, FiftyTrainingStepsLowerTheLoss) {
   // targets (MSE for the generator, labels for the classifier).
   const std::vector<double> x_real = random_values(n_in, 6, 0.0, 1.0);
   Buffer<float> real(ctx, to_float(x_real));
-  Buffer<float> fake(ctx, to_float(random_values(n_in, 7, -1.0, 0.0)));
+  // The minibatch discriminator sees only how alike a batch's samples are (raw_input false):
+  // its fake batch is a collapsed one, every value within 0.05 of -0.5.
+  const bool similarities = GetParam() == "minibatch_discriminator";
+  Buffer<float> fake(ctx, to_float(random_values(n_in, 7, similarities ? -0.55 : -1.0, similarities ? -0.45 : 0.0)));
   // (A discriminator has one output per sequence, not per frame: no per-frame target, and
   // F_out would be 0; UndefinedBehaviorSanitizer caught the division by it.)
   std::vector<double> y(discriminator ? 0 : nc.out_count);
@@ -368,6 +372,11 @@ TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   config.motion_discriminator.inputs = 3 * data::kModelJoints + config.generator.speech_features;
   config.displacement_discriminator.inputs = 3 * data::kArmJoints;
   config.minibatch_discriminator.features = 3 * data::kModelJoints;
+  // Per frame, eq. 2's |M_i - M_j| kinks are T times as many and central differences of h 1e-3
+  // cross one (measured: one element off by 8 %, converging as h shrinks); the per-frame chain is
+  // checked exactly against PyTorch's autograd (tests/train_torch_test.cpp), and here the
+  // flattened window's.
+  config.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
   nn::Networks nets(ctx, config);
   nets.init(9);
   auto& g = nets.generator;
@@ -536,7 +545,10 @@ TEST(Networks, PlannedParameterCountIsTheBuiltOne) {
   odd.minibatch_discriminator.dims = 3;
   odd.minibatch_discriminator.dense = 10;
   odd.minibatch_discriminator.hidden = 6;
-  for (const nn::NetworksConfig& config : {nn::NetworksConfig{}, odd}) {
+  nn::NetworksConfig window = odd;  // the minibatch discriminator on flattened windows, raw frames beside
+  window.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
+  window.minibatch_discriminator.raw_input = true;
+  for (const nn::NetworksConfig& config : {nn::NetworksConfig{}, odd, window}) {
     nn::Networks nets(ctx, config);
     std::size_t built = 0;
     for (nn::Network* n : nets.all()) built += n->parameter_count();
@@ -551,6 +563,7 @@ TEST(Networks, ConfigsTooLargeForTheDeviceAreRefusedBeforeAnythingIsBuilt) {
   huge.phase_discriminator.bilstm = huge.motion_discriminator.lstm = huge.displacement_discriminator.lstm = 4096;
   huge.minibatch_discriminator.kernels = 4096;
   huge.minibatch_discriminator.dims = 40;
+  huge.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;  // 6300 x 4096 x 40
   const std::uint64_t need = nn::planned_parameter_count(huge) * 16;
   ASSERT_GT(need, ctx.device().global_mem_bytes / 2) << "the test's config fits this device; make it larger";
   const std::uint64_t before = ctx.allocated_bytes();
@@ -569,7 +582,8 @@ TEST(Networks, PaperSizes) {
   EXPECT_EQ(nets.phase_discriminator.input_features(), 5);  // 4 classes + F0
   EXPECT_EQ(nets.motion_discriminator.input_features(), 90);
   EXPECT_EQ(nets.displacement_discriminator.input_features(), 48);
-  EXPECT_EQ(nets.minibatch_discriminator.minibatch.weight.shape, (std::vector<int>{6300, 300, 5}));
+  // The defaults: eq. 2 per frame (63 values), the similarities alone into the input layer.
+  EXPECT_EQ(nets.minibatch_discriminator.minibatch.weight.shape, (std::vector<int>{63, 300, 5}));
   // Figure 6 b's caption: minibatch layer -> input transformation -> dropout -> another
   // feed-forward transformation -> sigmoid output.
   std::vector<std::string> names;
@@ -579,10 +593,19 @@ TEST(Networks, PaperSizes) {
                        "minibatch_discriminator.fc_in.bias", "minibatch_discriminator.fc_hidden.weight",
                        "minibatch_discriminator.fc_hidden.bias", "minibatch_discriminator.fc_out.weight",
                        "minibatch_discriminator.fc_out.bias"}));
-  EXPECT_EQ(nets.minibatch_discriminator.fc_in.weight.shape, (std::vector<int>{256, 6300 + 300}));
+  EXPECT_EQ(nets.minibatch_discriminator.fc_in.weight.shape, (std::vector<int>{256, 300}));
   EXPECT_EQ(nets.minibatch_discriminator.fc_hidden.weight.shape, (std::vector<int>{256, 256}));
   EXPECT_EQ(nets.minibatch_discriminator.parameter_count(),
-            size_t(6300 * 300 * 5 + (6600 * 256 + 256) + (256 * 256 + 256) + 257));
+            size_t(63 * 300 * 5 + (300 * 256 + 256) + (256 * 256 + 256) + 257));
+  // Our first reading of the paper: a window's 100 frames flattened (6300 values), beside its
+  // similarities into the input layer.
+  nn::NetworksConfig window = config;
+  window.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
+  window.minibatch_discriminator.raw_input = true;
+  nn::MinibatchDiscriminator flat(ctx, window.minibatch_discriminator, window.frames);
+  EXPECT_EQ(flat.minibatch.weight.shape, (std::vector<int>{6300, 300, 5}));
+  EXPECT_EQ(flat.fc_in.weight.shape, (std::vector<int>{256, 6300 + 300}));
+  EXPECT_EQ(flat.parameter_count(), size_t(6300 * 300 * 5 + (6600 * 256 + 256) + (256 * 256 + 256) + 257));
   // Dense 27x256 + BN 2x256 + GRU 3x256x(256+256) + 2x3x256 + Dense 256x63 + 63.
   EXPECT_EQ(nets.generator.parameter_count(),
             size_t(27 * 256 + 256 + 2 * 256 + 3 * 256 * 512 + 2 * 3 * 256 + 256 * 63 + 63));

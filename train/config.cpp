@@ -252,11 +252,17 @@ void check_tensor_sizes(const Config& c, const std::string& source) {
             {m->inputs, m->dense, m->lstm});
   }
   const auto& mb = n.minibatch_discriminator;
-  const std::uint64_t flat = std::uint64_t(mb.features) * frames;
-  refuse_past(flat * std::uint64_t(mb.kernels) * std::uint64_t(mb.dims),
-              "[minibatch_discriminator]: its tensor T (features x frames x kernels x dims)");
-  refuse_past((flat + std::uint64_t(mb.kernels)) * std::uint64_t(mb.dense),
-              "[minibatch_discriminator]: its input layer ((features x frames + kernels) x dense)");
+  const bool per_frame = mb.input == nn::MinibatchDiscriminatorConfig::Input::Frames;
+  const std::uint64_t sample = std::uint64_t(nn::minibatch_sample_values(mb, n.frames));
+  const std::string values = per_frame ? "features" : "features x frames";
+  refuse_past(sample * std::uint64_t(mb.kernels) * std::uint64_t(mb.dims),
+              "[minibatch_discriminator]: its tensor T (" + values + " x kernels x dims)");
+  refuse_past((sample + std::uint64_t(mb.kernels)) * std::uint64_t(mb.dense),
+              "[minibatch_discriminator]: its input layer ((" + values + " + kernels) x dense)");
+  if (per_frame) {
+    refuse_past(batch * frames * std::uint64_t(mb.kernels) * std::uint64_t(mb.dims),
+                "[minibatch_discriminator]: its projections (batch x frames x kernels x dims)");
+  }
   refuse_past(batch * batch * std::uint64_t(mb.kernels), "[minibatch_discriminator]: its distances (batch^2 x kernels)");
   network("minibatch_discriminator", {mb.dense, mb.hidden});
 }

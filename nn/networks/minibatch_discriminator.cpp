@@ -11,10 +11,9 @@ constexpr std::uint32_t kRngBase = 600;  // sites: 0 drop
 MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const MinibatchDiscriminatorConfig& c,
                                                int frames)
     : Discriminator("minibatch_discriminator", kRngBase),
-      minibatch(ctx, "minibatch_discriminator.minibatch", (c.input == MinibatchDiscriminatorConfig::Input::Frames ? 1 : frames) * c.features, c.kernels,
-                c.dims),
-      fc_in(ctx, "minibatch_discriminator.fc_in",
-            (c.raw_input ? (c.input == MinibatchDiscriminatorConfig::Input::Frames ? 1 : frames) * c.features : 0) + c.kernels, c.dense, Activation::Relu),
+      minibatch(ctx, "minibatch_discriminator.minibatch", minibatch_sample_values(c, frames), c.kernels, c.dims),
+      fc_in(ctx, "minibatch_discriminator.fc_in", (c.raw_input ? minibatch_sample_values(c, frames) : 0) + c.kernels,
+            c.dense, Activation::Relu),
       drop(ctx),
       fc_hidden(ctx, "minibatch_discriminator.fc_hidden", c.dense, c.hidden, Activation::Relu),
       fc_out(ctx, "minibatch_discriminator.fc_out", c.hidden, 1, Activation::Linear),

@@ -70,6 +70,11 @@ struct MinibatchDiscriminatorConfig {
   Input input = Input::Frames;
 };
 
+// The values of one sample eq. 2 compares: a frame's, or a window's frames flattened.
+inline int minibatch_sample_values(const MinibatchDiscriminatorConfig& c, int frames) {
+  return c.input == MinibatchDiscriminatorConfig::Input::Frames ? c.features : c.features * frames;
+}
+
 struct NetworksConfig {
   int frames = 100;  // T: 5 s at 20 fps
   GeneratorConfig generator;

@@ -32,8 +32,9 @@ std::uint64_t planned_parameter_count(const NetworksConfig& c) {
     motion += dense(u64(m->inputs), u64(m->dense)) + lstm(u64(m->dense), u64(m->lstm)) + dense(u64(m->lstm), 1);
   }
   const auto& mb = c.minibatch_discriminator;
-  const u64 flat = u64(mb.features) * u64(c.frames);
-  const u64 minibatch = flat * u64(mb.kernels) * u64(mb.dims) + dense(flat + u64(mb.kernels), u64(mb.dense)) +
+  const u64 sample = u64(minibatch_sample_values(mb, c.frames));
+  const u64 minibatch = sample * u64(mb.kernels) * u64(mb.dims) +
+                        dense((mb.raw_input ? sample : 0) + u64(mb.kernels), u64(mb.dense)) +
                         dense(u64(mb.dense), u64(mb.hidden)) + dense(u64(mb.hidden), 1);
   return generator + classifier + phase + motion + minibatch;
 }

@@ -35,9 +35,10 @@ echo "$out"
 [[ $out == *"normalisation (none)"* ]] || fail "inspect: no normalisation without --dataset"
 [[ $out == *"GRU 32 -> 24"* ]] || fail "inspect: the generator's GRU"
 [[ $out == *"BiLSTM 128 -> 2 x 128"* ]] || fail "inspect: the classifier's BiLSTM"
-[[ $out == *"MinibatchDiscrimination 1260 -> 1270 (10 kernels x 5 dims)"* ]] || fail "inspect: minibatch"
+# Per frame (63 values), the similarities alone into the input transformation (the defaults).
+[[ $out == *"MinibatchDiscrimination 63 -> 73 (10 kernels x 5 dims)"* ]] || fail "inspect: minibatch"
 # Figure 6 b: the input transformation, then the second feed-forward layer.
-[[ $out == *"fc_in        Dense 1270 -> 256"*"fc_hidden    Dense 256 -> 256"*"fc_out       Dense 256 -> 1"* ]] ||
+[[ $out == *"fc_in        Dense 10 -> 256"*"fc_hidden    Dense 256 -> 256"*"fc_out       Dense 256 -> 1"* ]] ||
   fail "inspect: the minibatch discriminator's feed-forward layers"
 total=$(grep -E "^  total" <<<"$out" | sed -E 's/^  total ([0-9,]+) parameters.*/\1/; s/,//g')
 [[ $total == "$count" ]] || fail "inspect total $total != init's $count"
