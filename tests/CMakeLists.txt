@@ -83,12 +83,10 @@ gesturecl_add_test(hostile_input_test SOURCES hostile_input_test.cpp LABELS data
 target_link_libraries(hostile_input_test PRIVATE gesturecl::train PkgConfig::SNDFILE)
 gesturecl_add_test(synth_test SOURCES synth_test.cpp LABELS data)
 target_link_libraries(synth_test PRIVATE gesturecl::train)
-# The sweep of synthetic takes over seeds and lengths (about 4 minutes whole): ctest runs its
-# first 14 seeds; `build/tests/synth_sweep_test` alone runs all 50.
-add_executable(synth_sweep_test synth_sweep_test.cpp)
-target_link_libraries(synth_sweep_test PRIVATE gesturecl::data GTest::gtest_main gesturecl::warnings)
-add_test(NAME synth_sweep COMMAND synth_sweep_test)
-set_tests_properties(synth_sweep PROPERTIES LABELS "data;slow" ENVIRONMENT "GESTURECL_SYNTH_SEEDS=14" TIMEOUT 600)
+# The sweep of synthetic takes over seeds and lengths: its first 14 seeds by default (about
+# 20 s); GESTURECL_SYNTH_SEEDS=50 build/tests/synth_sweep_test runs all 50 (about 4 minutes).
+gesturecl_add_test(synth_sweep_test SOURCES synth_sweep_test.cpp LABELS "data;slow")
+target_link_libraries(synth_sweep_test PRIVATE gesturecl::data)
 gesturecl_add_test(torch_conformance_test SOURCES torch_conformance_test.cpp LABELS "kernels;torch")
 
 # The reduced sweeps on oclgrind: one plain and one dropout shape per recurrent layer, small

@@ -6,8 +6,8 @@
 //
 // The sweep: seeds 1-50, each 20-26 s long, and every seventh seed one of 37, 60, 97, 150,
 // 300 and 600 s (2,400 s of speech, about 4 minutes on 2 cores: synthesis, resampling and
-// pitch). GESTURECL_SYNTH_SEEDS=N sweeps seeds 1-N (ctest runs 14: 440 s of speech, label
-// `slow`); the binary run by hand sweeps all 50.
+// pitch). By default seeds 1-14 (380 s of speech, about 20 s; label `slow`);
+// GESTURECL_SYNTH_SEEDS=N sweeps seeds 1-N, 50 the whole sweep.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,7 +24,7 @@ namespace {
 
 TEST(SynthSweep, NoPhaseReachesPastItsTake) {
   const char* env = std::getenv("GESTURECL_SYNTH_SEEDS");
-  const std::uint64_t seeds = env ? std::strtoull(env, nullptr, 10) : 50;
+  const std::uint64_t seeds = env ? std::strtoull(env, nullptr, 10) : 14;
   ASSERT_GE(seeds, 1u);
   double total = 0;
   const double lengths[] = {37, 60, 97, 150, 300, 600};
