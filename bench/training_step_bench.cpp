@@ -2,8 +2,12 @@
 // `gesturecl train` runs (train/steps.hpp), on a synthetic batch (normalised speech and motion
 // drawn from a unit normal, labels uniform): one classifier step (§4.2, Adam), one MSE
 // pretraining step (§5.2, Adam), and a pair of adversarial steps (§7: generate, the four
-// discriminators' steps, the generator's step on eq. 3; one objective step every second step,
-// so a pair holds exactly one), RMSprop as in training. B is the config's [train] batch (32) and
+// discriminators' steps, the generator's step on eq. 3, and the objective step as often as the
+// defaults' [train.adversarial] objective_every says: after every step, so a pair holds two;
+// the paper's every second step held one), RMSprop as in training (the objective step with its
+// own state, the defaults' objective_optimizer). The synthetic batch has no warm-up context
+// (P = 0: the generator runs the window's T frames, training's 20 warm-up frames more are not
+// timed). B is the config's [train] batch (32) and
 // 64; in full mode also "scaling/adversarial_pair/paper/T:<T>/B:<B>", a pair at T 50, 100, 200
 // and B 16 to 128 (one iteration each). Besides the device time, wall time and launches of
 // every case: host_waits (blocking transfers and finishes per call; a step needs none) and
@@ -187,7 +191,7 @@ void mse_step_case(benchmark::State& state) {
 
 struct AdversarialState {
   std::shared_ptr<StepBench> s;
-  std::unique_ptr<nn::RmsProp> gen;
+  std::unique_ptr<nn::RmsProp> gen, objective;
   std::array<std::unique_ptr<nn::RmsProp>, train::kAdversaries> disc;
   std::array<nn::Optimizer*, train::kAdversaries> disc_ptrs{};
   std::array<float, train::kAdversaries> weights{};
@@ -202,6 +206,9 @@ void adversarial_pair_case(benchmark::State& state, int T) {
     const auto& c = a->s->config.train.adversarial;
     a->s->nets.generator.set_stage(true);
     a->gen = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
+    if (c.objective_optimizer == train::AdversarialConfig::ObjectiveOptimizer::Own) {
+      a->objective = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
+    }
     for (int k = 0; k < train::kAdversaries; ++k) {
       a->disc[size_t(k)] = std::make_unique<nn::RmsProp>(
           ctx, a->s->steps->discriminator(train::Adversary(k)).params(), c.discriminator_learning_rate);
@@ -210,7 +217,8 @@ void adversarial_pair_case(benchmark::State& state, int T) {
     a->weights = train::adversarial_weights(c, {true, true, true, true});
     return std::function<void()>([a] {
       for (int i = 0; i < 2; ++i)
-        a->s->steps->adversarial_step(a->s->nets.generator, *a->gen, a->disc_ptrs, a->s->batch, a->weights, a->step++);
+        a->s->steps->adversarial_step(a->s->nets.generator, *a->gen, a->disc_ptrs, a->s->batch, a->weights, a->step++,
+                                      a->objective.get());
     });
   });
 }
