@@ -196,32 +196,22 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     v.insert(v.end(), r.begin(), r.end());
     return v;
   };
-  const auto percentile = [](std::vector<double> v, double q) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + long(q * (v.size() - 1)), v.end());
-    return v[size_t(q * (v.size() - 1))];
-  };
   const auto histograms = [&](const std::vector<double>& r, const std::vector<double>& g) {
-    const double top = 1.5 * percentile(r, 0.99);
-    const std::vector<double> hr = histogram(r, 40, top), hg = histogram(g, 40, top);
-    return json{{"top", top}, {"bins", 40}, {"real", hr}, {"generated", hg}, {"hellinger", hellinger(hr, hg)}};
+    const double top = histogram_top(r);
+    const std::vector<double> hr = histogram(r, kHistogramBins, top), hg = histogram(g, kHistogramBins, top);
+    return json{{"top", top}, {"bins", kHistogramBins}, {"real", hr}, {"generated", hg}, {"hellinger", hellinger(hr, hg)}};
   };
   const std::vector<double> vr = both(real, joint_speeds), vg = both(gen, joint_speeds);
   const std::vector<double> ar = both(real, joint_accelerations), ag = both(gen, joint_accelerations);
   const std::vector<double> jr = both(real, joint_jerks), jg = both(gen, joint_jerks);
-  const auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0.0 : s / double(v.size());
-  };
   report["motion"] = {{"spread_real_cm", sr},
                       {"spread_generated_cm", sg},
                       {"spread_ratio", ratio},
                       {"spread_ratio_arms", arm_ratio},
                       {"wrist_speed_cm_s", histograms(vr, vg)},
                       {"wrist_acceleration_cm_s2", histograms(ar, ag)},
-                      {"wrist_speed_mean_cm_s", {{"real", mean(vr)}, {"generated", mean(vg)}}},
-                      {"wrist_jerk_mean_cm_s3", {{"real", mean(jr)}, {"generated", mean(jg)}}},
+                      {"wrist_speed_mean_cm_s", {{"real", mean_of(vr)}, {"generated", mean_of(vg)}}},
+                      {"wrist_jerk_mean_cm_s3", {{"real", mean_of(jr)}, {"generated", mean_of(jg)}}},
                       {"window_jump_cm2", {{"real", continuity_jump(real, consecutive)},
                                            {"generated", continuity_jump(gen, consecutive)}}},
                       {"finger_error_cm2", finger_error(gen, real, config.skeleton.finger_pairs)}};
@@ -350,11 +340,11 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   const json& m = report["motion"];
   t << "generated vs real motion:\n"
     << "  spread ratio, 16 arm joints (generated / real)   " << arm_ratio << "\n"
-    << "  wrist speed, mean (cm/s)                          " << mean(vg) << " vs " << mean(vr)
+    << "  wrist speed, mean (cm/s)                          " << mean_of(vg) << " vs " << mean_of(vr)
     << ", Hellinger " << m["wrist_speed_cm_s"]["hellinger"].get<double>() << "\n"
     << "  wrist acceleration Hellinger                      " << m["wrist_acceleration_cm_s2"]["hellinger"].get<double>()
     << "\n"
-    << "  wrist jerk, mean (cm/s^3)                         " << std::setprecision(0) << mean(jg) << " vs " << mean(jr)
+    << "  wrist jerk, mean (cm/s^3)                         " << std::setprecision(0) << mean_of(jg) << " vs " << mean_of(jr)
     << std::setprecision(3) << "\n"
     << "  jump between consecutive windows, eq. 4 (cm^2)    " << m["window_jump_cm2"]["generated"].get<double>()
     << " vs " << m["window_jump_cm2"]["real"].get<double>() << "\n"

@@ -45,22 +45,9 @@ std::vector<double> wrists(const std::vector<Windows>& s, Differences f) {
   return v;
 }
 
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / double(v.size());
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  const size_t k = size_t(q * double(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + long(k), v.end());
-  return v[k];
-}
-
 double histogram_distance(const std::vector<double>& real, const std::vector<double>& gen) {
-  const double top = 1.5 * percentile(real, 0.99);
-  return hellinger(histogram(real, 40, top), histogram(gen, 40, top));
+  const double top = histogram_top(real);
+  return hellinger(histogram(real, kHistogramBins, top), histogram(gen, kHistogramBins, top));
 }
 
 // Every frame of every sequence as one window (for spreads, which ignore time).
@@ -144,16 +131,16 @@ json compare_kinematics(const std::vector<Windows>& real, const std::vector<Wind
   // GENEA: every joint.
   double acc_r = 0, acc_g = 0, jerk_r = 0, jerk_g = 0, speed_h = 0;
   for (int j = 0; j < data::kModelJoints; ++j) {
-    acc_r += mean(over(real, joint_accelerations, j)) / data::kModelJoints;
-    acc_g += mean(over(gen, joint_accelerations, j)) / data::kModelJoints;
-    jerk_r += mean(over(real, joint_jerks, j)) / data::kModelJoints;
-    jerk_g += mean(over(gen, joint_jerks, j)) / data::kModelJoints;
+    acc_r += mean_of(over(real, joint_accelerations, j)) / data::kModelJoints;
+    acc_g += mean_of(over(gen, joint_accelerations, j)) / data::kModelJoints;
+    jerk_r += mean_of(over(real, joint_jerks, j)) / data::kModelJoints;
+    jerk_g += mean_of(over(gen, joint_jerks, j)) / data::kModelJoints;
     speed_h += histogram_distance(over(real, joint_speeds, j), over(gen, joint_speeds, j)) / data::kModelJoints;
   }
   return {{"fps", real.empty() ? 0.0 : real[0].fps},
-          {"wrist_speed_cm_s", {{"real", mean(vr)}, {"generated", mean(vg)}, {"hellinger", histogram_distance(vr, vg)}}},
-          {"wrist_acceleration_cm_s2", {{"real", mean(ar)}, {"generated", mean(ag)}, {"hellinger", histogram_distance(ar, ag)}}},
-          {"wrist_jerk_cm_s3", {{"real", mean(jr)}, {"generated", mean(jg)}}},
+          {"wrist_speed_cm_s", {{"real", mean_of(vr)}, {"generated", mean_of(vg)}, {"hellinger", histogram_distance(vr, vg)}}},
+          {"wrist_acceleration_cm_s2", {{"real", mean_of(ar)}, {"generated", mean_of(ag)}, {"hellinger", histogram_distance(ar, ag)}}},
+          {"wrist_jerk_cm_s3", {{"real", mean_of(jr)}, {"generated", mean_of(jg)}}},
           {"spread_ratio_arms", arms},
           {"genea",
            {{"acceleration_cm_s2", {{"real", acc_r}, {"generated", acc_g}}},
@@ -180,8 +167,8 @@ Validation::Validation(const std::vector<data::PreparedTake>& takes, const std::
     real100.push_back(one_window(
         std::vector<float>(held_out_.motion[i].begin(), held_out_.motion[i].begin() + long(size_t(n) * kMotion)), n, 100.0));
   }
-  real_speed_ = mean(wrists(real100, joint_speeds));
-  real_jerk_ = mean(wrists(real100, joint_jerks));
+  real_speed_ = mean_of(wrists(real100, joint_speeds));
+  real_jerk_ = mean_of(wrists(real100, joint_jerks));
   if (windows_.B > 0) {
     Windows w;
     w.count = windows_.B;
@@ -199,8 +186,8 @@ Validation::Validation(const std::vector<data::PreparedTake>& takes, const std::
 json Validation::measure(Context& ctx, nn::Generator& g) const {
   const HeldOutMotion m = generate_held_out(ctx, g, normalisation_, held_out_, options_.speech);
   const auto pair = [](double generated, double real) { return json{{"generated", generated}, {"real", real}}; };
-  json out = {{"wrist_speed_cm_s", pair(mean(wrists(m.gen100, joint_speeds)), real_speed_)},
-              {"wrist_jerk_cm_s3", pair(mean(wrists(m.gen100, joint_jerks)), real_jerk_)}};
+  json out = {{"wrist_speed_cm_s", pair(mean_of(wrists(m.gen100, joint_speeds)), real_speed_)},
+              {"wrist_jerk_cm_s3", pair(mean_of(wrists(m.gen100, joint_jerks)), real_jerk_)}};
   if (windows_.B > 0) {
     const int B = windows_.B;
     g.forward(Buffer<float>(ctx, windows_.P > 0 ? windows_.context : windows_.speech), T_, B, false, {}, windows_.P);

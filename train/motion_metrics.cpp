@@ -170,6 +170,20 @@ std::vector<double> histogram(const std::vector<double>& values, int bins, doubl
   return h;
 }
 
+double histogram_top(const std::vector<double>& real) {
+  if (real.empty()) return 0.0;
+  std::vector<double> v = real;
+  const size_t k = size_t(0.99 * double(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + long(k), v.end());
+  return 1.5 * v[k];
+}
+
+double mean_of(const std::vector<double>& values) {
+  double s = 0;
+  for (double x : values) s += x;
+  return values.empty() ? 0.0 : s / double(values.size());
+}
+
 double hellinger(const std::vector<double>& p, const std::vector<double>& q) {
   if (p.size() != q.size()) throw std::invalid_argument("Hellinger distance: histograms of different sizes");
   double bc = 0;

@@ -54,6 +54,12 @@ std::vector<double> label_onsets(const std::vector<int>& labels, int c, double f
 std::vector<double> histogram(const std::vector<double>& values, int bins, double top);
 // Hellinger distance of two normalised histograms: sqrt(1 - sum_i sqrt(p_i q_i)), in [0, 1].
 double hellinger(const std::vector<double>& p, const std::vector<double>& q);
+// eval's histograms of a measure: kHistogramBins bins up to histogram_top(real), 1.5x the real
+// values' 99th percentile, for real and generated alike.
+constexpr int kHistogramBins = 40;
+double histogram_top(const std::vector<double>& real);
+// The mean of values (0 for none).
+double mean_of(const std::vector<double>& values);
 
 // eq. 4 on held-out motion: the mean squared jump (cm^2) between the last frame of window i-1
 // and the first of window i over the pairs flagged consecutive (consecutive[i] for i >= 1).
