@@ -1,6 +1,7 @@
 #include "data/dataset.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -39,18 +40,74 @@ int PreparedTake::annotated_frames() const {
   return static_cast<int>(std::count_if(phase6.begin(), phase6.end(), [](int c) { return c >= 0; }));
 }
 
-std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* unpaired) {
+namespace {
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// What a file is, by its extension: 'a' audio, 'm' motion, 'p' phase annotation, 0 neither.
+char role_of(const std::string& ext) {
+  const std::string e = lower(ext);
+  if (e == ".wav" || e == ".flac") return 'a';
+  if (e == ".bvh" || e == ".fbx") return 'm';
+  if (e == ".tsv" || e == ".eaf" || e == ".anvil") return 'p';
+  return 0;
+}
+
+// The role a sibling folder of the GENEA layouts holds, 0 for any other folder.
+char folder_role(const std::string& name) {
+  const std::string n = lower(name);
+  if (n == "audio" || n == "wav") return 'a';
+  if (n == "motion" || n == "bvh") return 'm';
+  if (n == "phases" || n == "annotations") return 'p';
+  return 0;
+}
+
+}  // namespace
+
+std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* unpaired, std::string* layout) {
   if (!fs::is_directory(dir)) throw DataError(dir + ": not a folder");
   std::map<std::string, Take> by_name;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    const std::string ext = e.path().extension().string(), stem = e.path().stem().string();
+  const auto add = [&](const fs::path& path, char role) {
+    const std::string stem = path.stem().string();
     Take& t = by_name[stem];
     t.name = stem;
-    const std::string path = e.path().string();
-    if (ext == ".wav" || ext == ".flac") t.audio = path;
-    else if (ext == ".bvh" || ext == ".fbx") t.motion = path;
-    else if (ext == ".tsv" || ext == ".eaf" || ext == ".anvil") t.annotation = path;
+    std::string& slot = role == 'a' ? t.audio : role == 'm' ? t.motion : t.annotation;
+    if (!slot.empty()) {
+      throw DataError(dir + ": take '" + stem + "' has two " +
+                      (role == 'a' ? "speech" : role == 'm' ? "motion" : "annotation") + " files, " + slot + " and " +
+                      path.string() + "; keep one");
+    }
+    slot = path.string();
+  };
+  // Directory order is the file system's: sort, so that which file a refusal names is stable.
+  const auto sorted = [](const fs::path& d) {
+    std::vector<fs::directory_entry> v{fs::directory_iterator(d), fs::directory_iterator()};
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.path() < b.path(); });
+    return v;
+  };
+  std::vector<std::string> folders;
+  for (const fs::directory_entry& e : sorted(dir)) {
+    if (e.is_regular_file()) {
+      if (const char role = role_of(e.path().extension().string())) add(e.path(), role);
+    } else if (e.is_directory()) {
+      const char role = folder_role(e.path().filename().string());
+      if (!role) continue;
+      bool any = false;
+      for (const fs::directory_entry& f : sorted(e.path())) {
+        if (f.is_regular_file() && role_of(f.path().extension().string()) == role) {
+          add(f.path(), role);
+          any = true;
+        }
+      }
+      if (any) folders.push_back(e.path().filename().string() + "/");
+    }
+  }
+  if (layout) {
+    *layout = folders.empty() ? "" : "takes matched by name across the folders ";
+    for (size_t i = 0; i < folders.size(); ++i) *layout += (i ? ", " : "") + folders[i];
   }
   std::vector<Take> takes;
   for (auto& [name, t] : by_name) {

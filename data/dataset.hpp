@@ -21,8 +21,18 @@ struct Take {
   std::string audio, motion, annotation;  // paths; annotation may be empty
 };
 
-// Takes found in `dir`, by name. Files that do not pair up are listed in `unpaired` with why.
-std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* unpaired = nullptr);
+// Takes found in `dir`, by name (the file's name without its extension), in either layout:
+//   - side by side: dir/NAME.wav (or .flac), dir/NAME.bvh (or .fbx), optionally dir/NAME.tsv,
+//     .eaf or .anvil (phase annotations);
+//   - sibling folders, as the GENEA challenges ship them: dir/Audio/ or dir/wav/ for the speech,
+//     dir/Motion/ or dir/bvh/ for the motion, optionally dir/Phases/ or dir/annotations/ for
+//     phase annotations (folder names in any case; GENEA 2022-23's tsv/ holds transcripts, not
+//     phases, and is not read).
+// Both may be mixed; a name found twice for one role is refused naming both files. Files that do
+// not pair up are listed in `unpaired` with why. `layout`, when given, receives a line saying
+// which folders were read.
+std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* unpaired = nullptr,
+                             std::string* layout = nullptr);
 
 struct PrepareOptions {
   FeatureConfig features;

@@ -189,7 +189,8 @@ int phase_class(Phase p, int classes) {
 std::vector<PhaseSegment> read_phases(const std::string& path, const std::string& tier) {
   if (!std::filesystem::exists(path)) throw DataError(path + ": no such annotation file");
   if (!std::filesystem::is_regular_file(path)) throw DataError(path + ": not a regular file");
-  const std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".anvil") return read_anvil(path, tier);
   if (ext == ".eaf") return read_eaf(path, tier);
   return read_tsv(path);

@@ -1,15 +1,22 @@
 // Joint maps (configs/joint_maps/*.toml, data/joint_map.hpp): every shipped map loads and names
 // all 21 model joints; the CMU map on real motion capture (assimp-testmodels 01_01.bvh) gives
 // the model's 63 values per frame with the fingertip handling its file states; a skeleton that
-// lacks a mapped joint and bad map files are refused with the file, the map and the joint.
+// lacks a mapped joint and bad map files are refused with the file, the map and the joint; the
+// GENEA 2020 map on a BVH this test writes in the Trinity skeleton's hierarchy (joint names,
+// ZXY channel order, centimetres, 60 fps) against the independent forward kinematics.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <unistd.h>
 
 #include "data/joint_map.hpp"
+#include "data/model_skeleton.hpp"
+#include "data/motion.hpp"
 #include "train/config.hpp"
+#include "tests/reference/bvh_fk.hpp"
 #include "tests/test_files.hpp"
 
 
@@ -29,6 +36,130 @@ TEST(JointMap, ShippedMapsLoad) {
   }
   const data::JointMap g = train::load_joint_map(kMaps + "genea2020.toml");
   EXPECT_EQ(g.joints[8], (std::vector<std::string>{"LeftHandThumb4", "EndSite_LeftHandThumb3", "LeftHandThumb3"}));
+}
+
+// A BVH in the hierarchy of the Trinity Speech-Gesture / GENEA 2020 recordings: Hips with six
+// channels, the spine Spine..Spine3, Neck, Neck1, Head, per side Shoulder, Arm, ForeArm, Hand and
+// five fingers of three joints ending in an end site, and the legs; every other joint three
+// rotation channels in the order Z X Y, offsets in centimetres. The root's channels are zero
+// when `still_root` (what lock_root makes of it), else it walks and turns. Every joint rotates
+// by its own sines, so no two frames and no two joints share a pose.
+std::string trinity_bvh(int frames, double fps, bool still_root) {
+  struct J {
+    std::string name;
+    int depth;
+    double x, y, z;
+    bool end;  // an End Site after it
+  };
+  std::vector<J> joints = {{"Hips", 0, 0, 0, 0, false},   {"Spine", 1, 0, 8, 0, false},   {"Spine1", 2, 0, 10, 0, false},
+                           {"Spine2", 3, 0, 10, 0, false}, {"Spine3", 4, 0, 10, 0, false}, {"Neck", 5, 0, 12, 0, false},
+                           {"Neck1", 6, 0, 5, 0, false},   {"Head", 7, 0, 6, 0, true}};
+  for (const double side : {-1.0, 1.0}) {
+    const std::string s = side < 0 ? "Right" : "Left";
+    joints.push_back({s + "Shoulder", 5, 3 * side, 8, 0, false});
+    joints.push_back({s + "Arm", 6, 15 * side, 0, 0, false});
+    joints.push_back({s + "ForeArm", 7, 28 * side, 0, 0, false});
+    joints.push_back({s + "Hand", 8, 25 * side, 0, 0, false});
+    const char* fingers[] = {"Thumb", "Index", "Middle", "Ring", "Pinky"};
+    for (int f = 0; f < 5; ++f) {
+      const double z = f == 0 ? 3.0 : 2.0 - 1.1 * f;
+      joints.push_back({s + "Hand" + fingers[f] + "1", 9, (f == 0 ? 3.0 : 9.0 - 0.3 * f) * side, f == 0 ? -1.0 : 0.0, z, false});
+      joints.push_back({s + "Hand" + fingers[f] + "2", 10, (f == 0 ? 3.0 : 4.0) * side, 0, f == 0 ? 1.0 : 0.0, false});
+      joints.push_back({s + "Hand" + fingers[f] + "3", 11, 2.5 * side, 0, 0, true});
+    }
+  }
+  for (const double side : {-1.0, 1.0}) {
+    const std::string s = side < 0 ? "Right" : "Left";
+    joints.push_back({s + "UpLeg", 1, 9 * side, -5, 0, false});
+    joints.push_back({s + "Leg", 2, 0, -42, 0, false});
+    joints.push_back({s + "Foot", 3, 0, -40, 0, false});
+    joints.push_back({s + "ForeFoot", 4, 0, -6, 12, false});
+    joints.push_back({s + "ToeBase", 5, 0, 0, 5, true});
+  }
+  std::ostringstream o;
+  o << "HIERARCHY\n";
+  const auto pad = [](int d) { return std::string(size_t(d) * 2, ' '); };
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const J& j = joints[i];
+    o << pad(j.depth) << (i == 0 ? "ROOT " : "JOINT ") << j.name << "\n" << pad(j.depth) << "{\n"
+      << pad(j.depth + 1) << "OFFSET " << j.x << " " << j.y << " " << j.z << "\n" << pad(j.depth + 1)
+      << (i == 0 ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                 : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    if (j.end) {
+      // The head's end 15 cm up, a toe's 4 cm forward, a fingertip 2 cm on along its finger.
+      const bool head = j.name == "Head", toe = j.name.find("ToeBase") != std::string::npos;
+      const double x = head || toe ? 0.0 : (j.x > 0 ? 2.0 : -2.0);
+      o << pad(j.depth + 1) << "End Site\n" << pad(j.depth + 1) << "{\n" << pad(j.depth + 2) << "OFFSET " << x << " "
+        << (head ? 15.0 : 0.0) << " " << (toe ? 4.0 : 0.0) << "\n" << pad(j.depth + 1) << "}\n";
+    }
+    const int next = i + 1 < joints.size() ? joints[i + 1].depth : 0;
+    for (int d = j.depth; d >= next; --d) o << pad(d) << "}\n";
+  }
+  o.precision(9);
+  o << "MOTION\nFrames: " << frames << "\nFrame Time: " << 1.0 / fps << "\n";
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / fps;
+    for (size_t i = 0; i < joints.size(); ++i) {
+      if (i == 0) {
+        const double k = still_root ? 0.0 : 1.0;
+        o << k * 20 * std::sin(0.3 * t) << " " << k * (95 + 2 * std::sin(1.1 * t)) << " " << k * 10 * t << " "
+          << k * 5 * std::sin(0.7 * t) << " " << k * 3 * std::sin(0.5 * t) << " " << k * 40 * std::sin(0.2 * t);
+        continue;
+      }
+      for (int c = 0; c < 3; ++c) o << " " << (10 + 3 * c) * std::sin((0.6 + 0.07 * double(i) + 0.2 * c) * t + 0.4 * double(i) + c);
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+// Through import (assimp, the root locked as prepare locks it) and the genea2020 map, every one of
+// the 21 model joints is where the independent FK of the same hierarchy puts its mapped joint
+// (the fingertips at the end sites of the ...3 joints), in centimetres.
+TEST(JointMap, Genea2020MapOnTheTrinityHierarchy) {
+  testing::ScratchDir dir("gesturecl_trinity");
+  const int frames = 90;
+  const std::string moving = dir.file("Recording_001.bvh"), still = dir.file("still.bvh");
+  std::ofstream(moving) << trinity_bvh(frames, 60.0, false);
+  std::ofstream(still) << trinity_bvh(frames, 60.0, true);
+  const data::JointMap map = train::load_joint_map(kMaps + "genea2020.toml");
+  data::ImportOptions o;
+  o.lock_root = true;
+  o.root = map.root;
+  const data::MotionClip clip = data::import_motion(moving, o);
+  ASSERT_EQ(clip.frames, frames);
+  EXPECT_NEAR(clip.fps, 60.0, 1e-4);  // assimp reads the frame time as a float
+  const std::vector<float> v = data::apply_joint_map(clip, map, moving);
+  ASSERT_EQ(v.size(), size_t(frames) * 63);
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(still);
+  const auto index = [&](const std::string& name) {
+    for (size_t j = 0; j < fk.names.size(); ++j)
+      if (fk.names[j] == name) return j;
+    ADD_FAILURE() << name << " is not in the reference's skeleton";
+    return size_t(0);
+  };
+  const std::vector<std::string> expected = {
+      "Spine", "Spine2", "Spine3", "Neck", "Head", "LeftArm", "LeftForeArm", "LeftHand",
+      "EndSite_LeftHandThumb3", "EndSite_LeftHandIndex3", "EndSite_LeftHandMiddle3", "EndSite_LeftHandRing3",
+      "EndSite_LeftHandPinky3", "RightArm", "RightForeArm", "RightHand", "EndSite_RightHandThumb3",
+      "EndSite_RightHandIndex3", "EndSite_RightHandMiddle3", "EndSite_RightHandRing3", "EndSite_RightHandPinky3"};
+  ASSERT_EQ(expected.size(), size_t(data::kModelJoints));
+  double worst = 0;
+  for (int f = 0; f < frames; ++f)
+    for (int m = 0; m < data::kModelJoints; ++m) {
+      const size_t j = index(expected[size_t(m)]);
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(double(v[(size_t(f) * 21 + size_t(m)) * 3 + size_t(c)]) -
+                                         fk.positions[(size_t(f) * fk.names.size() + j) * 3 + size_t(c)]));
+    }
+  EXPECT_LT(worst, 1e-3) << "cm, the largest difference of any joint in any frame";
+  // The map's scale is 1: the forearm (LeftForeArm to LeftHand) keeps the file's 25 cm.
+  for (int f : {0, frames - 1}) {
+    const float* e = &v[(size_t(f) * 21 + size_t(data::model_joint("left_elbow"))) * 3];
+    const float* w = &v[(size_t(f) * 21 + size_t(data::model_joint("left_wrist"))) * 3];
+    EXPECT_NEAR(std::sqrt((e[0] - w[0]) * (e[0] - w[0]) + (e[1] - w[1]) * (e[1] - w[1]) + (e[2] - w[2]) * (e[2] - w[2])),
+                25.0, 1e-3);
+  }
 }
 
 TEST(JointMap, CmuMapOnRealMotionCapture) {

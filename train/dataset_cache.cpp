@@ -258,7 +258,9 @@ DatasetCache read_cache(const std::string& dir) {
 DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const Config& config,
                              const data::JointMap& map, const std::function<void(const std::string&)>& report) {
   std::vector<std::string> unpaired;
-  const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired);
+  std::string layout;
+  const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired, &layout);
+  if (!layout.empty()) report(data_dir + ": " + layout);
   DatasetCache c;
   c.config = config.text;
   c.joint_map = map;
@@ -314,7 +316,10 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
            " segments of " + std::to_string(config.data.validation_seconds) + " s fit in the " +
            (annotated ? "annotated time of the takes" : "takes"));
   }
-  if (!annotated) report("validation: no take is annotated, so the segments come from all frames");
+  if (!annotated) {
+    report("no take has phase annotations (NAME.tsv, .eaf or .anvil): the validation segments come from all "
+           "frames, and train leaves out the phase classifier and the phase discriminator (as --without phase)");
+  }
   c.normalisation = data::compute_normalisation(c.takes, c.validation);
   check_normalisation(c.normalisation, cache_dir + " (the normalisation of the prepared takes)");
   write_cache(staging.path(), c);
