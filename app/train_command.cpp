@@ -84,8 +84,21 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   }
   // Refuse before any work what would fail later: no discriminator left, a cache of another
   // layout, a run folder of another config on --resume.
-  if (!options.mse_only) train::adversarial_weights(config.train.adversarial, options.active);
   train::DatasetCache cache = train::read_cache(args.cache);
+  bool unannotated = false;
+  if (options.active[size_t(train::Adversary::Phase)] && !train::has_phase_annotations(cache)) {
+    options.active[size_t(train::Adversary::Phase)] = false;
+    unannotated = true;
+  }
+  for (const std::string& s : args.stages.empty() ? std::vector<std::string>{} : options.stages) {
+    if (!options.active[size_t(train::Adversary::Phase)] && (s == "classifier" || s == "phase_pretrain")) {
+      throw std::runtime_error("--stages " + s + ": " +
+                               (unannotated ? args.cache + " has no phase annotations, so there is no phase classifier "
+                                                           "or phase discriminator to train"
+                                            : std::string("the phase discriminator is left out (--without phase)")));
+    }
+  }
+  if (!options.mse_only) train::adversarial_weights(config.train.adversarial, options.active);
   if (cache.normalisation.speech_mean.size() != size_t(config.networks.generator.speech_features) ||
       cache.normalisation.motion_mean.size() != size_t(3 * config.networks.generator.joints)) {
     throw std::runtime_error(args.cache + ": the cache has " + std::to_string(cache.normalisation.speech_mean.size()) +
@@ -111,6 +124,10 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
               << " of every batch of " << config.train.batch << "\n";
     std::cerr << "train: rank " << world.rank << " of " << world.size << " (local " << world.local_rank << ") on "
               << ctx.device().label() << "\n";
+  }
+  if (unannotated) {
+    std::cout << "train: " << args.cache << " has no phase annotations: the phase classifier and the phase "
+              << "discriminator are left out (as --without phase), eq. 3 renormalised over the others\n";
   }
   train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas());
   run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default

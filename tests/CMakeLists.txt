@@ -133,6 +133,11 @@ set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TI
 add_test(NAME train_resume_after_kill
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/resume_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEOUT 600)
+# A GENEA-layout folder without phase annotations through the command: prepare, train without the
+# classifier and the phase discriminator, generate, eval, view.
+add_test(NAME train_without_phase_annotations
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/unannotated_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(train_without_phase_annotations PROPERTIES LABELS "app;train" TIMEOUT 300)
 # The viewer page in headless Chromium (skipped with a message where Chromium is missing).
 add_test(NAME view_page_in_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.sh" $<TARGET_FILE:gesturecl>)

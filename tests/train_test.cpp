@@ -17,6 +17,7 @@
 #include "data/synth_corpus.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"
+#include "train/evaluate.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl {
@@ -254,6 +255,43 @@ TEST_F(TrainRunTest, FreshDiscriminatorsAndAnAblation) {
   const auto adv_log = log_of(out.path().string(), "adversarial");
   EXPECT_FALSE(adv_log.at(0).contains("minibatch"));
   EXPECT_TRUE(adv_log.at(0).contains("displacement"));
+}
+
+// Without the phase discriminator (--without phase, or a dataset without phase annotations) no
+// stage needs the classifier: neither it nor the phase discriminator is trained, the model holds
+// the generator alone, and eval leaves the phase measures out.
+TEST_F(TrainRunTest, WithoutPhaseTheClassifierIsLeftOut) {
+  testing::ScratchDir out("gesturecl_train_no_phase");
+  const std::string dir = out.path().string();
+  const train::Config c = config();
+  train::TrainOptions o;
+  o.active = {false, true, true, true};
+  {
+    train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), dir, o);
+    train::run_schedule(run);
+  }
+  EXPECT_FALSE(fs::exists(dir + "/classifier.safetensors"));
+  EXPECT_FALSE(fs::exists(dir + "/phase_pretrain.safetensors"));
+  for (const char* f : {"pretrain.safetensors", "motion_pretrain.safetensors", "adversarial.safetensors"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  EXPECT_TRUE(log_of(dir, "classifier").empty());
+  const auto adv = log_of(dir, "adversarial");
+  ASSERT_EQ(adv.size(), 20u);
+  EXPECT_FALSE(adv.at(0).contains("phase"));
+  EXPECT_TRUE(adv.at(0).contains("motion"));
+  EXPECT_EQ(nn::read_checkpoint_info(dir + "/model.safetensors").networks, std::vector<std::string>{"generator"});
+
+  std::string text;
+  train::EvalOptions eo;
+  eo.cache = cache_;
+  const nlohmann::json r = train::evaluate_run(testing::test_context(), dir, eo, text);
+  EXPECT_FALSE(r.contains("classifier"));
+  EXPECT_FALSE(r.contains("phases"));
+  EXPECT_FALSE(r["output"].contains("phases_vs_annotation"));
+  EXPECT_FALSE(r["output"]["beats"]["stroke_onsets_on_peaks"].contains("generated"));
+  EXPECT_GT(r["output"]["beats"]["beat_consistency"]["real"].get<double>(), 0.0);
+  EXPECT_GT(r["output"]["at_100fps"]["wrist_speed_cm_s"]["generated"].get<double>(), 0.0);
+  EXPECT_NE(text.find("classifier: none in the model"), std::string::npos) << text;
 }
 
 // A later stage without the earlier one's result is refused, naming the missing file.

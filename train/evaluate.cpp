@@ -1,5 +1,6 @@
 #include "train/evaluate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -140,7 +141,12 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
                                                 (o.all ? "takes" : "validation split"));
 
   nn::Networks nets(ctx, config.networks);
-  nn::load_checkpoint(model, {&nets.generator, &nets.phase_classifier});
+  // A model trained without phase annotations (or --without phase) has no classifier: its
+  // measures of phases are left out of the report.
+  const bool classified =
+      std::find(info.networks.begin(), info.networks.end(), "phase_classifier") != info.networks.end();
+  if (classified) nn::load_checkpoint(model, {&nets.generator, &nets.phase_classifier});
+  else nn::load_checkpoint(model, {&nets.generator});
   Steps steps(ctx, nets, config, cache.normalisation);
   const int C = nets.phase_classifier.classes();
   Confusion conf(C);
@@ -160,13 +166,15 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     const std::vector<float> y = steps.generated().download();
     append_windows(real, host.motion, T, Bn, cache.normalisation);
     append_windows(gen, y, T, Bn, cache.normalisation);
-    const std::vector<float> pr = steps.classify(b.motion, b).download();
-    for (size_t r = 0; r < host.labels.size(); ++r) {
-      const float* row = &pr[r * size_t(C)];
-      conf.add(int(std::max_element(row, row + C) - row), host.labels[r]);
+    if (classified) {
+      const std::vector<float> pr = steps.classify(b.motion, b).download();
+      for (size_t r = 0; r < host.labels.size(); ++r) {
+        const float* row = &pr[r * size_t(C)];
+        conf.add(int(std::max_element(row, row + C) - row), host.labels[r]);
+      }
+      append_labels(real_labels, pr, T, Bn, C);
+      append_labels(gen_labels, steps.classify(steps.generated(), b).download(), T, Bn, C);
     }
-    append_labels(real_labels, pr, T, Bn, C);
-    append_labels(gen_labels, steps.classify(steps.generated(), b).download(), T, Bn, C);
     for (const data::Window& w : windows) {
       consecutive.push_back(prev && prev->take == w.take && prev->offset == w.offset && prev->start + T == w.start);
       prev = &w;
@@ -180,9 +188,11 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   report["windows"] = real.count;
   report["window_seconds"] = real.count * T / 20.0;  // summed over the 5 offsets' windows
   // Classifier (Table 2).
-  json cls = {{"classes", C}, {"weighted_f1", conf.weighted_f1()}, {"accuracy", conf.accuracy()}, {"frames", conf.total()}};
-  for (int c = 0; c < C; ++c) cls["per_class"].push_back({{"f1", conf.f1(c)}, {"support", conf.support(c)}});
-  report["classifier"] = cls;
+  if (classified) {
+    json cls = {{"classes", C}, {"weighted_f1", conf.weighted_f1()}, {"accuracy", conf.accuracy()}, {"frames", conf.total()}};
+    for (int c = 0; c < C; ++c) cls["per_class"].push_back({{"f1", conf.f1(c)}, {"support", conf.support(c)}});
+    report["classifier"] = cls;
+  }
   report["discriminators"] = discriminators(run_dir);
   // Motion.
   const std::vector<double> sr = joint_spread(real), sg = joint_spread(gen);
@@ -215,12 +225,14 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
                       {"window_jump_cm2", {{"real", continuity_jump(real, consecutive)},
                                            {"generated", continuity_jump(gen, consecutive)}}},
                       {"finger_error_cm2", finger_error(gen, real, config.skeleton.finger_pairs)}};
-  const PhaseStructure pr = phase_structure(real_labels, real.count, T, C, 20.0),
-                       pg = phase_structure(gen_labels, gen.count, T, C, 20.0);
-  report["phases"] = {{"real", structure_json(pr)},
-                      {"generated", structure_json(pg)},
-                      {"share_distance", share_distance(pr, pg)},
-                      {"transition_distance", transition_distance(pr, pg)}};
+  if (classified) {
+    const PhaseStructure pr = phase_structure(real_labels, real.count, T, C, 20.0),
+                         pg = phase_structure(gen_labels, gen.count, T, C, 20.0);
+    report["phases"] = {{"real", structure_json(pr)},
+                        {"generated", structure_json(pg)},
+                        {"share_distance", share_distance(pr, pg)},
+                        {"transition_distance", transition_distance(pr, pg)}};
+  }
   std::vector<double> fr, fg;
   int d = 0;
   kinematic_features(real, gen, data::arm_joints(), fr, fg, d);
@@ -282,6 +294,7 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
       add_score(speed_minima(om.gen100[i], 0, lw, rw), peaks, bc_gen, n_gen);
       // Stroke onsets: the annotation's (100 fps), and the classifier's of real and generated motion.
       add_score(label_onsets(held.labels[i], stroke, 100.0), peaks, st_true, n_true);
+      if (!classified) continue;
       const int T20 = om.gen20[i].T;
       const std::vector<int> lr = classify_sequence(ctx, steps, om.real20[i].x, T20, sp, cache.normalisation, T,
                                                     config.speech_frames, C);
@@ -308,11 +321,18 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
                                                 {"generated", ratio(st_gen, n_sgen)}}},
                     {"strokes_per_s", {{"annotated", n_true / std::max(seconds, 1e-9)}, {"real", n_sreal / std::max(seconds, 1e-9)},
                                        {"generated", n_sgen / std::max(seconds, 1e-9)}}}};
+    if (!classified) {
+      // Strokes of real and generated motion are the classifier's: only the annotation's remain.
+      for (const char* key : {"stroke_onsets_on_peaks", "strokes_per_s"}) {
+        out["beats"][key].erase("real");
+        out["beats"][key].erase("generated");
+      }
+    }
     const int n20 = int(true20_all.size());
     const PhaseStructure ps_true = phase_structure(true20_all, 1, n20, C, 20.0),
                          ps_real = phase_structure(real20_all, 1, n20, C, 20.0),
                          ps_gen = phase_structure(gen20_all, 1, n20, C, 20.0);
-    out["phases_vs_annotation"] = {
+    if (classified) out["phases_vs_annotation"] = {
         {"frames", n20},
         {"weighted_f1", {{"real", agree_real.weighted_f1()}, {"generated", agree_gen.weighted_f1()}}},
         {"share_distance", {{"real", share_distance(ps_true, ps_real)}, {"generated", share_distance(ps_true, ps_gen)}}},
@@ -327,7 +347,8 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   t << "eval: " << run_dir << " on " << report["split"].get<std::string>() << " windows of " << cache_dir << ": "
     << real.count << " windows of " << T << " frames at 20 fps from the 5 offsets (" << std::setprecision(1)
     << report["window_seconds"].get<double>() << " s of windows)\n" << std::setprecision(3);
-  t << "classifier on real motion (Table 2's layout):\n" << f1_table(conf);
+  if (classified) t << "classifier on real motion (Table 2's layout):\n" << f1_table(conf);
+  else t << "classifier: none in the model (trained without phase annotations or with --without phase)\n";
   t << "discriminators over adversarial training (accuracy on real / generated: first, last, mean of the last 10 %):\n";
   for (auto& [name, v] : report["discriminators"].items()) {
     const auto& r = v["real"];
@@ -348,10 +369,12 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     << std::setprecision(3) << "\n"
     << "  jump between consecutive windows, eq. 4 (cm^2)    " << m["window_jump_cm2"]["generated"].get<double>()
     << " vs " << m["window_jump_cm2"]["real"].get<double>() << "\n"
-    << "  finger error, eq. 5 (cm^2)                        " << m["finger_error_cm2"].get<double>() << "\n"
-    << "  phase shares: distance " << report["phases"]["share_distance"].get<double>() << ", transitions: distance "
-    << report["phases"]["transition_distance"].get<double>() << "\n"
-    << "  kinematic Fréchet distance (" << d << " features)      " << report["frechet"]["distance"].get<double>() << "\n";
+    << "  finger error, eq. 5 (cm^2)                        " << m["finger_error_cm2"].get<double>() << "\n";
+  if (classified) {
+    t << "  phase shares: distance " << report["phases"]["share_distance"].get<double>() << ", transitions: distance "
+      << report["phases"]["transition_distance"].get<double>() << "\n";
+  }
+  t << "  kinematic Fréchet distance (" << d << " features)      " << report["frechet"]["distance"].get<double>() << "\n";
   const json& out = report["output"];
   t << "the output view: " << out["sequences"].get<size_t>() << " whole held-out sequences (" << std::setprecision(1)
     << out["seconds"].get<double>() << " s) through generate's path, generated vs real:\n";
@@ -384,14 +407,16 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   const json& bt = out["beats"];
   t << "  beat consistency (sigma 0.1 s)    " << bt["beat_consistency"]["generated"].get<double>() << " vs "
     << bt["beat_consistency"]["real"].get<double>() << " (wrist-speed minima against " << std::setprecision(2)
-    << bt["prosodic_peaks_per_s"].get<double>() << " prosodic peaks/s)\n" << std::setprecision(3)
-    << "  stroke onsets on peaks            " << bt["stroke_onsets_on_peaks"]["generated"].get<double>()
-    << " generated, " << bt["stroke_onsets_on_peaks"]["real"].get<double>() << " real (classified), "
-    << bt["stroke_onsets_on_peaks"]["annotated"].get<double>() << " annotated\n";
-  const json& pa = out["phases_vs_annotation"];
-  t << "  phases vs the annotation          weighted F1 " << pa["weighted_f1"]["generated"].get<double>()
-    << " generated, " << pa["weighted_f1"]["real"].get<double>() << " real; share distance "
-    << pa["share_distance"]["generated"].get<double>() << " / " << pa["share_distance"]["real"].get<double>() << "\n";
+    << bt["prosodic_peaks_per_s"].get<double>() << " prosodic peaks/s)\n" << std::setprecision(3);
+  if (classified) {
+    t << "  stroke onsets on peaks            " << bt["stroke_onsets_on_peaks"]["generated"].get<double>()
+      << " generated, " << bt["stroke_onsets_on_peaks"]["real"].get<double>() << " real (classified), "
+      << bt["stroke_onsets_on_peaks"]["annotated"].get<double>() << " annotated\n";
+    const json& pa = out["phases_vs_annotation"];
+    t << "  phases vs the annotation          weighted F1 " << pa["weighted_f1"]["generated"].get<double>()
+      << " generated, " << pa["weighted_f1"]["real"].get<double>() << " real; share distance "
+      << pa["share_distance"]["generated"].get<double>() << " / " << pa["share_distance"]["real"].get<double>() << "\n";
+  }
   text = t.str();
   return report;
 }

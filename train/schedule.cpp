@@ -161,6 +161,12 @@ void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Netw
   remove(dir.resume());
 }
 
+bool has_phase_annotations(const DatasetCache& cache) {
+  for (const data::PreparedTake& t : cache.takes)
+    if (t.annotated_frames() > 0) return true;
+  return false;
+}
+
 namespace {
 bool selected(const TrainOptions& o, const std::string& stage) {
   for (const std::string& s : o.stages)
@@ -181,6 +187,11 @@ void run_schedule(TrainRun& run) {
       continue;
     if (run.options.resume && run.stage_done(stage)) {
       std::cout << "[" << stage << "] done before (" << run.dir.stage_result(stage) << "), skipped\n";
+      continue;
+    }
+    if (stage == "classifier" && !run.options.active[size_t(Adversary::Phase)]) {
+      // Only the phase discriminator's input needs the classifier (eq. 3's first term).
+      std::cout << "[classifier] left out with the phase discriminator: no later stage needs it\n";
       continue;
     }
     if (stage == "phase_pretrain" && !run.options.active[size_t(Adversary::Phase)]) continue;

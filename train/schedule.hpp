@@ -96,7 +96,12 @@ struct TrainRun {
   bool stage_done(const std::string& stage) const;  // its result file exists
 };
 
+// Whether any take of the dataset has phase annotations. Without them the classifier cannot be
+// trained, so train leaves out the classifier and the phase discriminator, as --without phase.
+bool has_phase_annotations(const DatasetCache& cache);
+
 // Runs the selected stages in order, then writes model.safetensors when the generator is final.
+// Without the phase discriminator (options.active), the classifier stage is left out too.
 void run_schedule(TrainRun& run);
 
 void run_classifier(TrainRun& run);
