@@ -23,7 +23,9 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   const train::Generated g = train::generate_motion(ctx, model, args.speech, o);
   for (const std::string& w : g.warnings) std::cerr << "gesturecl: warning: " << w << "\n";
   std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
-  data::write_motion(args.output, format, names, g.positions, g.frames, g.fps);
+  data::MotionMeta meta;
+  meta.parents = data::model_joint_parents();
+  data::write_motion(args.output, format, names, g.positions, g.frames, g.fps, meta);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2) << "generate: " << args.speech << ": " << g.speech_seconds
             << " s of speech -> " << g.frames << " frames at " << int(g.fps) << " fps ("

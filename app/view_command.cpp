@@ -71,16 +71,9 @@ std::vector<float> model_motion(const std::string& path, const std::string& map_
 
 // The model skeleton's bones as (parent, child) model joints; -1: the locked root at the origin.
 std::vector<std::pair<int, int>> model_bones() {
-  const auto j = [](const char* n) { return data::model_joint(n); };
-  std::vector<std::pair<int, int>> b = {{-1, j("spine")}, {j("spine"), j("spine1")}, {j("spine1"), j("spine2")},
-                                        {j("spine2"), j("neck")}, {j("neck"), j("head")}};
-  for (const std::string side : {"left", "right"}) {
-    const auto s = [&](const std::string& n) { return data::model_joint(side + "_" + n); };
-    b.push_back({j("spine2"), s("shoulder")});
-    b.push_back({s("shoulder"), s("elbow")});
-    b.push_back({s("elbow"), s("wrist")});
-    for (const char* tip : {"thumb_tip", "index_tip", "middle_tip", "ring_tip", "pinky_tip"}) b.push_back({s("wrist"), s(tip)});
-  }
+  std::vector<std::pair<int, int>> b;
+  const std::vector<int> parents = data::model_joint_parents();
+  for (int j = 0; j < data::kModelJoints; ++j) b.push_back({parents[size_t(j)], j});
   return b;
 }
 

@@ -40,6 +40,21 @@ inline std::vector<int> arm_joints() {
   return joints;
 }
 
+// Each model joint's parent (a model joint), -1 for spine, whose parent is the locked root (the
+// hips) at the origin: the spine chain to the head, each shoulder on spine2, the arm down to the
+// wrist, the five fingertips on their wrist.
+inline std::vector<int> model_joint_parents() {
+  std::vector<int> p = {-1, 0, 1, 2, 3};
+  for (int side = 0; side < 2; ++side) {
+    const int shoulder = kFirstArmJoint + 8 * side;
+    p.push_back(2);             // shoulder on spine2
+    p.push_back(shoulder);      // elbow
+    p.push_back(shoulder + 1);  // wrist
+    for (int tip = 0; tip < 5; ++tip) p.push_back(shoulder + 2);
+  }
+  return p;
+}
+
 // The x, y, z columns of joints among the 63 values.
 inline std::vector<int> joint_columns(const std::vector<int>& joints) {
   std::vector<int> cols;

@@ -14,8 +14,17 @@ namespace gesturecl::data {
 
 namespace {
 
-std::string csv(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps) {
+std::string csv(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps,
+                const MotionMeta& meta) {
   std::ostringstream o;
+  o << "# gesturecl motion: " << joints.size() << " joints, x y z positions in " << meta.unit << ", " << fps
+    << " fps, " << meta.up_axis << " up, the root (hips) locked at the origin\n";
+  if (!meta.parents.empty()) {
+    o << "# parents (-1: the root):";
+    for (size_t j = 0; j < joints.size(); ++j)
+      o << " " << joints[j] << "=" << (meta.parents[j] < 0 ? std::string("-1") : joints[size_t(meta.parents[j])]);
+    o << "\n";
+  }
   o << "frame,time";
   for (const std::string& j : joints) o << "," << j << "_x," << j << "_y," << j << "_z";
   o << "\n" << std::setprecision(9);
@@ -29,11 +38,15 @@ std::string csv(const std::vector<std::string>& joints, const std::vector<float>
 }
 
 std::string json(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps,
-                 const std::string& unit) {
+                 const MotionMeta& meta) {
   std::ostringstream o;
-  o << std::setprecision(9) << "{\"fps\": " << fps << ", \"frames\": " << frames << ", \"unit\": \"" << unit
-    << "\",\n \"joints\": [";
+  o << std::setprecision(9) << "{\"fps\": " << fps << ", \"frames\": " << frames << ", \"unit\": \"" << meta.unit
+    << "\", \"up_axis\": \"" << meta.up_axis << "\",\n \"joints\": [";
   for (size_t j = 0; j < joints.size(); ++j) o << (j ? ", " : "") << "\"" << joints[j] << "\"";
+  if (!meta.parents.empty()) {
+    o << "],\n \"parents\": [";
+    for (size_t j = 0; j < joints.size(); ++j) o << (j ? ", " : "") << meta.parents[j];
+  }
   o << "],\n \"positions\": [";
   const size_t J = joints.size();
   for (int f = 0; f < frames; ++f) {
@@ -96,14 +109,19 @@ const char* motion_format_name(MotionFormat f) {
 }
 
 void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,
-                  const std::vector<float>& positions, int frames, double fps, const std::string& unit) {
+                  const std::vector<float>& positions, int frames, double fps, const MotionMeta& meta) {
   if (positions.size() != size_t(frames) * joints.size() * 3)
     throw DataError(path + ": positions do not match " + std::to_string(frames) + " frames of " +
                     std::to_string(joints.size()) + " joints");
+  if (!meta.parents.empty()) {
+    if (meta.parents.size() != joints.size()) throw DataError(path + ": a parent per joint is needed");
+    for (int p : meta.parents)
+      if (p < -1 || p >= int(joints.size())) throw DataError(path + ": parent index " + std::to_string(p) + " is no joint");
+  }
   switch (format) {
     case MotionFormat::Bvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
-    case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps)); return;
-    case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, unit)); return;
+    case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
+    case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
   }
 }

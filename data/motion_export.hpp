@@ -2,8 +2,11 @@
 //   bvh   a point skeleton (data/bvh.hpp positions_as_bvh): a root "Origin" at 0 and one child
 //         per joint with position channels, so any BVH player (Blender, assimp, ours) shows
 //         each joint exactly at its position
-//   csv   a header "frame,time,<joint>_x,<joint>_y,<joint>_z,...", one row per frame
-//   json  {"fps", "frames", "unit", "joints": [names], "positions": [[x, y, z, ...] per frame]}
+//   csv   comment lines ("# ...": the unit, the rate, the up axis, each joint's parent), then a
+//         header "frame,time,<joint>_x,<joint>_y,<joint>_z,...", one row per frame (numpy's
+//         loadtxt and pandas' read_csv(comment="#") skip the comments)
+//   json  {"fps", "frames", "unit", "up_axis", "joints": [names], "parents": [index of each
+//         joint's parent, -1 for the root's child], "positions": [[x, y, z, ...] per frame]}
 //   npy   NumPy's format, a structured array of `frames` records: "time" (float32 seconds,
 //         which gives the frame rate) and per joint a field of its name holding (x, y, z)
 //         as float32 (np.load(path)["left_wrist"] -> (frames, 3))
@@ -21,7 +24,15 @@ enum class MotionFormat { Bvh, Csv, Json, Npy };
 MotionFormat motion_format(const std::string& name, const std::string& path);
 const char* motion_format_name(MotionFormat f);
 
+// What a file says about its skeleton beside the names: the unit, the up axis and each joint's
+// parent (an index into the joints; -1: the root at the origin). Parents may be empty (unknown).
+struct MotionMeta {
+  std::string unit = "cm";
+  std::string up_axis = "y";
+  std::vector<int> parents;
+};
+
 void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,
-                  const std::vector<float>& positions, int frames, double fps, const std::string& unit = "cm");
+                  const std::vector<float>& positions, int frames, double fps, const MotionMeta& meta = {});
 
 }  // namespace gesturecl::data

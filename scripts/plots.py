@@ -120,7 +120,7 @@ def histograms(eval_json, out):
 
 
 def _generated(path):
-    rows = list(csv.reader(open(path)))
+    rows = list(csv.reader(line for line in open(path) if not line.startswith("#")))
     t = np.array([float(r[1]) for r in rows[1:]])
     x = np.array([[float(v) for v in r[2:]] for r in rows[1:]], dtype=float)
     fps = round(1.0 / (t[1] - t[0])) if len(t) > 1 else 20

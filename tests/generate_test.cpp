@@ -227,19 +227,34 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
     }
   EXPECT_LT(worst, 1e-3) << "cm";
   // JSON: frame rate, unit, joint names, values.
-  data::write_motion(dir.file("g.json"), data::MotionFormat::Json, names, g.positions, g.frames, g.fps);
+  data::MotionMeta meta;
+  meta.parents = data::model_joint_parents();
+  data::write_motion(dir.file("g.json"), data::MotionFormat::Json, names, g.positions, g.frames, g.fps, meta);
   std::ifstream jin(dir.file("g.json"));
   const nlohmann::json j = nlohmann::json::parse(jin);
   EXPECT_EQ(j.at("fps").get<double>(), 100.0);
   EXPECT_EQ(j.at("unit"), "cm");
+  EXPECT_EQ(j.at("up_axis"), "y");
   EXPECT_EQ(j.at("joints").size(), 21u);
   EXPECT_EQ(j.at("joints")[7], "left_wrist");
+  // Parents: the wrist's is the elbow, a fingertip's its wrist, the spine's the root (-1).
+  ASSERT_EQ(j.at("parents").size(), 21u);
+  EXPECT_EQ(j.at("parents")[7], 6);
+  EXPECT_EQ(j.at("parents")[20], 15);
+  EXPECT_EQ(j.at("parents")[13], 2) << "right_shoulder on spine2";
+  EXPECT_EQ(j.at("parents")[0], -1);
   ASSERT_EQ(j.at("positions").size(), size_t(g.frames));
   EXPECT_NEAR(j.at("positions")[10][5].get<double>(), g.positions[10 * 63 + 5], 1e-5);
   // CSV: the header names x, y, z of each joint; row f holds frame f at time f / fps.
-  data::write_motion(dir.file("g.csv"), data::MotionFormat::Csv, names, g.positions, g.frames, g.fps);
+  data::write_motion(dir.file("g.csv"), data::MotionFormat::Csv, names, g.positions, g.frames, g.fps, meta);
   std::ifstream cin(dir.file("g.csv"));
-  std::string header, row;
+  std::string about, parents, header, row;
+  std::getline(cin, about);
+  std::getline(cin, parents);
+  EXPECT_EQ(about, "# gesturecl motion: 21 joints, x y z positions in cm, 100 fps, y up, the root (hips) locked at the origin");
+  EXPECT_EQ(parents.rfind("# parents (-1: the root): spine=-1 spine1=spine spine2=spine1 neck=spine2 head=neck "
+                          "left_shoulder=spine2 left_elbow=left_shoulder left_wrist=left_elbow left_thumb_tip=left_wrist", 0), 0u)
+      << parents;
   std::getline(cin, header);
   EXPECT_EQ(header.rfind("frame,time,spine_x,spine_y,spine_z,spine1_x", 0), 0u) << header;
   for (int f = 0; f <= 3; ++f) std::getline(cin, row);

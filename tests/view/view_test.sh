@@ -41,7 +41,7 @@ d, t, tsv = sys.argv[1], float(sys.argv[2]), sys.argv[3]
 dom = open(d + "/dom.html").read()
 probe = json.loads(html.unescape(re.search(r'id="probe">([^<]*)', dom).group(1)))
 # The generated motion: the CSV's row at round(t * 100).
-rows = list(csv.reader(open(d + "/g.csv")))
+rows = list(csv.reader(l for l in open(d + "/g.csv") if not l.startswith("#")))
 frame = round(t * 100)
 assert probe["frames"][0] == frame, (probe["frames"], frame)
 want = [float(v) for v in rows[1 + frame][2:]]
