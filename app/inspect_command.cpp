@@ -90,6 +90,35 @@ std::string describe_normalisation(const std::string& text) {
   }
 }
 
+// The provenance lines (train/provenance.hpp), or why there are none.
+std::string describe_provenance(const std::string& text) {
+  try {
+    const nlohmann::json p = nlohmann::json::parse(text);
+    if (!p.is_object() || p.empty()) return "  provenance: none recorded (a checkpoint from before it was recorded, or from init)\n";
+    std::ostringstream out;
+    const auto str = [&](const char* key) { return p.contains(key) && p[key].is_string() ? p[key].get<std::string>() : std::string("?"); };
+    out << "  built from gesturecl " << str("gesturecl_version") << ", commit " << str("gesturecl_commit") << "\n"
+        << "  trained on " << str("device") << " (" << str("device_type") << "; " << str("platform") << ", driver "
+        << str("driver_version") << ")";
+    if (p.contains("ranks") && p["ranks"].is_number() && p["ranks"].get<int>() > 1) out << " x " << p["ranks"].get<int>() << " ranks";
+    out << ", started " << str("started_utc") << "\n";
+    if (p.contains("dataset") && p["dataset"].is_object()) {
+      const nlohmann::json& d = p["dataset"];
+      const int takes = d.value("takes", 0);
+      out << "  dataset " << d.value("path", std::string("?")) << ": " << takes << (takes == 1 ? " take, " : " takes, ")
+          << d.value("seconds", 0.0) << " s, dataset.json FNV-1a " << d.value("index_fnv1a64", std::string("?")) << "\n";
+    }
+    if (p.contains("stage_steps") && p["stage_steps"].is_object()) {
+      out << "  steps per stage:";
+      for (const auto& [stage, steps] : p["stage_steps"].items()) out << " " << stage << " " << steps.dump();
+      out << "\n";
+    }
+    return out.str();
+  } catch (const std::exception& e) {
+    return std::string("  provenance: unreadable (") + e.what() + ")\n";
+  }
+}
+
 }  // namespace
 
 int run_inspect(const std::string& path, bool print_config) {
@@ -98,7 +127,8 @@ int run_inspect(const std::string& path, bool print_config) {
   std::cout << "checkpoint " << path << "\n"
             << "  format gesturecl-checkpoint, version " << info.format_version << "\n"
             << "  stage " << (info.stage.empty() ? "(none)" : info.stage) << ", step " << info.step << "\n"
-            << "  normalisation " << describe_normalisation(info.normalisation) << "\n";
+            << "  normalisation " << describe_normalisation(info.normalisation) << "\n"
+            << describe_provenance(info.provenance);
   if (print_config) {
     std::cout << "  config:\n";
     std::string line;

@@ -11,6 +11,7 @@
 #include "backend/context.hpp"
 #include "train/config.hpp"
 #include "train/distributed.hpp"
+#include "train/provenance.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::app {
@@ -129,7 +130,9 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
     std::cout << "train: " << args.cache << " has no phase annotations: the phase classifier and the phase "
               << "discriminator are left out (as --without phase), eq. 3 renormalised over the others\n";
   }
+  const nlohmann::json provenance = train::training_provenance(ctx.device(), args.cache, cache, world.size);
   train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas());
+  run.provenance = provenance;
   run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default
   run_schedule(run);
   if (dist.active()) std::cout << "train: rank 0: " << dist.traffic().describe() << "\n";

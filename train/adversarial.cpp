@@ -109,7 +109,7 @@ void run_adversarial(TrainRun& run) {
       run.save_resume(stage, s + 1, n.all(), extra, {{"held", held}});
     }
   }
-  run.finish_stage(stage, n.all());
+  run.finish_stage(stage, n.all(), c.steps);
 }
 
 }  // namespace gesturecl::train

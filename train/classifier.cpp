@@ -98,7 +98,7 @@ void run_classifier(TrainRun& run) {
   } else {
     std::cout << "[" << stage << "] no validation windows: the last weights are kept (no model selection)\n";
   }
-  run.finish_stage(stage, {&cls});
+  run.finish_stage(stage, {&cls}, c.steps);
   run.remove(best_path);
   if (!run.validation.empty()) {
     const Confusion conf = evaluate_classifier(run);

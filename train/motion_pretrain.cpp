@@ -53,7 +53,7 @@ void run_motion_pretrain(TrainRun& run) {
       run.save_resume(stage, s + 1, {&fresh, &d}, extra, nlohmann::json::object());
     }
   }
-  run.finish_stage(stage, {&d});
+  run.finish_stage(stage, {&d}, c.steps);
 }
 
 }  // namespace gesturecl::train

@@ -75,7 +75,7 @@ void run_phase_pretrain(TrainRun& run) {
     run.dir.log({{"stage", stage}, {"summary", true}, {"steps", s}, {"completed", false}, {"history", rule.index()},
                  {"warning", "max_steps reached before the last snapshot passed"}});
   }
-  run.finish_stage(stage, {&d});
+  run.finish_stage(stage, {&d}, s);
 }
 
 }  // namespace gesturecl::train

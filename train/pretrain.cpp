@@ -54,7 +54,7 @@ void run_pretrain(TrainRun& run) {
       run.save_resume(stage, s + 1, {&g}, extra, {{"adam_steps", opt.steps()}});
     }
   }
-  run.finish_stage(stage, {&g});
+  run.finish_stage(stage, {&g}, c.steps);
   std::cout << "[" << stage << "] done: " << run.dir.history_count() << " history snapshots (h0 .. h"
             << run.dir.history_count() - 1 << ")\n";
 }

@@ -102,6 +102,7 @@ nn::CheckpointInfo TrainRun::info(const std::string& stage, long step) const {
   i.stage = stage;
   i.step = step;
   i.normalisation = normalisation_json(cache.normalisation);
+  if (!provenance.is_null()) i.provenance = provenance.dump();
   return i;
 }
 
@@ -156,8 +157,8 @@ void TrainRun::save_resume(const std::string& stage, long next_step, const std::
   save(dir.resume(), networks, i, extra);
 }
 
-void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks) {
-  save(dir.stage_result(stage), networks, info(stage, 0));
+void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks, long steps) {
+  save(dir.stage_result(stage), networks, info(stage, steps));
   remove(dir.resume());
 }
 
@@ -203,13 +204,19 @@ void run_schedule(TrainRun& run) {
   const bool final_mse = run.options.mse_only && run.stage_done("pretrain");
   if (final_adversarial || final_mse) {
     const std::string from = final_adversarial ? "adversarial" : "pretrain";
-    nn::load_checkpoint(run.dir.stage_result(from), {&run.nets.generator});
+    const long steps = nn::load_checkpoint(run.dir.stage_result(from), {&run.nets.generator}).step;
     std::vector<nn::Network*> nets = {&run.nets.generator};
     if (run.stage_done("classifier")) {
       nn::load_checkpoint(run.dir.stage_result("classifier"), {&run.nets.phase_classifier});
       nets.push_back(&run.nets.phase_classifier);
     }
-    run.save(run.dir.model(), nets, run.info(final_adversarial ? "adversarial" : "mse_only", 0));
+    nn::CheckpointInfo info = run.info(final_adversarial ? "adversarial" : "mse_only", steps);
+    // The steps of every stage that ran, from the results themselves.
+    nlohmann::json p = run.provenance.is_null() ? nlohmann::json::object() : run.provenance;
+    for (const std::string& s : kStages)
+      if (run.stage_done(s)) p["stage_steps"][s] = nn::read_checkpoint_info(run.dir.stage_result(s)).step;
+    info.provenance = p.dump();
+    run.save(run.dir.model(), nets, info);
     std::cout << "model: " << run.dir.model() << " (generator from " << from << ")\n";
   }
 }

@@ -79,7 +79,9 @@ struct TrainRun {
   void remove(const std::string& path);
   // A number every rank must agree on (a validation score): the mean over the ranks.
   double agreed(double x);
-  // Checkpoint metadata with this run's config and normalisation.
+  // Where the run comes from (train/provenance.hpp); every checkpoint records it. Null: not known.
+  nlohmann::json provenance;
+  // Checkpoint metadata with this run's config, normalisation and provenance.
   nn::CheckpointInfo info(const std::string& stage, long step) const;
   // Reads values(); throws naming the stage, step and loss when a listed slot is not finite.
   std::vector<float> read_checked(const std::string& stage, long step,
@@ -92,7 +94,8 @@ struct TrainRun {
                     const std::vector<nn::StateTensor>& extra, nlohmann::json* state);
   void save_resume(const std::string& stage, long next_step, const std::vector<nn::Network*>& networks,
                    const std::vector<nn::StateTensor>& extra, const nlohmann::json& state);
-  void finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks);
+  // The stage's result, recording the steps it ran.
+  void finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks, long steps);
   bool stage_done(const std::string& stage) const;  // its result file exists
 };
 

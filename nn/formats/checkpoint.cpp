@@ -74,6 +74,7 @@ CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) 
   }
   info.normalisation = get(m, "normalisation", path);
   if (auto ts = m.find("train_state"); ts != m.end()) info.train_state = ts->second;
+  if (auto pv = m.find("provenance"); pv != m.end()) info.provenance = pv->second;
   std::stringstream names(get(m, "networks", path));
   for (std::string n; std::getline(names, n, ',');) info.networks.push_back(n);
   auto order = m.find("layer_order");
@@ -115,7 +116,8 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
                    {"step", std::to_string(info.step)},
                    {"normalisation", info.normalisation},
                    {"layer_order", layers},
-                   {"train_state", info.train_state}};
+                   {"train_state", info.train_state},
+                   {"provenance", info.provenance}};
   write_safetensors(path, file);
 }
 

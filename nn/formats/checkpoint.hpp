@@ -13,6 +13,8 @@
 //   layer_order     "<network>.<layer>" names in forward order, comma-separated (for inspect)
 //   train_state     what a resumed training run needs beyond the tensors (JSON text; "{}" when
 //                   none; optional): counters, the history index, the stage's progress
+//   provenance      where the networks come from (JSON text; "{}" when unknown; optional):
+//                   the build, the device and driver, the dataset (train/provenance.hpp)
 // Beside the networks a checkpoint may hold extra tensors (optimizer state, "optim.<...>"),
 // saved and loaded by name with the same all-or-nothing checks.
 // Saving is atomic (temporary file + rename). Loading checks everything before it changes
@@ -43,6 +45,7 @@ struct CheckpointInfo {
   long step = 0;
   std::string normalisation = "{}";  // JSON text
   std::string train_state = "{}";    // JSON text
+  std::string provenance = "{}";     // JSON text
   std::vector<std::string> networks;     // filled by load/read; ignored by save
   std::vector<std::string> layer_order;  // likewise
 };

@@ -50,6 +50,13 @@ for f in pretrain.safetensors motion_pretrain.safetensors adversarial.safetensor
 done
 ! grep -q '"stage":"classifier"' "$dir/run/metrics.jsonl" || fail "the classifier was trained"
 
+"$exe" inspect "$dir/run/model.safetensors" > "$dir/inspect.log" || fail "inspect"
+# The model says where it comes from: the build, the device, the dataset, the steps it ran.
+grep -q "^  stage adversarial, step 20$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the model's step"; }
+grep -Eq "^  built from gesturecl [0-9.]+, commit ([0-9a-f]{40}(-dirty)?|unknown)$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the build"; }
+grep -q "^  trained on .*driver" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the device"; }
+grep -Eq "^  dataset .*/cache: 2 takes, 60 s, dataset.json FNV-1a [0-9a-f]{16}$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the dataset"; }
+grep -q "^  steps per stage: adversarial 20 motion_pretrain 10 pretrain 40$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the stages' steps"; }
 "$exe" generate "$dir/run" "$dir/corpus/Audio/synth_001.wav" -o "$dir/gen.bvh" >/dev/null || fail "generate"
 "$exe" eval "$dir/run" --json "$dir/eval.json" > "$dir/eval.log" 2>&1 || { cat "$dir/eval.log"; fail "eval"; }
 grep -q "classifier: none in the model" "$dir/eval.log" || { cat "$dir/eval.log"; fail "eval says there is no classifier"; }
