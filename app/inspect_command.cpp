@@ -101,7 +101,7 @@ std::string describe_provenance(const std::string& text) {
         << "  trained on " << str("device") << " (" << str("device_type") << "; " << str("platform") << ", driver "
         << str("driver_version") << ")";
     if (p.contains("ranks") && p["ranks"].is_number() && p["ranks"].get<int>() > 1) out << " x " << p["ranks"].get<int>() << " ranks";
-    out << ", started " << str("started_utc") << "\n";
+    out << "\n";
     if (p.contains("dataset") && p["dataset"].is_object()) {
       const nlohmann::json& d = p["dataset"];
       const int takes = d.value("takes", 0);

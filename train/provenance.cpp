@@ -1,7 +1,5 @@
 #include "train/provenance.hpp"
 
-#include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -31,11 +29,6 @@ nlohmann::json training_provenance(const DeviceInfo& device, const std::string& 
   const std::string index = (fs::path(cache_dir) / "dataset.json").string();
   long frames = 0;
   for (const data::PreparedTake& t : cache.takes) frames += t.frames;
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  std::ostringstream when;
-  when << std::put_time(&utc, "%Y-%m-%dT%H:%M:%SZ");
   return {{"gesturecl_version", build_version()},
           {"gesturecl_commit", build_commit()},
           {"device", device.device_name},
@@ -47,8 +40,7 @@ nlohmann::json training_provenance(const DeviceInfo& device, const std::string& 
           {"dataset", {{"path", fs::absolute(cache_dir).string()},
                        {"index_fnv1a64", fnv1a64_hex(data::read_small_file(index, "the dataset index"))},
                        {"takes", cache.takes.size()},
-                       {"seconds", frames / 100.0}}},
-          {"started_utc", when.str()}};
+                       {"seconds", frames / 100.0}}}};
 }
 
 }  // namespace gesturecl::train

@@ -2,7 +2,8 @@
 // shown by `gesturecl inspect`: the gesturecl version and the git commit it was built from
 // ("-dirty" when tracked files differed), the OpenCL device, platform and driver it trained on,
 // the dataset (its folder, an FNV-1a 64-bit hash of its dataset.json, its takes and seconds),
-// the ranks, and the time training began (UTC). The final model adds the steps each stage ran.
+// and the ranks. The final model adds the steps each stage ran. No time stamp: the same run
+// (config, data, device, build) writes the same bytes, which the resume test compares.
 #pragma once
 
 #include <cstdint>
