@@ -185,8 +185,8 @@ int main(int argc, char** argv) {
       "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, "
               "inlined), in sync with the speech, with play/pause, a timeline and the current phase label");
   app::ViewArgs view_args;
-  view->add_option("motions", view_args.motions, "motion files (BVH, FBX): generated ones as they are, others "
-                                                 "through the joint map")->required()->check(CLI::ExistingFile);
+  view->add_option("motions", view_args.motions, "motion files (BVH, FBX; CSV, JSON, NPY as generate writes them): "
+                                                 "generated ones as they are, others through the joint map")->required()->check(CLI::ExistingFile);
   view->add_option("--audio", view_args.audio, "the speech to play with them (WAV, FLAC)")->check(CLI::ExistingFile);
   view->add_option("--phases", view_args.phases, "phase annotation (TSV, ELAN .eaf, ANVIL) whose label is shown")
       ->check(CLI::ExistingFile);

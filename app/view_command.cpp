@@ -2,8 +2,11 @@
 // one self-contained HTML page (app/viewer.html, three.js from Debian's libjs-three inlined)
 // that plays the motions side by side as the model's 21-joint skeleton, in sync with the
 // speech, with play/pause, a timeline and the current phase label. A motion file whose
-// skeleton has the 21 model joints by name (what `gesturecl generate` writes) is shown as it
-// is; any other is mapped like `prepare` maps it (the joint map, the root locked, in cm).
+// skeleton has the 21 model joints by name (what `gesturecl generate` writes: BVH, or CSV, JSON
+// and NPY positions read by data::read_motion) is shown as it is; any other BVH or FBX is
+// mapped like `prepare` maps it (the joint map, the root locked, in cm).
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -15,6 +18,7 @@
 #include "data/joint_map.hpp"
 #include "data/model_skeleton.hpp"
 #include "data/motion.hpp"
+#include "data/motion_export.hpp"
 #include "data/phases.hpp"
 #include "train/config.hpp"
 #include "viewer_html.hpp"
@@ -45,8 +49,36 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
+// A CSV, JSON or NPY file of joint positions (what `generate` writes): its 21 model joints by
+// name, in the model's order.
+std::vector<float> positions_motion(const std::string& path, data::MotionFormat format, double& fps, int& frames) {
+  const data::MotionFile m = data::read_motion(path, format);
+  std::vector<int> column;
+  for (const char* n : data::model_joint_names()) {
+    const auto it = std::find(m.joints.begin(), m.joints.end(), n);
+    if (it == m.joints.end()) {
+      throw data::DataError(path + ": has no joint '" + n + "' (a positions file needs the 21 model joints by name, as "
+                            "gesturecl generate writes them)");
+    }
+    column.push_back(int(it - m.joints.begin()));
+  }
+  std::vector<float> out(size_t(m.frames) * 63);
+  const size_t J = m.joints.size();
+  for (int f = 0; f < m.frames; ++f)
+    for (int j = 0; j < data::kModelJoints; ++j)
+      for (int c = 0; c < 3; ++c) out[(size_t(f) * 21 + size_t(j)) * 3 + size_t(c)] = m.positions[(size_t(f) * J + size_t(column[size_t(j)])) * 3 + size_t(c)];
+  fps = m.fps;
+  frames = m.frames;
+  return out;
+}
+
 // The motion as the 21 model joints (frames, 63) in cm, and its frame rate.
 std::vector<float> model_motion(const std::string& path, const std::string& map_name, double& fps, int& frames) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".csv") return positions_motion(path, data::MotionFormat::Csv, fps, frames);
+  if (ext == ".json") return positions_motion(path, data::MotionFormat::Json, fps, frames);
+  if (ext == ".npy") return positions_motion(path, data::MotionFormat::Npy, fps, frames);
   data::MotionClip clip = data::import_motion(path);
   bool model_named = true;
   for (const char* n : data::model_joint_names()) model_named = model_named && clip.skeleton.find(n) >= 0;

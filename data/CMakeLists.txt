@@ -26,4 +26,5 @@ target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesturecl_data
     PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP pugixml::pugixml Threads::Threads
+            nlohmann_json::nlohmann_json
             gesturecl::warnings)

@@ -1,6 +1,8 @@
 #include "data/motion_export.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -9,6 +11,8 @@
 #include "data/atomic_file.hpp"
 #include "data/audio.hpp"  // DataError
 #include "data/bvh.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace gesturecl::data {
 
@@ -124,6 +128,203 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
     case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
   }
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& path, const std::string& where, const std::string& problem) {
+  throw DataError(path + (where.empty() ? "" : ":" + where) + ": " + problem);
+}
+
+// The rate from a time column: the frames over the time they span; the times must advance.
+double rate_from_times(const std::string& path, const std::vector<double>& t, const char* column) {
+  if (t.size() < 2) bad(path, "", "fewer than 2 frames: no frame rate in its " + std::string(column));
+  for (size_t f = 1; f < t.size(); ++f)
+    if (!(t[f] > t[f - 1])) bad(path, "", std::string(column) + " of frame " + std::to_string(f) + " does not advance");
+  const double fps = double(t.size() - 1) / (t.back() - t.front());
+  if (!(fps >= 1.0 && fps <= 10000.0)) bad(path, "", "a frame rate of " + std::to_string(fps) + " fps (1 to 10000 allowed)");
+  return fps;
+}
+
+// "<joint>_x,<joint>_y,<joint>_z" triplets after "frame,time".
+std::vector<std::string> csv_joints(const std::string& path, int line, const std::vector<std::string>& header) {
+  if (header.size() < 5 || header[0] != "frame" || header[1] != "time" || (header.size() - 2) % 3 != 0)
+    bad(path, std::to_string(line), "the header is not frame,time,<joint>_x,<joint>_y,<joint>_z,...");
+  std::vector<std::string> joints;
+  for (size_t c = 2; c < header.size(); c += 3) {
+    const std::string& x = header[c];
+    if (x.size() < 3 || x.compare(x.size() - 2, 2, "_x") != 0) bad(path, std::to_string(line), "column '" + x + "' is not <joint>_x");
+    const std::string name = x.substr(0, x.size() - 2);
+    if (header[c + 1] != name + "_y" || header[c + 2] != name + "_z")
+      bad(path, std::to_string(line), "columns of '" + name + "' are not " + name + "_x, _y, _z");
+    joints.push_back(name);
+  }
+  return joints;
+}
+
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  for (size_t i = 0; i <= line.size(); ++i)
+    if (i == line.size() || line[i] == ',') {
+      out.push_back(line.substr(start, i - start));
+      start = i + 1;
+    }
+  return out;
+}
+
+double number(const std::string& path, const std::string& where, const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (text.empty() || end != begin + text.size()) bad(path, where, "'" + text + "' is not a number");
+  if (!std::isfinite(v)) bad(path, where, "'" + text + "' is not finite");
+  return v;
+}
+
+MotionFile read_csv(const std::string& path) {
+  std::istringstream in(read_small_file(path, "a motion CSV", std::uintmax_t(1) << 31));
+  MotionFile m;
+  std::vector<double> times;
+  int line_no = 0;
+  bool header = false;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> cells = split_commas(line);
+    if (!header) {
+      m.joints = csv_joints(path, line_no, cells);
+      header = true;
+      continue;
+    }
+    const size_t want = 2 + 3 * m.joints.size();
+    if (cells.size() != want)
+      bad(path, std::to_string(line_no), std::to_string(cells.size()) + " values, the header has " + std::to_string(want));
+    times.push_back(number(path, std::to_string(line_no) + ": time", cells[1]));
+    for (size_t c = 2; c < cells.size(); ++c)
+      m.positions.push_back(float(number(path, std::to_string(line_no) + ": column " + std::to_string(c + 1), cells[c])));
+  }
+  if (!header) bad(path, "", "no header line (frame,time,<joint>_x,...)");
+  m.frames = int(times.size());
+  m.fps = rate_from_times(path, times, "time");
+  return m;
+}
+
+MotionFile read_json(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_small_file(path, "a motion JSON", std::uintmax_t(1) << 31));
+  } catch (const nlohmann::json::parse_error& e) {
+    bad(path, "", std::string("not JSON: ") + e.what());
+  }
+  if (!j.is_object()) bad(path, "", "not a JSON object");
+  MotionFile m;
+  const auto field = [&](const char* key) -> const nlohmann::json& {
+    if (!j.contains(key)) bad(path, "", std::string("no '") + key + "'");
+    return j[key];
+  };
+  const nlohmann::json& fps = field("fps");
+  if (!fps.is_number() || !(fps.get<double>() >= 1.0 && fps.get<double>() <= 10000.0))
+    bad(path, "", "'fps' must be a number from 1 to 10000");
+  m.fps = fps.get<double>();
+  const nlohmann::json& joints = field("joints");
+  if (!joints.is_array() || joints.empty()) bad(path, "", "'joints' must be a list of names");
+  for (size_t k = 0; k < joints.size(); ++k) {
+    if (!joints[k].is_string()) bad(path, "", "joints[" + std::to_string(k) + "] is not a name");
+    m.joints.push_back(joints[k].get<std::string>());
+  }
+  const nlohmann::json& frames = field("positions");
+  if (!frames.is_array()) bad(path, "", "'positions' must be a list of frames");
+  const size_t want = 3 * m.joints.size();
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const nlohmann::json& row = frames[f];
+    if (!row.is_array() || row.size() != want)
+      bad(path, "", "positions[" + std::to_string(f) + "] is not a list of " + std::to_string(want) + " numbers");
+    for (size_t k = 0; k < want; ++k) {
+      if (!row[k].is_number()) bad(path, "", "positions[" + std::to_string(f) + "][" + std::to_string(k) + "] is not a number");
+      m.positions.push_back(row[k].get<float>());
+    }
+  }
+  m.frames = int(frames.size());
+  if (m.frames == 0) bad(path, "", "'positions' holds no frame");
+  if (j.contains("frames") && (!j["frames"].is_number_integer() || j["frames"].get<long>() != long(m.frames)))
+    bad(path, "", "'frames' says " + j["frames"].dump() + ", 'positions' holds " + std::to_string(m.frames));
+  return m;
+}
+
+MotionFile read_npy(const std::string& path) {
+  const std::string bytes = read_small_file(path, "a motion NPY", std::uintmax_t(1) << 31);
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) bad(path, "", "not a NumPy file (no \\x93NUMPY magic)");
+  const int major = uint8_t(bytes[6]);
+  if (major != 1 && major != 2 && major != 3) bad(path, "", "NumPy format version " + std::to_string(major) + " is not 1, 2 or 3");
+  const size_t lenbytes = major == 1 ? 2 : 4, prefix = 8 + lenbytes;
+  if (bytes.size() < prefix) bad(path, "", "truncated in its header");
+  size_t hlen = 0;
+  for (size_t i = 0; i < lenbytes; ++i) hlen |= size_t(uint8_t(bytes[8 + i])) << (8 * i);
+  if (bytes.size() < prefix + hlen) bad(path, "", "truncated in its header");
+  const std::string h = bytes.substr(prefix, hlen);
+  if (h.find("'fortran_order': False") == std::string::npos) bad(path, "header", "not C order");
+  // 'descr': [('time', '<f4'), ('<joint>', '<f4', (3,)), ...]
+  const size_t d = h.find("'descr': [");
+  if (d == std::string::npos) bad(path, "header", "no structured 'descr' (a list of fields)");
+  MotionFile m;
+  size_t at = d + 10;
+  bool first = true;
+  while (true) {
+    const size_t open = h.find("('", at);
+    const size_t close_list = h.find(']', at);
+    if (open == std::string::npos || (close_list != std::string::npos && close_list < open)) break;
+    const size_t name_end = h.find("'", open + 2);
+    if (name_end == std::string::npos) bad(path, "header", "a field name is not closed");
+    const std::string name = h.substr(open + 2, name_end - open - 2);
+    const std::string rest = first ? "', '<f4')" : "', '<f4', (3,))";
+    if (h.compare(name_end, rest.size(), rest) != 0)
+      bad(path, "header", "field '" + name + "' is not " + (first ? "'<f4'" : "'<f4', (3,)") + " (little-endian float32)");
+    if (first) {
+      if (name != "time") bad(path, "header", "the first field is '" + name + "', not 'time'");
+    } else {
+      m.joints.push_back(name);
+    }
+    first = false;
+    at = name_end + rest.size();
+  }
+  if (m.joints.empty()) bad(path, "header", "no joint fields after 'time'");
+  const size_t s = h.find("'shape': (");
+  if (s == std::string::npos) bad(path, "header", "no 'shape'");
+  char* end = nullptr;
+  const long n = std::strtol(h.c_str() + s + 10, &end, 10);
+  if (end == h.c_str() + s + 10 || n < 0 || *end != ',') bad(path, "header", "the shape is not (frames,)");
+  const size_t record = 4 * (1 + 3 * m.joints.size());
+  if (bytes.size() - prefix - hlen != size_t(n) * record)
+    bad(path, "", "holds " + std::to_string(bytes.size() - prefix - hlen) + " bytes of records, " + std::to_string(n) +
+                      " records of " + std::to_string(record) + " need " + std::to_string(size_t(n) * record));
+  std::vector<double> times(static_cast<size_t>(n));
+  m.positions.resize(size_t(n) * 3 * m.joints.size());
+  const char* data = bytes.data() + prefix + hlen;
+  for (long f = 0; f < n; ++f) {
+    std::vector<float> r(1 + 3 * m.joints.size());
+    std::memcpy(r.data(), data + size_t(f) * record, record);  // little-endian hosts (x86, ARM) only
+    for (size_t k = 0; k < r.size(); ++k)
+      if (!std::isfinite(r[k])) bad(path, "record " + std::to_string(f), "value " + std::to_string(k) + " is not finite");
+    times[size_t(f)] = r[0];
+    std::copy(r.begin() + 1, r.end(), m.positions.begin() + long(size_t(f) * 3 * m.joints.size()));
+  }
+  m.frames = int(n);
+  m.fps = rate_from_times(path, times, "time field");
+  return m;
+}
+
+}  // namespace
+
+MotionFile read_motion(const std::string& path, MotionFormat format) {
+  switch (format) {
+    case MotionFormat::Csv: return read_csv(path);
+    case MotionFormat::Json: return read_json(path);
+    case MotionFormat::Npy: return read_npy(path);
+    case MotionFormat::Bvh: break;
+  }
+  throw DataError(path + ": read_motion reads CSV, JSON and NPY; BVH goes through import_motion");
 }
 
 }  // namespace gesturecl::data

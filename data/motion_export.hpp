@@ -35,4 +35,17 @@ struct MotionMeta {
 void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,
                   const std::vector<float>& positions, int frames, double fps, const MotionMeta& meta = {});
 
+// Joint positions read back from a CSV, JSON or NPY file in the layout above (what write_motion
+// writes; the viewer reads them): the joints' names, (frames, joints, 3) positions and the rate
+// (JSON's fps; CSV's and NPY's from the time column). Bad input (a short row, a value that is not
+// a finite number, a header that is not this layout, a truncated NPY, times that do not advance)
+// throws DataError naming the file and the place.
+struct MotionFile {
+  std::vector<std::string> joints;
+  std::vector<float> positions;
+  int frames = 0;
+  double fps = 0;
+};
+MotionFile read_motion(const std::string& path, MotionFormat format);
+
 }  // namespace gesturecl::data

@@ -269,7 +269,63 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
                             ")) < 1e-4; assert len(a.dtype.names) == 22\"";
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   }
+  // Read back (what the viewer reads): the same names, frames, rate and positions, bit for bit
+  // (CSV's and JSON's 9 digits hold a float exactly).
+  for (const auto& [file, format] : {std::pair<std::string, data::MotionFormat>{"g.csv", data::MotionFormat::Csv},
+                                     {"g.json", data::MotionFormat::Json}, {"g.npy", data::MotionFormat::Npy}}) {
+    const data::MotionFile m = data::read_motion(dir.file(file), format);
+    EXPECT_EQ(m.joints, names) << file;
+    EXPECT_EQ(m.frames, g.frames) << file;
+    EXPECT_NEAR(m.fps, 100.0, 1e-3) << file;
+    EXPECT_EQ(m.positions, g.positions) << file;
+  }
   EXPECT_THROW(data::motion_format("", "g.fbx"), data::DataError);
+}
+
+// Bad positions files are refused naming the file, the place and the problem.
+TEST(MotionFiles, BadPositionFilesAreRefusedWithThePlace) {
+  testing::ScratchDir dir("gesturecl_bad_motion");
+  const std::vector<std::string> names = {"a", "b"};
+  std::vector<float> p(3 * 2 * 3);
+  for (size_t i = 0; i < p.size(); ++i) p[i] = float(i);
+  data::write_motion(dir.file("m.csv"), data::MotionFormat::Csv, names, p, 3, 100.0);
+  data::write_motion(dir.file("m.npy"), data::MotionFormat::Npy, names, p, 3, 100.0);
+  std::ifstream in(dir.file("m.csv"));
+  const std::string good((std::istreambuf_iterator<char>(in)), {});
+  const auto csv = [&](const std::string& text, std::initializer_list<std::string> parts) {
+    std::ofstream(dir.file("bad.csv"), std::ios::trunc) << text;
+    testing::expect_refusal<data::DataError>([&] { data::read_motion(dir.file("bad.csv"), data::MotionFormat::Csv); }, parts);
+  };
+  std::string short_row = good;
+  short_row.erase(short_row.rfind(','));  // the last row loses its last value
+  csv(short_row, {dir.file("bad.csv") + ":5: 7 values, the header has 8"});
+  std::string nan = good;
+  nan.replace(nan.rfind(',') + 1, std::string::npos, "nan\n");
+  csv(nan, {":5: column 8", "'nan' is not finite"});
+  csv("frame,time,a_x,a_y\n", {":1: the header is not frame,time,<joint>_x"});
+  csv("# a comment only\n", {"no header line"});
+  csv("frame,time,a_x,a_y,a_z\n0,0,1,2,3\n1,0,1,2,3\n", {"time of frame 1 does not advance"});
+  const auto json = [&](const std::string& text, const std::string& part) {
+    std::ofstream(dir.file("bad.json"), std::ios::trunc) << text;
+    testing::expect_refusal<data::DataError>([&] { data::read_motion(dir.file("bad.json"), data::MotionFormat::Json); },
+                                             {dir.file("bad.json"), part});
+  };
+  json("[1, 2]", "not a JSON object");
+  json("{\"fps\": 100, \"joints\": [\"a\"], \"positions\": [[1, 2]]}", "positions[0] is not a list of 3 numbers");
+  json("{\"fps\": 0, \"joints\": [\"a\"], \"positions\": [[1, 2, 3]]}", "'fps' must be a number from 1 to 10000");
+  json("{\"fps\": 100, \"joints\": [\"a\"], \"positions\": [[1, \"x\", 3]]}", "positions[0][1] is not a number");
+  json("{\"fps\": 100, \"joints\": [\"a\"], \"positions\": [[1, 2, 3]], \"frames\": 2}", "'frames' says 2");
+  json("{\"fps\": 100, \"joints\": [\"a\"], \"positions\": [[1, 2, 3]", "not JSON");
+  // NPY: a truncated file, and another magic.
+  std::ifstream nin(dir.file("m.npy"), std::ios::binary);
+  std::string npy((std::istreambuf_iterator<char>(nin)), {});
+  std::ofstream(dir.file("cut.npy"), std::ios::binary) << npy.substr(0, npy.size() - 5);
+  testing::expect_refusal<data::DataError>([&] { data::read_motion(dir.file("cut.npy"), data::MotionFormat::Npy); },
+                                           {dir.file("cut.npy"), "bytes of records, 3 records of 28 need 84"});
+  std::ofstream(dir.file("text.npy")) << "frame,time\n";
+  testing::expect_refusal<data::DataError>([&] { data::read_motion(dir.file("text.npy"), data::MotionFormat::Npy); },
+                                           {"not a NumPy file"});
+  EXPECT_EQ(data::read_motion(dir.file("m.npy"), data::MotionFormat::Npy).positions, p);
 }
 
 TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {

@@ -5,7 +5,8 @@
 # the joint positions it draws: those of the generated motion must equal the same motion's CSV
 # (written by `generate`) at that frame, and the phase label shown must be the take's label at
 # that time. A screenshot at that time must show both skeletons, the generated one (blue) left
-# of the motion capture (red).
+# of the motion capture (red). A second page plays the same motion from generate's CSV, JSON and
+# NPY files: each must be drawn where the CSV puts the joints.
 #   tests/view/view_test.sh path/to/gesturecl
 set -euo pipefail
 exe=$1
@@ -23,6 +24,8 @@ command -v espeak-ng >/dev/null || { echo "SKIP: espeak-ng is not installed"; ex
 take="$dir/corpus/synth_001"
 "$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.bvh" > /dev/null
 "$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.csv" > /dev/null
+"$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.json" > /dev/null
+"$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.npy" > /dev/null
 "$exe" view "$dir/g.bvh" "$take.bvh" --audio "$take.wav" --phases "$take.tsv" --joint-map synthetic -o "$dir/page.html" > /dev/null
 
 browse() {  # browse ARGS... URL: headless Chromium with software WebGL
@@ -92,5 +95,20 @@ for y in range(40, h - 50):  # below the legend, above the controls
 assert len(blue) > 80 and len(red) > 80, (len(blue), len(red))
 assert max(blue) < min(red), "the generated skeleton is not left of the capture"
 print("view_test: frame %d drawn as written, phase '%s', %d blue and %d red skeleton pixels" % (frame, label, len(blue), len(red)))
+PY
+# Every format generate writes, on one page: each drawn where the CSV puts the joints.
+"$exe" view "$dir/g.csv" "$dir/g.json" "$dir/g.npy" --audio "$take.wav" -o "$dir/formats.html" > /dev/null
+browse --dump-dom "file://$dir/formats.html?seek=$t" > "$dir/formats_dom.html"
+/usr/bin/python3 - "$dir" "$t" <<'PY' || fail "the page does not show the CSV, JSON and NPY motion as written"
+import csv, html, json, re, sys
+d, t = sys.argv[1], float(sys.argv[2])
+probe = json.loads(html.unescape(re.search(r'id="probe">([^<]*)', open(d + "/formats_dom.html").read()).group(1)))
+rows = list(csv.reader(l for l in open(d + "/g.csv") if not l.startswith("#")))
+frame = round(t * 100)
+want = [float(v) for v in rows[1 + frame][2:]]
+assert probe["frames"] == [frame] * 3, probe["frames"]
+for name, got in zip(("csv", "json", "npy"), probe["drawn"]):
+    assert len(got) == 63 and max(abs(a - b) for a, b in zip(got, want)) < 0.006, "%s drawn != the file at frame %d" % (name, frame)
+print("view_test: CSV, JSON and NPY drawn as written at frame %d" % frame)
 PY
 echo "view_test: all checks passed"
