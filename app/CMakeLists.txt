@@ -7,7 +7,9 @@ add_executable(gesturecl
     init_command.cpp
     inspect_command.cpp
     main.cpp
+    motion_input.cpp
     prepare_command.cpp
+    render_command.cpp
     smoke_command.cpp
     synth_command.cpp
     train_command.cpp

@@ -79,6 +79,14 @@ struct ViewArgs {
 };
 int run_view(const ViewArgs& args);
 
+struct RenderArgs {
+  std::vector<std::string> motions;
+  std::string audio, joint_map, output;
+  double fps = 0;      // 0: the motions' lowest rate
+  double probe = -1;   // the test hook: a time whose joints' pixel positions are written (< 0: none)
+};
+int run_render(const RenderArgs& args);
+
 int run_inspect(const std::string& path, bool print_config);
 
 }  // namespace gesturecl::app

@@ -194,6 +194,21 @@ int main(int argc, char** argv) {
                                                        "(default: the config's [data] joint_map)");
   view->add_option("-o,--output", view_args.output, "the HTML page to write")->required()->check(kNonEmptyPath);
 
+  CLI::App* render = cli.add_subcommand(
+      "render", "Draw motions side by side as skeletons (front view, matplotlib) into an MP4 video (H.264) with the "
+                "speech (AAC), encoded by ffmpeg, with a progress line");
+  app::RenderArgs render_args;
+  render->add_option("motions", render_args.motions, "motion files, as view reads them (BVH, FBX; CSV, JSON, NPY as "
+                                                     "generate writes them)")->required()->check(CLI::ExistingFile);
+  render->add_option("--audio", render_args.audio, "the speech to put in the video (WAV, FLAC)")->check(CLI::ExistingFile);
+  render->add_option("--fps", render_args.fps, "frames a second of the video (default: the motions' lowest rate; "
+                                               "at most that)");
+  render->add_option("--joint-map", render_args.joint_map, "joint map for files without the model's joint names "
+                                                           "(default: the config's [data] joint_map)");
+  render->add_option("--probe", render_args.probe, "test hook: write OUT.probe.json with every joint's pixel "
+                                                   "position in the frame at this time (seconds)");
+  render->add_option("-o,--output", render_args.output, "the MP4 video to write")->required()->check(kNonEmptyPath);
+
   CLI11_PARSE(cli, argc, argv);
   // An interrupted write leaves no PATH.tmp behind (data/atomic_file.hpp).
   data::install_interrupt_cleanup();
@@ -209,6 +224,7 @@ int main(int argc, char** argv) {
     if (*generate) return app::run_generate(global, gen_args);
     if (*eval) return app::run_eval(global, eval_args);
     if (*view) return app::run_view(view_args);
+    if (*render) return app::run_render(render_args);
     if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
     if (*synth) return app::run_synth(synth_out, synth_minutes, seed_value(synth_seed), synth_take);
     if (*train) return app::run_train(global, train_args);

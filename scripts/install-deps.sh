@@ -35,6 +35,8 @@ packages=(
   # the viewer page (gesturecl view): three.js to inline, and headless Chromium for its test;
   # the plots (scripts/plots.py)
   libjs-three chromium python3-matplotlib
+  # the video (gesturecl render: matplotlib frames encoded with the speech; ffprobe in its test)
+  ffmpeg
   # tests and benchmarks; clang with its runtime for the libFuzzer targets (scripts/fuzz.sh)
   googletest libgtest-dev libbenchmark-dev clang libclang-rt-14-dev
   # Google Benchmark's compare.py (needs SciPy), the absolute-time view beside

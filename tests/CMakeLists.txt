@@ -138,6 +138,11 @@ set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEO
 add_test(NAME train_without_phase_annotations
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/unannotated_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(train_without_phase_annotations PROPERTIES LABELS "app;train" TIMEOUT 300)
+# `gesturecl render`: the MP4's duration, size, rate and audio stream (ffprobe), and a decoded
+# frame showing every joint where the motion puts it (skipped with a message without ffmpeg).
+add_test(NAME render_video
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/render_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(render_video PROPERTIES LABELS "app" TIMEOUT 300)
 # The viewer page in headless Chromium (skipped with a message where Chromium is missing).
 add_test(NAME view_page_in_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.sh" $<TARGET_FILE:gesturecl>)
