@@ -13,6 +13,7 @@ add_library(gesturecl_data STATIC
     features.cpp
     joint_map.cpp
     bvh.cpp
+    rotation_bvh.cpp
     dataset.cpp
     motion.cpp
     motion_export.cpp

@@ -11,6 +11,7 @@
 #include "data/atomic_file.hpp"
 #include "data/audio.hpp"  // DataError
 #include "data/bvh.hpp"
+#include "data/rotation_bvh.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -96,15 +97,17 @@ MotionFormat motion_format(const std::string& name, const std::string& path) {
     if (!n.empty()) n = n.substr(1);
   }
   if (n == "bvh") return MotionFormat::Bvh;
+  if (n == "points-bvh") return MotionFormat::PointsBvh;
   if (n == "csv") return MotionFormat::Csv;
   if (n == "json") return MotionFormat::Json;
   if (n == "npy") return MotionFormat::Npy;
-  throw DataError(path + ": unknown motion format '" + n + "' (bvh, csv, json, npy; --format or the extension)");
+  throw DataError(path + ": unknown motion format '" + n + "' (bvh, points-bvh, csv, json, npy; --format or the extension)");
 }
 
 const char* motion_format_name(MotionFormat f) {
   switch (f) {
     case MotionFormat::Bvh: return "bvh";
+    case MotionFormat::PointsBvh: return "points-bvh";
     case MotionFormat::Csv: return "csv";
     case MotionFormat::Json: return "json";
     case MotionFormat::Npy: return "npy";
@@ -123,7 +126,11 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
       if (p < -1 || p >= int(joints.size())) throw DataError(path + ": parent index " + std::to_string(p) + " is no joint");
   }
   switch (format) {
-    case MotionFormat::Bvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
+    case MotionFormat::Bvh:
+      if (meta.parents.empty()) throw DataError(path + ": a rotation BVH needs each joint's parent");
+      write_bvh(path, positions_as_rotation_bvh(joints, meta.parents, positions, frames, fps));
+      return;
+    case MotionFormat::PointsBvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
     case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
@@ -322,7 +329,8 @@ MotionFile read_motion(const std::string& path, MotionFormat format) {
     case MotionFormat::Csv: return read_csv(path);
     case MotionFormat::Json: return read_json(path);
     case MotionFormat::Npy: return read_npy(path);
-    case MotionFormat::Bvh: break;
+    case MotionFormat::Bvh:
+    case MotionFormat::PointsBvh: break;
   }
   throw DataError(path + ": read_motion reads CSV, JSON and NPY; BVH goes through import_motion");
 }

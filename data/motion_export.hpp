@@ -1,7 +1,9 @@
 // Joint positions to files (what `gesturecl generate` writes), every file written atomically:
-//   bvh   a point skeleton (data/bvh.hpp positions_as_bvh): a root "Origin" at 0 and one child
-//         per joint with position channels, so any BVH player (Blender, assimp, ours) shows
-//         each joint exactly at its position
+//   bvh   joint rotations on a skeleton with bone offsets (data/rotation_bvh.hpp; needs the
+//         parents): what Blender and the GENEA tools read as a rig
+//   points-bvh  a point skeleton (data/bvh.hpp positions_as_bvh): a root "Origin" at 0 and one
+//         child per joint with position channels, so any BVH player shows each joint exactly
+//         at its position
 //   csv   comment lines ("# ...": the unit, the rate, the up axis, each joint's parent), then a
 //         header "frame,time,<joint>_x,<joint>_y,<joint>_z,...", one row per frame (numpy's
 //         loadtxt and pandas' read_csv(comment="#") skip the comments)
@@ -18,9 +20,10 @@
 
 namespace gesturecl::data {
 
-enum class MotionFormat { Bvh, Csv, Json, Npy };
+enum class MotionFormat { Bvh, PointsBvh, Csv, Json, Npy };
 
-// "bvh", "csv", "json", "npy"; empty: from the path's extension. Throws naming what it got.
+// "bvh", "points-bvh", "csv", "json", "npy"; empty: from the path's extension (.bvh: bvh).
+// Throws naming what it got.
 MotionFormat motion_format(const std::string& name, const std::string& path);
 const char* motion_format_name(MotionFormat f);
 

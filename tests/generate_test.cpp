@@ -214,9 +214,9 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
   train::Model m = train::load_model(ctx, model_path());
   const train::Generated g = train::generate_motion(ctx, m, kSpeech + "0880.wav", {});
   const std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
-  // BVH, through assimp and our forward kinematics: each joint where it was written.
-  data::write_motion(dir.file("g.bvh"), data::motion_format("", "g.bvh"), names, g.positions, g.frames, g.fps);
-  const data::MotionClip clip = data::import_motion(dir.file("g.bvh"));
+  // The point BVH, through assimp and our forward kinematics: each joint where it was written.
+  data::write_motion(dir.file("p.bvh"), data::motion_format("points-bvh", "p.bvh"), names, g.positions, g.frames, g.fps);
+  const data::MotionClip clip = data::import_motion(dir.file("p.bvh"));
   ASSERT_EQ(clip.frames, g.frames);
   EXPECT_NEAR(clip.fps, 100.0, 1e-4);  // the Frame Time as assimp reads it (float)
   double worst = 0;
@@ -226,6 +226,38 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
       for (int c = 0; c < 3; ++c) worst = std::max(worst, double(std::abs(p[size_t(c)] - g.positions[(size_t(f) * 21 + j) * 3 + c])));
     }
   EXPECT_LT(worst, 1e-3) << "cm";
+  // The rotation BVH (the default for .bvh): the generator's bones vary in length, which a rig
+  // cannot; every bone keeps its direction exactly and one length over the frames.
+  data::MotionMeta rig;
+  rig.parents = data::model_joint_parents();
+  data::write_motion(dir.file("g.bvh"), data::motion_format("", "g.bvh"), names, g.positions, g.frames, g.fps, rig);
+  const data::MotionClip r = data::import_motion(dir.file("g.bvh"));
+  ASSERT_EQ(r.frames, g.frames);
+  double worst_angle = 0, worst_length = 0;
+  std::vector<double> length0(21, -1);
+  for (int f = 0; f < g.frames; f += 7)
+    for (int j = 0; j < 21; ++j) {
+      const int parent = rig.parents[size_t(j)];
+      const auto a = r.at(f, r.skeleton.find(names[size_t(j)]));
+      const std::array<float, 3> b = parent < 0 ? std::array<float, 3>{0, 0, 0} : r.at(f, r.skeleton.find(names[size_t(parent)]));
+      double file[3], gen[3], nf = 0, ng = 0, d = 0;
+      for (int c = 0; c < 3; ++c) {
+        file[c] = a[size_t(c)] - b[size_t(c)];
+        gen[c] = g.positions[(size_t(f) * 21 + size_t(j)) * 3 + size_t(c)] -
+                 (parent < 0 ? 0.0 : g.positions[(size_t(f) * 21 + size_t(parent)) * 3 + size_t(c)]);
+        nf += file[c] * file[c];
+        ng += gen[c] * gen[c];
+        d += file[c] * gen[c];
+      }
+      nf = std::sqrt(nf);
+      ng = std::sqrt(ng);
+      if (ng < 0.5) continue;  // a bone shorter than 5 mm has no direction to speak of
+      worst_angle = std::max(worst_angle, std::acos(std::clamp(d / (nf * ng), -1.0, 1.0)));
+      if (length0[size_t(j)] < 0) length0[size_t(j)] = nf;
+      worst_length = std::max(worst_length, std::abs(nf - length0[size_t(j)]));
+    }
+  EXPECT_LT(worst_angle, 1e-3) << "rad, a bone's direction against the generated one";
+  EXPECT_LT(worst_length, 1e-3) << "cm, a bone's length over the frames";
   // JSON: frame rate, unit, joint names, values.
   data::MotionMeta meta;
   meta.parents = data::model_joint_parents();

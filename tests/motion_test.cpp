@@ -13,6 +13,8 @@
 #include <random>
 
 #include "data/bvh.hpp"
+#include "data/model_skeleton.hpp"
+#include "data/rotation_bvh.hpp"
 #include "data/motion.hpp"
 #include "tests/reference/bvh_fk.hpp"
 #include "tests/synthetic_corpus.hpp"
@@ -163,6 +165,97 @@ TEST(Motion, PositionsBvhRoundTrip) {
     for (int f = 0; f < frames; ++f)
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(clip.at(f, k)[size_t(c)], pos[(size_t(f) * names.size() + j) * 3 + size_t(c)], 1e-4);
   }
+}
+
+// The rotation BVH (data/rotation_bvh.hpp) of a rigid 21-joint model skeleton, every joint
+// turning by its own sines (the positions by our own forward kinematics here): read back
+// through the independent forward kinematics and through assimp, every joint is where the
+// positions put it (well within 0.1 cm), and every bone keeps one length over the frames.
+TEST(Motion, RotationBvhOfARigidSkeletonGivesItsPositionsBack) {
+  const int frames = 60, J = data::kModelJoints;
+  const std::vector<int> parents = data::model_joint_parents();
+  std::vector<std::array<double, 3>> offset(J);
+  offset[0] = {0, 10, 1};
+  offset[1] = {0, 11, 0};
+  offset[2] = {0, 10, -1};
+  offset[3] = {0, 12, 0};
+  offset[4] = {0, 10, 2};
+  for (int side = 0; side < 2; ++side) {
+    const double s = side ? -1.0 : 1.0;
+    const int shoulder = data::kFirstArmJoint + 8 * side;
+    offset[size_t(shoulder)] = {18 * s, 4, 0};
+    offset[size_t(shoulder + 1)] = {28 * s, 0, 0};
+    offset[size_t(shoulder + 2)] = {25 * s, -1, 0};
+    for (int tip = 0; tip < 5; ++tip) offset[size_t(shoulder + 3 + tip)] = {(9 - tip) * s, -1.0 * tip, 3.0 - 1.5 * tip};
+  }
+  using M = std::array<double, 9>;
+  const auto mul = [](const M& a, const M& b) {
+    M c{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) c[size_t(i * 3 + j)] += a[size_t(i * 3 + k)] * b[size_t(k * 3 + j)];
+    return c;
+  };
+  const auto rot = [&](double z, double x, double y) {  // Rz Rx Ry, radians
+    const M Rz = {std::cos(z), -std::sin(z), 0, std::sin(z), std::cos(z), 0, 0, 0, 1};
+    const M Rx = {1, 0, 0, 0, std::cos(x), -std::sin(x), 0, std::sin(x), std::cos(x)};
+    const M Ry = {std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y)};
+    return mul(mul(Rz, Rx), Ry);
+  };
+  std::vector<float> pos(size_t(frames) * J * 3);
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / 20.0;
+    const M root = rot(0.2 * std::sin(t), 0.1 * std::sin(0.7 * t), 0.5 * std::sin(0.3 * t));
+    std::vector<M> world(J);
+    std::vector<std::array<double, 3>> p(J);
+    for (int j = 0; j < J; ++j) {
+      const int parent = parents[size_t(j)];
+      const M& pw = parent < 0 ? root : world[size_t(parent)];
+      const std::array<double, 3> base = parent < 0 ? std::array<double, 3>{0, 0, 0} : p[size_t(parent)];
+      for (int c = 0; c < 3; ++c)
+        p[size_t(j)][size_t(c)] = base[size_t(c)] + pw[size_t(c * 3)] * offset[size_t(j)][0] +
+                                  pw[size_t(c * 3 + 1)] * offset[size_t(j)][1] + pw[size_t(c * 3 + 2)] * offset[size_t(j)][2];
+      world[size_t(j)] = mul(pw, rot(0.6 * std::sin(t + j), 0.5 * std::sin(1.3 * t + 2 * j), 0.4 * std::sin(0.9 * t - j)));
+      for (int c = 0; c < 3; ++c) pos[(size_t(f) * J + size_t(j)) * 3 + size_t(c)] = float(p[size_t(j)][size_t(c)]);
+    }
+  }
+  const std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  TempDir dir("gesturecl_rotation_bvh");
+  data::write_bvh(dir.file("r.bvh"), data::positions_as_rotation_bvh(names, parents, pos, frames, 20.0));
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(dir.file("r.bvh"));
+  const data::MotionClip clip = data::import_motion(dir.file("r.bvh"));
+  ASSERT_EQ(fk.frames, frames);
+  ASSERT_EQ(clip.frames, frames);
+  double worst_fk = 0, worst_assimp = 0, worst_length = 0;
+  const auto index = [&](const std::string& n) {
+    for (size_t k = 0; k < fk.names.size(); ++k)
+      if (fk.names[k] == n) return k;
+    ADD_FAILURE() << n << " is not in the file";
+    return size_t(0);
+  };
+  std::vector<double> first_length(J, -1);
+  for (int f = 0; f < frames; ++f)
+    for (int j = 0; j < J; ++j) {
+      const size_t k = index(names[size_t(j)]);
+      const int a = clip.skeleton.find(names[size_t(j)]);
+      ASSERT_GE(a, 0);
+      std::array<double, 3> here{}, up{};
+      for (int c = 0; c < 3; ++c) {
+        const double want = pos[(size_t(f) * J + size_t(j)) * 3 + size_t(c)];
+        here[size_t(c)] = fk.positions[(size_t(f) * fk.names.size() + k) * 3 + size_t(c)];
+        worst_fk = std::max(worst_fk, std::abs(here[size_t(c)] - want));
+        worst_assimp = std::max(worst_assimp, std::abs(clip.at(f, a)[size_t(c)] - want));
+        const int parent = parents[size_t(j)];
+        up[size_t(c)] = parent < 0 ? 0.0 : fk.positions[(size_t(f) * fk.names.size() + index(names[size_t(parent)])) * 3 + size_t(c)];
+      }
+      const double length = std::sqrt(std::pow(here[0] - up[0], 2) + std::pow(here[1] - up[1], 2) + std::pow(here[2] - up[2], 2));
+      if (first_length[size_t(j)] < 0) first_length[size_t(j)] = length;
+      worst_length = std::max(worst_length, std::abs(length - first_length[size_t(j)]));
+    }
+  EXPECT_LT(worst_fk, 1e-3) << "cm, the reference forward kinematics";
+  EXPECT_LT(worst_assimp, 1e-3) << "cm, assimp";
+  EXPECT_LT(worst_length, 1e-4) << "cm, a bone's length over the frames";
+  EXPECT_GE(fk.names.size(), size_t(J) + 1 + 3 + 10) << "Hips, the 21 joints, spine2's 3 and the wrists' 10 connectors";
 }
 
 TEST(Motion, EulerZxyRoundTrip) {

@@ -22,7 +22,7 @@ command -v espeak-ng >/dev/null || { echo "SKIP: espeak-ng is not installed"; ex
 "$exe" prepare "$dir/corpus" -o "$dir/cache" -c "$src/tests/train/tiny_networks.toml" > /dev/null
 "$exe" init -o "$dir/model.safetensors" -c "$src/tests/train/tiny_networks.toml" --dataset "$dir/cache" > /dev/null
 take="$dir/corpus/synth_001"
-"$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.bvh" > /dev/null
+"$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.bvh" --format points-bvh > /dev/null  # joints as written
 "$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.csv" > /dev/null
 "$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.json" > /dev/null
 "$exe" generate "$dir/model.safetensors" "$take.wav" -o "$dir/g.npy" > /dev/null
