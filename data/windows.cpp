@@ -159,14 +159,16 @@ std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows
 }
 
 void speech_frame(const std::vector<float>& features, int frames, int S, int f, SpeechFrames how, float* out) {
-  if (how == SpeechFrames::Pick) {
+  if (how.mode == SpeechFrames::Pick) {
     std::copy(features.begin() + long(size_t(f) * S), features.begin() + long(size_t(f + 1) * S), out);
     return;
   }
+  const int half = how.window / 2;
   for (int k = 0; k < S; ++k) out[k] = 0.0f;
-  for (int d = -2; d <= 2; ++d) {
+  const float w = 1.0f / float(2 * half + 1);
+  for (int d = -half; d <= half; ++d) {
     const float* row = &features[size_t(std::clamp(f + d, 0, frames - 1)) * S];
-    for (int k = 0; k < S; ++k) out[k] += 0.2f * row[k];
+    for (int k = 0; k < S; ++k) out[k] += w * row[k];
   }
 }
 

@@ -34,15 +34,20 @@ struct Segment {
   int start = 0, end = 0;  // 100 fps frames, [start, end)
 };
 
-// How a 20 fps speech frame comes from the 100 fps features: Pick takes 100 fps frame 5t + o
-// (our reading of §3.1), Mean the mean of the five frames centred on it (a low-pass before the
-// decimation, as Kucherenko et al.'s 20 fps features are averaged; the ends repeat the edge frame).
-enum class SpeechFrames { Pick, Mean };
+// How a 20 fps speech frame comes from the 100 fps features ([model] speech_frames and
+// speech_window): Pick takes 100 fps frame 5t + o (our reading of §3.1), Mean the mean of the
+// `window` frames centred on it (a low-pass before the decimation, as Kucherenko et al.'s 20 fps
+// features are averaged; the ends repeat the edge frame).
+struct SpeechFrames {
+  enum Mode { Pick, Mean };
+  Mode mode = Pick;
+  int window = 5;  // Mean: odd, 100 fps frames
+};
 
 struct WindowOptions {
   int frames = 100;  // T at 20 fps
   int step = 5;      // 100 fps -> 20 fps
-  SpeechFrames speech = SpeechFrames::Pick;
+  SpeechFrames speech;
   int warmup = 0;    // P: 20 fps speech frames before each window for the generator to run over first
 };
 

@@ -5,7 +5,7 @@
 # synthetic takes no run has seen (`gesturecl eval --data HELDOUT --split all`: the output view,
 # whole takes through generate's path at 100 fps, and the window view), each generating one
 # held-out take; then the Fig. 1 panels of that take (real and the runs of the first seed) and
-# a table of the medians over the seeds. About 4 minutes per run on 2 cores with configs/demo.toml.
+# a table of the medians over the seeds. About 2 minutes per run on 2 cores with configs/demo.toml.
 #   scripts/ablations.sh [OUT]     (default build/ablations)
 # Environment: GESTURECL (path to gesturecl), CONFIG (default configs/demo.toml), SEEDS (default
 # "1 2 3", the [model] seed of each run), RUNS (default all five, by the names above), MINUTES

@@ -19,7 +19,7 @@ std::string describe(const train::Config& c) {
   const nn::NetworksConfig& n = c.networks;
   std::ostringstream s;
   const auto& g = n.generator;
-  s << n.frames << " " << c.seed << " " << int(c.speech_frames) << " " << c.warmup_frames << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
+  s << n.frames << " " << c.seed << " " << int(c.speech_frames.mode) << " " << c.speech_frames.window << " " << c.warmup_frames << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
     << g.joints << " " << g.dropout_pretrain << " " << g.dropout_adversarial << " " << g.gru_dropout_pretrain
     << " " << g.gru_dropout_adversarial << " " << g.gru_recurrent_dropout << " | ";
   const auto& p = n.phase_classifier;
@@ -136,7 +136,7 @@ TEST(Config, ClassifierWithoutPitch) {
 // (Figure 4 and Figure 6 b are lost from its text; §3.1 gives only the window, hop and counts).
 TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
   const std::vector<std::string> guessed = {
-      "[model] seed", "[model] speech_frames", "[model] warmup_frames", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier", "[data] allow_narrowband",
+      "[model] seed", "[model] speech_frames", "[model] speech_window", "[model] warmup_frames", "[data] joint_map", "[data] length_tolerance", "[data] annotation_tier", "[data] allow_narrowband",
       "[features] sample_rate", "[features] preemphasis", "[features] fft_size", "[features] mel_filters",
       "[features] lifter", "[features] mel_low", "[features] mel_high", "[features] pitch_method",
       "[features] pitch_buffer", "[features] pitch_tolerance", "[features] pitch_silence",

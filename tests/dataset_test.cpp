@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "data/bvh.hpp"
+#include "data/dataset.hpp"
 #include "tests/reference/bvh_fk.hpp"
 #include "train/dataset_cache.hpp"
 #include "tests/test_files.hpp"
@@ -164,6 +166,61 @@ TEST_F(DatasetTest, ATakeNamedInLatin1IsKept) {
   ASSERT_EQ(r.takes.size(), 1u);
   EXPECT_EQ(r.takes[0].speech, c.takes[0].speech);
   EXPECT_EQ(train::utf8_name("d\xc3\xa9j\xe0 vu"), "d\xc3\xa9j_ vu") << "valid UTF-8 stays, a stray byte goes";
+}
+
+// The GENEA challenges' layouts: speech and motion in sibling folders (GENEA 2020: Audio/ and
+// Motion/; 2022-23: wav/ and bvh/, beside a tsv/ of transcripts that are not phases), matched by
+// name; prepare says which folders it read and, once, that no take has phase annotations. One
+// name with two speech files (side by side and in wav/) is refused naming both.
+TEST_F(DatasetTest, GeneaLayoutsInSiblingFolders) {
+  const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
+  const double a = wav_seconds(kSpeech + "0870.wav"), b = wav_seconds(kSpeech + "0920.wav");
+  fs::create_directories(data_dir / "Audio");
+  fs::create_directories(data_dir / "Motion");
+  fs::create_directories(data_dir / "tsv");
+  fs::copy_file(kSpeech + "0870.wav", data_dir / "Audio" / "Recording_001.wav");
+  fs::copy_file(kSpeech + "0920.wav", data_dir / "Audio" / "Recording_002.wav");
+  write_cmu_cut(fk, 0, int(std::lround(a * 120.0)), (data_dir / "Motion" / "Recording_001.bvh").string());
+  write_cmu_cut(fk, 900, int(std::lround(b * 120.0)), (data_dir / "Motion" / "Recording_002.bvh").string());
+  std::ofstream(data_dir / "tsv" / "Recording_001.tsv") << "0.10\t0.52\twell\n0.52\t0.90\tthen\n";
+  fs::create_directories(data_dir / "notes");
+  fs::copy_file(kSpeech + "0880.wav", data_dir / "notes" / "Recording_003.wav");  // not a layout folder
+
+  train::Config config = train::default_config();
+  config.data.validation_segments = 1;
+  config.data.validation_seconds = 1.0f;
+  std::vector<std::string> lines;
+  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
+      train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"),
+      [&](const std::string& l) { lines.push_back(l); });
+  ASSERT_EQ(c.takes.size(), 2u);
+  EXPECT_EQ(c.takes[0].name, "Recording_001");
+  EXPECT_EQ(c.takes[1].name, "Recording_002");
+  EXPECT_TRUE(c.skipped.empty()) << c.skipped.front();
+  EXPECT_EQ(c.takes[0].annotated_frames(), 0) << "tsv/ holds transcripts: not read as phases";
+  const auto count = [&](const std::string& part) {
+    return std::count_if(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(part) != std::string::npos; });
+  };
+  EXPECT_EQ(count("takes matched by name across the folders Audio/, Motion/"), 1);
+  EXPECT_EQ(count("no take has phase annotations"), 1);
+
+  // GENEA 2022-23's lower-case names; then a name with two speech files.
+  const fs::path second = root / "genea2022";
+  fs::create_directories(second / "wav");
+  fs::create_directories(second / "bvh");
+  fs::copy_file(kSpeech + "0870.wav", second / "wav" / "trn_2022_v1_000.wav");
+  fs::copy_file(data_dir / "Motion" / "Recording_001.bvh", second / "bvh" / "trn_2022_v1_000.bvh");
+  std::string layout;
+  const std::vector<data::Take> t = data::find_takes(second.string(), nullptr, &layout);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].audio, (second / "wav" / "trn_2022_v1_000.wav").string());
+  EXPECT_EQ(t[0].motion, (second / "bvh" / "trn_2022_v1_000.bvh").string());
+  EXPECT_EQ(layout, "takes matched by name across the folders bvh/, wav/");
+  fs::copy_file(kSpeech + "0870.wav", second / "trn_2022_v1_000.wav");
+  testing::expect_refusal<data::DataError>([&] { data::find_takes(second.string()); },
+                                           {"take 'trn_2022_v1_000' has two speech files",
+                                            (second / "trn_2022_v1_000.wav").string(),
+                                            (second / "wav" / "trn_2022_v1_000.wav").string()});
 }
 
 // CMU's conversions start every take with a T-pose frame; the map's hold_frames = 1 replaces it,
@@ -355,7 +412,7 @@ TEST(Windows, TwentyFpsFromFiveOffsetsAndConsecutiveBatches) {
 
 // The generator's warm-up (WindowOptions::warmup P): context holds the P speech frames of the
 // same offset before each window, then the window's own (its last T frames are speech), and a
-// window at the take's start repeats its first frame; SpeechFrames::Mean averages the five
+// window at the take's start repeats its first frame; SpeechFrames::Mean averages the `window`
 // 100 fps frames centred on each 20 fps one (the take's edges repeat the edge frame).
 TEST(Windows, WarmUpContextAndMeanSpeechFrames) {
   const std::vector<data::PreparedTake> takes = {synthetic_take(0, 2000)};
@@ -386,12 +443,19 @@ TEST(Windows, WarmUpContextAndMeanSpeechFrames) {
   // Mean: the values are linear in the frame, so the mean of f-2 .. f+2 is f's own away from the
   // edges; at the take's first frame the edge repeats: (0 + 0 + 0 + 1 + 2) / 5.
   float frame[27];
-  data::speech_frame(takes[0].speech, 2000, 27, 500, data::SpeechFrames::Mean, frame);
+  const data::SpeechFrames mean5 = {data::SpeechFrames::Mean, 5}, mean25 = {data::SpeechFrames::Mean, 25};
+  data::speech_frame(takes[0].speech, 2000, 27, 500, mean5, frame);
   EXPECT_NEAR(frame[3], 503.0f, 1e-3);
-  data::speech_frame(takes[0].speech, 2000, 27, 0, data::SpeechFrames::Mean, frame);
+  data::speech_frame(takes[0].speech, 2000, 27, 0, mean5, frame);
   EXPECT_NEAR(frame[0], 0.6f, 1e-5);
-  data::speech_frame(takes[0].speech, 2000, 27, 1999, data::SpeechFrames::Pick, frame);
-  EXPECT_EQ(frame[0], 1999.0f);
+  // 25 frames: f-12 .. f+12; at frame 3 the first 9 (f-12 .. f-4) repeat frame 0:
+  // (9 * 0 + 0 + 1 + ... + 15) / 25 = 120 / 25.
+  data::speech_frame(takes[0].speech, 2000, 27, 500, mean25, frame);
+  EXPECT_NEAR(frame[3], 503.0f, 1e-3);
+  data::speech_frame(takes[0].speech, 2000, 27, 3, mean25, frame);
+  EXPECT_NEAR(frame[0], 4.8f, 1e-4);
+  data::speech_frame(takes[0].speech, 2000, 27, 1999, {data::SpeechFrames::Pick, 25}, frame);
+  EXPECT_EQ(frame[0], 1999.0f) << "pick ignores the window";
 }
 
 // Generation's 100 fps motion from one 20 fps stream (data::interpolate_stream): it passes

@@ -29,6 +29,7 @@ std::string where(const std::string& source, const toml::source_region& r) {
 // so the setters take the Keys they run for instead of capturing `this`.)
 // The caps of the sizes that shape the networks and their activations.
 constexpr int kMaxWidth = 4096, kMaxFrames = 10000, kMaxBatch = 4096;
+constexpr int kMaxSpeechWindow = 101;  // 1 s of 100 fps speech frames
 
 class Keys {
  public:
@@ -282,7 +283,8 @@ Config parse_config(const std::string& text, const std::string& source) {
   nn::NetworksConfig& n = c.networks;
   std::map<std::string, Keys> tables;
   tables.emplace("model", Keys(source, "model").size("frames", n.frames, kMaxFrames).seed("seed", c.seed)
-                              .choice("speech_frames", c.speech_frames, {{"pick", data::SpeechFrames::Pick}, {"mean", data::SpeechFrames::Mean}})
+                              .choice("speech_frames", c.speech_frames.mode, {{"pick", data::SpeechFrames::Pick}, {"mean", data::SpeechFrames::Mean}})
+                              .size("speech_window", c.speech_frames.window, kMaxSpeechWindow)
                               .nonnegative("warmup_frames", c.warmup_frames));
   {
     auto& g = n.generator;
@@ -443,6 +445,10 @@ Config parse_config(const std::string& text, const std::string& source) {
   const auto& adv = c.train.adversarial;
   if (adv.weight_phase + adv.weight_motion + adv.weight_minibatch + adv.weight_displacement <= 0) {
     throw ConfigError(source + ": [train.adversarial] the four discriminator weights add up to 0 (eq. 3 needs one)");
+  }
+  if (c.speech_frames.window % 2 == 0) {
+    throw ConfigError(source + ": [model] speech_window must be odd (frames centred on each 20 fps frame), got " +
+                      std::to_string(c.speech_frames.window));
   }
   if (n.phase_classifier.classes != 4 && n.phase_classifier.classes != 6) {
     throw ConfigError(source + ": [phase_classifier] classes must be 4 or 6 (paper §4.1), got " +

@@ -91,7 +91,9 @@ struct TrainConfig {               // [train]
 
 struct Config {
   nn::NetworksConfig networks;
-  data::SpeechFrames speech_frames = data::SpeechFrames::Mean;  // [model] speech_frames; not in the paper
+  // [model] speech_frames and speech_window: the mean of 25 100 fps frames (250 ms) centred on
+  // each 20 fps frame; not in the paper.
+  data::SpeechFrames speech_frames = {data::SpeechFrames::Mean, 25};
   int warmup_frames = 20;  // [model] warmup_frames: speech before each training window; not in the paper
   TrainConfig train;
   SkeletonConfig skeleton;
