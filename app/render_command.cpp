@@ -14,7 +14,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -60,6 +62,13 @@ bool on_path(const std::string& program) {
   return false;
 }
 
+// A number as a person writes it: 120, 25, 12.5.
+std::string num(double v) {
+  std::ostringstream o;
+  o << std::setprecision(5) << v;
+  return o.str();
+}
+
 // Removes a file when it goes out of scope.
 struct Scratch {
   std::string path;
@@ -76,7 +85,7 @@ int run_render(const RenderArgs& args) {
   if (!on_path("ffmpeg")) throw std::runtime_error("ffmpeg is missing (Debian's ffmpeg; scripts/install-deps.sh installs it)");
   const std::string script = std::string(GESTURECL_SCRIPTS_DIR) + "/render.py";
   if (!fs::exists(script)) throw std::runtime_error(script + ": the drawing script is missing");
-  if (args.fps < 0 || args.fps > 240) throw std::runtime_error("--fps " + std::to_string(args.fps) + ": 1 to 240 frames a second");
+  if (args.fps < 0 || args.fps > 240) throw std::runtime_error("--fps " + num(args.fps) + ": 1 to 240 frames a second");
   if (args.motions.size() > 6) throw std::runtime_error("at most 6 motions side by side, got " + std::to_string(args.motions.size()));
 
   struct Motion {
@@ -97,8 +106,8 @@ int run_render(const RenderArgs& args) {
   if (!args.audio.empty()) data::read_audio(args.audio);  // a clear error before any drawing
   const double fps = args.fps > 0 ? args.fps : lowest;
   if (args.fps > lowest + 1e-6) {
-    throw std::runtime_error("--fps " + std::to_string(args.fps) + " is above the motions' lowest rate (" +
-                             std::to_string(lowest) + " fps): a video shows no more frames than its motion has");
+    throw std::runtime_error("--fps " + num(args.fps) + " is above the motions' lowest rate (" + num(lowest) +
+                             " fps): a video shows no more frames than its motion has");
   }
   const int frames = std::max(1, int(std::floor(seconds * fps + 1e-6)));
 

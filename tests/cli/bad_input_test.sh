@@ -21,6 +21,9 @@ fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 printf '[generator]\ndense = 16\ngru = 16\n[minibatch_discriminator]\nkernels = 4\n[model]\nframes = 20\n' > small.toml
 "$exe" init -o model.safetensors -c small.toml --dataset cache >/dev/null || { echo "FAIL: init fixture"; exit 1; }
 echo hello > text.txt
+printf 'frame,time,a_x\n' > bad.csv
+echo '[1, 2]' > bad.json
+printf 'frame,time,a_x,a_y,a_z\n0,0,1,2,3\n1,0.01,1,2\n' > short.csv
 mkdir empty mine dir_map.toml dir_cache dir_cache/dataset.json
 echo "keep me" > mine/notes.txt
 head -c 1000 model.safetensors > cut.safetensors
@@ -80,6 +83,10 @@ cases=(
   "1|empty/model.safetensors|eval empty"
   "1|text.txt: cannot import|view text.txt -o v.html"
   "1|text.txt: cannot read as audio|view corpus/synth_001.bvh --audio text.txt -o v.html"
+  "1|bad.csv:1: the header is not frame,time|view bad.csv -o v.html"
+  "1|bad.json: not a JSON object|view bad.json -o v.html"
+  "1|short.csv:3: 4 values, the header has 5|render short.csv -o v.mp4"
+  "1|above the motions' lowest rate (120|render corpus/synth_001.bvh --fps 200 -o v.mp4"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r want part args <<<"$c"
