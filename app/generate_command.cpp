@@ -25,6 +25,7 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
   data::MotionMeta meta;
   meta.parents = data::model_joint_parents();
+  meta.bone_lengths = model.bone_lengths;  // the training skeleton's, when the model records them
   data::write_motion(args.output, format, names, g.positions, g.frames, g.fps, meta);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << std::fixed << std::setprecision(2) << "generate: " << args.speech << ": " << g.speech_seconds

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "app/commands.hpp"
+#include "data/model_skeleton.hpp"
 #include "nn/formats/checkpoint.hpp"
 
 namespace gesturecl::app {
@@ -107,6 +108,16 @@ std::string describe_provenance(const std::string& text) {
       const int takes = d.value("takes", 0);
       out << "  dataset " << d.value("path", std::string("?")) << ": " << takes << (takes == 1 ? " take, " : " takes, ")
           << d.value("seconds", 0.0) << " s, dataset.json FNV-1a " << d.value("index_fnv1a64", std::string("?")) << "\n";
+    }
+    if (p.contains("skeleton") && p["skeleton"].is_object() && p["skeleton"].contains("bone_lengths_cm") &&
+        p["skeleton"]["bone_lengths_cm"].is_array() && p["skeleton"]["bone_lengths_cm"].size() == size_t(data::kModelJoints)) {
+      out << "  training skeleton, bone lengths (cm, from each joint's parent):";
+      out << std::fixed << std::setprecision(1);
+      for (int j = 0; j < data::kModelJoints; ++j) {
+        const nlohmann::json& v = p["skeleton"]["bone_lengths_cm"][size_t(j)];
+        out << " " << data::model_joint_names()[size_t(j)] << " " << (v.is_number() ? v.get<double>() : 0.0);
+      }
+      out << std::defaultfloat << "\n";
     }
     if (p.contains("stage_steps") && p["stage_steps"].is_object()) {
       out << "  steps per stage:";

@@ -128,7 +128,7 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
   switch (format) {
     case MotionFormat::Bvh:
       if (meta.parents.empty()) throw DataError(path + ": a rotation BVH needs each joint's parent");
-      write_bvh(path, positions_as_rotation_bvh(joints, meta.parents, positions, frames, fps));
+      write_bvh(path, positions_as_rotation_bvh(joints, meta.parents, positions, frames, fps, meta.bone_lengths));
       return;
     case MotionFormat::PointsBvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
     case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;

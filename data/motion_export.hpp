@@ -33,6 +33,7 @@ struct MotionMeta {
   std::string unit = "cm";
   std::string up_axis = "y";
   std::vector<int> parents;
+  std::vector<double> bone_lengths;  // the rotation BVH's rest lengths (empty: the motion's own)
 };
 
 void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,

@@ -56,11 +56,15 @@ Mat swing(const Vec& a, const Vec& b) {
 }  // namespace
 
 BvhMotion positions_as_rotation_bvh(const std::vector<std::string>& names, const std::vector<int>& parents,
-                                    const std::vector<float>& positions, int frames, double fps) {
+                                    const std::vector<float>& positions, int frames, double fps,
+                                    const std::vector<double>& given) {
   const size_t P = names.size();
   if (parents.size() != P) throw DataError("positions_as_rotation_bvh: a parent per joint is needed");
   if (positions.size() != size_t(frames) * P * 3) throw DataError("positions_as_rotation_bvh: positions do not match frames x joints");
   if (frames < 1) throw DataError("positions_as_rotation_bvh: no frame");
+  if (!given.empty() && given.size() != P) throw DataError("positions_as_rotation_bvh: a rest length per joint is needed");
+  for (double l : given)
+    if (!(l >= 0 && l < 1e4)) throw DataError("positions_as_rotation_bvh: a rest length of " + std::to_string(l) + " cm");
   for (size_t j = 0; j < P; ++j) {
     // Parents before children, so that one pass down the list places every joint.
     if (parents[j] < -1 || parents[j] >= int(j)) throw DataError("positions_as_rotation_bvh: joint " + names[j] + "'s parent must come before it");
@@ -82,7 +86,7 @@ BvhMotion positions_as_rotation_bvh(const std::vector<std::string>& names, const
       if (n > 1e-9) sum = {sum[0] + d[0] / n, sum[1] + d[1] / n, sum[2] + d[2] / n};
     }
     std::nth_element(lengths.begin(), lengths.begin() + long(frames / 2), lengths.end());
-    const double length = lengths[size_t(frames / 2)], n = norm(sum);
+    const double length = given.empty() ? lengths[size_t(frames / 2)] : given[j], n = norm(sum);
     rest_dir[j] = n > 1e-9 ? scaled(sum, 1.0 / n) : Vec{0, 1, 0};
     rest[j] = scaled(rest_dir[j], length);
   }

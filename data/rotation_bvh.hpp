@@ -4,7 +4,8 @@
 //
 // The skeleton: a ROOT "Hips" at the origin (its translation fixed at 0, as the model's root is
 // locked), then the given joints under their parents. Each bone (parent -> child) has a rest
-// offset: the mean direction of the bone over the motion, at the median length over the frames.
+// offset: the mean direction of the bone over the motion, at the given rest length (`generate`
+// gives the training skeleton's, which the model records) or else the median over the frames.
 // A joint with one child aims that bone: its world rotation is the smallest rotation taking the
 // rest direction to the bone's direction in that frame (so the twist about the bone is the
 // rest pose's, continuous over time). A joint with several children (spine2: neck and both
@@ -26,8 +27,10 @@
 
 namespace gesturecl::data {
 
-// positions (frames, names.size(), 3); parents[j] the index of joint j's parent, -1 for the root.
+// positions (frames, names.size(), 3); parents[j] the index of joint j's parent, -1 for the root;
+// lengths[j] the rest length of the bone parent -> j (cm; empty: the motion's own medians).
 BvhMotion positions_as_rotation_bvh(const std::vector<std::string>& names, const std::vector<int>& parents,
-                                    const std::vector<float>& positions, int frames, double fps);
+                                    const std::vector<float>& positions, int frames, double fps,
+                                    const std::vector<double>& lengths = {});
 
 }  // namespace gesturecl::data

@@ -7,6 +7,7 @@
 // refusals. Skipped where assimp-testmodels is missing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -256,6 +257,21 @@ TEST(Motion, RotationBvhOfARigidSkeletonGivesItsPositionsBack) {
   EXPECT_LT(worst_assimp, 1e-3) << "cm, assimp";
   EXPECT_LT(worst_length, 1e-4) << "cm, a bone's length over the frames";
   EXPECT_GE(fk.names.size(), size_t(J) + 1 + 3 + 10) << "Hips, the 21 joints, spine2's 3 and the wrists' 10 connectors";
+  // Given rest lengths (the training skeleton's) replace the motion's own: twice the true ones
+  // give every bone twice its length in the file, in the same direction.
+  std::vector<double> twice(J);
+  for (int j = 0; j < J; ++j) {
+    const auto& o = offset[size_t(j)];
+    twice[size_t(j)] = 2 * std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]);
+  }
+  const data::BvhMotion b = data::positions_as_rotation_bvh(names, parents, pos, frames, 20.0, twice);
+  for (const data::BvhJoint& joint : b.joints) {
+    const auto it = std::find(names.begin(), names.end(), joint.name);
+    if (it == names.end()) continue;
+    const auto& o = joint.offset;
+    EXPECT_NEAR(std::sqrt(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]), twice[size_t(it - names.begin())], 1e-9) << joint.name;
+  }
+  EXPECT_THROW(data::positions_as_rotation_bvh(names, parents, pos, frames, 20.0, {1.0, 2.0}), data::DataError);
 }
 
 TEST(Motion, EulerZxyRoundTrip) {

@@ -9,6 +9,8 @@
 #include "nn/formats/checkpoint.hpp"
 #include "train/dataset_cache.hpp"
 
+#include <nlohmann/json.hpp>
+
 namespace gesturecl::train {
 
 namespace fs = std::filesystem;
@@ -25,6 +27,15 @@ Model load_model(Context& ctx, const std::string& path_or_run_dir) {
   const nn::CheckpointInfo info = nn::read_checkpoint_info(m.path);
   m.config = parse_config(info.config, m.path + " (its config)");
   m.normalisation = parse_normalisation(info.normalisation, m.path);
+  try {
+    const nlohmann::json p = nlohmann::json::parse(info.provenance);
+    if (p.contains("skeleton") && p["skeleton"].contains("bone_lengths_cm")) {
+      const std::vector<double> l = p["skeleton"]["bone_lengths_cm"].get<std::vector<double>>();
+      if (l.size() == size_t(data::kModelJoints)) m.bone_lengths = l;
+    }
+  } catch (const nlohmann::json::exception&) {
+    // A provenance that is not what train writes gives no skeleton; generation needs none.
+  }
   const nn::GeneratorConfig& g = m.config.networks.generator;
   if (m.normalisation.speech_mean.size() != size_t(g.speech_features) ||
       m.normalisation.motion_mean.size() != size_t(3 * g.joints)) {

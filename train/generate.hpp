@@ -34,6 +34,9 @@ struct Model {
   Config config;
   data::Normalisation normalisation;
   std::unique_ptr<nn::Generator> generator;
+  // The training skeleton's bone lengths (cm, per model joint; provenance `skeleton`), empty for
+  // a model that does not record them.
+  std::vector<double> bone_lengths;
 };
 
 // MODEL.safetensors, or a run folder holding model.safetensors. Throws naming the file when it

@@ -1,11 +1,14 @@
 #include "train/provenance.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
 
 #include "build_info.hpp"
 #include "data/atomic_file.hpp"
+#include "data/model_skeleton.hpp"
 
 namespace gesturecl::train {
 
@@ -21,6 +24,28 @@ std::string fnv1a64_hex(const std::string& bytes) {
   std::ostringstream o;
   o << std::hex << std::setw(16) << std::setfill('0') << h;
   return o.str();
+}
+
+std::vector<double> rest_bone_lengths(const DatasetCache& cache) {
+  const std::vector<int> parents = data::model_joint_parents();
+  std::vector<double> out(parents.size(), 0.0);
+  for (size_t j = 0; j < parents.size(); ++j) {
+    std::vector<double> l;
+    for (const data::PreparedTake& t : cache.takes)
+      for (int f = 0; f < t.frames; f += 5) {
+        const float* p = &t.motion[size_t(f) * 63];
+        double s = 0;
+        for (int c = 0; c < 3; ++c) {
+          const double d = p[j * 3 + size_t(c)] - (parents[j] < 0 ? 0.0 : p[size_t(parents[j]) * 3 + size_t(c)]);
+          s += d * d;
+        }
+        l.push_back(std::sqrt(s));
+      }
+    if (l.empty()) continue;
+    std::nth_element(l.begin(), l.begin() + long(l.size() / 2), l.end());
+    out[j] = l[l.size() / 2];
+  }
+  return out;
 }
 
 nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const DatasetCache& cache,
@@ -40,7 +65,9 @@ nlohmann::json training_provenance(const DeviceInfo& device, const std::string& 
           {"dataset", {{"path", fs::absolute(cache_dir).string()},
                        {"index_fnv1a64", fnv1a64_hex(data::read_small_file(index, "the dataset index"))},
                        {"takes", cache.takes.size()},
-                       {"seconds", frames / 100.0}}}};
+                       {"seconds", frames / 100.0}}},
+          {"skeleton", {{"bone_lengths_cm", rest_bone_lengths(cache)},
+                        {"from", "the median over every 5th frame of the dataset of each bone (parent to joint)"}}}};
 }
 
 }  // namespace gesturecl::train

@@ -2,7 +2,9 @@
 // shown by `gesturecl inspect`: the gesturecl version and the git commit it was built from
 // ("-dirty" when tracked files differed), the OpenCL device, platform and driver it trained on,
 // the dataset (its folder, an FNV-1a 64-bit hash of its dataset.json, its takes and seconds),
-// and the ranks. The final model adds the steps each stage ran. No time stamp: the same run
+// the ranks, and the training skeleton (`skeleton.bone_lengths_cm`: per model joint the median
+// length over the dataset's frames of the bone from its parent, which `generate`'s rotation BVH
+// takes as its rest lengths). The final model adds the steps each stage ran. No time stamp: the same run
 // (config, data, device, build) writes the same bytes, which the resume test compares.
 #pragma once
 
@@ -22,6 +24,9 @@ std::string build_commit();
 
 // FNV-1a, 64 bits, as 16 hex digits: a name for a file's bytes (not a cryptographic hash).
 std::string fnv1a64_hex(const std::string& bytes);
+
+// The training skeleton's bone lengths (see above), every 5th frame of every take.
+std::vector<double> rest_bone_lengths(const DatasetCache& cache);
 
 nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const DatasetCache& cache,
                                    int ranks);

@@ -57,7 +57,15 @@ grep -Eq "^  built from gesturecl [0-9.]+, commit ([0-9a-f]{40}(-dirty)?|unknown
 grep -q "^  trained on .*driver" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the device"; }
 grep -Eq "^  dataset .*/cache: 2 takes, 60 s, dataset.json FNV-1a [0-9a-f]{16}$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the dataset"; }
 grep -q "^  steps per stage: adversarial 20 motion_pretrain 10 pretrain 40$" "$dir/inspect.log" || { cat "$dir/inspect.log"; fail "the stages' steps"; }
+grep -Eq "^  training skeleton, bone lengths \(cm, from each joint's parent\): spine [0-9.]+ .* right_pinky_tip [0-9.]+$" "$dir/inspect.log" ||
+  { cat "$dir/inspect.log"; fail "the training skeleton"; }
+# The rotation BVH takes the training skeleton's lengths: the forearm (left_elbow -> left_wrist) in
+# the file is the one inspect reports.
+want=$(grep -o "left_wrist [0-9.]*" "$dir/inspect.log" | head -1 | cut -d' ' -f2)
 "$exe" generate "$dir/run" "$dir/corpus/Audio/synth_001.wav" -o "$dir/gen.bvh" >/dev/null || fail "generate"
+got=$(awk '/JOINT left_wrist$/ {getline; getline; printf "%.3f", sqrt($2*$2 + $3*$3 + $4*$4); exit}' "$dir/gen.bvh")
+awk -v a="$got" -v b="$want" 'BEGIN {exit !(a - b < 0.06 && b - a < 0.06)}' ||
+  fail "the BVH's forearm is $got cm, the training skeleton's $want"
 "$exe" eval "$dir/run" --json "$dir/eval.json" > "$dir/eval.log" 2>&1 || { cat "$dir/eval.log"; fail "eval"; }
 grep -q "classifier: none in the model" "$dir/eval.log" || { cat "$dir/eval.log"; fail "eval says there is no classifier"; }
 grep -q '"beat_consistency"' "$dir/eval.json" || fail "eval's beat consistency"
