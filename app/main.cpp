@@ -159,8 +159,8 @@ int main(int argc, char** argv) {
   generate->add_option("speech", gen_args.speech, "speech: WAV or FLAC, any rate and channel count, any length")
       ->required()->check(CLI::ExistingFile);
   generate->add_option("-o,--output", gen_args.output, "motion file to write")->required()->check(kNonEmptyPath);
-  generate->add_option("--format", gen_args.format, "bvh (joint rotations on a skeleton), points-bvh (the joints as points), csv, json or npy (default: the output's extension)")
-      ->check(CLI::IsMember({"bvh", "points-bvh", "csv", "json", "npy"}));
+  generate->add_option("--format", gen_args.format, "bvh (joint rotations on a skeleton), points-bvh (the joints as points), csv, json, npy or genea-npy (a plain (frames, 63) array) (default: the output's extension)")
+      ->check(CLI::IsMember({"bvh", "points-bvh", "csv", "json", "npy", "genea-npy"}));
   generate->add_option("--fps", gen_args.fps, "100 (the one 20 fps motion through a Catmull-Rom spline, passing through its frames) or 20 (default 100)")
       ->check(CLI::IsMember({100, 20}));
   generate->add_flag("--allow-narrowband", gen_args.allow_narrowband,

@@ -63,11 +63,9 @@ std::string json(const std::vector<std::string>& joints, const std::vector<float
   return o.str();
 }
 
-// NPY version 1.0 (version 2.0 when the header needs more than 65535 bytes).
-std::string npy(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps) {
-  std::string header = "{'descr': [('time', '<f4')";
-  for (const std::string& j : joints) header += ", ('" + j + "', '<f4', (3,))";
-  header += "], 'fortran_order': False, 'shape': (" + std::to_string(frames) + ",), }";
+// The NPY preamble (magic, version, header length) and the header padded to 64 bytes: version
+// 1.0, or 2.0 when the header needs more than 65535 bytes.
+std::string npy_head(std::string header) {
   const bool v2 = header.size() + 12 > 65535;
   const size_t prefix = v2 ? 12 : 10;
   header.append((64 - (prefix + header.size() + 1) % 64) % 64, ' ');
@@ -77,7 +75,23 @@ std::string npy(const std::vector<std::string>& joints, const std::vector<float>
   out += char(0);
   const size_t n = header.size();
   for (size_t i = 0; i < (v2 ? 4u : 2u); ++i) out += char((n >> (8 * i)) & 0xff);
-  out += header;
+  return out + header;
+}
+
+// A plain (frames, 3 J) float32 array.
+std::string genea_npy(const std::vector<std::string>& joints, const std::vector<float>& p, int frames) {
+  std::string out = npy_head("{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(frames) + ", " +
+                             std::to_string(3 * joints.size()) + "), }");
+  out.append(reinterpret_cast<const char*>(p.data()), p.size() * sizeof(float));
+  return out;
+}
+
+// NPY version 1.0 (version 2.0 when the header needs more than 65535 bytes).
+std::string npy(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps) {
+  std::string header = "{'descr': [('time', '<f4')";
+  for (const std::string& j : joints) header += ", ('" + j + "', '<f4', (3,))";
+  header += "], 'fortran_order': False, 'shape': (" + std::to_string(frames) + ",), }";
+  std::string out = npy_head(header);
   const size_t J = joints.size();
   std::vector<float> record(1 + 3 * J);
   for (int f = 0; f < frames; ++f) {
@@ -101,7 +115,8 @@ MotionFormat motion_format(const std::string& name, const std::string& path) {
   if (n == "csv") return MotionFormat::Csv;
   if (n == "json") return MotionFormat::Json;
   if (n == "npy") return MotionFormat::Npy;
-  throw DataError(path + ": unknown motion format '" + n + "' (bvh, points-bvh, csv, json, npy; --format or the extension)");
+  if (n == "genea-npy") return MotionFormat::GeneaNpy;
+  throw DataError(path + ": unknown motion format '" + n + "' (bvh, points-bvh, csv, json, npy, genea-npy; --format or the extension)");
 }
 
 const char* motion_format_name(MotionFormat f) {
@@ -111,6 +126,7 @@ const char* motion_format_name(MotionFormat f) {
     case MotionFormat::Csv: return "csv";
     case MotionFormat::Json: return "json";
     case MotionFormat::Npy: return "npy";
+    case MotionFormat::GeneaNpy: return "genea-npy";
   }
   return "?";
 }
@@ -134,6 +150,7 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
     case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
+    case MotionFormat::GeneaNpy: write_file_atomic(path, genea_npy(joints, positions, frames)); return;
   }
 }
 
@@ -330,9 +347,10 @@ MotionFile read_motion(const std::string& path, MotionFormat format) {
     case MotionFormat::Json: return read_json(path);
     case MotionFormat::Npy: return read_npy(path);
     case MotionFormat::Bvh:
-    case MotionFormat::PointsBvh: break;
+    case MotionFormat::PointsBvh:
+    case MotionFormat::GeneaNpy: break;
   }
-  throw DataError(path + ": read_motion reads CSV, JSON and NPY; BVH goes through import_motion");
+  throw DataError(path + ": read_motion reads CSV, JSON and NPY (with names); BVH goes through import_motion");
 }
 
 }  // namespace gesturecl::data

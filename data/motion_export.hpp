@@ -12,6 +12,9 @@
 //   npy   NumPy's format, a structured array of `frames` records: "time" (float32 seconds,
 //         which gives the frame rate) and per joint a field of its name holding (x, y, z)
 //         as float32 (np.load(path)["left_wrist"] -> (frames, 3))
+//   genea-npy  a plain float32 array of shape (frames, 3 x joints), what the GENEA numerical
+//         evaluation scripts (genea_numerical_evaluations: compute_jerks(data, dim=3)) load;
+//         no names or rate (the rate is generate's --fps)
 // Positions are (frames, joints, 3), in `unit` (the model's centimetres).
 #pragma once
 
@@ -20,9 +23,10 @@
 
 namespace gesturecl::data {
 
-enum class MotionFormat { Bvh, PointsBvh, Csv, Json, Npy };
+enum class MotionFormat { Bvh, PointsBvh, Csv, Json, Npy, GeneaNpy };
 
-// "bvh", "points-bvh", "csv", "json", "npy"; empty: from the path's extension (.bvh: bvh).
+// "bvh", "points-bvh", "csv", "json", "npy", "genea-npy"; empty: from the path's extension
+// (.bvh: bvh, .npy: npy).
 // Throws naming what it got.
 MotionFormat motion_format(const std::string& name, const std::string& path);
 const char* motion_format_name(MotionFormat f);

@@ -311,6 +311,15 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
     EXPECT_NEAR(m.fps, 100.0, 1e-3) << file;
     EXPECT_EQ(m.positions, g.positions) << file;
   }
+  // genea-npy: a plain (frames, 63) float32 array, as the GENEA numerical evaluation loads it.
+  data::write_motion(dir.file("g_genea.npy"), data::motion_format("genea-npy", "g_genea.npy"), names, g.positions,
+                     g.frames, g.fps);
+  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0) {
+    const std::string cmd = "/usr/bin/python3 -c \"import numpy as np; a = np.load('" + dir.file("g_genea.npy") +
+                            "'); assert a.shape == (" + std::to_string(g.frames) + ", 63) and a.dtype == np.float32, a.shape; "
+                            "assert abs(a[10][7 * 3 + 2] - (" + std::to_string(g.positions[(10 * 21 + 7) * 3 + 2]) + ")) < 1e-4\"";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
   EXPECT_THROW(data::motion_format("", "g.fbx"), data::DataError);
 }
 
