@@ -91,8 +91,10 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
     options.active[size_t(train::Adversary::Phase)] = false;
     unannotated = true;
   }
-  for (const std::string& s : args.stages.empty() ? std::vector<std::string>{} : options.stages) {
-    if (!options.active[size_t(train::Adversary::Phase)] && (s == "classifier" || s == "phase_pretrain")) {
+  const bool phase = options.active[size_t(train::Adversary::Phase)];
+  for (const std::string& s : options.stages) {
+    // Only stages asked for by name: without --stages the schedule leaves these two out itself.
+    if (!args.stages.empty() && !phase && (s == "classifier" || s == "phase_pretrain")) {
       throw std::runtime_error("--stages " + s + ": " +
                                (unannotated ? args.cache + " has no phase annotations, so there is no phase classifier "
                                                            "or phase discriminator to train"

@@ -326,8 +326,8 @@ MotionFile read_npy(const std::string& path) {
   std::vector<double> times(static_cast<size_t>(n));
   m.positions.resize(size_t(n) * 3 * m.joints.size());
   const char* data = bytes.data() + prefix + hlen;
+  std::vector<float> r(1 + 3 * m.joints.size());  // one record
   for (long f = 0; f < n; ++f) {
-    std::vector<float> r(1 + 3 * m.joints.size());
     std::memcpy(r.data(), data + size_t(f) * record, record);  // little-endian hosts (x86, ARM) only
     for (size_t k = 0; k < r.size(); ++k)
       if (!std::isfinite(r[k])) bad(path, "record " + std::to_string(f), "value " + std::to_string(k) + " is not finite");
