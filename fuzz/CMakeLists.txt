@@ -1,4 +1,4 @@
-# libFuzzer targets, one per reader (README, "Fuzzing"; scripts/fuzz.sh builds and runs them).
+# libFuzzer targets, one per reader (docs/hostile-input.md; scripts/fuzz.sh builds and runs them).
 # Built only with -DGESTURECL_BUILD_FUZZ=ON and clang; the top level then compiles everything
 # with -fsanitize=fuzzer-no-link for coverage, and these link libFuzzer's main.
 foreach(target audio motion phases safetensors config dataset)

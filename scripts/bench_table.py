@@ -1,4 +1,4 @@
-"""Turns the console output of `gesturecl bench` into the Markdown rows of the README's table.
+"""Turns the console output of `gesturecl bench` into the Markdown rows of the tables in docs/benchmarks.md and docs/performance-log.md.
 
 usage: build/gesturecl bench | python3 scripts/bench_table.py
        python3 scripts/bench_table.py --spread run1.txt run2.txt ...   (the spread table: per case,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Steps per second of `gesturecl train` at the paper's sizes (configs/paper.toml: B = 32,
 # T = 100, the full networks) on this machine's cores, one process with two PoCL threads against
-# two MPI ranks with one thread each (the README's "Data-parallel training" table):
+# two MPI ranks with one thread each (the table of docs/mpi.md):
 #   scripts/mpi_scaling.sh [build/gesturecl] [work folder]
 # Every stage runs a few steps (the rate leaves out each stage's first step, which builds the
 # kernels); the corpus is synthetic, 20 minutes in 600 s takes (a batch of 32 consecutive 5 s

@@ -75,7 +75,7 @@ TEST(Devices, SelectByCaseInsensitiveNameSubstring) {
 }
 
 // The driver's own name, as its version strings give it: "pocl" selects PoCL, whose platform is
-// called "Portable Computing Language" (the README's example; issue 17 found it matched nothing).
+// called "Portable Computing Language" (the docs' example, which once matched nothing).
 TEST(Devices, SelectByTheDriversNameInItsVersion) {
   const auto devices = list_devices();
   ASSERT_FALSE(devices.empty());
@@ -182,17 +182,17 @@ TEST(Devices, EachRankOfAMachineGetsItsOwnDeviceOfTheSelection) {
   EXPECT_THROW(name("amd", 0), DeviceSelectionError);
 }
 
-// Every selection example the README's --device row gives: an index or platform:device picks
+// Every selection example docs/commands.md's --device row gives: an index or platform:device picks
 // that device when it exists; a name picks a device whose names or versions contain it, or
 // fails with the listing when no installed driver has it.
-TEST(Devices, EveryExampleTheReadmeGives) {
-  std::ifstream readme(std::string(GESTURECL_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(readme) << "README.md not found";
+TEST(Devices, EveryExampleTheDocsGive) {
+  std::ifstream readme(std::string(GESTURECL_SOURCE_DIR) + "/docs/commands.md");
+  ASSERT_TRUE(readme) << "docs/commands.md not found";
   std::string line, row;
   while (std::getline(readme, line)) {
     if (line.rfind("| `--device SEL` |", 0) == 0) row = line;
   }
-  ASSERT_FALSE(row.empty()) << "README.md has no --device row";
+  ASSERT_FALSE(row.empty()) << "docs/commands.md has no --device row";
   std::vector<std::string> examples;
   for (size_t at = row.find('`', 18); at != std::string::npos; at = row.find('`', at + 1)) {
     const size_t end = row.find('`', at + 1);
@@ -212,7 +212,7 @@ TEST(Devices, EveryExampleTheReadmeGives) {
     return s;
   };
   for (const std::string& ex : examples) {
-    SCOPED_TRACE("README example --device " + ex);
+    SCOPED_TRACE("docs/commands.md example --device " + ex);
     const bool index = std::all_of(ex.begin(), ex.end(), ::isdigit);
     const bool pair = !index && ex.find(':') != std::string::npos;
     bool exists = false;

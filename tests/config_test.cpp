@@ -131,7 +131,7 @@ TEST(Config, ClassifierWithoutPitch) {
   EXPECT_TRUE(train::default_config().networks.phase_classifier.pitch);
 }
 
-// Every value the paper does not give says so in configs/paper.toml, and the README's list of
+// Every value the paper does not give says so in configs/paper.toml, and docs/configuration.md's list of
 // choices names each one. The keys below are those our reading of the paper finds no source for
 // (Figure 4 and Figure 6 b are lost from its text; §3.1 gives only the window, hop and counts).
 TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
@@ -167,12 +167,12 @@ TEST(Config, EveryGuessedValueIsMarkedNotInThePaper) {
     const auto hash = line.find('#');
     comment[table + " " + line.substr(0, line.find_first_of(" =", 0))] = hash == std::string::npos ? "" : line.substr(hash);
   }
-  std::ifstream readme_in(GESTURECL_SOURCE_DIR "/README.md");
+  std::ifstream readme_in(GESTURECL_SOURCE_DIR "/docs/configuration.md");
   const std::string readme((std::istreambuf_iterator<char>(readme_in)), std::istreambuf_iterator<char>());
   for (const std::string& key : guessed) {
     ASSERT_TRUE(comment.count(key)) << key << " is not in configs/paper.toml";
     EXPECT_NE(comment[key].find("not in the paper"), std::string::npos) << key << ": " << comment[key];
-    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key << " is missing from the README's choices";
+    EXPECT_NE(readme.find("`" + key + "`"), std::string::npos) << key << " is missing from docs/configuration.md";
   }
   for (const auto& [key, text] : comment) {
     if (text.find("not in the paper") == std::string::npos) continue;

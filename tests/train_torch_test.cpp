@@ -87,7 +87,7 @@ testing::RecordingSgd recording_sgd(nn::Network& net, const std::string& tag, nn
 }
 
 // The choices of [minibatch_discriminator] and the smoothness terms that are not the paper's,
-// set back to the paper's reading (the defaults are chosen by measurement, README "Training").
+// set back to the paper's reading (the defaults are chosen by measurement, docs/training.md).
 const char* kPaperChoices = R"(
 [minibatch_discriminator]
 input = "window"
