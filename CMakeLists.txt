@@ -57,6 +57,7 @@ add_library(gesturecl::warnings ALIAS gesturecl_warnings)
 
 add_subdirectory(kernels)
 add_subdirectory(backend)
+add_subdirectory(io)
 add_subdirectory(nn)
 add_subdirectory(conformance)
 add_subdirectory(data)

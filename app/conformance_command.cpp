@@ -2,13 +2,22 @@
 #include <iostream>
 #include <memory>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "backend/context.hpp"
 #include "backend/device.hpp"
 #include "conformance/conformance.hpp"
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 namespace gesturecl::app {
+
+namespace {
+
+struct ConformanceArgs {
+  bool quick = false;
+  bool no_peer = false;               // skip the PoCL time comparison
+  std::string json;                   // write the report here as JSON too
+  std::vector<std::string> families;  // only these (empty: all)
+};
 
 int run_conformance(const GlobalOptions& global, const ConformanceArgs& args) {
   // A --json whose folder does not exist fails now, not after the whole run.
@@ -31,16 +40,33 @@ int run_conformance(const GlobalOptions& global, const ConformanceArgs& args) {
       break;
     }
   }
-  std::cerr << "conformance: " << ctx.device().label() << (args.quick ? ", quick" : ", full")
-            << (peer ? ", timed against " + peer->device().label() : std::string()) << "\n";
+  if (!global.quiet) {
+    std::cerr << "conformance: " << ctx.device().label() << (args.quick ? ", quick" : ", full")
+              << (peer ? ", timed against " + peer->device().label() : std::string()) << "\n";
+  }
   const conformance::Report report =
-      conformance::run(ctx, args.quick, peer.get(), &std::cerr, args.families);
+      conformance::run(ctx, args.quick, peer.get(), global.quiet ? nullptr : &std::cerr, args.families);
   std::cout << conformance::format_report(report);
   if (!args.json.empty()) {
-    data::write_file_atomic(args.json, conformance::report_json(report));
+    io::write_file_atomic(args.json, conformance::report_json(report));
     std::cerr << "conformance: wrote " << args.json << "\n";
   }
   return report.pass() ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_conformance_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand("conformance", "Check every kernel family, forward and backward, against the host "
+                                                    "references on the selected device, and time it against PoCL");
+  auto args = std::make_shared<ConformanceArgs>();
+  sub->add_flag("--quick", args->quick, "odd shapes only (seconds); without it the paper's sizes too");
+  sub->add_option("--json", args->json, "also write the report as JSON to this file")->check(kNonEmptyPath);
+  sub->add_option("--family", args->families,
+                  "only these families (gemm, lstm, bilstm, gru, minibatch, dense, batchnorm, softmax, losses, "
+                  "sequence, optimizers, reductions); repeatable");
+  sub->add_flag("--no-peer", args->no_peer, "do not run the same work on the first PoCL device for the time column");
+  return {sub, [&global, args] { return run_conformance(global, *args); }, true};
 }
 
 }  // namespace gesturecl::app

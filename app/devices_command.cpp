@@ -2,7 +2,7 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "backend/device.hpp"
 #include "backend/error.hpp"
 
@@ -17,6 +17,7 @@ std::string gib(std::uint64_t bytes) {
 std::string kib(std::uint64_t bytes) { return std::to_string(bytes / 1024) + " KiB"; }
 }  // namespace
 
+namespace {
 int run_devices(const GlobalOptions& global) {
   const std::vector<DeviceInfo> devices = list_devices();
   if (devices.empty()) {
@@ -56,6 +57,12 @@ int run_devices(const GlobalOptions& global) {
                                                     : "the default";
   std::cout << "selected: " << selected.label() << " (" << why << ")\n";
   return 0;
+}
+}  // namespace
+
+Command add_devices_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand("devices", "List every OpenCL platform and device, and which one is selected");
+  return {sub, [&global] { return run_devices(global); }, true};
 }
 
 }  // namespace gesturecl::app

@@ -4,14 +4,21 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
-#include "app/commands.hpp"
-#include "data/atomic_file.hpp"
+#include "app/command.hpp"
+#include "io/atomic_file.hpp"
 #include "train/evaluate.hpp"
 
 namespace gesturecl::app {
 
+namespace {
+
 namespace fs = std::filesystem;
+
+struct EvalArgs {
+  std::string run_dir, cache, split = "validation", json, plots;
+};
 
 int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (args.split != "validation" && args.split != "all")
@@ -27,7 +34,7 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (json_path.empty() && !args.plots.empty()) json_path = (fs::path(args.plots) / "eval.json").string();
   if (!args.plots.empty()) fs::create_directories(args.plots);
   if (!json_path.empty()) {
-    data::write_file_atomic(json_path, report.dump(2) + "\n");
+    io::write_file_atomic(json_path, report.dump(2) + "\n");
     std::cout << "eval: the report -> " << json_path << "\n";
   }
   if (!args.plots.empty()) {
@@ -43,6 +50,25 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
     run("histograms", json_path, "velocity_histograms.png");
   }
   return 0;
+}
+
+}  // namespace
+
+Command add_eval_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand(
+      "eval", "Measure a finished run on held-out data: classifier F1 (Table 2), discriminator accuracies, generated vs "
+              "real motion on windows and on whole held-out sequences through generate's path at 100 and 20 fps "
+              "(spread, speed and acceleration histograms, jerk, eq. 4 and 5, GENEA measures, beats, phases)");
+  auto args = std::make_shared<EvalArgs>();
+  sub->add_option("run_dir", args->run_dir, "a run folder of gesturecl train")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--data", args->cache, "the prepared dataset (default: the one the run was trained on)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--split", args->split, "validation (default: the held-out segments) or all")
+      ->check(CLI::IsMember({"validation", "all"}));
+  sub->add_option("--json", args->json, "also write the report as JSON here")->check(kNonEmptyPath);
+  sub->add_option("--plots", args->plots, "also draw the training curves and the velocity histograms as PNGs into this "
+                                          "folder (matplotlib, scripts/plots.py)")->check(kNonEmptyPath);
+  return {sub, [&global, args] { return run_eval(global, *args); }, true};
 }
 
 }  // namespace gesturecl::app

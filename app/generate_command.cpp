@@ -4,13 +4,22 @@
 #include <chrono>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "data/model_skeleton.hpp"
 #include "data/motion_export.hpp"
 #include "train/generate.hpp"
 
 namespace gesturecl::app {
+
+namespace {
+
+struct GenerateArgs {
+  std::string model, speech, output, format;
+  int fps = 100;
+  bool allow_narrowband = false;
+};
 
 int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   const data::MotionFormat format = data::motion_format(args.format, args.output);
@@ -34,6 +43,28 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
             << " s on " << ctx.device().device_name << ", real-time factor " << std::setprecision(4)
             << secs / g.speech_seconds << "\n";
   return 0;
+}
+
+}  // namespace
+
+Command add_generate_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand("generate", "Generate gesture motion for a speech recording with a trained model: "
+                                                 "the 21 joints in cm at 100 or 20 fps as BVH, CSV, JSON or NPY");
+  auto args = std::make_shared<GenerateArgs>();
+  sub->add_option("model", args->model, "a run's model.safetensors, or the run folder")->required()->check(CLI::ExistingPath);
+  sub->add_option("speech", args->speech, "speech: WAV or FLAC, any rate and channel count, any length")
+      ->required()->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", args->output, "motion file to write")->required()->check(kNonEmptyPath);
+  sub->add_option("--format", args->format, "bvh (joint rotations on a skeleton), points-bvh (the joints as points), csv, "
+                                            "json, npy or genea-npy (a plain (frames, 63) array) (default: by the "
+                                            "output's extension)")
+      ->check(CLI::IsMember({"bvh", "points-bvh", "csv", "json", "npy", "genea-npy"}));
+  sub->add_option("--fps", args->fps, "100 (the one 20 fps motion through a Catmull-Rom spline, passing through its "
+                                      "frames) or 20 (default 100)")
+      ->check(CLI::IsMember({100, 20}));
+  sub->add_flag("--allow-narrowband", args->allow_narrowband,
+                "accept speech recorded below 16 kHz (its top mel filters are empty; warned)");
+  return {sub, [&global, args] { return run_generate(global, *args); }, false};
 }
 
 }  // namespace gesturecl::app

@@ -9,9 +9,9 @@
 #include <map>
 #include <set>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "data/model_skeleton.hpp"
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 
 namespace gesturecl::app {
 
@@ -23,13 +23,13 @@ std::string with_commas(std::size_t n) {
   return s;
 }
 
-std::size_t count(const nn::Tensor& t) {
+std::size_t count(const io::Tensor& t) {
   std::size_t n = 1;
   for (long d : t.shape) n *= size_t(d);
   return n;
 }
 
-std::string shape_text(const nn::Tensor& t) {
+std::string shape_text(const io::Tensor& t) {
   std::string s = "[";
   for (size_t i = 0; i < t.shape.size(); ++i) s += (i ? ", " : "") + std::to_string(t.shape[i]);
   return s + "]";
@@ -38,7 +38,7 @@ std::string shape_text(const nn::Tensor& t) {
 // A layer's kind from its tensors ("weight", "weight_ih_l0", "running_mean", ...). Shapes come
 // from a file and may be anything: a tensor of the wrong rank, or a zero dimension where the
 // kind divides by it, gives "?" with the shape instead of a description.
-std::string describe(const std::map<std::string, const nn::Tensor*>& t) {
+std::string describe(const std::map<std::string, const io::Tensor*>& t) {
   auto has = [&](const char* n) { return t.count(n) != 0; };
   auto rank = [&](const char* n, size_t r) { return has(n) && t.at(n)->shape.size() == r; };
   auto unknown = [&](const char* n) { return "? (" + std::string(n) + " has shape " + shape_text(*t.at(n)) + ")"; };
@@ -132,8 +132,9 @@ std::string describe_provenance(const std::string& text) {
 
 }  // namespace
 
+namespace {
 int run_inspect(const std::string& path, bool print_config) {
-  const nn::TensorFile file = nn::read_safetensors(path);
+  const io::TensorFile file = io::read_safetensors(path);
   const nn::CheckpointInfo info = nn::checkpoint_info(file, path);
   std::cout << "checkpoint " << path << "\n"
             << "  format gesturecl-checkpoint, version " << info.format_version << "\n"
@@ -154,7 +155,7 @@ int run_inspect(const std::string& path, bool print_config) {
   }
 
   // Layers: "<network>.<layer>" -> its tensors by their last name part.
-  std::map<std::string, std::map<std::string, const nn::Tensor*>> layers;
+  std::map<std::string, std::map<std::string, const io::Tensor*>> layers;
   for (const auto& [name, t] : file.tensors) {
     const auto dot = name.rfind('.');
     layers[name.substr(0, dot)][name.substr(dot + 1)] = &t;
@@ -188,6 +189,17 @@ int run_inspect(const std::string& path, bool print_config) {
   std::cout << "\n  total " << with_commas(total) << " parameters in " << info.networks.size()
             << " networks\n";
   return 0;
+}
+}  // namespace
+
+Command add_inspect_command(CLI::App& cli, const GlobalOptions&) {
+  CLI::App* sub = cli.add_subcommand("inspect", "Print a checkpoint's metadata, where it comes from and, per network, its "
+                                                "layers and parameter counts (needs no OpenCL device)");
+  auto path = std::make_shared<std::string>();
+  auto print_config = std::make_shared<bool>(false);
+  sub->add_option("checkpoint", *path, "checkpoint (.safetensors)")->required()->check(CLI::ExistingFile);
+  sub->add_flag("--config", *print_config, "print the stored config in full");
+  return {sub, [path, print_config] { return run_inspect(*path, *print_config); }, true};
 }
 
 }  // namespace gesturecl::app

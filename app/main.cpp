@@ -1,25 +1,26 @@
 // gesturecl: speech to co-speech gesture motion, trained and run with OpenCL kernels.
-// This file parses the command line and dispatches to app/*_command.cpp.
-#include <CLI/CLI.hpp>
+// This file builds the root of the command line, lets each app/<name>_command.cpp register its
+// subcommand, and speaks for all of them: one usage error line ("gesturecl: error: ...", exit 2)
+// that names the bad word, global options before or after the subcommand, and one line for
+// every failure of the work (exit 1).
+#include <algorithm>
 #include <charconv>
 #include <iostream>
 #include <new>
-#include <optional>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "backend/error.hpp"
-#include "data/atomic_file.hpp"
+#include "backend/verbosity.hpp"
+#include "io/atomic_file.hpp"
 
 #ifndef GESTURECL_VERSION
 #define GESTURECL_VERSION "unknown"
 #endif
 
-namespace {
+namespace gesturecl::app {
 
-// A seed: a decimal integer in [0, 2^64). "-1" (which would wrap), "" (which would become 0),
-// a value past 2^64 (which would saturate), "1.5" and "0x10" are refused.
 const CLI::Validator kSeed(
     [](std::string& text) -> std::string {
       std::uint64_t v = 0;
@@ -32,202 +33,212 @@ const CLI::Validator kSeed(
     },
     "SEED");
 
-// An output path must name something: -o '' would write into the current folder.
 const CLI::Validator kNonEmptyPath(
     [](std::string& text) -> std::string { return text.empty() ? "is empty; give a path" : ""; }, "PATH");
 
-std::uint64_t seed_value(const std::string& text) {
+std::uint64_t seed_value(const std::string& checked_text) {
   std::uint64_t v = 0;
-  std::from_chars(text.data(), text.data() + text.size(), v);  // checked by kSeed
+  std::from_chars(checked_text.data(), checked_text.data() + checked_text.size(), v);  // checked by kSeed
   return v;
 }
 
-}  // namespace
+namespace {
 
-int main(int argc, char** argv) {
-  using namespace gesturecl;
-  CLI::App cli{"gesturecl: speech-driven 3D gesture generation with multi-objective adversarial "
-               "training (Ferstl, Neff, McDonnell 2019), computed in OpenCL kernels"};
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Edit distance, for "did you mean".
+std::size_t distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// "; did you mean 'X'?" for the closest candidate within a few edits, else "".
+std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = distance(word, c);
+    const bool prefix = word.size() >= 3 && c.compare(0, word.size(), word) == 0;
+    if (prefix || d < best_d) {
+      best = c;
+      best_d = prefix ? 0 : d;
+    }
+  }
+  return best.empty() ? "" : "; did you mean '" + best + "'?";
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+bool is_option_word(const std::string& a) {
+  if (a.size() < 2 || a[0] != '-') return false;
+  // A negative number is a value, not an option.
+  return !(std::isdigit(static_cast<unsigned char>(a[1])) || a[1] == '.');
+}
+
+// The root's own options, which may stand anywhere: they move to before the subcommand, where
+// CLI11 reads them. Returns argv reordered; checks the subcommand's name and its options'
+// names, so that the first error names the bad word (CLI11 would report a missing required
+// positional first: `generate --bogus` as "model is required").
+std::vector<std::string> check_and_reorder(CLI::App& cli, int argc, char** argv) {
+  const std::vector<std::string> with_value = {"--device"};
+  const std::vector<std::string> flags = {"--quiet", "--verbose"};
+  std::vector<std::string> global, rest;
+  bool literal = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (literal) {
+      rest.push_back(a);
+      continue;
+    }
+    if (a == "--") {
+      literal = true;
+      rest.push_back(a);
+      continue;
+    }
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(flags.begin(), flags.end(), a) != flags.end()) {
+      global.push_back(a);
+    } else if (std::find(with_value.begin(), with_value.end(), name) != with_value.end()) {
+      global.push_back(a);
+      if (a.find('=') == std::string::npos) {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value");
+        global.push_back(argv[++i]);
+      }
+    } else {
+      rest.push_back(a);
+    }
+  }
+  std::vector<std::string> names;
+  for (const CLI::App* s : cli.get_subcommands([](const CLI::App*) { return true; })) names.push_back(s->get_name());
+  const auto help_or_version = [](const std::string& a) { return a == "-h" || a == "--help" || a == "--version"; };
+  std::size_t at = 0;
+  while (at < rest.size() && help_or_version(rest[at])) ++at;
+  if (at < rest.size() && rest[at] != "--") {
+    const std::string& word = rest[at];
+    if (is_option_word(word)) throw UsageError("unknown option '" + word + "'" + closest(word, {"--device", "--quiet", "--verbose", "--help", "--version"}));
+    CLI::App* sub = nullptr;
+    for (CLI::App* s : cli.get_subcommands([](const CLI::App*) { return true; }))
+      if (s->get_name() == word) sub = s;
+    if (sub == nullptr) throw UsageError("unknown command '" + word + "'" + closest(word, names) + " (the commands: " + joined(names) + ")");
+    // The subcommand's options.
+    std::vector<std::string> known;
+    for (const CLI::Option* o : sub->get_options()) {
+      for (const std::string& l : o->get_lnames()) known.push_back("--" + l);
+      for (const std::string& s : o->get_snames()) known.push_back("-" + s);
+    }
+    for (std::size_t i = at + 1; i < rest.size(); ++i) {
+      const std::string& a = rest[i];
+      if (a == "--") break;
+      if (!is_option_word(a)) continue;
+      const bool long_form = a.compare(0, 2, "--") == 0;
+      const std::string name = long_form ? a.substr(0, a.find('=')) : a.substr(0, 2);
+      const CLI::Option* o = sub->get_option_no_throw(name);
+      if (o == nullptr) {
+        if (sub->get_allow_extras()) continue;  // bench: Google Benchmark's own flags
+        throw UsageError(sub->get_name() + ": unknown option '" + name + "'" + closest(name, known) +
+                         " (gesturecl " + sub->get_name() + " --help lists them)");
+      }
+      const bool attached = long_form ? a.find('=') != std::string::npos : a.size() > 2;
+      if (o->get_items_expected_min() > 0 && !attached) ++i;  // its value may look like an option ("-1")
+    }
+  }
+  std::vector<std::string> out = global;
+  out.insert(out.end(), rest.begin(), rest.end());
+  return out;
+}
+
+int run(int argc, char** argv) {
+  CLI::App cli{"gesturecl: speech-driven 3D gesture generation with multi-objective adversarial training (Ferstl, "
+               "Neff, McDonnell 2019), computed in OpenCL kernels"};
   cli.set_version_flag("--version", "gesturecl " GESTURECL_VERSION);
   cli.require_subcommand(1);
-
-  app::GlobalOptions global;
+  GlobalOptions global;
   cli.add_option("--device", global.device,
-                 "OpenCL device: an index (1), platform:device (0:1) or part of a platform or "
-                 "device name or version (pocl, rusticl, nvidia) or a type (gpu, cpu); default $GESTURECL_DEVICE, "
-                 "then a real device before a simulator, GPU before CPU, fp64, then by name "
-                 "(gesturecl devices says which and why)")
+                 "OpenCL device: an index (1), platform:device (0:1) or part of a platform or device name or version "
+                 "(pocl, rusticl, nvidia) or a type (gpu, cpu); default $GESTURECL_DEVICE, then a real device before a "
+                 "simulator, GPU before CPU, fp64, then by name (gesturecl devices says which and why)")
       ->envname("GESTURECL_DEVICE");
+  cli.add_flag("--quiet", global.quiet, "no progress lines: only results, warnings and errors");
+  cli.add_flag("--verbose", global.verbose, "also the kernel builds (each program, its options, time and build log)");
+  cli.footer("Global options work before or after the command. Every command and flag: docs/commands.md.");
 
-  CLI::App* devices = cli.add_subcommand("devices", "List every OpenCL platform and device, and "
-                                                    "which one is selected");
-  CLI::App* smoke = cli.add_subcommand("smoke", "Run a tiny kernel on the selected device and "
-                                                "check its result against the host");
-  int smoke_count = 1025;
-  smoke->add_option("-n,--count", smoke_count, "number of floats")->check(CLI::Range(1, 1 << 26));
+  const std::vector<Command> commands = {
+      add_devices_command(cli, global),  add_smoke_command(cli, global),   add_conformance_command(cli, global),
+      add_bench_command(cli, global),    add_init_command(cli, global),    add_inspect_command(cli, global),
+      add_prepare_command(cli, global),  add_synth_command(cli, global),   add_train_command(cli, global),
+      add_generate_command(cli, global), add_eval_command(cli, global),    add_view_command(cli, global),
+      add_render_command(cli, global)};
 
-  CLI::App* conformance = cli.add_subcommand(
-      "conformance", "Check every kernel family, forward and backward, against the host "
-                     "references on the selected device, and time it against PoCL");
-  app::ConformanceArgs conformance_args;
-  conformance->add_flag("--quick", conformance_args.quick,
-                        "odd shapes only (seconds); without it the paper's sizes too");
-  conformance->add_option("--json", conformance_args.json, "also write the report as JSON to this file")
-      ->check(kNonEmptyPath);
-  conformance->add_option("--family", conformance_args.families,
-                          "only these families (gemm, lstm, bilstm, gru, minibatch, dense, batchnorm, "
-                          "softmax, losses, sequence, optimizers, reductions); repeatable");
-  conformance->add_flag("--no-peer", conformance_args.no_peer,
-                        "do not run the same work on the first PoCL device for the time column");
-
-  CLI::App* bench = cli.add_subcommand(
-      "bench", "Run the kernel benchmarks beside their peers (oneDNN, Eigen); extra arguments "
-               "go to Google Benchmark, e.g. --benchmark_filter=lstm");
-  bool bench_short = false;
-  std::vector<std::string> bench_args;
-  bench->add_flag("--short", bench_short, "a subset with few iterations (under 3 minutes on 2 cores)");
-  bench->allow_extras();
-
-  CLI::App* init = cli.add_subcommand(
-      "init", "Build the six networks of a config, initialise them as Keras does from a seed, "
-              "and save them as a checkpoint (stage \"init\")");
-  std::string init_output, init_config;
-  std::string init_seed;
-  init->add_option("-o,--output", init_output, "checkpoint to write (.safetensors)")->required()->check(kNonEmptyPath);
-  init->add_option("-c,--config", init_config, "TOML config (default: the built-in paper settings, "
-                                               "configs/paper.toml)")->check(CLI::ExistingFile);
-  init->add_option("--seed", init_seed, "initialisation seed, an integer in [0, 2^64) (default: the config's [model] seed)")
-      ->check(kSeed);
-  std::string init_dataset;
-  init->add_option("--dataset", init_dataset, "a prepared dataset (gesturecl prepare): its normalisation "
-                                              "statistics go into the checkpoint")
-      ->check(CLI::ExistingDirectory);
-
-  CLI::App* inspect = cli.add_subcommand(
-      "inspect", "Print a checkpoint's metadata and, per network, its layers and parameter counts");
-  std::string inspect_path;
-  bool inspect_config = false;
-  inspect->add_option("checkpoint", inspect_path, "checkpoint (.safetensors)")->required()->check(CLI::ExistingFile);
-  inspect->add_flag("--config", inspect_config, "print the stored config in full");
-
-  CLI::App* prepare = cli.add_subcommand(
-      "prepare", "Extract speech features, model joints and phase labels of every take of a dataset "
-                 "folder (NAME.wav + NAME.bvh/.fbx [+ NAME.tsv/.eaf/.anvil]) into a training cache");
-  std::string prepare_dir, prepare_out, prepare_config, prepare_map;
-  prepare->add_option("data_dir", prepare_dir, "dataset folder")->required()->check(CLI::ExistingDirectory);
-  prepare->add_option("-o,--output", prepare_out, "cache folder to write")->required()->check(kNonEmptyPath);
-  prepare->add_option("-c,--config", prepare_config, "TOML config (default: the built-in paper settings)")
-      ->check(CLI::ExistingFile);
-  prepare->add_option("--joint-map", prepare_map, "joint map: a name (configs/joint_maps/NAME.toml) or a .toml "
-                                                  "path (default: the config's [data] joint_map)");
-
-  CLI::App* synth = cli.add_subcommand(
-      "synth", "Write a synthetic speech-gesture corpus (espeak-ng speech, procedural gestures timed "
-               "by its prosody): per take a WAV, a 120 fps BVH and a phase TSV");
-  std::string synth_out;
-  double synth_minutes = 10, synth_take = 60;
-  std::string synth_seed = "1";
-  synth->add_option("-o,--output", synth_out, "folder to write")->required()->check(kNonEmptyPath);
-  synth->add_option("--minutes", synth_minutes, "length of the corpus in minutes (default 10)")
-      ->check(CLI::Range(0.05, 10000.0));
-  synth->add_option("--seed", synth_seed, "seed, an integer in [0, 2^64): the same seed and length give the same "
-                                          "files (default 1)")->check(kSeed);
-  synth->add_option("--take-seconds", synth_take, "length of a take in seconds (default 60)")
-      ->check(CLI::Range(5.0, 3600.0));
-
-  CLI::App* train = cli.add_subcommand(
-      "train", "Train the model on a prepared dataset with the paper's schedule: classifier, generator "
-               "pretraining, phase and motion discriminator pretraining, adversarial training; under mpirun -np N, "
-               "data-parallel on N ranks, one device each");
-  app::TrainArgs train_args;
-  train->add_option("cache", train_args.cache, "a prepared dataset (gesturecl prepare)")->required()->check(CLI::ExistingDirectory);
-  train->add_option("-o,--output", train_args.run_dir, "run folder to write (checkpoints, history, metrics, model)")->required()->check(kNonEmptyPath);
-  train->add_option("-c,--config", train_args.config, "TOML config (default: the built-in paper settings)")->check(CLI::ExistingFile);
-  train->add_option("--stages", train_args.stages, "comma-separated stages to run, in schedule order: classifier, "
-                                                   "pretrain, phase_pretrain, motion_pretrain, adversarial (default all)");
-  train->add_option("--without", train_args.without, "comma-separated discriminators to drop from eq. 3 (phase, motion, "
-                                                     "minibatch, displacement); the other weights renormalise");
-  train->add_flag("--mse-only", train_args.mse_only, "stop after generator pretraining; its generator is the final model");
-  train->add_flag("--resume", train_args.resume, "continue from the run folder's last checkpoint (same config)");
-
-  CLI::App* generate = cli.add_subcommand(
-      "generate", "Generate gesture motion for a speech recording with a trained model: joint positions "
-                  "(cm) at 100 or 20 fps as BVH, CSV, JSON or NPY");
-  app::GenerateArgs gen_args;
-  generate->add_option("model", gen_args.model, "a run's model.safetensors, or the run folder")->required()
-      ->check(CLI::ExistingPath);
-  generate->add_option("speech", gen_args.speech, "speech: WAV or FLAC, any rate and channel count, any length")
-      ->required()->check(CLI::ExistingFile);
-  generate->add_option("-o,--output", gen_args.output, "motion file to write")->required()->check(kNonEmptyPath);
-  generate->add_option("--format", gen_args.format, "bvh (joint rotations on a skeleton), points-bvh (the joints as points), csv, json, npy or genea-npy (a plain (frames, 63) array) (default: the output's extension)")
-      ->check(CLI::IsMember({"bvh", "points-bvh", "csv", "json", "npy", "genea-npy"}));
-  generate->add_option("--fps", gen_args.fps, "100 (the one 20 fps motion through a Catmull-Rom spline, passing through its frames) or 20 (default 100)")
-      ->check(CLI::IsMember({100, 20}));
-  generate->add_flag("--allow-narrowband", gen_args.allow_narrowband,
-                     "accept speech recorded below 16 kHz (its top mel filters are empty; warned)");
-
-  CLI::App* eval = cli.add_subcommand(
-      "eval", "Measure a finished run on held-out data: classifier F1 (Table 2), discriminator accuracies, "
-              "generated vs real motion on windows (spread, velocity and acceleration histograms, jerk, eq. 4 and 5), "
-              "phase structure, a kinematic Fréchet distance; and the output view: whole held-out sequences "
-              "through generate's path at 100 and 20 fps (kinematics, GENEA measures, beats, phases)");
-  app::EvalArgs eval_args;
-  eval->add_option("run_dir", eval_args.run_dir, "a run folder of gesturecl train")->required()->check(CLI::ExistingDirectory);
-  eval->add_option("--data", eval_args.cache, "the prepared dataset (default: the one the run was trained on)")
-      ->check(CLI::ExistingDirectory);
-  eval->add_option("--split", eval_args.split, "validation (default: the held-out segments) or all")
-      ->check(CLI::IsMember({"validation", "all"}));
-  eval->add_option("--json", eval_args.json, "also write the report as JSON here")->check(kNonEmptyPath);
-  eval->add_option("--plots", eval_args.plots, "also draw the training curves and the velocity histograms as PNGs "
-                                               "into this folder (matplotlib, scripts/plots.py)")->check(kNonEmptyPath);
-
-  CLI::App* view = cli.add_subcommand(
-      "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, "
-              "inlined), in sync with the speech, with play/pause, a timeline and the current phase label");
-  app::ViewArgs view_args;
-  view->add_option("motions", view_args.motions, "motion files (BVH, FBX; CSV, JSON, NPY as generate writes them): "
-                                                 "generated ones as they are, others through the joint map")->required()->check(CLI::ExistingFile);
-  view->add_option("--audio", view_args.audio, "the speech to play with them (WAV, FLAC)")->check(CLI::ExistingFile);
-  view->add_option("--phases", view_args.phases, "phase annotation (TSV, ELAN .eaf, ANVIL) whose label is shown")
-      ->check(CLI::ExistingFile);
-  view->add_option("--joint-map", view_args.joint_map, "joint map for files without the model's joint names "
-                                                       "(default: the config's [data] joint_map)");
-  view->add_option("-o,--output", view_args.output, "the HTML page to write")->required()->check(kNonEmptyPath);
-
-  CLI::App* render = cli.add_subcommand(
-      "render", "Draw motions side by side as skeletons (front view, matplotlib) into an MP4 video (H.264) with the "
-                "speech (AAC), encoded by ffmpeg, with a progress line");
-  app::RenderArgs render_args;
-  render->add_option("motions", render_args.motions, "motion files, as view reads them (BVH, FBX; CSV, JSON, NPY as "
-                                                     "generate writes them)")->required()->check(CLI::ExistingFile);
-  render->add_option("--audio", render_args.audio, "the speech to put in the video (WAV, FLAC)")->check(CLI::ExistingFile);
-  render->add_option("--fps", render_args.fps, "frames a second of the video (default: the motions' lowest rate; "
-                                               "at most that)");
-  render->add_option("--joint-map", render_args.joint_map, "joint map for files without the model's joint names "
-                                                           "(default: the config's [data] joint_map)");
-  render->add_option("--probe", render_args.probe, "test hook: write OUT.probe.json with every joint's pixel "
-                                                   "position in the frame at this time (seconds)");
-  render->add_option("-o,--output", render_args.output, "the MP4 video to write")->required()->check(kNonEmptyPath);
-
-  CLI11_PARSE(cli, argc, argv);
-  // An interrupted write leaves no PATH.tmp behind (data/atomic_file.hpp).
-  data::install_interrupt_cleanup();
-  if (*bench) bench_args = bench->remaining();
   try {
-    if (*devices) return app::run_devices(global);
-    if (*smoke) return app::run_smoke(global, smoke_count);
-    if (*bench) return app::run_bench(global, bench_short, bench_args);
-    if (*conformance) return app::run_conformance(global, conformance_args);
-    if (*init) return app::run_init(global, init_output, init_config, init_seed.empty() ? std::optional<std::uint64_t>()
-                                                                             : seed_value(init_seed), init_dataset);
-    if (*inspect) return app::run_inspect(inspect_path, inspect_config);
-    if (*generate) return app::run_generate(global, gen_args);
-    if (*eval) return app::run_eval(global, eval_args);
-    if (*view) return app::run_view(view_args);
-    if (*render) return app::run_render(render_args);
-    if (*prepare) return app::run_prepare(prepare_dir, prepare_out, prepare_config, prepare_map);
-    if (*synth) return app::run_synth(synth_out, synth_minutes, seed_value(synth_seed), synth_take);
-    if (*train) return app::run_train(global, train_args);
+    const std::vector<std::string> args = check_and_reorder(cli, argc, argv);
+    std::vector<const char*> ordered{argv[0]};
+    for (const std::string& a : args) ordered.push_back(a.c_str());
+    cli.parse(static_cast<int>(ordered.size()), ordered.data());
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string where;
+    for (const CLI::App* s : cli.get_subcommands()) where = s->get_name();
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    if (what == "A subcommand is required") what = "no command given (gesturecl --help lists them)";
+    std::cerr << "gesturecl: error: " << (where.empty() ? "" : where + ": ") << what
+              << (where.empty() ? "" : " (gesturecl " + where + " --help)") << "\n";
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "gesturecl: error: " << e.what() << "\n";
+    return 2;
+  }
+  if (global.quiet && global.verbose) {
+    std::cerr << "gesturecl: error: --quiet and --verbose together\n";
+    return 2;
+  }
+  set_verbosity(global.quiet ? Verbosity::Quiet : global.verbose ? Verbosity::Verbose : Verbosity::Normal);
+  // An interrupted write leaves no PATH.tmp behind (io/atomic_file.hpp).
+  io::install_interrupt_cleanup();
+  for (const Command& c : commands) {
+    if (!c.app->parsed()) continue;
+    // --quiet silences the progress of the commands that write files; a report is their result.
+    std::streambuf* saved = nullptr;
+    if (global.quiet && !c.report) saved = std::cout.rdbuf(nullptr);
+    struct Restore {
+      std::streambuf* s;
+      ~Restore() {
+        if (s) std::cout.rdbuf(s);
+      }
+    } restore{saved};
+    return c.run();
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace gesturecl::app
+
+int main(int argc, char** argv) {
+  using gesturecl::BackendError;
+  try {
+    return gesturecl::app::run(argc, argv);
   } catch (const BackendError& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;
@@ -251,5 +262,4 @@ int main(int argc, char** argv) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
 }

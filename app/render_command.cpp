@@ -20,9 +20,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "app/motion_input.hpp"
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "data/audio.hpp"
 #include "data/model_skeleton.hpp"
 
@@ -78,9 +78,14 @@ struct Scratch {
   }
 };
 
-}  // namespace
+struct RenderArgs {
+  std::vector<std::string> motions;
+  std::string audio, joint_map, output;
+  double fps = 0;     // 0: the motions' lowest rate
+  double probe = -1;  // the test hook: a time whose joints' pixel positions are written (< 0: none)
+};
 
-int run_render(const RenderArgs& args) {
+int run_render(const RenderArgs& args, bool quiet) {
   if (args.output.empty()) throw std::runtime_error("-o: the video file is empty ('')");
   if (!on_path("ffmpeg")) throw std::runtime_error("ffmpeg is missing (Debian's ffmpeg; scripts/install-deps.sh installs it)");
   const std::string script = std::string(GESTURECL_SCRIPTS_DIR) + "/render.py";
@@ -133,11 +138,11 @@ int run_render(const RenderArgs& args) {
   nlohmann::json s = {{"frames", frames}, {"fps", fps}, {"width", 1280}, {"height", 720}, {"raw", raw.path},
                       {"output", partial.path}, {"audio", args.audio.empty() ? nlohmann::json() : nlohmann::json(args.audio)},
                       {"probe", args.probe < 0 ? nlohmann::json() : nlohmann::json(args.probe)},
-                      {"probe_out", args.output + ".probe.json"}};
+                      {"probe_out", args.output + ".probe.json"}, {"quiet", quiet}};
   for (const std::string& m : args.motions) s["names"].push_back(fs::path(m).filename().string());
   const std::vector<int> parents = data::model_joint_parents();
   for (int j = 0; j < data::kModelJoints; ++j) s["bones"].push_back({parents[size_t(j)], j});
-  data::write_file_atomic(spec.path, s.dump());
+  io::write_file_atomic(spec.path, s.dump());
   std::cout << "render: " << frames << " frames at " << fps << " fps (" << frames / fps << " s), 1280x720"
             << (args.audio.empty() ? "" : ", with " + args.audio) << "\n";
   std::cout.flush();
@@ -149,6 +154,25 @@ int run_render(const RenderArgs& args) {
   fs::rename(partial.path, args.output);
   std::cout << "render: " << args.output << "\n";
   return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand("render", "Draw motions side by side as skeletons (front view, matplotlib) into an "
+                                               "MP4 video (H.264) with the speech (AAC), encoded by ffmpeg, with a "
+                                               "progress line");
+  auto args = std::make_shared<RenderArgs>();
+  sub->add_option("motions", args->motions, "motion files, as view reads them (BVH, FBX; CSV, JSON, NPY as generate "
+                                            "writes them)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--audio", args->audio, "the speech to put in the video (WAV, FLAC)")->check(CLI::ExistingFile);
+  sub->add_option("--fps", args->fps, "frames a second of the video (default: the motions' lowest rate; at most that)");
+  sub->add_option("--joint-map", args->joint_map, "joint map for files without the model's joint names (default: the "
+                                                  "config's [data] joint_map)");
+  sub->add_option("--probe", args->probe, "test hook: write OUT.probe.json with every joint's pixel position in the "
+                                          "frame at this time (seconds)");
+  sub->add_option("-o,--output", args->output, "the MP4 video to write")->required()->check(kNonEmptyPath);
+  return {sub, [&global, args] { return run_render(*args, global.quiet); }, false};
 }
 
 }  // namespace gesturecl::app

@@ -1,8 +1,9 @@
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <vector>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "backend/buffer.hpp"
 #include "backend/context.hpp"
 #include "backend/kernel.hpp"
@@ -10,6 +11,7 @@
 
 namespace gesturecl::app {
 
+namespace {
 int run_smoke(const GlobalOptions& global, int count) {
   Context ctx(select_device_from_env(global.device));
   const int n = count;
@@ -42,6 +44,14 @@ int run_smoke(const GlobalOptions& global, int count) {
             << (timed ? " us device time)\n"
                       : " us wall time: the driver's profiling timestamps are unusable)\n");
   return wrong == 0 ? 0 : 1;
+}
+}  // namespace
+
+Command add_smoke_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand("smoke", "Run a tiny kernel on the selected device and check its result against the host");
+  auto count = std::make_shared<int>(1025);
+  sub->add_option("-n,--count", *count, "number of floats (default 1025)")->check(CLI::Range(1, 1 << 26));
+  return {sub, [&global, count] { return run_smoke(global, *count); }, true};
 }
 
 }  // namespace gesturecl::app

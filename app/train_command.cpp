@@ -4,10 +4,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
-#include "app/commands.hpp"
-#include "data/atomic_file.hpp"
+#include "app/command.hpp"
+#include "io/atomic_file.hpp"
 #include "backend/context.hpp"
 #include "train/config.hpp"
 #include "train/distributed.hpp"
@@ -17,6 +18,15 @@
 namespace gesturecl::app {
 
 namespace {
+
+struct TrainArgs {
+  std::string cache, run_dir, config;
+  std::string stages;   // comma-separated subset of the five stages; empty: all
+  std::string without;  // comma-separated discriminators to drop from eq. 3
+  bool mse_only = false;
+  bool resume = false;
+};
+
 std::vector<std::string> split_list(const std::string& text) {
   std::vector<std::string> out;
   std::stringstream s(text);
@@ -24,7 +34,6 @@ std::vector<std::string> split_list(const std::string& text) {
     if (!item.empty()) out.push_back(item);
   return out;
 }
-}  // namespace
 
 int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Distributed& dist);
 
@@ -112,7 +121,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   const std::string resolved = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
   const fs::path stored = fs::path(args.run_dir) / "config.toml";
   if (args.resume && fs::exists(stored)) {
-    if (data::read_small_file(stored.string(), "the run's config.toml") != resolved) {
+    if (io::read_small_file(stored.string(), "the run's config.toml") != resolved) {
       throw std::runtime_error(stored.string() + ": the run folder was made with another config; --resume needs the "
                                "same one (or use a new folder)");
     }
@@ -139,6 +148,27 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   run_schedule(run);
   if (dist.active()) std::cout << "train: rank 0: " << dist.traffic().describe() << "\n";
   return 0;
+}
+
+}  // namespace
+
+Command add_train_command(CLI::App& cli, const GlobalOptions& global) {
+  CLI::App* sub = cli.add_subcommand(
+      "train", "Train the model on a prepared dataset with the paper's schedule: classifier, generator pretraining, "
+               "phase and motion discriminator pretraining, adversarial training; under mpirun -np N, data-parallel on "
+               "N ranks, one device each");
+  auto args = std::make_shared<TrainArgs>();
+  sub->add_option("cache", args->cache, "a prepared dataset (gesturecl prepare)")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("-o,--output", args->run_dir, "run folder to write (checkpoints, history, metrics, model)")
+      ->required()->check(kNonEmptyPath);
+  sub->add_option("-c,--config", args->config, "TOML config (default: the built-in paper settings)")->check(CLI::ExistingFile);
+  sub->add_option("--stages", args->stages, "comma-separated stages to run, in schedule order: classifier, pretrain, "
+                                            "phase_pretrain, motion_pretrain, adversarial (default all)");
+  sub->add_option("--without", args->without, "comma-separated discriminators to drop from eq. 3 (phase, motion, "
+                                              "minibatch, displacement); the other weights renormalise");
+  sub->add_flag("--mse-only", args->mse_only, "stop after generator pretraining; its generator is the final model");
+  sub->add_flag("--resume", args->resume, "continue from the run folder's last checkpoint (same config)");
+  return {sub, [&global, args] { return run_train(global, *args); }, false};
 }
 
 }  // namespace gesturecl::app

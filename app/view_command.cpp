@@ -13,9 +13,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "app/commands.hpp"
+#include "app/command.hpp"
 #include "app/motion_input.hpp"
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "data/joint_map.hpp"
 #include "data/model_skeleton.hpp"
 #include "data/motion.hpp"
@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string read_bytes(const std::string& path) {
-  return data::read_small_file(path, "a file to embed in the page (at most 1 GiB)", 1u << 30);
+  return io::read_small_file(path, "a file to embed in the page (at most 1 GiB)", 1u << 30);
 }
 
 std::string base64(const std::string& bytes) {
@@ -64,7 +64,10 @@ void replace(std::string& text, const std::string& placeholder, const std::strin
   text.replace(at, placeholder.size(), with);
 }
 
-}  // namespace
+struct ViewArgs {
+  std::vector<std::string> motions;
+  std::string audio, phases, joint_map, output;
+};
 
 int run_view(const ViewArgs& args) {
   const char* env = std::getenv("GESTURECL_THREE_JS");
@@ -114,10 +117,29 @@ int run_view(const ViewArgs& args) {
   std::string page = kViewerHtml;
   replace(page, "/*THREE_JS*/", read_bytes(three_path));
   replace(page, "/*GESTURECL_DATA*/", data.str());
-  data::write_file_atomic(args.output, page);
+  io::write_file_atomic(args.output, page);
   std::cout << "view: " << args.motions.size() << " motion(s)" << (args.audio.empty() ? "" : " with audio") << " -> "
             << args.output << " (" << page.size() / 1024 << " KiB; open it in a browser)\n";
   return 0;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& cli, const GlobalOptions&) {
+  CLI::App* sub = cli.add_subcommand(
+      "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, inlined), "
+              "in sync with the speech, with play/pause, a timeline and the current phase label");
+  auto args = std::make_shared<ViewArgs>();
+  sub->add_option("motions", args->motions, "motion files (BVH, FBX; CSV, JSON, NPY as generate writes them): generated "
+                                            "ones as they are, others through the joint map")
+      ->required()->check(CLI::ExistingFile);
+  sub->add_option("--audio", args->audio, "the speech to play with them (WAV, FLAC)")->check(CLI::ExistingFile);
+  sub->add_option("--phases", args->phases, "phase annotation (TSV, ELAN .eaf, ANVIL) whose label is shown")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--joint-map", args->joint_map, "joint map for files without the model's joint names (default: the "
+                                                  "config's [data] joint_map)");
+  sub->add_option("-o,--output", args->output, "the HTML page to write")->required()->check(kNonEmptyPath);
+  return {sub, [args] { return run_view(*args); }, false};
 }
 
 }  // namespace gesturecl::app

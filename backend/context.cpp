@@ -1,11 +1,14 @@
 #include "backend/context.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 
 #include "backend/error.hpp"
 #include "backend/kernel_source.hpp"
 #include "backend/profiling.hpp"
+#include "backend/verbosity.hpp"
 
 namespace gesturecl {
 
@@ -58,7 +61,9 @@ cl::Program Context::build_source(const std::string& label, const std::string& s
   cl_check(err, "clCreateProgramWithSource", label);
   const std::string options = base_options_ + (extra_options.empty() ? "" : " " + extra_options);
   const std::vector<cl::Device> devices{device_.device};
+  const auto t0 = std::chrono::steady_clock::now();
   err = program.build(devices, options.c_str());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (err == CL_BUILD_PROGRAM_FAILURE || err == CL_INVALID_BUILD_OPTIONS ||
       err == CL_COMPILER_NOT_AVAILABLE) {
     std::string log;
@@ -68,6 +73,15 @@ cl::Program Context::build_source(const std::string& label, const std::string& s
     throw BuildError(label, options, log);
   }
   cl_check(err, "clBuildProgram", label);
+  // A successful build's log (the compiler's warnings and remarks) only with --verbose: the
+  // kernels are meant to compile without warnings, and a driver's chatter is not a result.
+  if (verbosity() == Verbosity::Verbose) {
+    std::string log;
+    program.getBuildInfo(device_.device, CL_PROGRAM_BUILD_LOG, &log);
+    while (!log.empty() && (log.back() == '\n' || log.back() == ' ' || log.back() == '\0')) log.pop_back();
+    std::cerr << "[gesturecl] built " << label << " in " << static_cast<long>(seconds * 1000 + 0.5) << " ms ("
+              << options << ")" << (log.empty() ? "" : "; build log:\n" + log) << "\n";
+  }
   return program;
 }
 

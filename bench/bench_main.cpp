@@ -1,11 +1,11 @@
 // gesturecl_bench: every benchmark of the project in one binary (also `gesturecl bench`).
-//   gesturecl_bench [--short] [--kernel_profile[=range]] [--json OUT] [Google Benchmark flags]
+//   gesturecl_bench [--short] [--kernel-profile[=range]] [--json OUT] [Google Benchmark flags]
 // --json OUT writes Google Benchmark's JSON (every case with our counters) to OUT, atomically
 // (OUT.tmp renamed once the run is complete), with a context block that says what was measured:
 // the device, its driver and platform, the CPU, the build, the compiler, the project's version
 // and commit, and whether times are device or wall time.
 // --short runs a subset with few iterations (CI; under 3 minutes on 2 cores) and does not judge
-// the figures. --kernel_profile prints each case's per-kernel breakdown (bench_util.hpp). The device is $GESTURECL_DEVICE or the default one.
+// the figures. --kernel-profile prints each case's per-kernel breakdown (bench_util.hpp). The device is $GESTURECL_DEVICE or the default one.
 #include <array>
 #include <cstdio>
 #include <cstring>
@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
       args.push_back(owned[owned.size() - 2].data());
       args.push_back(owned.back().data());
     } else if (std::strcmp(argv[i], "--short") == 0) gesturecl::bench::set_short_mode(true);
-    else if (std::strcmp(argv[i], "--kernel_profile") == 0) gesturecl::bench::set_kernel_profile_mode(true, false);
-    else if (std::strcmp(argv[i], "--kernel_profile=range") == 0) gesturecl::bench::set_kernel_profile_mode(true, true);
+    else if (std::strcmp(argv[i], "--kernel-profile") == 0) gesturecl::bench::set_kernel_profile_mode(true, false);
+    else if (std::strcmp(argv[i], "--kernel-profile=range") == 0) gesturecl::bench::set_kernel_profile_mode(true, true);
     else args.push_back(argv[i]);
   }
   // Short mode repeats every case three times (unless told otherwise), so that a CI run has a

@@ -24,9 +24,9 @@ Context& bench_context();
 bool short_mode();
 void set_short_mode(bool on);
 
-// --kernel_profile: after each device case, one more call of its work is recorded by a
+// --kernel-profile: after each device case, one more call of its work is recorded by a
 // LaunchProfile (backend/profiling.hpp) and its per-kernel breakdown printed to stderr;
-// --kernel_profile=range tells the launches of one kernel apart by their global range.
+// --kernel-profile=range tells the launches of one kernel apart by their global range.
 bool kernel_profile_mode();
 bool kernel_profile_by_range();
 void set_kernel_profile_mode(bool on, bool by_range);

@@ -13,7 +13,7 @@
 // every case: host_waits (blocking transfers and finishes per call; a step needs none) and
 // device_MiB (the most device memory the case held: the six networks, optimizer states,
 // workspaces and the batch). The PyTorch twin of these steps is `scripts/gesturecl_torch.py
-// time` (README, "Results").
+// time` (docs/performance-log.md).
 //
 // The lower-bound peer (onednn_recurrent_ms + onednn_gemm_ms, ratio): one call of the case is
 // run under a nn::RecurrentCallLog and a nn::GemmCallLog, and oneDNN's time for the same work

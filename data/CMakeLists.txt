@@ -8,7 +8,6 @@ find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(gesturecl_data STATIC
-    atomic_file.cpp
     audio.cpp
     features.cpp
     joint_map.cpp
@@ -26,6 +25,7 @@ add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesturecl_data
+    PUBLIC gesturecl::io
     PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP pugixml::pugixml Threads::Threads
             nlohmann_json::nlohmann_json
             gesturecl::warnings)

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "io/error.hpp"
+
 namespace gesturecl::data {
 
-class DataError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// An input error of the data pipeline: io's, so that one catch covers both rooms.
+using DataError = io::InputError;
 
 struct Audio {
   std::vector<float> samples;  // mono, in [-1, 1]

@@ -1,6 +1,6 @@
 #include "data/bvh.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -86,7 +86,7 @@ void write_bvh(const std::string& path, const BvhMotion& m) {
     }
     out << "\n";
   }
-  write_file_atomic(path, out.str());
+  io::write_file_atomic(path, out.str());
 }
 
 BvhMotion positions_as_bvh(const std::vector<std::string>& names, const std::vector<float>& positions,

@@ -17,7 +17,7 @@
 // F0 = 0. Then clean_pitch(): voiced runs shorter than `min_voiced_frames` become unvoiced, and
 // a frame more than `octave_threshold` octaves from the median of its voiced run (within
 // `octave_window` frames each side) is halved or doubled when that brings it closer: YIN's
-// octave errors. The defaults are measured against Praat and SPTK's RAPT (README, "Pitch").
+// octave errors. The defaults are measured against Praat and SPTK's RAPT (docs/data.md, "Pitch").
 #pragma once
 
 #include <string>

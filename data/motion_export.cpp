@@ -8,7 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "data/audio.hpp"  // DataError
 #include "data/bvh.hpp"
 #include "data/rotation_bvh.hpp"
@@ -147,10 +147,10 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
       write_bvh(path, positions_as_rotation_bvh(joints, meta.parents, positions, frames, fps, meta.bone_lengths));
       return;
     case MotionFormat::PointsBvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
-    case MotionFormat::Csv: write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
-    case MotionFormat::Json: write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
-    case MotionFormat::Npy: write_file_atomic(path, npy(joints, positions, frames, fps)); return;
-    case MotionFormat::GeneaNpy: write_file_atomic(path, genea_npy(joints, positions, frames)); return;
+    case MotionFormat::Csv: io::write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
+    case MotionFormat::Json: io::write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
+    case MotionFormat::Npy: io::write_file_atomic(path, npy(joints, positions, frames, fps)); return;
+    case MotionFormat::GeneaNpy: io::write_file_atomic(path, genea_npy(joints, positions, frames)); return;
   }
 }
 
@@ -207,7 +207,7 @@ double number(const std::string& path, const std::string& where, const std::stri
 }
 
 MotionFile read_csv(const std::string& path) {
-  std::istringstream in(read_small_file(path, "a motion CSV", std::uintmax_t(1) << 31));
+  std::istringstream in(io::read_small_file(path, "a motion CSV", std::uintmax_t(1) << 31));
   MotionFile m;
   std::vector<double> times;
   int line_no = 0;
@@ -238,7 +238,7 @@ MotionFile read_csv(const std::string& path) {
 MotionFile read_json(const std::string& path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_small_file(path, "a motion JSON", std::uintmax_t(1) << 31));
+    j = nlohmann::json::parse(io::read_small_file(path, "a motion JSON", std::uintmax_t(1) << 31));
   } catch (const nlohmann::json::parse_error& e) {
     bad(path, "", std::string("not JSON: ") + e.what());
   }
@@ -278,7 +278,7 @@ MotionFile read_json(const std::string& path) {
 }
 
 MotionFile read_npy(const std::string& path) {
-  const std::string bytes = read_small_file(path, "a motion NPY", std::uintmax_t(1) << 31);
+  const std::string bytes = io::read_small_file(path, "a motion NPY", std::uintmax_t(1) << 31);
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) bad(path, "", "not a NumPy file (no \\x93NUMPY magic)");
   const int major = uint8_t(bytes[6]);
   if (major != 1 && major != 2 && major != 3) bad(path, "", "NumPy format version " + std::to_string(major) + " is not 1, 2 or 3");

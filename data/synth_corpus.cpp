@@ -1,6 +1,6 @@
 #include "data/synth_corpus.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <sndfile.h>
 
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void write_wav(const std::string& path, const Audio& a) {
-  TempFile tmp(path + ".tmp");
+  io::TempFile tmp(path + ".tmp");
   SF_INFO info{};
   info.channels = 1;
   info.samplerate = a.sample_rate;
@@ -39,7 +39,7 @@ void write_tsv(const std::string& path, const std::vector<PhaseSegment>& phases)
   std::ostringstream o;
   o << "start\tend\tlabel\n" << std::fixed << std::setprecision(3);
   for (const PhaseSegment& p : phases) o << p.start << "\t" << p.end << "\t" << phase_name(p.phase) << "\n";
-  write_file_atomic(path, o.str());
+  io::write_file_atomic(path, o.str());
 }
 
 // A folder synth may replace: only synth_NNN.{wav,bvh,tsv} in it.
@@ -59,8 +59,8 @@ bool is_synthetic_corpus(const std::string& dir) {
 SynthSummary synthesize_corpus(const std::string& dir, const SynthOptions& o,
                                const std::function<void(const std::string&)>& progress) {
   if (!(o.minutes > 0) || !(o.take_seconds >= 5)) throw DataError("synth: need minutes > 0 and takes of at least 5 s");
-  // Written as a unit: into a staging folder, renamed to dir at the end (data/atomic_file.hpp).
-  StagingDir staging(dir, is_synthetic_corpus, "synthetic corpus (synth_NNN.wav/.bvh/.tsv only)");
+  // Written as a unit: into a staging folder, renamed to dir at the end (io/atomic_file.hpp).
+  io::StagingDir staging(dir, is_synthetic_corpus, "synthetic corpus (synth_NNN.wav/.bvh/.tsv only)");
   const double total = o.minutes * 60.0;
   const int takes = std::max(1, static_cast<int>(std::ceil(total / o.take_seconds - 1e-9)));
   SynthSummary summary;

@@ -28,7 +28,7 @@ struct SynthSpeech {
 // About `seconds` of speech and pauses (it ends after the sentence that crosses it).
 SynthSpeech synthesize_speech(double seconds, std::mt19937_64& rng);
 
-// One sentence of the generator (for tests and the README): plain text and its SSML.
+// One sentence of the generator (for tests and the docs): plain text and its SSML.
 std::pair<std::string, std::string> make_sentence(std::mt19937_64& rng);
 
 }  // namespace gesturecl::data

@@ -101,7 +101,7 @@ Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTak
 // interpolation (velocity steps every 50 ms: on real motion subsampled to 20 fps and
 // interpolated back, 4.9x the 100 fps jerk) and a natural cubic spline (0.74x, but each frame
 // depends on the whole recording): Catmull-Rom gives 1.01x the speed, 1.05x the acceleration
-// and 1.2x the jerk of the real 100 fps motion (docs in the README's "Generation").
+// and 1.2x the jerk of the real 100 fps motion (docs/generation.md).
 // y (T, V) -> (step (T - 1) + 1, V); T = 1 gives the one frame.
 std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V, int step = 5);
 

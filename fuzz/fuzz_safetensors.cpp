@@ -1,14 +1,14 @@
 // libFuzzer target: safetensors files as checkpoints (the reader, the checkpoint metadata) and
 // as prepared takes (train::read_take). Seeds: an init checkpoint and a cache's take files.
 #include "fuzz/fuzz_input.hpp"
-#include "nn/formats/checkpoint.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "nn/checkpoint.hpp"
+#include "io/safetensors.hpp"
 #include "train/dataset_cache.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = gesturecl::fuzz::input_file(data, size, "input.safetensors");
   gesturecl::fuzz::expect_clean([&] {
-    const gesturecl::nn::TensorFile f = gesturecl::nn::read_safetensors(path);
+    const gesturecl::io::TensorFile f = gesturecl::io::read_safetensors(path);
     gesturecl::nn::checkpoint_info(f, path);
   });
   gesturecl::fuzz::expect_clean([&] { gesturecl::train::read_take(path); });

@@ -1,6 +1,6 @@
 # nn/: layers/ (the operations over the kernels, parameters, initialisation, the call logs and
-# the replicas interface), networks/ (the six networks and their config), formats/ (checkpoints,
-# safetensors). One library.
+# the replicas interface), networks/ (the six networks and their config), checkpoint (the
+# networks in a safetensors file, io/safetensors.hpp). One library.
 add_library(gesturecl_nn STATIC
     layers/batchnorm.cpp
     layers/dense.cpp
@@ -25,8 +25,8 @@ add_library(gesturecl_nn STATIC
     networks/networks.cpp
     networks/phase_classifier.cpp
     networks/phase_discriminator.cpp
-    formats/checkpoint.cpp
-    formats/safetensors.cpp)
+    checkpoint.cpp
+)
 add_library(gesturecl::nn ALIAS gesturecl_nn)
 target_compile_features(gesturecl_nn PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend PRIVATE gesturecl::data nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
+target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend gesturecl::io PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)

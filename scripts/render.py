@@ -11,7 +11,7 @@ from the front (x right, y up), side by side, in its own colour, with a line at 
 height, its name and the time; the frames go to ffmpeg as raw RGB (H.264, yuv420p, the audio as AAC). With
 probe, the pixel position of every joint of every motion in the frame at that time is written
 to probe_out (the render test reads it back from the video). A progress line on stderr
-about once a second.
+about once a second, unless quiet (true for gesturecl --quiet).
 """
 import json
 import subprocess
@@ -66,6 +66,7 @@ def main():
     cmd += ["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart", "-f", "mp4", spec["output"]]
     enc = subprocess.Popen(cmd, stdin=subprocess.PIPE)
     probe_frame = None if spec["probe"] is None else int(round(spec["probe"] * fps))
+    quiet = bool(spec.get("quiet", False))
     last = time.time()
     for f in range(frames):
         for i in range(m):
@@ -85,11 +86,12 @@ def main():
                        "pixels": [[[float(x), float(height - y)] for x, y in px[i * 21:(i + 1) * 21]]
                                   for i in range(m)]},
                       open(spec["probe_out"], "w"))
-        if time.time() - last >= 1.0 or f == frames - 1:
+        if not quiet and (time.time() - last >= 1.0 or f == frames - 1):
             last = time.time()
             sys.stderr.write("\rrender: frame %d/%d (%d %%)" % (f + 1, frames, 100 * (f + 1) // frames))
             sys.stderr.flush()
-    sys.stderr.write("\n")
+    if not quiet:
+        sys.stderr.write("\n")
     enc.stdin.close()
     if enc.wait() != 0:
         sys.exit("render: ffmpeg failed (exit %d)" % enc.returncode)

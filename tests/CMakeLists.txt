@@ -123,6 +123,12 @@ gesturecl_add_oclgrind_test(networks_oclgrind networks_test
     "-*FiftyTraining*:*FiniteDifferences*:Networks.PaperSizes:Networks.PlannedParameterCountIsTheBuiltOne")
 gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.ZeroAndClip*:Optim.Adam*")
 
+# docs/commands.md and the README against `gesturecl --help`: every command, flag and
+# environment variable documented, no stale flag, every link resolving.
+add_test(NAME docs_cover_every_flag
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py" $<TARGET_FILE:gesturecl> "${PROJECT_SOURCE_DIR}")
+set_tests_properties(docs_cover_every_flag PROPERTIES LABELS "app" TIMEOUT 120)
+
 # The command line end to end (init, inspect, their errors).
 add_test(NAME cli_checkpoint_commands
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh" $<TARGET_FILE:gesturecl>)
@@ -147,8 +153,8 @@ set_tests_properties(render_video PROPERTIES LABELS "app" TIMEOUT 300)
 add_test(NAME view_page_in_chromium
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/view/view_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(view_page_in_chromium PROPERTIES LABELS "app" TIMEOUT 300)
-# Every command with a table of bad inputs, and synth / prepare / init killed at random points
-# (issue 17): exit status, message, and what is left on disk.
+# Every command with a table of bad inputs, and synth / prepare / init killed at random points:
+# exit status, message, and what is left on disk.
 add_test(NAME cli_bad_input_and_interruptions
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh" $<TARGET_FILE:gesturecl> 3)
 set_tests_properties(cli_bad_input_and_interruptions PROPERTIES LABELS "app" TIMEOUT 600)

@@ -17,7 +17,7 @@
 #include "data/model_skeleton.hpp"
 #include "data/motion.hpp"
 #include "data/motion_export.hpp"
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

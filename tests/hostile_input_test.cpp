@@ -13,8 +13,8 @@
 #include "data/audio.hpp"
 #include "data/motion.hpp"
 #include "data/phases.hpp"
-#include "data/atomic_file.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/atomic_file.hpp"
+#include "io/safetensors.hpp"
 #include "tests/synthetic_corpus.hpp"
 #include "train/config.hpp"
 #include "train/dataset_cache.hpp"
@@ -42,7 +42,7 @@ class SafetensorsHeader : public ::testing::Test {
  protected:
   void expect_bad(const std::string& header, const std::string& data, const std::string& problem) {
     write_bytes(path, safetensors_bytes(header, data));
-    expect_refusal<std::runtime_error>([&] { nn::read_safetensors(path); }, {path, problem});
+    expect_refusal<std::runtime_error>([&] { io::read_safetensors(path); }, {path, problem});
   }
   ScratchDir dir{"gesturecl_hostile_st"};
   const std::string path = dir.file("x.safetensors");
@@ -52,7 +52,7 @@ TEST_F(SafetensorsHeader, AWellFormedFileReads) {
   write_bytes(path, safetensors_bytes(R"({"a":{"dtype":"F32","shape":[2],"data_offsets":[0,8]},)"
                                       R"("b":{"dtype":"F32","shape":[],"data_offsets":[8,12]}})",
                                       std::string(12, '\0')));
-  const nn::TensorFile f = nn::read_safetensors(path);
+  const io::TensorFile f = io::read_safetensors(path);
   EXPECT_EQ(f.tensors.at("a").values.size(), 2u);
   EXPECT_EQ(f.tensors.at("b").values.size(), 1u);  // a 0-D tensor holds one value
 }
@@ -107,18 +107,18 @@ TEST_F(SafetensorsHeader, HeaderOverTheFormatsLimit) {
   const uint64_t n = 200'000'000;
   for (int i = 0; i < 8; ++i) bytes[size_t(i)] = char((n >> (8 * i)) & 0xff);
   write_bytes(path, bytes + "{}");
-  expect_refusal<std::runtime_error>([&] { nn::read_safetensors(path); }, {path, "runs past the end"});
+  expect_refusal<std::runtime_error>([&] { io::read_safetensors(path); }, {path, "runs past the end"});
   // A file long enough for the declared length (sparse: nothing is written) is refused by the
   // limit before 200 MB are read.
   std::filesystem::resize_file(path, n + 16);
-  expect_refusal<std::runtime_error>([&] { nn::read_safetensors(path); }, {path, "over the format's limit"});
+  expect_refusal<std::runtime_error>([&] { io::read_safetensors(path); }, {path, "over the format's limit"});
 }
 
 TEST(SafetensorsFile, AnEndlessDeviceIsRefusedAtOnce) {
   // /dev/zero would be read forever: only regular files are read.
-  expect_refusal<std::runtime_error>([] { nn::read_safetensors("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+  expect_refusal<std::runtime_error>([] { io::read_safetensors("/dev/zero"); }, {"/dev/zero", "not a regular file"});
   ScratchDir dir{"gesturecl_hostile_dir"};
-  expect_refusal<std::runtime_error>([&] { nn::read_safetensors(dir.path().string()); }, {"not a regular file"});
+  expect_refusal<std::runtime_error>([&] { io::read_safetensors(dir.path().string()); }, {"not a regular file"});
 }
 
 // A 16-bit PCM WAV written byte by byte, so its header can say anything.
@@ -388,7 +388,7 @@ TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
   std::ofstream(target + ".partial-4343/half") << "half";
   fs::create_directories(target + ".partial-mine");  // not a run's: kept
   {
-    data::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
+    io::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
     EXPECT_TRUE(fs::exists(target + "/marker"));
     EXPECT_FALSE(fs::exists(target + ".old-4242"));
     EXPECT_FALSE(fs::exists(target + ".partial-4343"));
@@ -399,7 +399,7 @@ TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
   EXPECT_TRUE(fs::exists(target + "/marker"));
   EXPECT_FALSE(fs::exists(target + "/new"));
   {
-    data::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
+    io::StagingDir staging(target, [](const std::string&) { return true; }, "test folder");
     std::ofstream(staging.path() + "/new") << "new";
     staging.commit();
   }
@@ -413,9 +413,9 @@ TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
 TEST(TempFile, AFailedOrInterruptedWriteLeavesNoTmp) {
   ScratchDir dir{"gesturecl_hostile_tmp"};
   const std::string path = dir.file("x.json");
-  data::write_file_atomic(path, "one");
+  io::write_file_atomic(path, "one");
   {
-    data::TempFile tmp(path + ".tmp");
+    io::TempFile tmp(path + ".tmp");
     std::ofstream(tmp.path()) << "half";
     // an exception here: the guard removes it
   }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
 
 namespace gesturecl::testing {

@@ -11,13 +11,13 @@
 #include <fstream>
 #include <limits>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "tests/test_files.hpp"
 #include "nn/networks/discriminator_inputs.hpp"
 #include "nn/layers/init.hpp"
 #include "nn/layers/loss.hpp"
 #include "nn/layers/optim.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 #include "data/model_skeleton.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
@@ -675,10 +675,10 @@ class CheckpointRefusal : public ::testing::Test {
     }
     EXPECT_EQ(snapshot(), before) << "a refused checkpoint changed a network";
   }
-  void rewrite(const std::function<void(nn::TensorFile&)>& change) {
-    nn::TensorFile f = nn::read_safetensors(path);
+  void rewrite(const std::function<void(io::TensorFile&)>& change) {
+    io::TensorFile f = io::read_safetensors(path);
     change(f);
-    nn::write_safetensors(path, f);
+    io::write_safetensors(path, f);
   }
   Context& ctx = test_context();
   const std::string path = temp_path("gesturecl_refusal");
@@ -695,25 +695,25 @@ TEST_F(CheckpointRefusal, TruncatedFile) {
 TEST_F(CheckpointRefusal, MissingTensor) {
   // The missing tensor is in the second network, so the first one would be loaded by a reader
   // that loads as it checks.
-  rewrite([](nn::TensorFile& f) { f.tensors.erase("phase_classifier.fc_out.bias"); });
+  rewrite([](io::TensorFile& f) { f.tensors.erase("phase_classifier.fc_out.bias"); });
   expect_refused("missing tensor 'phase_classifier.fc_out.bias'");
 }
 
 TEST_F(CheckpointRefusal, WrongShape) {
-  rewrite([](nn::TensorFile& f) {
-    nn::Tensor& t = f.tensors.at("phase_classifier.bilstm.weight_hh_l0_reverse");
+  rewrite([](io::TensorFile& f) {
+    io::Tensor& t = f.tensors.at("phase_classifier.bilstm.weight_hh_l0_reverse");
     t.shape = {t.shape[1], t.shape[0]};
   });
   expect_refused("has shape (4, 16), the network needs (16, 4)");
 }
 
 TEST_F(CheckpointRefusal, UnexpectedTensor) {
-  rewrite([](nn::TensorFile& f) { f.tensors["phase_classifier.extra.weight"] = {{1}, {0.0}, "F32"}; });
+  rewrite([](io::TensorFile& f) { f.tensors["phase_classifier.extra.weight"] = {{1}, {0.0}, "F32"}; });
   expect_refused("'phase_classifier.extra.weight' is not part of phase_classifier");
 }
 
 TEST_F(CheckpointRefusal, UnknownFormatVersion) {
-  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "3"; });
+  rewrite([](io::TensorFile& f) { f.metadata["format_version"] = "3"; });
   expect_refused("unknown format version '3'");
 }
 
@@ -721,7 +721,7 @@ TEST_F(CheckpointRefusal, UnknownFormatVersion) {
 // networks, unchanged since, still load; its minibatch discriminator is refused with the reason.
 TEST_F(CheckpointRefusal, VersionOneLoadsAllButTheMinibatchDiscriminator) {
   nn::save_checkpoint(path, nets.all(), checkpoint_info("cfg", "s", 1));
-  rewrite([](nn::TensorFile& f) { f.metadata["format_version"] = "1"; });
+  rewrite([](io::TensorFile& f) { f.metadata["format_version"] = "1"; });
   EXPECT_EQ(nn::read_checkpoint_info(path).format_version, 1);
   nn::load_checkpoint(path, {&other.generator});
   EXPECT_EQ(other.generator.gru.weight_hh.value.download(), nets.generator.gru.weight_hh.value.download());
@@ -737,7 +737,7 @@ TEST_F(CheckpointRefusal, VersionOneLoadsAllButTheMinibatchDiscriminator) {
 }
 
 TEST_F(CheckpointRefusal, NotAGestureclFile) {
-  rewrite([](nn::TensorFile& f) { f.metadata.clear(); });
+  rewrite([](io::TensorFile& f) { f.metadata.clear(); });
   expect_refused("not a gesturecl checkpoint");
 }
 

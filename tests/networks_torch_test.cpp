@@ -10,9 +10,9 @@
 #include <filesystem>
 
 #include "data/model_skeleton.hpp"
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "nn/networks/discriminator_inputs.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
@@ -39,7 +39,7 @@ void check_against_torch(const nn::NetworksConfig& config, int B, const std::str
   const std::string dir = (std::filesystem::temp_directory_path() /
                            ("gesturecl_interop_" + label + "_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
-  nn::TensorFile inputs, outputs;
+  io::TensorFile inputs, outputs;
   std::uint32_t seed = 10;
   for (NetCase& c : net_cases(nets, T, B)) {
     // Inputs in [0, 1) (class probabilities and offsets are of that order).
@@ -78,8 +78,8 @@ void check_against_torch(const nn::NetworksConfig& config, int B, const std::str
   const std::string ckpt = dir + "/networks.safetensors", in = dir + "/inputs.safetensors",
                     out = dir + "/outputs.safetensors";
   nn::save_checkpoint(ckpt, nets.all(), checkpoint_info(config_text, "test", 0));
-  nn::write_safetensors(in, inputs);
-  nn::write_safetensors(out, outputs);
+  io::write_safetensors(in, inputs);
+  io::write_safetensors(out, outputs);
   // Float32 against float64 through up to 100 recurrent steps: 5e-7 was the largest difference
   // measured (the minibatch discriminator at the paper sizes).
   const std::string cmd = std::string("/usr/bin/python3 ") + GESTURECL_SOURCE_DIR +

@@ -9,7 +9,7 @@
 
 #include "nn/layers/gru.hpp"
 #include "nn/layers/lstm.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"
@@ -28,7 +28,7 @@ bool torch_available() {
   return std::system(cmd.c_str()) == 0;
 }
 
-nn::Tensor tensor(std::vector<long> shape, const std::vector<double>& v) { return {std::move(shape), v, "F64"}; }
+io::Tensor tensor(std::vector<long> shape, const std::vector<double>& v) { return {std::move(shape), v, "F64"}; }
 std::vector<double> grab(const Buffer<float>& b, size_t n) {
   std::vector<double> v = to_double(b.download());
   v.resize(n);
@@ -36,30 +36,30 @@ std::vector<double> grab(const Buffer<float>& b, size_t n) {
 }
 
 // Runs the PyTorch side on `in` and returns its results.
-nn::TensorFile run_torch(const std::string& kind, const nn::TensorFile& in) {
+io::TensorFile run_torch(const std::string& kind, const io::TensorFile& in) {
   char dir_template[] = "/tmp/gesturecl_torch_XXXXXX";
   if (mkdtemp(dir_template) == nullptr) throw std::runtime_error("mkdtemp failed");
   const std::string dir = dir_template, in_path = dir + "/in.safetensors", out_path = dir + "/out.safetensors";
-  nn::write_safetensors(in_path, in);
+  io::write_safetensors(in_path, in);
   const std::string cmd = std::string(kPython) + " " + GESTURECL_SOURCE_DIR +
                           "/tests/torch/rnn_conformance.py " + kind + " " + in_path + " " + out_path;
   const int rc = std::system(cmd.c_str());
   if (rc != 0) throw std::runtime_error("the PyTorch script failed (" + std::to_string(rc) + "): " + cmd);
-  nn::TensorFile out = nn::read_safetensors(out_path);
+  io::TensorFile out = io::read_safetensors(out_path);
   std::remove(in_path.c_str());
   std::remove(out_path.c_str());
   std::remove(dir.c_str());
   return out;
 }
 
-void add_params(nn::TensorFile& f, const std::string& suffix, const reference::RnnParams& p, int G, const RnnShape& s) {
+void add_params(io::TensorFile& f, const std::string& suffix, const reference::RnnParams& p, int G, const RnnShape& s) {
   f.tensors["weight_ih_l0" + suffix] = tensor({G * s.H, s.I}, p.w_ih);
   f.tensors["weight_hh_l0" + suffix] = tensor({G * s.H, s.H}, p.w_hh);
   f.tensors["bias_ih_l0" + suffix] = tensor({G * s.H}, p.b_ih);
   f.tensors["bias_hh_l0" + suffix] = tensor({G * s.H}, p.b_hh);
 }
 
-void expect_grads(const nn::TensorFile& torch, const std::string& suffix, const nn::Recurrent& layer, Tolerance tol) {
+void expect_grads(const io::TensorFile& torch, const std::string& suffix, const nn::Recurrent& layer, Tolerance tol) {
   const auto& t = torch.tensors;
   EXPECT_TRUE(all_close("weight_ih" + suffix, layer.weight_ih.grad.download(), t.at("grad.weight_ih_l0" + suffix).values, tol));
   EXPECT_TRUE(all_close("weight_hh" + suffix, layer.weight_hh.grad.download(), t.at("grad.weight_hh_l0" + suffix).values, tol));
@@ -91,7 +91,7 @@ TEST_F(TorchConformance, Lstm) {
     lstm.forward(xd, s.T, s.B, {&out, s.H, 0}, &h0d, &c0d, false);
     lstm.backward({&doutd, s.H, 0}, &dhnd, &dcnd, &dx, false, &dh0, &dc0);
 
-    nn::TensorFile in;
+    io::TensorFile in;
     add_params(in, "", p, 4, s);
     in.tensors["x"] = tensor({s.T, s.B, s.I}, x);
     in.tensors["h0"] = tensor({1, s.B, s.H}, h0);
@@ -99,7 +99,7 @@ TEST_F(TorchConformance, Lstm) {
     in.tensors["dout"] = tensor({s.T, s.B, s.H}, dout);
     in.tensors["dh_n"] = tensor({1, s.B, s.H}, dh_n);
     in.tensors["dc_n"] = tensor({1, s.B, s.H}, dc_n);
-    const nn::TensorFile torch = run_torch("lstm", in);
+    const io::TensorFile torch = run_torch("lstm", in);
     const Tolerance tol = grad_tolerance(s);
     SCOPED_TRACE("T=" + std::to_string(s.T) + " H=" + std::to_string(s.H));
     EXPECT_TRUE(all_close("out", out.download(), torch.tensors.at("out").values, kFloatTolerance));
@@ -127,7 +127,7 @@ TEST_F(TorchConformance, BiLstm) {
     bilstm.forward(xd, s.T, s.B, out, false);
     bilstm.backward(&doutd, &dhf, &dhr, &dx);
 
-    nn::TensorFile in;
+    io::TensorFile in;
     add_params(in, "", pf, 4, s);
     add_params(in, "_reverse", pr, 4, s);
     in.tensors["x"] = tensor({s.T, s.B, s.I}, x);
@@ -135,7 +135,7 @@ TEST_F(TorchConformance, BiLstm) {
     std::vector<double> dh_n = dh_f;
     dh_n.insert(dh_n.end(), dh_r.begin(), dh_r.end());  // PyTorch h_n: (2, B, H), forward first
     in.tensors["dh_n"] = tensor({2, s.B, s.H}, dh_n);
-    const nn::TensorFile torch = run_torch("bilstm", in);
+    const io::TensorFile torch = run_torch("bilstm", in);
     std::vector<float> h_n = to_float(grab(bilstm.forward_direction().h_n(), BH));
     const std::vector<float> h_r = to_float(grab(bilstm.reverse_direction().h_n(), BH));
     h_n.insert(h_n.end(), h_r.begin(), h_r.end());
@@ -163,13 +163,13 @@ TEST_F(TorchConformance, Gru) {
     gru.forward(xd, s.T, s.B, {&out, s.H, 0}, &h0d, false);
     gru.backward({&doutd, s.H, 0}, &dhnd, &dx, false, &dh0);
 
-    nn::TensorFile in;
+    io::TensorFile in;
     add_params(in, "", p, 3, s);
     in.tensors["x"] = tensor({s.T, s.B, s.I}, x);
     in.tensors["h0"] = tensor({1, s.B, s.H}, h0);
     in.tensors["dout"] = tensor({s.T, s.B, s.H}, dout);
     in.tensors["dh_n"] = tensor({1, s.B, s.H}, dh_n);
-    const nn::TensorFile torch = run_torch("gru", in);
+    const io::TensorFile torch = run_torch("gru", in);
     const Tolerance tol = grad_tolerance(s);
     SCOPED_TRACE("T=" + std::to_string(s.T) + " H=" + std::to_string(s.H));
     EXPECT_TRUE(all_close("out", out.download(), torch.tensors.at("out").values, kFloatTolerance));

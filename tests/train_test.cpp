@@ -12,8 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "nn/checkpoint.hpp"
+#include "io/safetensors.hpp"
 #include "data/synth_corpus.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"
@@ -149,7 +149,7 @@ class TrainRunTest : public ::testing::Test {
   }
   train::Config config() const { return train::parse_config(tiny_config(), "tiny.toml"); }
   static std::vector<float> values(const std::string& path, const std::string& tensor) {
-    const nn::TensorFile f = nn::read_safetensors(path);
+    const io::TensorFile f = io::read_safetensors(path);
     const auto& v = f.tensors.at(tensor).values;
     return std::vector<float>(v.begin(), v.end());
   }
@@ -229,7 +229,7 @@ TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
   run_once(b);
   for (const char* f : {"classifier.safetensors", "pretrain.safetensors", "phase_pretrain.safetensors",
                         "motion_pretrain.safetensors", "adversarial.safetensors", "model.safetensors"}) {
-    const nn::TensorFile fa = nn::read_safetensors(a + "/" + f), fb = nn::read_safetensors(b + "/" + f);
+    const io::TensorFile fa = io::read_safetensors(a + "/" + f), fb = io::read_safetensors(b + "/" + f);
     for (const auto& [name, t] : fa.tensors) EXPECT_EQ(t.values, fb.tensors.at(name).values) << f << " " << name;
   }
 }

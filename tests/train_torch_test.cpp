@@ -16,8 +16,8 @@
 #include <sstream>
 
 #include "data/model_skeleton.hpp"
-#include "nn/formats/checkpoint.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "nn/checkpoint.hpp"
+#include "io/safetensors.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/recording_sgd.hpp"
 #include "tests/test_context.hpp"
@@ -80,7 +80,7 @@ constexpr float kLr = 0.05f;
 
 // Records every parameter's gradient at each step() as "<tag>.<call>.<param>" (a Param's name
 // is "<network>.<layer>.<tensor>"), then p -= lr g.
-testing::RecordingSgd recording_sgd(nn::Network& net, const std::string& tag, nn::TensorFile& out) {
+testing::RecordingSgd recording_sgd(nn::Network& net, const std::string& tag, io::TensorFile& out) {
   return testing::RecordingSgd(net.params(), kLr, [&out, tag](int call, const nn::Param& p, const std::vector<float>& g) {
     out.tensors[tag + "." + std::to_string(call) + "." + p.name] = {{long(g.size())}, to_double(g), "F32"};
   });
@@ -124,7 +124,7 @@ void every_step_against_torch(const std::string& config_text) {
   ScratchDir dir("gesturecl_steps_torch");
 
   // The batch: speech with a positive F0 column, motion, labels with unannotated frames.
-  nn::TensorFile batch;
+  io::TensorFile batch;
   std::vector<double> speech = random_values(size_t(T) * B * S, 41, -1.0, 1.0);
   for (size_t r = 0; r < size_t(T) * B; ++r) speech[r * S + S - 1] = 0.5 + 0.5 * speech[r * S + S - 1];
   const std::vector<double> motion = random_values(size_t(T) * B * J, 42, -1.0, 1.0);
@@ -167,7 +167,7 @@ void every_step_against_torch(const std::string& config_text) {
     for (std::uint32_t s = 0; s < 3; ++s) {
       steps.generate(nets.generator, b, {9, s, 0}, true);
       steps.classify(b.motion, b);
-      nn::TensorFile unused;
+      io::TensorFile unused;
       auto no_update = recording_sgd(nets.phase_classifier, "warm", unused);
       no_update.lr = 0.0f;
       steps.classifier_step(no_update, b, {9, s, 0}, nullptr);  // the classifier's statistics
@@ -175,7 +175,7 @@ void every_step_against_torch(const std::string& config_text) {
     nn::save_checkpoint(before, nets.all(), checkpoint_info(config_text, "test", 0));
   }
 
-  nn::TensorFile ours;
+  io::TensorFile ours;
   const auto run = [&](const std::string& tag, const std::function<void(nn::Networks&, train::Steps&)>& step) {
     nn::Networks nets(ctx, config.networks);
     nn::load_checkpoint(before, nets.all());
@@ -211,8 +211,8 @@ void every_step_against_torch(const std::string& config_text) {
     auto opt = recording_sgd(n.generator, "objective", ours);
     s.objective_step(n.generator, opt, b, key);
   });
-  nn::write_safetensors(dir.file("batch.safetensors"), batch);
-  nn::write_safetensors(dir.file("ours.safetensors"), ours);
+  io::write_safetensors(dir.file("batch.safetensors"), batch);
+  io::write_safetensors(dir.file("ours.safetensors"), ours);
   // float32 on the device against float64 in PyTorch through 12 recurrent steps and a
   // classifier inside the generator's gradient: 1e-6 + 1e-4 |torch| (3.2e-7 the largest measured).
   const std::string cmd = std::string("/usr/bin/python3 ") + GESTURECL_SOURCE_DIR + "/scripts/gesturecl_torch.py steps " +

@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {
@@ -72,7 +72,7 @@ void run_adversarial(TrainRun& run) {
     const bool objective = run.steps.adversarial_step(n.generator, gopt, disc_opts, b, weights, s, oopt.get(), held);
     const std::vector<float> v = run.read_checked(stage, s, watched);
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"lr_g", gopt.lr}, {"lr_d", c.discriminator_learning_rate},
-                           {"wall_s", progress.seconds()}};
+                           {"wall_s", progress.step_seconds(s)}};
     double g_loss = 0;
     std::ostringstream nums;
     nums.precision(3);

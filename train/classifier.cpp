@@ -6,7 +6,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {
@@ -74,7 +74,7 @@ void run_classifier(TrainRun& run) {
                               c.class_weights == "balanced" ? &weights : nullptr);
     const std::vector<float> v = run.read_checked(stage, s, {{kClassifierLoss, "classifier cross-entropy"}});
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"loss", v[kClassifierLoss]},
-                           {"lr", opt.lr}, {"wall_s", progress.seconds()}};
+                           {"lr", opt.lr}, {"wall_s", progress.step_seconds(s)}};
     std::ostringstream nums;
     nums << "CE " << v[kClassifierLoss];
     if (((s + 1) % c.validate_every == 0 || s + 1 == c.steps) && !run.validation.empty()) {

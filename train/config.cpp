@@ -1,6 +1,6 @@
 #include "train/config.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -461,7 +461,7 @@ Config parse_config(const std::string& text, const std::string& source) {
 data::JointMap load_joint_map(const std::string& path) {
   std::string text;
   try {
-    text = data::read_small_file(path, "a joint map (TOML)");
+    text = io::read_small_file(path, "a joint map (TOML)");
   } catch (const data::DataError& e) {
     throw ConfigError(e.what());
   }
@@ -541,7 +541,7 @@ std::string joint_map_path(const Config& config, const std::string& name_or_path
 
 Config load_config(const std::string& path) {
   try {
-    return parse_config(data::read_small_file(path, "a config file (TOML)"), path);
+    return parse_config(io::read_small_file(path, "a config file (TOML)"), path);
   } catch (const data::DataError& e) {
     throw ConfigError(e.what());
   }

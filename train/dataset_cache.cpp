@@ -1,6 +1,6 @@
 #include "train/dataset_cache.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "data/model_skeleton.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 
 namespace gesturecl::train {
 
@@ -23,14 +23,14 @@ using nlohmann::json;
 
 namespace {
 
-nn::Tensor tensor(std::vector<long> shape, const std::vector<float>& v) {
+io::Tensor tensor(std::vector<long> shape, const std::vector<float>& v) {
   return {std::move(shape), std::vector<double>(v.begin(), v.end()), "F32"};
 }
-nn::Tensor tensor(std::vector<long> shape, const std::vector<int>& v) {
+io::Tensor tensor(std::vector<long> shape, const std::vector<int>& v) {
   return {std::move(shape), std::vector<double>(v.begin(), v.end()), "F32"};
 }
 
-const nn::Tensor& need(const nn::TensorFile& f, const std::string& name, const std::vector<long>& shape,
+const io::Tensor& need(const io::TensorFile& f, const std::string& name, const std::vector<long>& shape,
                        const std::string& path) {
   auto it = f.tensors.find(name);
   if (it == f.tensors.end()) throw data::DataError(path + ": missing tensor '" + name + "'");
@@ -145,7 +145,7 @@ data::Normalisation parse_normalisation(const std::string& text, const std::stri
 }
 
 void write_take(const std::string& path, const data::PreparedTake& t, const data::Take& source) {
-  nn::TensorFile f;
+  io::TensorFile f;
   const long n = t.frames;
   f.tensors["speech"] = tensor({n, 27}, t.speech);
   f.tensors["motion"] = tensor({n, 63}, t.motion);
@@ -154,11 +154,11 @@ void write_take(const std::string& path, const data::PreparedTake& t, const data
   f.metadata = {{"take", t.name},        {"audio", source.audio}, {"motion", source.motion},
                 {"annotation", source.annotation}, {"fps", "100"}, {"frames", std::to_string(n)},
                 {"audio_seconds", std::to_string(t.audio_seconds)}, {"motion_seconds", std::to_string(t.motion_seconds)}};
-  nn::write_safetensors(path, f);
+  io::write_safetensors(path, f);
 }
 
 data::PreparedTake read_take(const std::string& path) {
-  const nn::TensorFile f = nn::read_safetensors(path);
+  const io::TensorFile f = io::read_safetensors(path);
   data::PreparedTake t;
   auto it = f.metadata.find("take");
   if (it == f.metadata.end()) throw data::DataError(path + ": not a prepared take (no 'take' metadata)");
@@ -193,7 +193,7 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
                       {"validation", segments},
                       {"normalisation", json::parse(normalisation_json(c.normalisation))},
                       {"config", c.config}};
-  data::write_file_atomic((fs::path(dir) / "dataset.json").string(),
+  io::write_file_atomic((fs::path(dir) / "dataset.json").string(),
                           index.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
@@ -201,7 +201,7 @@ DatasetCache read_cache(const std::string& dir) {
   const std::string path = (fs::path(dir) / "dataset.json").string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw data::DataError(path + ": no prepared dataset here (run gesturecl prepare)");
-  const std::string text = data::read_small_file(path, "a dataset index (dataset.json)", 1u << 30);
+  const std::string text = io::read_small_file(path, "a dataset index (dataset.json)", 1u << 30);
   json index;
   try {
     index = json::parse(text);
@@ -268,11 +268,11 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
     c.skipped.push_back(u);
     report("skipped " + u);
   }
-  // Written as a unit (data/atomic_file.hpp): into a staging folder beside cache_dir, renamed
+  // Written as a unit (io/atomic_file.hpp): into a staging folder beside cache_dir, renamed
   // to it once dataset.json is written, so a kill or a full disk leaves the previous cache (or
   // none), never an old dataset.json beside new takes. Only a folder that is a cache already
   // (or empty) is replaced.
-  data::StagingDir staging(
+  io::StagingDir staging(
       cache_dir,
       [](const std::string& dir) {
         std::error_code ec;

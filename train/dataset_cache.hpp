@@ -6,7 +6,7 @@
 //                                  (take, start and end frame at 100 fps), the normalisation
 //                                  (from the training frames only), the config text, the
 //                                  motion's unit (cm) and the joint map that gave it
-// The folder is written as a unit (data::StagingDir): a kill or a full disk during prepare leaves
+// The folder is written as a unit (io::StagingDir): a kill or a full disk during prepare leaves
 // the previous cache or none, never a mix. read_cache checks the index against the takes
 // (validation segments inside their takes, a finite normalisation of the right size).
 #pragma once

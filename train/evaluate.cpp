@@ -10,7 +10,7 @@
 #include "data/model_skeleton.hpp"
 #include "data/phases.hpp"
 #include "data/synth_motion.hpp"
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/batches.hpp"
 #include "train/dataset_cache.hpp"
 #include "train/held_out.hpp"

@@ -6,7 +6,7 @@
 #include "data/dataset.hpp"
 #include "data/features.hpp"
 #include "data/model_skeleton.hpp"
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/dataset_cache.hpp"
 
 #include <nlohmann/json.hpp>

@@ -4,7 +4,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {
@@ -42,7 +42,7 @@ void run_motion_pretrain(TrainRun& run) {
     run.dir.log({{"stage", stage}, {"step", s + 1}, {"loss_real", v[size_t(kDiscLossReal + 2 * a)]},
                  {"loss_fake", v[size_t(kDiscLossFake + 2 * a)]}, {"acc_real", v[size_t(kDiscAccReal + 2 * a)]},
                  {"acc_fake", v[size_t(kDiscAccFake + 2 * a)]}, {"generator_loss", v[size_t(kGenLossPer + a)]},
-                 {"lr_d", dopt.lr}, {"lr_g", gopt.lr}, {"wall_s", progress.seconds()}});
+                 {"lr_d", dopt.lr}, {"lr_g", gopt.lr}, {"wall_s", progress.step_seconds(s)}});
     if (progress.due(s)) {
       std::ostringstream nums;
       nums << "D acc real " << v[size_t(kDiscAccReal + 2 * a)] << " generated " << v[size_t(kDiscAccFake + 2 * a)]

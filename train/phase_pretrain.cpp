@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {
@@ -51,7 +51,7 @@ void run_phase_pretrain(TrainRun& run) {
     const bool moved = rule.update(acc);
     run.dir.log({{"stage", stage}, {"step", s + 1}, {"history", used}, {"loss_real", v[size_t(kDiscLossReal + 2 * a)]},
                  {"loss_fake", v[size_t(kDiscLossFake + 2 * a)]}, {"acc_real", acc_real}, {"acc_fake", acc_fake},
-                 {"accuracy", acc}, {"lr", opt.lr}, {"wall_s", progress.seconds()}});
+                 {"accuracy", acc}, {"lr", opt.lr}, {"wall_s", progress.step_seconds(s)}});
     if (moved && !rule.done()) {
       nn::load_checkpoint(run.dir.history(rule.index()), {&g});
       std::cout << "[" << stage << "] step " << s + 1 << ": accuracy " << acc << ", generator upgraded to h"

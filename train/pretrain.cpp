@@ -5,7 +5,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl::train {
@@ -36,7 +36,7 @@ void run_pretrain(TrainRun& run) {
     run.load_batch(order, run.train_batches, s, b, run.nets.phase_classifier.classes());
     run.steps.mse_step(g, opt, b, {run.config.seed, std::uint32_t(s), 200000u});
     const std::vector<float> v = run.read_checked(stage, s, {{kMseLoss, "MSE"}});
-    nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"mse", v[kMseLoss]}, {"lr", opt.lr}, {"wall_s", progress.seconds()}};
+    nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"mse", v[kMseLoss]}, {"lr", opt.lr}, {"wall_s", progress.step_seconds(s)}};
     std::string val;
     if (progress.due(s)) line["validation"] = run.validate(g, val);
     run.dir.log(line);

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "build_info.hpp"
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 #include "data/model_skeleton.hpp"
 
 namespace gesturecl::train {
@@ -63,7 +63,7 @@ nlohmann::json training_provenance(const DeviceInfo& device, const std::string& 
           {"platform", device.platform_name + " (" + device.platform_version + ")"},
           {"ranks", ranks},
           {"dataset", {{"path", fs::absolute(cache_dir).string()},
-                       {"index_fnv1a64", fnv1a64_hex(data::read_small_file(index, "the dataset index"))},
+                       {"index_fnv1a64", fnv1a64_hex(io::read_small_file(index, "the dataset index"))},
                        {"takes", cache.takes.size()},
                        {"seconds", frames / 100.0}}},
           {"skeleton", {{"bone_lengths_cm", rest_bone_lengths(cache)},

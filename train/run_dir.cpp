@@ -1,6 +1,6 @@
 #include "train/run_dir.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -47,13 +47,13 @@ int RunDir::history_count() const {
 
 void RunDir::write_text(const std::string& name, const std::string& text) const {
   if (!writer_) return;
-  data::write_file_atomic(file(name), text);
+  io::write_file_atomic(file(name), text);
 }
 
 std::string RunDir::read_text(const std::string& name) const {
   std::error_code ec;
   if (!std::filesystem::exists(file(name), ec)) return "";
-  return data::read_small_file(file(name), "a run folder's " + name, 1u << 30);
+  return io::read_small_file(file(name), "a run folder's " + name, 1u << 30);
 }
 
 void RunDir::log(const nlohmann::json& line) {
@@ -94,14 +94,58 @@ double Progress::seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void Progress::line(long step, const std::string& numbers) {
+double Progress::step_seconds(long step) {
   const double s = seconds();
-  const double rate = double(step + 1 - first_) / std::max(s, 1e-9);
+  if (step == first_) first_step_end_ = s;
+  return s;
+}
+
+namespace {
+// "42 s", "3 min 20 s", "1 h 05 min": a time as a person reads it.
+std::string duration_text(double s) {
+  char text[48];
+  if (s < 90) {
+    std::snprintf(text, sizeof text, "%.0f s", s);
+  } else if (s < 3600) {
+    std::snprintf(text, sizeof text, "%d min %02d s", int(s) / 60, int(s) % 60);
+  } else {
+    std::snprintf(text, sizeof text, "%d h %02d min", int(s) / 3600, int(s) % 3600 / 60);
+  }
+  return text;
+}
+}  // namespace
+
+void Progress::line(long step, const std::string& numbers) {
+  const double now = seconds();
+  long steps = 0;
+  double span = 0;
+  if (last_line_step_ < 0) {
+    // The first line of this process: the rate leaves out the first step, which built the
+    // kernels (PoCL compiles a kernel at its first launch); that time gets its own line.
+    const double first = first_step_end_ >= 0 ? first_step_end_ : 0;
+    steps = step - first_;
+    span = now - first;
+    const double rest = steps > 0 ? span / double(steps) : 0;
+    if (first > 1.0 && first > 5 * rest) {
+      std::cout << "[" << stage_ << "] the first step took " << duration_text(first)
+                << ": building the kernels, once per process (later steps reuse them)" << std::endl;
+    }
+    if (steps <= 0) {  // a line at the first step itself
+      steps = 1;
+      span = now;
+    }
+  } else {
+    steps = step - last_line_step_;
+    span = now - last_line_seconds_;
+  }
+  last_line_step_ = step;
+  last_line_seconds_ = now;
+  const double rate = double(steps) / std::max(span, 1e-9);
   const double eta = double(total_ - step - 1) / std::max(rate, 1e-9);
   char head[160];
   std::snprintf(head, sizeof head, "[%s] step %ld/%ld  ", stage_.c_str(), step + 1, total_);
   char tail[96];
-  std::snprintf(tail, sizeof tail, "  %.2f steps/s  ETA %.0f s", rate, eta);
+  std::snprintf(tail, sizeof tail, "  %.*f steps/s  ETA %s", rate < 10 ? 2 : 1, rate, duration_text(eta).c_str());
   std::cout << head << numbers << tail << std::endl;
 }
 

@@ -60,14 +60,22 @@ class Progress {
  public:
   Progress(std::string stage, long total, long first, int every);
   bool due(long step) const;  // whether step's line is printed (every N, and the last)
+  // Called once per step, after its work: seconds since the stage started in this process.
+  // The first step's end is kept apart: it holds the kernels' one-time build.
+  double step_seconds(long step);
+  // The step's line: the numbers, the rate over the steps since the last line (the first line:
+  // since the first step, whose build gets a line of its own) and the time left at that rate.
   void line(long step, const std::string& numbers);
-  double seconds() const;     // since the stage started (this process)
 
  private:
+  double seconds() const;
   std::string stage_;
   long total_, first_;
   int every_;
   std::chrono::steady_clock::time_point start_;
+  double first_step_end_ = -1;  // seconds, once the first step of this process has run
+  long last_line_step_ = -1;
+  double last_line_seconds_ = 0;
 };
 
 }  // namespace gesturecl::train

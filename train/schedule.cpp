@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 
 namespace gesturecl::train {
 

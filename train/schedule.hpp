@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
 #include "train/dataset_cache.hpp"
 #include "train/held_out.hpp"

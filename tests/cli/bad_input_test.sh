@@ -55,11 +55,18 @@ cp -r cache badcache
 import json; p='badcache/dataset.json'; j=json.load(open(p)); j['normalisation']['speech_std'][0]=0; json.dump(j,open(p,'w'))"
 
 # --- the table: expected status, a part of the message, then the command's arguments ---
-# (status 105 is CLI11's for a flag it refuses; it prints the flag and the reason)
+# (status 2 is a usage error: one line "gesturecl: error: ..." naming the bad word; 1 is a
+# failure of the work on bad input)
 cases=(
-  "105|--seed|init -o x.safetensors --seed -1"
-  "105|--seed|init -o x.safetensors --seed 99999999999999999999"
-  "114|--seed|synth -o s --seed="
+  "2|--seed|init -o x.safetensors --seed -1"
+  "2|--seed|init -o x.safetensors --seed 99999999999999999999"
+  "2|--seed|synth -o s --seed="
+  "2|unknown command 'fly'|fly"
+  "2|unknown command 'trian'; did you mean 'train'?|trian"
+  "2|generate: unknown option '--bogus'|generate --bogus"
+  "2|init: unknown option '--seeed'; did you mean '--seed'?|init --seeed 3"
+  "2|generate: --fps: 30 not in {100,20}|generate model.safetensors corpus/synth_001.wav --fps 30 -o g.bvh"
+  "2|--quiet and --verbose together|devices --quiet --verbose"
   "1|text.txt:1:|init -o x.safetensors -c text.txt"
   "1|speech deviation 0 is 0|init -o x.safetensors -c small.toml --dataset badcache"
   "1|empty/dataset.json|init -o x.safetensors --dataset empty"
@@ -97,6 +104,9 @@ for c in "${cases[@]}"; do
   if [[ $rc != "$want" ]]; then fail "'$args': exit status $rc, expected $want: $msg"; continue; fi
   [[ $msg == *"$part"* ]] || fail "'$args': the message lacks '$part': $msg"
   if grep -qE 'std::|basic_filebuf|_M_|type_error|what\(\)' <<<"$msg"; then fail "'$args': a library's words reach the user: $msg"; fi
+  if [[ $want == 2 ]] && { [[ $(wc -l <err.txt) != 1 ]] || ! grep -q '^gesturecl: error: ' err.txt; }; then
+    fail "'$args': a usage error is not one line 'gesturecl: error: ...': $(cat err.txt)"
+  fi
   echo "ok   $args -> $(head -1 err.txt)"
 done
 # Empty strings, which the table cannot hold.
@@ -104,10 +114,10 @@ for args in "synth -o" "init -o" "generate model.safetensors corpus/synth_001.wa
   # shellcheck disable=SC2086
   "$exe" $args '' >out.txt 2>err.txt
   rc=$?
-  [[ $rc == 105 ]] && grep -q -- "--output: is empty" err.txt || fail "'$args \'\'': exit status $rc: $(cat err.txt)"
+  [[ $rc == 2 ]] && grep -q -- "--output: is empty" err.txt || fail "'$args \'\'': exit status $rc: $(cat err.txt)"
 done
 "$exe" synth -o s --seed '' >out.txt 2>err.txt
-[[ $? == 105 ]] && grep -q -- "--seed: is empty" err.txt || fail "'synth --seed \'\'': $(cat err.txt)"
+[[ $? == 2 ]] && grep -q -- "--seed: is empty" err.txt || fail "'synth --seed \'\'': $(cat err.txt)"
 echo "ok   -o '' and --seed '' refused"
 [[ -f mine/notes.txt ]] || fail "a refused prepare or synth touched the user's folder"
 # inspect on malformed tensors: described, never a crash.

@@ -29,6 +29,20 @@ echo "$out"
 [[ $out == *"init: 6 networks"*"seed 3"* ]] || fail "init output"
 count=$(sed -E 's/.* networks, ([0-9]+) parameters.*/\1/' <<<"$out")
 
+# Global options before or after the command; --quiet leaves a file-writing command silent
+# (its file still written); --verbose shows each kernel build.
+a=$("$exe" --device 0 devices | tail -1)
+b=$("$exe" devices --device 0 | tail -1)
+[[ $a == "$b" && $a == *"(--device 0)"* ]] || fail "--device after the subcommand: '$a' vs '$b'"
+out=$("$exe" init -o "$dir/q.safetensors" -c "$dir/small.toml" --seed 3 --quiet 2>&1)
+[[ -z $out && -s "$dir/q.safetensors" ]] || fail "init --quiet printed '$out' or wrote nothing"
+cmp -s "$dir/q.safetensors" "$dir/a.safetensors" || fail "init --quiet wrote another checkpoint"
+out=$("$exe" smoke --verbose 2>&1)
+[[ $out == *"[gesturecl] built smoke.cl in "*" ms (-cl-std=CL1.2"* && $out == *"smoke: smoke_axpy"*"correct"* ]] ||
+  fail "smoke --verbose: $out"
+out=$("$exe" smoke 2>&1)
+[[ $out != *"[gesturecl] built"* ]] || fail "a kernel build reported without --verbose: $out"
+
 out=$("$exe" inspect "$dir/a.safetensors")
 echo "$out"
 [[ $out == *"stage init, step 0"* ]] || fail "inspect: stage"

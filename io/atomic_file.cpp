@@ -1,4 +1,4 @@
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -11,9 +11,9 @@
 #include <fstream>
 #include <vector>
 
-#include "data/audio.hpp"  // DataError
+#include "io/error.hpp"
 
-namespace gesturecl::data {
+namespace gesturecl::io {
 
 namespace fs = std::filesystem;
 
@@ -62,7 +62,7 @@ TempFile::~TempFile() {
 void TempFile::commit(const std::string& target) {
   std::error_code ec;
   fs::rename(path_, target, ec);
-  if (ec) throw DataError(target + ": cannot rename " + path_ + " over it: " + ec.message());
+  if (ec) throw InputError(target + ": cannot rename " + path_ + " over it: " + ec.message());
   committed_ = true;
 }
 
@@ -80,12 +80,12 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   errno = 0;
   {
     std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw DataError(path + ": cannot write (" + std::strerror(errno) + ")");
+    if (!out) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
     out.write(bytes.data(), std::streamsize(bytes.size()));
     out.flush();
     if (!out) {
       const std::string why = errno ? std::strerror(errno) : "write failed";
-      throw DataError(path + ": cannot write (" + why + "); the previous file, if any, is kept");
+      throw InputError(path + ": cannot write (" + why + "); the previous file, if any, is kept");
     }
   }
   tmp.commit(path);
@@ -94,19 +94,19 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
 std::string read_small_file(const std::string& path, const std::string& what, std::uintmax_t limit) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw DataError(path + ": no such file (expected " + what + ")");
-  if (!fs::is_regular_file(status)) throw DataError(path + ": not a regular file (expected " + what + ")");
+  if (ec || !fs::exists(status)) throw InputError(path + ": no such file (expected " + what + ")");
+  if (!fs::is_regular_file(status)) throw InputError(path + ": not a regular file (expected " + what + ")");
   const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw DataError(path + ": cannot read its size (" + ec.message() + ")");
+  if (ec) throw InputError(path + ": cannot read its size (" + ec.message() + ")");
   if (size > limit) {
-    throw DataError(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(limit) +
+    throw InputError(path + ": " + std::to_string(size) + " bytes, more than the " + std::to_string(limit) +
                     " that " + what + " may have");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataError(path + ": cannot open for reading (expected " + what + ")");
+  if (!in) throw InputError(path + ": cannot open for reading (expected " + what + ")");
   std::string text(static_cast<size_t>(size), '\0');
   in.read(text.data(), std::streamsize(size));
-  if (in.gcount() != std::streamsize(size)) throw DataError(path + ": cannot read (it changed while being read?)");
+  if (in.gcount() != std::streamsize(size)) throw InputError(path + ": cannot read (it changed while being read?)");
   return text;
 }
 
@@ -127,18 +127,18 @@ StagingDir::StagingDir(std::string dir, const std::function<bool(const std::stri
   if (d.filename().empty()) d = d.parent_path();  // "cache/" -> "cache"
   dir_ = d.string();
   if (dir_.empty() || d.filename() == "." || d.filename() == "..") {
-    throw DataError("'" + dir_ + "': name a folder to write the " + what + " into");
+    throw InputError("'" + dir_ + "': name a folder to write the " + what + " into");
   }
   std::error_code ec;
   if (fs::exists(d, ec)) {
-    if (!fs::is_directory(d, ec)) throw DataError(dir_ + ": exists and is not a folder");
+    if (!fs::is_directory(d, ec)) throw InputError(dir_ + ": exists and is not a folder");
     if (!fs::is_empty(d, ec) && !is_ours(dir_)) {
-      throw DataError(dir_ + ": exists and is not a " + what + "; give a new or empty folder (nothing was changed)");
+      throw InputError(dir_ + ": exists and is not a " + what + "; give a new or empty folder (nothing was changed)");
     }
   }
   const fs::path parent = d.has_parent_path() ? d.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
-  if (ec) throw DataError(parent.string() + ": cannot create the folder (" + ec.message() + ")");
+  if (ec) throw InputError(parent.string() + ": cannot create the folder (" + ec.message() + ")");
   // What a killed run left behind: its staging folder (removed), and the previous folder when
   // the run died between moving it aside and renaming the new one in (put back).
   const std::string name = d.filename().string();
@@ -156,7 +156,7 @@ StagingDir::StagingDir(std::string dir, const std::function<bool(const std::stri
   staging_ = dir_ + ".partial-" + std::to_string(::getpid());
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
-  if (ec) throw DataError(staging_ + ": cannot create the folder (" + ec.message() + ")");
+  if (ec) throw InputError(staging_ + ": cannot create the folder (" + ec.message() + ")");
 }
 
 StagingDir::~StagingDir() {
@@ -172,16 +172,16 @@ void StagingDir::commit() {
   if (had) {
     fs::remove_all(old, ec);
     fs::rename(dir_, old, ec);
-    if (ec) throw DataError(dir_ + ": cannot move the previous folder aside (" + ec.message() + "); it is kept");
+    if (ec) throw InputError(dir_ + ": cannot move the previous folder aside (" + ec.message() + "); it is kept");
   }
   fs::rename(staging_, dir_, ec);
   if (ec) {
     const std::string why = ec.message();
     if (had) fs::rename(old, dir_, ec);  // put the previous one back
-    throw DataError(dir_ + ": cannot rename " + staging_ + " to it (" + why + "); the previous folder, if any, is kept");
+    throw InputError(dir_ + ": cannot rename " + staging_ + " to it (" + why + "); the previous folder, if any, is kept");
   }
   committed_ = true;
   fs::remove_all(old, ec);
 }
 
-}  // namespace gesturecl::data
+}  // namespace gesturecl::io

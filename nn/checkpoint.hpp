@@ -1,4 +1,4 @@
-// Checkpoints: one safetensors file (nn/formats/safetensors.hpp) holding the tensors of any set of
+// Checkpoints: one safetensors file (io/safetensors.hpp) holding the tensors of any set of
 // networks under their PyTorch-style names ("generator.gru.weight_ih_l0",
 // "phase_classifier.bilstm.weight_hh_l0_reverse", "generator.bn.running_mean", ...), in F32,
 // and string metadata:
@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "nn/networks/network.hpp"
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 
 namespace gesturecl::nn {
 
@@ -63,6 +63,6 @@ CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Networ
 // The metadata alone (checks the format and version).
 CheckpointInfo read_checkpoint_info(const std::string& path);
 // The metadata of a file already read (path names it in errors).
-CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path);
+CheckpointInfo checkpoint_info(const io::TensorFile& file, const std::string& path);
 
 }  // namespace gesturecl::nn

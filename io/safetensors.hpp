@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace gesturecl::nn {
+namespace gesturecl::io {
 
 struct Tensor {
   std::vector<long> shape;
@@ -29,4 +29,4 @@ struct TensorFile {
 void write_safetensors(const std::string& path, const TensorFile& file);
 TensorFile read_safetensors(const std::string& path);
 
-}  // namespace gesturecl::nn
+}  // namespace gesturecl::io

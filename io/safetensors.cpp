@@ -1,6 +1,6 @@
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 
-#include "data/atomic_file.hpp"
+#include "io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-namespace gesturecl::nn {
+namespace gesturecl::io {
 
 namespace {
 
@@ -55,7 +55,7 @@ void write_safetensors(const std::string& path, const TensorFile& file) {
   std::string text = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   text.append((8 - text.size() % 8) % 8, ' ');  // keep the data 8-byte aligned
 
-  data::TempFile tmp(path + ".tmp");
+  TempFile tmp(path + ".tmp");
   {
     errno = 0;
     std::ofstream out(tmp.path(), std::ios::binary | std::ios::trunc);
@@ -194,4 +194,4 @@ TensorFile read_safetensors(const std::string& path) {
   return file;
 }
 
-}  // namespace gesturecl::nn
+}  // namespace gesturecl::io

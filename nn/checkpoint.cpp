@@ -1,9 +1,9 @@
-#include "nn/formats/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 
 #include <set>
 #include <sstream>
 
-#include "nn/formats/safetensors.hpp"
+#include "io/safetensors.hpp"
 
 namespace gesturecl::nn {
 
@@ -45,7 +45,7 @@ std::string get(const std::map<std::string, std::string>& m, const std::string& 
 
 }  // namespace
 
-CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) {
+CheckpointInfo checkpoint_info(const io::TensorFile& file, const std::string& path) {
   const auto& m = file.metadata;
   auto format = m.find("format");
   if (format == m.end() || format->second != kFormat) {
@@ -87,7 +87,7 @@ CheckpointInfo checkpoint_info(const TensorFile& file, const std::string& path) 
 
 void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
                      const CheckpointInfo& info, const std::vector<StateTensor>& extra) {
-  TensorFile file;
+  io::TensorFile file;
   std::string names, layers;
   std::set<std::string> seen;
   for (Network* net : networks) {
@@ -99,14 +99,14 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
       const std::vector<float> v = e.buffer->download();
       size_t n = 1;
       for (long d : e.shape) n *= size_t(d);
-      file.tensors[e.name] = Tensor{e.shape, std::vector<double>(v.begin(), v.begin() + n), "F32"};
+      file.tensors[e.name] = io::Tensor{e.shape, std::vector<double>(v.begin(), v.begin() + n), "F32"};
     }
   }
   for (const StateTensor& e : extra) {
     const std::vector<float> v = e.buffer->download();
     size_t n = 1;
     for (int d : e.shape) n *= size_t(d);
-    file.tensors[e.name] = Tensor{{e.shape.begin(), e.shape.end()}, std::vector<double>(v.begin(), v.begin() + n), "F32"};
+    file.tensors[e.name] = io::Tensor{{e.shape.begin(), e.shape.end()}, std::vector<double>(v.begin(), v.begin() + n), "F32"};
   }
   file.metadata = {{"format", kFormat},
                    {"format_version", std::to_string(kCheckpointFormatVersion)},
@@ -118,13 +118,13 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
                    {"layer_order", layers},
                    {"train_state", info.train_state},
                    {"provenance", info.provenance}};
-  write_safetensors(path, file);
+  io::write_safetensors(path, file);
 }
 
 CheckpointInfo read_checkpoint_info(const std::string& path) {
-  TensorFile file;
+  io::TensorFile file;
   try {
-    file = read_safetensors(path);
+    file = io::read_safetensors(path);
   } catch (const std::runtime_error& e) {
     throw CheckpointError(std::string("checkpoint ") + e.what());
   }
@@ -133,16 +133,16 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
 
 CheckpointInfo load_checkpoint(const std::string& path, const std::vector<Network*>& networks,
                                const std::vector<StateTensor>& extra) {
-  TensorFile file;
+  io::TensorFile file;
   try {
-    file = read_safetensors(path);
+    file = io::read_safetensors(path);
   } catch (const std::runtime_error& e) {
     throw CheckpointError(std::string("checkpoint ") + e.what());
   }
   CheckpointInfo info = checkpoint_info(file, path);
 
   // Check everything first.
-  std::vector<std::pair<const Entry, const Tensor*>> plan;
+  std::vector<std::pair<const Entry, const io::Tensor*>> plan;
   for (Network* net : networks) {
     bool listed = false;
     std::string held;

@@ -3,8 +3,8 @@
 //
 // - write_file_atomic: the bytes go to PATH.tmp, renamed over PATH only once complete; on
 //   failure (a full disk, no permission) PATH.tmp is removed and PATH, if it existed, is
-//   untouched. Throws DataError naming the file and why.
-// - TempFile: the guard every such PATH.tmp lives under (nn/formats/safetensors.cpp and the synthetic
+//   untouched. Throws InputError naming the file and why.
+// - TempFile: the guard every such PATH.tmp lives under (io/safetensors.cpp and the synthetic
 //   corpus' WAV writer use it too). It removes the file when the write fails or throws, and,
 //   with install_interrupt_cleanup(), when the process is interrupted (SIGINT, SIGTERM,
 //   SIGHUP): the handler unlinks every registered temporary file, then dies of the signal.
@@ -22,7 +22,7 @@
 #include <functional>
 #include <string>
 
-namespace gesturecl::data {
+namespace gesturecl::io {
 
 void write_file_atomic(const std::string& path, const std::string& bytes);
 
@@ -64,4 +64,4 @@ class StagingDir {
   bool committed_ = false;
 };
 
-}  // namespace gesturecl::data
+}  // namespace gesturecl::io

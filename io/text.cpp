@@ -1,0 +1,25 @@
+#include "io/text.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace gesturecl::io {
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "NaN" : (v > 0 ? "inf" : "-inf");
+  char text[64];
+  if (std::fabs(v) >= 1000) {
+    std::snprintf(text, sizeof text, "%.0f", v);
+  } else {
+    std::snprintf(text, sizeof text, "%.4g", v);
+  }
+  std::string s = text;
+  if (s == "-0") s = "0";
+  return s;
+}
+
+std::string count(long long n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
+
+}  // namespace gesturecl::io

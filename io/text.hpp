@@ -1,0 +1,15 @@
+// Numbers and counts in messages as a person writes them: "0.5 s" (not "0.500000 s"),
+// "60 fps" (not "60.000003 fps"), "1 take" and "2 takes".
+#pragma once
+
+#include <string>
+
+namespace gesturecl::io {
+
+// Up to four significant digits, no trailing zeros; whole numbers from 1000 up as integers.
+std::string number(double v);
+
+// "1 take", "3 takes"; plural defaults to singular + "s".
+std::string count(long long n, const std::string& singular, const std::string& plural = "");
+
+}  // namespace gesturecl::io
