@@ -14,6 +14,7 @@
 #include "backend/error.hpp"
 #include "backend/verbosity.hpp"
 #include "io/atomic_file.hpp"
+#include "io/text.hpp"
 
 #ifndef GESTURECL_VERSION
 #define GESTURECL_VERSION "unknown"
@@ -256,7 +257,8 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const nlohmann::json::exception& e) {
     // Every JSON reader names its file; this is the last resort for one that does not.
-    std::cerr << "gesturecl: error: a JSON document is not what was expected (" << e.what() << ")\n";
+    std::cerr << "gesturecl: error: a JSON document is not what was expected (" << gesturecl::io::untagged(e.what())
+              << ")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "gesturecl: error: " << e.what() << "\n";

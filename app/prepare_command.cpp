@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "io/text.hpp"
 #include "train/dataset_cache.hpp"
 
 namespace gesturecl::app {
@@ -32,9 +33,9 @@ int run_prepare(const PrepareArgs& args) {
     frames += t.frames;
     annotated += t.annotated_frames();
   }
-  std::cout << "prepare: " << c.takes.size() << " takes, " << frames / 100.0 << " s (" << annotated / 100.0
-            << " s annotated), " << c.skipped.size() << " skipped, " << c.validation.size()
-            << " validation segments -> " << cache_dir << "/dataset.json" << std::endl;
+  std::cout << "prepare: " << io::count(long(c.takes.size()), "take") << ", " << io::number(frames / 100.0) << " s ("
+            << io::number(annotated / 100.0) << " s annotated), " << c.skipped.size() << " skipped, "
+            << io::count(long(c.validation.size()), "validation segment") << " -> " << cache_dir << "/dataset.json" << std::endl;
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "io/text.hpp"
 #include "data/synth_corpus.hpp"
 
 namespace gesturecl::app {
@@ -30,8 +31,8 @@ int run_synth(const SynthArgs& args) {
   const data::SynthSummary s =
       data::synthesize_corpus(dir, o, [](const std::string& line) { std::cout << "  " << line << std::endl; });
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "synth: " << s.takes << " takes, " << s.seconds / 60.0 << " min, " << s.strokes << " strokes in "
-            << secs << " s (the corpus is synthetic: docs/data.md, \"Synthetic corpus\")" << std::endl;
+  std::cout << "synth: " << io::count(s.takes, "take") << ", " << io::number(s.seconds / 60.0) << " min, "
+            << io::count(s.strokes, "stroke") << " in " << io::number(secs) << " s (the corpus is synthetic: docs/data.md, \"Synthetic corpus\")" << std::endl;
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/command.hpp"
+#include "io/text.hpp"
 #include "io/atomic_file.hpp"
 #include "backend/context.hpp"
 #include "train/config.hpp"
@@ -129,7 +130,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   if (dist.active()) train::batch_share(config.train.batch, world.size);  // before any device work
   Context ctx(dist.active() ? select_device_for_rank(global.device, world.local_rank)
                             : select_device_from_env(global.device));
-  std::cout << "train: " << args.cache << " (" << cache.takes.size() << " takes) -> " << args.run_dir << " on "
+  std::cout << "train: " << args.cache << " (" << io::count(long(cache.takes.size()), "take") << ") -> " << args.run_dir << " on "
             << ctx.device().device_name << ", config " << config.source << "\n";
   if (dist.active()) {
     std::cout << "train: data-parallel on " << world.size << " ranks (MPI), each with " << config.train.batch / world.size

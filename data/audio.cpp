@@ -1,4 +1,5 @@
 #include "data/audio.hpp"
+#include "io/text.hpp"
 
 #include <samplerate.h>
 #include <sndfile.h>
@@ -49,7 +50,7 @@ Audio read_audio(const std::string& path) {
                     " are read)");
   }
   if (double(info.frames) / info.samplerate > kMaxSeconds) {
-    throw DataError(path + ": " + std::to_string(double(info.frames) / info.samplerate / 3600) +
+    throw DataError(path + ": " + io::number(double(info.frames) / info.samplerate / 3600) +
                     " hours of audio; a take is at most " + std::to_string(int(kMaxSeconds / 3600)) + " hours (split it)");
   }
   if (log_says_truncated(f.get(), path)) {

@@ -1,4 +1,5 @@
 #include "data/dataset.hpp"
+#include "io/text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -160,9 +161,9 @@ PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
   check_centimetres(joints, o.joint_map, take.motion);
 
   if (std::abs(p.audio_seconds - p.motion_seconds) > o.length_tolerance) {
-    throw DataError(take.motion + ": the motion lasts " + std::to_string(p.motion_seconds) + " s, the audio (" +
-                    take.audio + ") " + std::to_string(p.audio_seconds) + " s: more than the tolerance of " +
-                    std::to_string(o.length_tolerance) + " s apart");
+    throw DataError(take.motion + ": the motion lasts " + io::number(p.motion_seconds) + " s, the audio (" +
+                    take.audio + ") " + io::number(p.audio_seconds) + " s: more than the tolerance of " +
+                    io::number(o.length_tolerance) + " s apart");
   }
   p.frames = std::min(f.frames, clip.frames);
   const int S = f.mfcc + 1;

@@ -1,4 +1,5 @@
 #include "data/motion.hpp"
+#include "io/text.hpp"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -245,7 +246,7 @@ MotionClip import_motion(const std::string& path, const ImportOptions& options) 
   const double tps = anim->mTicksPerSecond > 0 ? anim->mTicksPerSecond : 25.0;
   // A BVH Frame Time of 0 (or absurd) gives no usable frame rate; resampling would divide by it.
   if (!std::isfinite(tps) || tps < 1.0 || tps > 10000.0) {
-    throw DataError(path + ": a frame rate of " + std::to_string(tps) + " fps (BVH: 1 / Frame Time) is outside [1, 10000]");
+    throw DataError(path + ": a frame rate of " + io::number(tps) + " fps (BVH: 1 / Frame Time) is outside [1, 10000]");
   }
   clip.fps = tps;
   clip.frames = static_cast<int>(frames);

@@ -1,4 +1,5 @@
 #include "data/motion_export.hpp"
+#include "io/text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -166,7 +167,7 @@ double rate_from_times(const std::string& path, const std::vector<double>& t, co
   for (size_t f = 1; f < t.size(); ++f)
     if (!(t[f] > t[f - 1])) bad(path, "", std::string(column) + " of frame " + std::to_string(f) + " does not advance");
   const double fps = double(t.size() - 1) / (t.back() - t.front());
-  if (!(fps >= 1.0 && fps <= 10000.0)) bad(path, "", "a frame rate of " + std::to_string(fps) + " fps (1 to 10000 allowed)");
+  if (!(fps >= 1.0 && fps <= 10000.0)) bad(path, "", "a frame rate of " + io::number(fps) + " fps (1 to 10000 allowed)");
   return fps;
 }
 

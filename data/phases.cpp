@@ -1,4 +1,5 @@
 #include "data/phases.hpp"
+#include "io/text.hpp"
 
 #include <pugixml.hpp>
 
@@ -204,16 +205,16 @@ std::vector<int> frame_labels(const std::vector<PhaseSegment>& segments, int fra
   for (size_t i = 0; i < sorted.size(); ++i) {
     const PhaseSegment& s = sorted[i];
     if (!(s.end > s.start)) {
-      throw DataError(s.where + ": the segment ends (" + std::to_string(s.end) + " s) before it starts (" +
-                      std::to_string(s.start) + " s)");
+      throw DataError(s.where + ": the segment ends (" + io::number(s.end) + " s) before it starts (" +
+                      io::number(s.start) + " s)");
     }
     if (s.start < -frame || s.end > seconds + frame) {
-      throw DataError(s.where + ": the segment " + std::to_string(s.start) + "-" + std::to_string(s.end) +
-                      " s is outside its take (0-" + std::to_string(seconds) + " s)");
+      throw DataError(s.where + ": the segment " + io::number(s.start) + "-" + io::number(s.end) +
+                      " s is outside its take (0-" + io::number(seconds) + " s)");
     }
     if (i > 0 && sorted[i - 1].end - s.start > frame) {
       throw DataError(s.where + ": overlaps " + sorted[i - 1].where + " by " +
-                      std::to_string(sorted[i - 1].end - s.start) + " s");
+                      io::number(sorted[i - 1].end - s.start) + " s");
     }
   }
   std::vector<int> labels(size_t(frames), kUnannotated);

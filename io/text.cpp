@@ -22,4 +22,12 @@ std::string count(long long n, const std::string& singular, const std::string& p
   return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
 }
 
+std::string untagged(const std::string& what) {
+  if (!what.empty() && what[0] == '[') {
+    const std::size_t end = what.find("] ");
+    if (end != std::string::npos) return what.substr(end + 2);
+  }
+  return what;
+}
+
 }  // namespace gesturecl::io

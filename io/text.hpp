@@ -12,4 +12,8 @@ std::string number(double v);
 // "1 take", "3 takes"; plural defaults to singular + "s".
 std::string count(long long n, const std::string& singular, const std::string& plural = "");
 
+// A library's message without its tag: "[json.exception.type_error.302] type must be string, but
+// is number" -> "type must be string, but is number".
+std::string untagged(const std::string& what);
+
 }  // namespace gesturecl::io

@@ -1,6 +1,7 @@
 #include "train/dataset_cache.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/text.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -140,7 +141,7 @@ data::Normalisation parse_normalisation(const std::string& text, const std::stri
     check_normalisation(n, source);
     return n;
   } catch (const json::exception& e) {
-    throw data::DataError(source + ": unreadable normalisation: " + e.what());
+    throw data::DataError(source + ": unreadable normalisation: " + io::untagged(e.what()));
   }
 }
 
@@ -206,9 +207,13 @@ DatasetCache read_cache(const std::string& dir) {
   try {
     index = json::parse(text);
   } catch (const json::exception& e) {
-    throw data::DataError(path + ": not valid JSON: " + e.what());
+    throw data::DataError(path + ": not valid JSON: " + io::untagged(e.what()));
   }
-  if (index.value("format", "") != "gesturecl-dataset") throw data::DataError(path + ": not a gesturecl dataset");
+  if (!index.is_object()) {
+    throw data::DataError(path + ": not a gesturecl dataset index (a JSON " + std::string(index.type_name()) +
+                          ", where an object with format, takes, validation and normalisation belongs)");
+  }
+  if (!index.contains("format") || !index["format"].is_string() || index["format"] != "gesturecl-dataset") throw data::DataError(path + ": not a gesturecl dataset");
   const int version = whole_number(index, "format_version", path, 0);
   if (version == 1) {
     throw data::DataError(path + ": a dataset of format version 1, prepared before speech rows were centred on their "
@@ -248,7 +253,7 @@ DatasetCache read_cache(const std::string& dir) {
     c.skipped = index.at("skipped").get<std::vector<std::string>>();
     c.config = index.value("config", "");
   } catch (const json::exception& e) {
-    throw data::DataError(path + ": " + e.what());
+    throw data::DataError(path + ": not the index prepare writes (" + io::untagged(e.what()) + ")");
   } catch (const std::out_of_range&) {
     throw data::DataError(path + ": a validation segment names a take that is not listed");
   }
@@ -313,7 +318,7 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   for (const data::PreparedTake& t : c.takes) annotated = annotated || t.annotated_frames() > 0;
   if (int(c.validation.size()) < config.data.validation_segments) {
     report("validation: " + std::to_string(c.validation.size()) + " of " + std::to_string(config.data.validation_segments) +
-           " segments of " + std::to_string(config.data.validation_seconds) + " s fit in the " +
+           " segments of " + io::number(config.data.validation_seconds) + " s fit in the " +
            (annotated ? "annotated time of the takes" : "takes"));
   }
   if (!annotated) {

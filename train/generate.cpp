@@ -1,4 +1,5 @@
 #include "train/generate.hpp"
+#include "io/text.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -62,7 +63,7 @@ Generated generate_motion(Context& ctx, Model& model, const std::string& speech,
   const data::Audio source = data::read_audio(speech);
   out.speech_seconds = source.seconds();
   if (out.speech_seconds < 1.0) {
-    throw data::DataError(speech + ": " + std::to_string(out.speech_seconds) + " s of audio; generation needs at least 1 s");
+    throw data::DataError(speech + ": " + io::number(out.speech_seconds) + " s of audio; generation needs at least 1 s");
   }
   float peak = 0;
   for (float v : source.samples) peak = std::max(peak, std::abs(v));

@@ -51,6 +51,10 @@ for name, shape in (('zero_dim', [0, 16]), ('zero_d', [])):
     open(name + '.safetensors', 'wb').write(struct.pack('<Q', len(t)) + t + b''.join(blobs))
 PY
 cp -r cache badcache
+mkdir arraycache && echo '[1, 2]' > arraycache/dataset.json
+cp -r cache typecache
+/usr/bin/python3 -c "
+import json; p='typecache/dataset.json'; j=json.load(open(p)); j['takes']='all'; json.dump(j,open(p,'w'))"
 /usr/bin/python3 -c "
 import json; p='badcache/dataset.json'; j=json.load(open(p)); j['normalisation']['speech_std'][0]=0; json.dump(j,open(p,'w'))"
 
@@ -80,6 +84,8 @@ cases=(
   "1|mine: exists and is not a synthetic corpus|synth -o mine --minutes 0.1"
   "1|no joint map 'nosuchmap'|prepare corpus -o c3 --joint-map nosuchmap"
   "1|empty/dataset.json: no prepared dataset|train empty -o run1"
+  "1|arraycache/dataset.json: not a gesturecl dataset index (a JSON array|train arraycache -o run4"
+  "1|typecache/dataset.json: not the index prepare writes|train typecache -o run5"
   "1|dir_cache/dataset.json: not a regular file|train dir_cache -o run3"
   "1|dir_map.toml: not a regular file|prepare corpus -o c4 --joint-map dir_map.toml"
   "1|speech deviation 0 is 0|train badcache -o run2 -c small.toml"
