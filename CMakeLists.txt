@@ -62,6 +62,7 @@ add_subdirectory(nn)
 add_subdirectory(conformance)
 add_subdirectory(data)
 add_subdirectory(train)
+add_subdirectory(eval)
 add_subdirectory(app)
 
 if(GESTURECL_BUILD_TESTS)
@@ -77,4 +78,21 @@ endif()
 
 if(GESTURECL_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# cmake --install BUILD --prefix PREFIX: the command in PREFIX/bin, the configs (with the joint
+# maps) and the helper scripts in PREFIX/share/gesturecl, where an installed gesturecl finds
+# them from its own path (io/resources.hpp), the docs in PREFIX/share/doc/gesturecl, and the
+# benchmark binary in PREFIX/libexec/gesturecl for `gesturecl bench`. The viewer page and the
+# kernels are compiled into the binary.
+include(GNUInstallDirs)
+install(TARGETS gesturecl RUNTIME DESTINATION bin)
+install(DIRECTORY configs/ DESTINATION share/gesturecl/configs)
+install(PROGRAMS scripts/plots.py scripts/render.py scripts/gesturecl_torch.py scripts/bench_compare.py
+        DESTINATION share/gesturecl/scripts)
+install(FILES scripts/safetensors_io.py DESTINATION share/gesturecl/scripts)
+install(FILES README.md DESTINATION share/doc/gesturecl)
+install(DIRECTORY docs/ DESTINATION share/doc/gesturecl/docs)
+if(GESTURECL_BUILD_BENCH)
+  install(TARGETS gesturecl_bench RUNTIME DESTINATION libexec/gesturecl)
 endif()

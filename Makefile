@@ -3,10 +3,13 @@
 #   make demo    build, then run the main job
 #   make test    build, then run every test with ctest
 #   make bench   build, then run the benchmarks in short mode (gesturecl bench --short)
+#   make runtime the runtime packages only, then build the command alone (no tests, no benchmarks)
+#   make install PREFIX=/usr/local   install what was built (cmake --install)
 BUILD ?= build
+PREFIX ?= /usr/local
 JOBS ?= $(shell nproc)
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench runtime install clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -46,6 +49,14 @@ test: build
 
 bench: build
 	$(BUILD)/gesturecl bench --short
+
+runtime:
+	bash scripts/install-deps.sh --runtime
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGESTURECL_BUILD_TESTS=OFF -DGESTURECL_BUILD_BENCH=OFF
+	cmake --build $(BUILD) -j $(JOBS) --target gesturecl
+
+install:
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 clean:
 	rm -rf $(BUILD)

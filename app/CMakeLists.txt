@@ -22,8 +22,7 @@ file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/viewer_html.hpp"
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/viewer.html")
 target_include_directories(gesturecl PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_features(gesturecl PRIVATE cxx_std_17)
-target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}"
-                                             GESTURECL_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
-target_link_libraries(gesturecl PRIVATE gesturecl::train gesturecl::conformance CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
+target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gesturecl PRIVATE gesturecl::eval gesturecl::train gesturecl::conformance CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
 # The binary lands at build/gesturecl, the path the README uses.
 set_target_properties(gesturecl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/command.hpp"
+#include "io/resources.hpp"
 
 namespace gesturecl::app {
 
@@ -21,21 +22,15 @@ struct BenchArgs {
 };
 
 // The benchmarks live in their own binary (Google Benchmark owns its main and flags); this
-// runs it from beside the gesturecl binary: <dir of gesturecl>/bench/gesturecl_bench.
+// runs it from beside the gesturecl binary.
 int run_bench(const GlobalOptions& global, const BenchArgs& a) {
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n <= 0) {
-    std::cerr << "gesturecl: error: cannot find the gesturecl binary's folder\n";
-    return 1;
-  }
-  self[n] = '\0';
-  std::string dir(self);
-  dir = dir.substr(0, dir.find_last_of('/'));
-  const std::string bench = dir + "/bench/gesturecl_bench";
+  // Beside gesturecl in the build tree (build/bench/), in PREFIX/libexec/gesturecl/ installed.
+  const std::string dir = io::executable_dir();
+  std::string bench = dir + "/bench/gesturecl_bench";
+  if (access(bench.c_str(), X_OK) != 0) bench = dir + "/../libexec/gesturecl/gesturecl_bench";
   if (access(bench.c_str(), X_OK) != 0) {
-    std::cerr << "gesturecl: error: " << bench
-              << " not found; build with -DGESTURECL_BUILD_BENCH=ON (the default)\n";
+    std::cerr << "gesturecl: error: the benchmark binary is in neither " << dir << "/bench/ nor " << dir
+              << "/../libexec/gesturecl/; build with -DGESTURECL_BUILD_BENCH=ON (the default)\n";
     return 1;
   }
   if (!global.device.empty()) setenv("GESTURECL_DEVICE", global.device.c_str(), 1);

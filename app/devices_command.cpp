@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app/command.hpp"
+#include "io/resources.hpp"
 #include "backend/device.hpp"
 #include "backend/error.hpp"
 
@@ -56,6 +57,18 @@ int run_devices(const GlobalOptions& global) {
                           : env != nullptr && *env  ? std::string("GESTURECL_DEVICE=") + env
                                                     : "the default";
   std::cout << "selected: " << selected.label() << " (" << why << ")\n";
+  if (global.verbose) {
+    // Where this binary finds what comes with it (io/resources.hpp).
+    for (const char* name : {"configs", "scripts"}) {
+      try {
+        std::cout << name << ": " << io::resource_dir(name) << "\n";
+      } catch (const std::exception& e) {
+        std::cout << name << ": missing (" << e.what() << ")\n";
+      }
+    }
+    const char* cache = std::getenv("POCL_CACHE_DIR");
+    std::cout << "PoCL's kernel cache: " << (cache && *cache ? cache : "$XDG_CACHE_HOME/pocl or ~/.cache/pocl") << "\n";
+  }
   return 0;
 }
 }  // namespace

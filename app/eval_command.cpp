@@ -1,5 +1,5 @@
 // `gesturecl eval RUN_DIR [--data CACHE] [--split validation|all] [--json OUT]`: a finished run
-// measured on held-out data (train/evaluate.hpp): the tables on stdout, the report as JSON.
+// measured on held-out data (eval/evaluate.hpp): the tables on stdout, the report as JSON.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -7,8 +7,9 @@
 #include <memory>
 
 #include "app/command.hpp"
+#include "io/resources.hpp"
 #include "io/atomic_file.hpp"
-#include "train/evaluate.hpp"
+#include "eval/evaluate.hpp"
 
 namespace gesturecl::app {
 
@@ -24,11 +25,11 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (args.split != "validation" && args.split != "all")
     throw std::runtime_error("--split must be validation or all, got '" + args.split + "'");
   Context ctx(select_device_from_env(global.device));
-  train::EvalOptions o;
+  eval::EvalOptions o;
   o.cache = args.cache;
   o.all = args.split == "all";
   std::string text;
-  const nlohmann::json report = train::evaluate_run(ctx, args.run_dir, o, text);
+  const nlohmann::json report = eval::evaluate_run(ctx, args.run_dir, o, text);
   std::cout << text;
   std::string json_path = args.json;
   if (json_path.empty() && !args.plots.empty()) json_path = (fs::path(args.plots) / "eval.json").string();
@@ -38,7 +39,7 @@ int run_eval(const GlobalOptions& global, const EvalArgs& args) {
     std::cout << "eval: the report -> " << json_path << "\n";
   }
   if (!args.plots.empty()) {
-    const std::string script = std::string(GESTURECL_SCRIPTS_DIR) + "/plots.py";
+    const std::string script = io::resource_dir("scripts") + "/plots.py";
     const auto run = [&](const std::string& what, const std::string& input, const std::string& png) {
       const std::string out = (fs::path(args.plots) / png).string();
       const std::string cmd = "/usr/bin/python3 '" + script + "' " + what + " '" + input + "' '" + out + "'";

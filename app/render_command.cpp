@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/command.hpp"
+#include "io/resources.hpp"
 #include "app/motion_input.hpp"
 #include "io/atomic_file.hpp"
 #include "data/audio.hpp"
@@ -88,7 +89,7 @@ struct RenderArgs {
 int run_render(const RenderArgs& args, bool quiet) {
   if (args.output.empty()) throw std::runtime_error("-o: the video file is empty ('')");
   if (!on_path("ffmpeg")) throw std::runtime_error("ffmpeg is missing (Debian's ffmpeg; scripts/install-deps.sh installs it)");
-  const std::string script = std::string(GESTURECL_SCRIPTS_DIR) + "/render.py";
+  const std::string script = io::resource_dir("scripts") + "/render.py";
   if (!fs::exists(script)) throw std::runtime_error(script + ": the drawing script is missing");
   if (args.fps < 0 || args.fps > 240) throw std::runtime_error("--fps " + num(args.fps) + ": 1 to 240 frames a second");
   if (args.motions.size() > 6) throw std::runtime_error("at most 6 motions side by side, got " + std::to_string(args.motions.size()));

@@ -1,12 +1,12 @@
 // `gesturecl synth -o DIR [--minutes N] [--seed S] [--take-seconds T]`: writes the synthetic
-// speech-gesture corpus (data/synth_corpus.hpp), a line per take.
+// speech-gesture corpus (data/synth/synth_corpus.hpp), a line per take.
 #include <chrono>
 #include <iostream>
 #include <memory>
 
 #include "app/command.hpp"
 #include "io/text.hpp"
-#include "data/synth_corpus.hpp"
+#include "data/synth/synth_corpus.hpp"
 
 namespace gesturecl::app {
 

@@ -17,9 +17,9 @@ add_library(gesturecl_data STATIC
     motion.cpp
     motion_export.cpp
     phases.cpp
-    synth_corpus.cpp
-    synth_motion.cpp
-    synth_speech.cpp
+    synth/synth_corpus.cpp
+    synth/synth_motion.cpp
+    synth/synth_speech.cpp
     windows.cpp)
 add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)

@@ -61,7 +61,7 @@ gesturecl_add_test(networks_test SOURCES networks_test.cpp LABELS networks)
 gesturecl_add_test(config_test SOURCES config_test.cpp LABELS networks)
 target_link_libraries(config_test PRIVATE gesturecl::train)
 gesturecl_add_test(train_test SOURCES train_test.cpp LABELS train)
-target_link_libraries(train_test PRIVATE gesturecl::train)
+target_link_libraries(train_test PRIVATE gesturecl::eval)
 gesturecl_add_test(eval_test SOURCES eval_test.cpp LABELS train)
 target_link_libraries(eval_test PRIVATE gesturecl::train)
 gesturecl_add_test(generate_test SOURCES generate_test.cpp LABELS app)
@@ -128,6 +128,17 @@ gesturecl_add_oclgrind_test(optim_oclgrind optim_test "Optim.SingleSteps*:Optim.
 add_test(NAME docs_cover_every_flag
          COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/docs/docs_test.py" $<TARGET_FILE:gesturecl> "${PROJECT_SOURCE_DIR}")
 set_tests_properties(docs_cover_every_flag PROPERTIES LABELS "app" TIMEOUT 120)
+
+# The rooms' includes point down the layout's order (docs/developing.md), never back up.
+add_test(NAME include_graph_points_down
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/docs/include_graph_test.py" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(include_graph_points_down PROPERTIES LABELS "app" TIMEOUT 60)
+
+# cmake --install into a moved temporary prefix, then the pipeline from there (the installed
+# command finds its configs, joint maps and scripts relative to itself).
+add_test(NAME install_and_run_from_prefix
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh" "${PROJECT_BINARY_DIR}")
+set_tests_properties(install_and_run_from_prefix PROPERTIES LABELS "app" TIMEOUT 600)
 
 # The command line end to end (init, inspect, their errors).
 add_test(NAME cli_checkpoint_commands

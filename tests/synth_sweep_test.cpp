@@ -1,5 +1,5 @@
 // No phase of a synthetic take reaches past its end, whatever the seed and the length
-// (data/synth_motion.cpp): every take passes prepare's check of its phases against the take
+// (data/synth/synth_motion.cpp): every take passes prepare's check of its phases against the take
 // (data::frame_labels, which refused synth_006 of `make demo`'s corpus before: a stroke's hold
 // ended 0.16 s after its 60 s take). The takes are made as `gesturecl synth` makes the first
 // take of a corpus (the same seeding, speech and motion), without writing files.
@@ -16,8 +16,8 @@
 
 #include "data/audio.hpp"
 #include "data/phases.hpp"
-#include "data/synth_motion.hpp"
-#include "data/synth_speech.hpp"
+#include "data/synth/synth_motion.hpp"
+#include "data/synth/synth_speech.hpp"
 
 namespace gesturecl {
 namespace {

@@ -10,8 +10,8 @@
 #include <map>
 #include <sstream>
 
-#include "data/synth_corpus.hpp"
-#include "data/synth_motion.hpp"
+#include "data/synth/synth_corpus.hpp"
+#include "data/synth/synth_motion.hpp"
 #include "train/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "data/synth_corpus.hpp"
+#include "data/synth/synth_corpus.hpp"
 
 namespace gesturecl::testing {
 

@@ -14,10 +14,10 @@
 
 #include "nn/checkpoint.hpp"
 #include "io/safetensors.hpp"
-#include "data/synth_corpus.hpp"
+#include "data/synth/synth_corpus.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"
-#include "train/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl {
@@ -282,9 +282,9 @@ TEST_F(TrainRunTest, WithoutPhaseTheClassifierIsLeftOut) {
   EXPECT_EQ(nn::read_checkpoint_info(dir + "/model.safetensors").networks, std::vector<std::string>{"generator"});
 
   std::string text;
-  train::EvalOptions eo;
+  eval::EvalOptions eo;
   eo.cache = cache_;
-  const nlohmann::json r = train::evaluate_run(testing::test_context(), dir, eo, text);
+  const nlohmann::json r = eval::evaluate_run(testing::test_context(), dir, eo, text);
   EXPECT_FALSE(r.contains("classifier"));
   EXPECT_FALSE(r.contains("phases"));
   EXPECT_FALSE(r["output"].contains("phases_vs_annotation"));

@@ -15,7 +15,6 @@ add_library(gesturecl_train STATIC
     generate.cpp
     held_out.cpp
     motion_metrics.cpp
-    evaluate.cpp
     provenance.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 # build_info.hpp (the version and git commit, for the provenance that models record), rewritten
@@ -30,7 +29,6 @@ add_dependencies(gesturecl_train gesturecl_build_info)
 target_include_directories(gesturecl_train PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_features(gesturecl_train PUBLIC cxx_std_17)
 target_link_libraries(gesturecl_train PUBLIC gesturecl::nn gesturecl::data PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
-target_compile_definitions(gesturecl_train PRIVATE GESTURECL_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 if(MPI_CXX_FOUND)
   target_link_libraries(gesturecl_train PRIVATE MPI::MPI_CXX)
   # The C API only: OpenMPI's and MPICH's deprecated C++ bindings stay out.

@@ -1,6 +1,7 @@
 #include "train/config.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/resources.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +13,6 @@
 #include <sstream>
 #include <toml++/toml.h>
 #include <vector>
-
-#ifndef GESTURECL_CONFIG_DIR
-#error "GESTURECL_CONFIG_DIR must name the source tree's configs/ (set by train/CMakeLists.txt)"
-#endif
 
 namespace gesturecl::train {
 
@@ -532,7 +529,7 @@ std::string joint_map_path(const Config& config, const std::string& name_or_path
     return (p.is_absolute() ? p : base / p).string();
   }
   std::vector<fs::path> tried = {base / "joint_maps" / (name_or_path + ".toml"),
-                                 fs::path(GESTURECL_CONFIG_DIR) / "joint_maps" / (name_or_path + ".toml")};
+                                 fs::path(io::resource_dir("configs")) / "joint_maps" / (name_or_path + ".toml")};
   for (const fs::path& p : tried)
     if (fs::exists(p)) return p.string();
   throw ConfigError(config.source + ": no joint map '" + name_or_path + "' (looked for " + tried[0].string() +

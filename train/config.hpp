@@ -126,7 +126,7 @@ data::WindowOptions window_options(const Config& config);
 // there; unknown keys are refused.
 data::JointMap load_joint_map(const std::string& path);
 // The joint map a config names: a path (relative to the config's folder), or a name looked up
-// as joint_maps/NAME.toml beside the config, then in the source tree's configs/.
+// as joint_maps/NAME.toml beside the config, then in gesturecl's own configs/ (io/resources.hpp: the source tree's, or PREFIX/share/gesturecl's once installed).
 std::string joint_map_path(const Config& config, const std::string& name_or_path);
 
 }  // namespace gesturecl::train

@@ -4,7 +4,7 @@
 // every global batch (rank r: sequences r*B/N .. (r+1)*B/N - 1 of each batch of B); gradients
 // are averaged over the ranks before every optimizer step of every network, so every rank holds
 // the same weights at every step. What depends on the whole batch is computed over the global
-// batch (nn/layers/replicas.hpp): batch norm's statistics, minibatch discrimination's comparisons, the
+// batch (nn/replicas.hpp): batch norm's statistics, minibatch discrimination's comparisons, the
 // continuity penalty's neighbouring windows across ranks, the classifier's cross-entropy
 // normaliser, and the logged losses and accuracies (so §6.1's rule sees global accuracies and
 // every rank decides alike). Rank 0 alone writes the run folder and prints.
@@ -23,7 +23,7 @@
 #include <memory>
 #include <string>
 
-#include "nn/layers/replicas.hpp"
+#include "nn/replicas.hpp"
 
 namespace gesturecl::train {
 

@@ -107,7 +107,7 @@ void Steps::continuity(const Buffer<float>& y, int T, int B, int J, float weight
   // first window pairs with the previous replica's last. Every replica gathers every share of
   // y (T, B, J) and lays them out as the global (T, P*B, J); the penalty's value is then the
   // global one, and this replica keeps the gradient of its own columns, times P (the convention
-  // of nn/layers/replicas.hpp: the steps divide every gradient by P when they average).
+  // of nn/replicas.hpp: the steps divide every gradient by P when they average).
   const int P = replicas_->count(), r = replicas_->index(), BJ = B * J, n = T * BJ;
   nn::ensure_size(ctx_, y_gathered_, size_t(P) * n);
   nn::ensure_size(ctx_, y_global_, size_t(P) * n);

@@ -5,14 +5,14 @@
 // with the batch statistics and updates the running ones; inference mode uses the running ones.
 // Parameters "<prefix>.weight" (gamma, init 1) and "<prefix>.bias" (beta, init 0); buffers
 // "<prefix>.running_mean" (init 0) and "<prefix>.running_var" (init 1).
-// With replicas (data-parallel training, nn/layers/replicas.hpp) the training statistics, and the sums
+// With replicas (data-parallel training, nn/replicas.hpp) the training statistics, and the sums
 // of the backward pass, are over the global batch: every replica normalises with the same mean
 // and variance and updates the same running statistics, as one process with the whole batch.
 #pragma once
 
 #include "backend/kernel.hpp"
 #include "nn/layers/param.hpp"
-#include "nn/layers/replicas.hpp"
+#include "nn/replicas.hpp"
 
 namespace gesturecl::nn {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "backend/kernel.hpp"
-#include "nn/layers/call_log.hpp"
+#include "backend/call_log.hpp"
 #include "nn/layers/tensor_ops.hpp"
 
 namespace gesturecl::nn {

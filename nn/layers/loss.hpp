@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "nn/layers/reduce.hpp"
-#include "nn/layers/replicas.hpp"
+#include "nn/replicas.hpp"
 
 namespace gesturecl::nn {
 
@@ -21,7 +21,7 @@ class Loss {
  public:
   explicit Loss(Context& ctx);
   // Data-parallel training: softmax_xent's normaliser (the annotated frames' weight) is the
-  // global batch's, divided by count() (nn/layers/replicas.hpp's convention: each replica's gradient
+  // global batch's, divided by count() (nn/replicas.hpp's convention: each replica's gradient
   // is count() times its share of the global mean's, and the steps average them). The other
   // losses are means over equal shares and need nothing.
   void set_replicas(Replicas* r) { replicas_ = r; }

@@ -4,7 +4,7 @@
 //   o[i,k] = sum_{j != i} exp(-||M[i,k,:] - M[j,k,:]||_1);
 //   out (N, A + K) = concat(x, o).
 // The parameter is "<prefix>.weight" of shape (A, K, C).
-// With replicas (data-parallel training, nn/layers/replicas.hpp) each replica holds N of the global
+// With replicas (data-parallel training, nn/replicas.hpp) each replica holds N of the global
 // batch's samples and o[i,k] sums over every sample j of the global batch: the replicas' M rows
 // are gathered (and, backward, their g = dL/do), so eq. 2 compares within the same batch as one
 // process does, not within a replica's share.
@@ -12,7 +12,7 @@
 
 #include "nn/layers/gemm.hpp"
 #include "nn/layers/param.hpp"
-#include "nn/layers/replicas.hpp"
+#include "nn/replicas.hpp"
 #include "nn/layers/tensor_ops.hpp"
 
 namespace gesturecl::nn {

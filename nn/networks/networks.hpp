@@ -42,7 +42,7 @@ struct Networks {
   void init(std::uint64_t seed) {
     for (Network* n : all()) n->init(seed);
   }
-  // Data-parallel training (nn/layers/replicas.hpp): the layers that see the whole batch — the
+  // Data-parallel training (nn/replicas.hpp): the layers that see the whole batch — the
   // generator's and the classifier's batch norm, minibatch discrimination — see every
   // replica's share (null: this process's batch alone).
   void set_replicas(Replicas* r) {

@@ -1,5 +1,5 @@
 // The speech of the synthetic corpus (`gesturecl synth`): sentences built from the project's
-// word lists (data/synth_speech.cpp) by simple grammar templates, spoken by the espeak-ng program
+// word lists (data/synth/synth_speech.cpp) by simple grammar templates, spoken by the espeak-ng program
 // (US English, one process per sentence) with a rate, pitch and pitch range drawn per sentence
 // and one or two emphasised words (SSML <prosody range>, <emphasis>),
 // separated by pauses of varied length and, now and then, a long silence. So the prosody varies

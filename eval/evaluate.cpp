@@ -1,4 +1,4 @@
-#include "train/evaluate.hpp"
+#include "eval/evaluate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include "data/model_skeleton.hpp"
 #include "data/phases.hpp"
-#include "data/synth_motion.hpp"
+#include "data/synth/synth_motion.hpp"
 #include "nn/checkpoint.hpp"
 #include "train/batches.hpp"
 #include "train/dataset_cache.hpp"
@@ -18,7 +18,11 @@
 #include "train/motion_metrics.hpp"
 #include "train/steps.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
+
+// A run is measured with training's own pieces: its batches and steps (the window view), the
+// generation path it validates with (held_out) and its measures.
+using namespace gesturecl::train;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -421,4 +425,4 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   return report;
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

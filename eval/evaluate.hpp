@@ -32,7 +32,7 @@
 
 #include "backend/context.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 struct EvalOptions {
   std::string cache;   // empty: the one the run was trained on (RUN_DIR/dataset.txt)
@@ -42,4 +42,4 @@ struct EvalOptions {
 // The report; `text` receives the tables.
 nlohmann::json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& options, std::string& text);
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

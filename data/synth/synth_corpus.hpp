@@ -1,6 +1,6 @@
 // `gesturecl synth`: a synthetic speech-gesture corpus in the formats of a real dataset, per
-// take NAME.wav (espeak-ng speech, data/synth_speech.hpp), NAME.bvh (120 fps, the procedural
-// gesture model, data/synth_motion.hpp) and NAME.tsv (the true phases, the nine labels of
+// take NAME.wav (espeak-ng speech, data/synth/synth_speech.hpp), NAME.bvh (120 fps, the procedural
+// gesture model, data/synth/synth_motion.hpp) and NAME.tsv (the true phases, the nine labels of
 // Table 1), so that `gesturecl prepare DIR --joint-map synthetic` reads it like any dataset.
 // The same seed and length give the same files. Every file is written atomically.
 #pragma once

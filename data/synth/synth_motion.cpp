@@ -1,4 +1,4 @@
-#include "data/synth_motion.hpp"
+#include "data/synth/synth_motion.hpp"
 
 #include <algorithm>
 #include <array>

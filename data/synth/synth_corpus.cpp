@@ -1,4 +1,4 @@
-#include "data/synth_corpus.hpp"
+#include "data/synth/synth_corpus.hpp"
 
 #include "io/atomic_file.hpp"
 
@@ -12,8 +12,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "data/synth_motion.hpp"
-#include "data/synth_speech.hpp"
+#include "data/synth/synth_motion.hpp"
+#include "data/synth/synth_speech.hpp"
 
 namespace gesturecl::data {
 

@@ -1,14 +1,14 @@
 // A process-wide record of calls of one kind while a CallLog<Call> lives (one log of a kind at
 // a time): the layers call CallLog<Call>::record, which does nothing when no log is live. The
-// benchmarks use it to find the shapes a training step runs (nn::GemmCallLog in nn/layers/gemm.hpp,
-// nn::RecurrentCallLog in nn/layers/recurrent.hpp) and time a peer library on the same shapes.
+// benchmarks use it to find the shapes a training step runs (GemmCallLog in nn/layers/gemm.hpp,
+// RecurrentCallLog in nn/layers/recurrent.hpp) and time a peer library on the same shapes.
 #pragma once
 
 #include <vector>
 
 #include "backend/error.hpp"
 
-namespace gesturecl::nn {
+namespace gesturecl {
 
 template <typename Call>
 class CallLog {
@@ -32,4 +32,4 @@ class CallLog {
   static inline CallLog* live_ = nullptr;
 };
 
-}  // namespace gesturecl::nn
+}  // namespace gesturecl

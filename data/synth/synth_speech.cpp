@@ -1,4 +1,4 @@
-#include "data/synth_speech.hpp"
+#include "data/synth/synth_speech.hpp"
 
 #include <unistd.h>
 
