@@ -7,6 +7,7 @@
 #include <charconv>
 #include <iostream>
 #include <new>
+#include <regex>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
 
@@ -203,6 +204,9 @@ int run(int argc, char** argv) {
     std::string what = e.what();
     std::replace(what.begin(), what.end(), '\n', ' ');
     if (what == "A subcommand is required") what = "no command given (gesturecl --help lists them)";
+    // CLI11's "--json: 1 required TEXT:PATH missing" as a person would say it.
+    static const std::regex missing_value(R"(^(\S+): \d+ required (\S+) missing$)");
+    what = std::regex_replace(what, missing_value, "$1 needs a value ($2)");
     std::cerr << "gesturecl: error: " << (where.empty() ? "" : where + ": ") << what
               << (where.empty() ? "" : " (gesturecl " + where + " --help)") << "\n";
     return 2;

@@ -43,7 +43,22 @@ Kernel Kernel::from_program(Context& ctx, const cl::Program& program, const std:
     k.max_work_group_size_ = std::min(k.max_work_group_size_, cap);
   }
   k.max_work_group_size_ = std::max<std::size_t>(k.max_work_group_size_, 1);
+  cl_check(k.kernel_.getInfo(CL_KERNEL_NUM_ARGS, &k.num_args_), "clGetKernelInfo(CL_KERNEL_NUM_ARGS)", name);
+  k.set_.assign(k.num_args_, false);
+  k.unset_ = k.num_args_;
   return k;
+}
+
+void Kernel::check_count(cl_uint first, std::size_t count, bool all) const {
+  if (ctx_ == nullptr) throw BackendError("arguments for an empty Kernel object");
+  if (all && count != num_args_) {
+    throw BackendError("kernel " + name_ + " takes " + std::to_string(num_args_) + " arguments (CL_KERNEL_NUM_ARGS), " +
+                       "the host gives " + std::to_string(count));
+  }
+  if (first + count > num_args_) {
+    throw BackendError("kernel " + name_ + " takes " + std::to_string(num_args_) + " arguments (CL_KERNEL_NUM_ARGS), " +
+                       "the host sets " + std::to_string(first) + " .. " + std::to_string(first + count - 1));
+  }
 }
 
 Range Kernel::fit_local(const Range& preferred) const {
@@ -68,6 +83,12 @@ Range Kernel::fit_local(const Range& preferred) const {
 
 cl::Event Kernel::launch(const Range& global, const Range& local) {
   if (ctx_ == nullptr) throw BackendError("launch of an empty Kernel object");
+  if (unset_ != 0) {
+    cl_uint first = 0;
+    while (first < num_args_ && set_[first]) ++first;
+    throw BackendError("kernel " + name_ + ": argument " + std::to_string(first) + " of " + std::to_string(num_args_) +
+                       " was never set (" + std::to_string(unset_) + " unset)");
+  }
   const bool driver_chooses = local.size[0] == 0;
   const std::size_t dims = std::max(global.dims, driver_chooses ? std::size_t{1} : local.dims);
 

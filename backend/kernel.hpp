@@ -56,14 +56,24 @@ class Kernel {
   // dimension is halved. A preference that fits is returned unchanged.
   Range fit_local(const Range& preferred) const;
 
-  // Sets arguments 0, 1, ... in order. Buffers pass their cl_mem; other values by value.
+  // The kernel's argument count, CL_KERNEL_NUM_ARGS, read when the kernel is created.
+  cl_uint num_args() const { return num_args_; }
+
+  // Sets every argument, 0, 1, ... in order: exactly num_args() values, or a BackendError that
+  // names the kernel and both counts (a host call that fell out of step with its kernel fails
+  // here, not as a wrong result). Buffers pass their cl_mem; other values by value.
   template <typename... Args>
   Kernel& args(const Args&... values) {
-    return args_from(0, values...);
+    check_count(0, sizeof...(values), true);
+    cl_uint index = 0;
+    (set_arg(index++, values), ...);
+    return *this;
   }
-  // Sets arguments first, first + 1, ... in order (a kernel whose arguments come in groups).
+  // Sets arguments first, first + 1, ... in order (a kernel whose arguments come in groups);
+  // the group must lie inside num_args(). launch() refuses while any argument was never set.
   template <typename... Args>
   Kernel& args_from(cl_uint first, const Args&... values) {
+    check_count(first, sizeof...(values), false);
     cl_uint index = first;
     (set_arg(index++, values), ...);
     return *this;
@@ -74,15 +84,24 @@ class Kernel {
   cl::Event launch(const Range& global, const Range& local = Range(0));
 
  private:
+  void check_count(cl_uint first, std::size_t count, bool all) const;
+  void mark_set(cl_uint index) {
+    if (!set_[index]) {
+      set_[index] = true;
+      --unset_;
+    }
+  }
   template <typename T>
   void set_arg(cl_uint index, const Buffer<T>& buffer) {
     cl_check(kernel_.setArg(index, buffer.cl()), "clSetKernelArg",
              name_ + " argument " + std::to_string(index));
+    mark_set(index);
   }
   // A null __global pointer (OpenCL 1.2 allows it); kernels test such pointers for 0.
   void set_arg(cl_uint index, std::nullptr_t) {
     cl_check(kernel_.setArg(index, sizeof(cl_mem), nullptr), "clSetKernelArg",
              name_ + " argument " + std::to_string(index) + " (null buffer)");
+    mark_set(index);
   }
   // A buffer that may be absent: null when the pointer is null.
   template <typename T>
@@ -99,12 +118,16 @@ class Kernel {
     static_assert(!std::is_pointer_v<T>, "host pointers cannot be kernel arguments");
     cl_check(kernel_.setArg(index, sizeof(T), &value), "clSetKernelArg",
              name_ + " argument " + std::to_string(index));
+    mark_set(index);
   }
 
   Context* ctx_ = nullptr;
   cl::Kernel kernel_;
   std::string name_;
   std::size_t max_work_group_size_ = 0;
+  cl_uint num_args_ = 0;
+  std::vector<bool> set_;  // which arguments have been set since creation
+  cl_uint unset_ = 0;      // how many have not
 };
 
 }  // namespace gesturecl

@@ -8,7 +8,9 @@ namespace gesturecl::io {
 std::string number(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "NaN" : (v > 0 ? "inf" : "-inf");
   char text[64];
-  if (std::fabs(v) >= 1000) {
+  if (std::fabs(v) >= 1e6) {
+    std::snprintf(text, sizeof text, "%.4g", v);
+  } else if (std::fabs(v) >= 1000) {
     std::snprintf(text, sizeof text, "%.0f", v);
   } else {
     std::snprintf(text, sizeof text, "%.4g", v);

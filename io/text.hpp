@@ -6,7 +6,8 @@
 
 namespace gesturecl::io {
 
-// Up to four significant digits, no trailing zeros; whole numbers from 1000 up as integers.
+// Up to four significant digits, no trailing zeros; from 1000 to a million as whole numbers,
+// beyond in exponent form (2.5e+07).
 std::string number(double v);
 
 // "1 take", "3 takes"; plural defaults to singular + "s".

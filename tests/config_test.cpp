@@ -97,7 +97,7 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
                "[phase_classifier] inputs (3 x [skeleton] arm_joints + F0) is 49, but must be 7");
   expect_error("[skeleton]\nfinger_pairs = [[\"left_thumb_tip\"]]\n", "finger_pairs: each entry must be [fingertip, wrist]");
   expect_error("[generator]\nspeech_features = 30\n", "[motion_discriminator] inputs (3 x [generator] joints + speech_features) is 90, but must be 93");
-  expect_error("[features]\npreemphasis = 1.5\n", "preemphasis must be in [0.000000, 1.000000], got 1.5");
+  expect_error("[features]\npreemphasis = 1.5\n", "preemphasis must be in [0, 1], got 1.5");
   expect_error("[phase_classifier]\npitch = false\n",
                "[phase_classifier] inputs (3 x [skeleton] arm_joints; pitch = false) is 49, but must be 48");
   expect_error("[phase_classifier]\npitch = 1\n", "[phase_classifier] pitch must be true or false");

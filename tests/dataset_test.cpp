@@ -110,7 +110,7 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
   skipped("bad_length", "more than the tolerance of 0.5");
   skipped("bad_truncated", take("bad_truncated", ".wav") + ": truncated");
   skipped("bad_label", take("bad_label", ".tsv") + ":1: unknown phase label 'wiggle'");
-  skipped("bad_outside", take("bad_outside", ".tsv") + ":2: the segment 6.000000-9.000000 s is outside its take");
+  skipped("bad_outside", take("bad_outside", ".tsv") + ":2: the segment 6-9 s is outside its take");
   skipped("bad_joint", take("bad_joint", ".bvh") + ": the joint map 'cmu'");
   skipped("orphan", "no motion");
 

@@ -129,7 +129,7 @@ TEST(Phases, FrameLabelsAt20Fps) {
   const auto four = data::frame_labels(s, 20, 20.0, 4, 1.0);
   EXPECT_EQ(four[14], 3);  // retract -> other
   expect_error([&] { data::frame_labels({{0.5, 1.4, Phase::Hold, "take.tsv:3"}}, 20, 20.0, 6, 1.0); },
-               "take.tsv:3: the segment 0.500000-1.400000 s is outside its take (0-1.000000 s)");
+               "take.tsv:3: the segment 0.5-1.4 s is outside its take (0-1 s)");
   expect_error([&] { data::frame_labels({{0.5, 0.4, Phase::Hold, "take.tsv:2"}}, 20, 20.0, 6, 1.0); },
                "take.tsv:2: the segment ends");
   expect_error([&] { data::frame_labels({{0.0, 0.5, Phase::Hold, "x:1"}, {0.3, 0.6, Phase::Stroke, "x:2"}}, 20, 20.0, 6, 1.0); },

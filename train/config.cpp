@@ -2,6 +2,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/resources.hpp"
+#include "io/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -69,8 +70,8 @@ class Keys {
       const auto d = v.value<double>();
       if (!d || !(v.is_floating_point() || v.is_integer())) self.fail(v, std::string(key) + " must be a number");
       if (!(*d >= lo && *d <= hi)) {
-        self.fail(v, std::string(key) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                         "], got " + std::to_string(*d));
+        self.fail(v, std::string(key) + " must be in [" + io::number(lo) + ", " + io::number(hi) + "], got " +
+                         io::number(*d));
       }
       field = static_cast<float>(*d);
     };

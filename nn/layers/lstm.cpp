@@ -10,7 +10,18 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
       forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step"),
       backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step"),
       cs_(ctx, 1), hd_(ctx, 1), d_gates_(ctx, 1), dc_carry_(ctx, 1), dhrec_(ctx, 1), c_n_(ctx, 1),
-      w_hh_panels_(ctx, static_cast<size_t>(4) * hidden_size * hidden_size) {}
+      w_hh_panels_(ctx, static_cast<size_t>(4) * hidden_size * hidden_size) {
+  // The fused steps take two direction sets and a tail (kernels/lstm.cl): the host's set sizes
+  // must be the kernel's, checked against CL_KERNEL_NUM_ARGS once, here.
+  const auto check = [](const Kernel& k, cl_uint set, cl_uint tail) {
+    if (k.num_args() != 2 * set + tail) {
+      throw BackendError("kernel " + k.name() + " takes " + std::to_string(k.num_args()) + " arguments; nn/layers/lstm.hpp "
+                         "expects two sets of " + std::to_string(set) + " and " + std::to_string(tail) + " more");
+    }
+  };
+  check(forward_step_, kForwardStepArgs, 4);
+  check(backward_step_, kBackwardStepArgs, 2);
+}
 
 void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                    const Buffer<float>* c0, bool train, RngKey key) {
@@ -163,7 +174,7 @@ void BiLstm::forward(const Buffer<float>& x, int T, int B, Buffer<float>& out, b
   }
   fwd_.forward_begin(x, T, B, nullptr, nullptr, train, key);
   rev_.forward_begin(x, T, B, nullptr, nullptr, train, key_r);
-  Kernel& k = fwd_.forward_step_;
+  Kernel& k = fwd_.forward_step_kernel();
   Range items = fwd_.step_items(8);
   items.size[2] = 2;
   for (int s = 0; s < T; ++s) {
@@ -186,13 +197,13 @@ void BiLstm::backward(const Buffer<float>* dout, const Buffer<float>* dh_n_fwd,
   }
   fwd_.backward_begin(nullptr);
   rev_.backward_begin(nullptr);
-  Kernel& k = fwd_.backward_step_;
+  Kernel& k = fwd_.backward_step_kernel();
   Range items = fwd_.step_items(32);
   items.size[2] = 2;
-  for (int s = fwd_.T_ - 1; s >= 0; --s) {
+  for (int s = fwd_.steps() - 1; s >= 0; --s) {
     fwd_.backward_step_args(k, 0, s, dout_f, dh_n_fwd);
     rev_.backward_step_args(k, 1, s, dout_r, dh_n_rev);
-    k.args_from(2 * Lstm::kBackwardStepArgs, fwd_.B_, H).launch(items, Range(1, 1, 1));
+    k.args_from(2 * Lstm::kBackwardStepArgs, fwd_.batch(), H).launch(items, Range(1, 1, 1));
   }
   fwd_.backward_end(dx, accumulate_dx, nullptr, nullptr);
   rev_.backward_end(dx, dx != nullptr || accumulate_dx, nullptr, nullptr);

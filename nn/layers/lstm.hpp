@@ -45,12 +45,17 @@ class Lstm : public Recurrent {
   // Final cell state (B, H) of the last forward.
   const Buffer<float>& c_n() const { return c_n_; }
 
- private:
-  friend class BiLstm;
-  // The passes in parts, so that a BiLstm launches its two directions' fused steps of the same
-  // index together: lstm_forward_step and lstm_backward_step take two argument sets
-  // (kernels/lstm.cl), the launch's dimension 2 picks one, a single LSTM uses set 0 alone.
+  // The step API: the passes in parts, so that a layer running two LSTMs together (BiLstm)
+  // launches their fused steps of the same index as one: lstm_forward_step and
+  // lstm_backward_step take two argument sets and a tail (kernels/lstm.cl; the set sizes are
+  // checked against CL_KERNEL_NUM_ARGS when the layer is made), the launch's dimension 2 picks
+  // a set, and a single LSTM uses set 0 alone. A caller runs begin, then per step the
+  // step_args of each direction into one kernel and its tail, then end.
   static constexpr cl_uint kForwardStepArgs = 12, kBackwardStepArgs = 16;
+  Kernel& forward_step_kernel() { return forward_step_; }
+  Kernel& backward_step_kernel() { return backward_step_; }
+  int steps() const { return T_; }   // T of the last forward
+  int batch() const { return B_; }   // B of the last forward
   bool fused_forward() const { return fused_step && H_ % 8 == 0; }
   bool fused_backward() const {
     return fused_step && H_ % 32 == 0 && backward_step_fits(H_, ctx_.wide_vectors());
@@ -62,14 +67,16 @@ class Lstm : public Recurrent {
   // Processing step s: argument set `set` of lstm_forward_step in k (fused), or the GEMM and
   // the pointwise kernel (unfused).
   void forward_step_args(Kernel& k, cl_uint set, int s, SeqView out);
-  void forward_unfused_step(int s, SeqView out);
   void forward_end(SeqView out);  // the final states
   // (H / 8, row groups) or (H / 32, row groups) work-items of one direction's fused step.
   Range step_items(int units_per_item) const;
   void backward_begin(const Buffer<float>* dc_n);
   void backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const Buffer<float>* dh_n);
-  void backward_unfused_step(int s, SeqView dout, const Buffer<float>* dh_n);
   void backward_end(Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0, Buffer<float>* dc0);
+
+ private:
+  void forward_unfused_step(int s, SeqView out);
+  void backward_unfused_step(int s, SeqView dout, const Buffer<float>* dh_n);
 
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, backward_step_;
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state

@@ -62,5 +62,5 @@ set +e
 status=$?
 set -e
 [[ $status != 0 ]] || fail "--json without a file name was accepted"
-grep -q -- "--json needs a file name" "$dir/out2" || { cat "$dir/out2"; fail "the --json message"; }
+grep -q -- "gesturecl: error: bench: --json needs a value" "$dir/out2" || { cat "$dir/out2"; fail "the --json message"; }
 echo "bench_json_test: all checks passed"
