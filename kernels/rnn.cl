@@ -43,7 +43,7 @@ __kernel void rnn_state_grad(__global float* dh0, __global const float* carry,
 #if GESTURECL_NATIVE_PREFETCH
 #define RNN_PREFETCH(p) __builtin_prefetch(p)
 #else
-#define RNN_PREFETCH(p)
+#define RNN_PREFETCH(p) ((void)(p))  // evaluated and dropped: no unused-variable warning, no code
 #endif
 
 // ---- The gates' activations, scalar and 8- and 16-wide (rnn_sigmoid8, rnn_tanh16, ...).

@@ -199,6 +199,11 @@ endforeach()
 add_executable(llvmpipe_loop_limit drivers/llvmpipe_loop_limit.c)
 set_source_files_properties(drivers/llvmpipe_loop_limit.c PROPERTIES LANGUAGE CXX)
 target_link_libraries(llvmpipe_loop_limit PRIVATE OpenCL::OpenCL OpenCL::Headers)
+# Every program the host builds compiles with clang -Wall -Wextra and no warning, both tile
+# forms, with and without fp64, fma and native prefetch (skipped without clang).
+add_test(NAME kernels_compile_without_warnings
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/drivers/kernel_warnings_test.sh" "${PROJECT_SOURCE_DIR}/kernels")
+set_tests_properties(kernels_compile_without_warnings PROPERTIES LABELS "kernels" TIMEOUT 120)
 add_test(NAME llvmpipe_loop_limit_reproducer_on_pocl
          COMMAND llvmpipe_loop_limit "Portable Computing Language")
 set_tests_properties(llvmpipe_loop_limit_reproducer_on_pocl PROPERTIES LABELS "backend" TIMEOUT 120)
