@@ -1,6 +1,6 @@
 // A process-wide record of calls of one kind while a CallLog<Call> lives (one log of a kind at
 // a time): the layers call CallLog<Call>::record, which does nothing when no log is live. The
-// benchmarks use it to find the shapes a training step runs (GemmCallLog in nn/layers/gemm.hpp,
+// benchmarks use it to find the shapes a training step runs (GemmCallLog in nn/ops/gemm.hpp,
 // RecurrentCallLog in nn/layers/recurrent.hpp) and time a peer library on the same shapes.
 #pragma once
 

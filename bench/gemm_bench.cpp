@@ -6,7 +6,7 @@
 
 #include "bench/bench_util.hpp"
 #include "bench/flops.hpp"
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 
 namespace gesturecl::bench {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench/bench_util.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::bench {
 

@@ -25,14 +25,14 @@
 #include "conformance/rnn_util.hpp"
 #include "nn/layers/batchnorm.hpp"
 #include "nn/layers/dense.hpp"
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 #include "nn/layers/gru.hpp"
 #include "nn/layers/loss.hpp"
 #include "nn/layers/lstm.hpp"
 #include "nn/layers/minibatch.hpp"
-#include "nn/layers/optim.hpp"
-#include "nn/layers/reduce.hpp"
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/optim/optim.hpp"
+#include "nn/ops/reduce.hpp"
+#include "nn/ops/sequence_ops.hpp"
 #include "nn/layers/softmax.hpp"
 
 namespace gesturecl::conformance {

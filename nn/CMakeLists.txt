@@ -1,22 +1,23 @@
-# nn/: layers/ (the operations over the kernels, parameters, initialisation, the call logs and
-# the replicas interface), networks/ (the six networks and their config), checkpoint (the
-# networks in a safetensors file, io/safetensors.hpp). One library.
+# nn/: layers/ (a layer's forward and backward over the kernels; parameters, initialisation),
+# ops/ (GEMM, tensor and sequence helpers, reductions), optim/ (the optimizers), networks/ (the
+# six networks and their config), checkpoint (the networks in a safetensors file,
+# io/safetensors.hpp), replicas (the data-parallel interface). One library.
 add_library(gesturecl_nn STATIC
     layers/batchnorm.cpp
     layers/dense.cpp
     layers/dropout.cpp
-    layers/gemm.cpp
     layers/gru.cpp
     layers/init.cpp
     layers/loss.cpp
     layers/lstm.cpp
     layers/minibatch.cpp
-    layers/optim.cpp
     layers/recurrent.cpp
-    layers/reduce.cpp
-    layers/sequence_ops.cpp
     layers/softmax.cpp
-    layers/tensor_ops.cpp
+    ops/gemm.cpp
+    ops/reduce.cpp
+    ops/sequence_ops.cpp
+    ops/tensor_ops.cpp
+    optim/optim.cpp
     networks/discriminator_inputs.cpp
     networks/generator.cpp
     networks/minibatch_discriminator.cpp

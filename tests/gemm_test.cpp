@@ -1,10 +1,10 @@
-// GEMM (nn/layers/gemm.hpp, kernels/gemm.cl) in its three forms against the reference, over odd sizes
+// GEMM (nn/ops/gemm.hpp, kernels/gemm.cl) in its three forms against the reference, over odd sizes
 // and the networks' shapes, with offsets, leading dimensions, beta and bias; its backward (the
 // GEMMs of dA, dB and the bias column sums) against the reference and finite differences.
 #include <gtest/gtest.h>
 
-#include "nn/layers/gemm.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/gemm.hpp"
+#include "nn/ops/tensor_ops.hpp"
 #include "conformance/reference/gemm.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

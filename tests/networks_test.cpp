@@ -16,7 +16,7 @@
 #include "nn/networks/discriminator_inputs.hpp"
 #include "nn/layers/init.hpp"
 #include "nn/layers/loss.hpp"
-#include "nn/layers/optim.hpp"
+#include "nn/optim/optim.hpp"
 #include "io/safetensors.hpp"
 #include "data/model_skeleton.hpp"
 #include "tests/network_test_util.hpp"

@@ -1,11 +1,11 @@
-// Optimizers (nn/layers/optim.hpp, kernels/optim.cl): single steps against the reference update rules,
+// Optimizers (nn/optim/optim.hpp, kernels/optim.cl): single steps against the reference update rules,
 // 200 Adam steps and 200 RMSprop steps of a least-squares problem on the device against the
 // reference optimizer run in double, gradient zeroing, and global-norm clipping.
 #include <gtest/gtest.h>
 
 #include "nn/layers/dense.hpp"
 #include "nn/layers/loss.hpp"
-#include "nn/layers/optim.hpp"
+#include "nn/optim/optim.hpp"
 #include "conformance/reference/dense.hpp"
 #include "conformance/reference/loss.hpp"
 #include "conformance/reference/optim.hpp"

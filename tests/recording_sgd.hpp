@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "nn/layers/optim.hpp"
+#include "nn/optim/optim.hpp"
 
 namespace gesturecl::testing {
 

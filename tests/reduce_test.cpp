@@ -1,4 +1,4 @@
-// Deterministic reductions (nn/layers/reduce.hpp, kernels/reduce.cl): sums against a double reference,
+// Deterministic reductions (nn/ops/reduce.hpp, kernels/reduce.cl): sums against a double reference,
 // the same bits on every rerun, means with a device divisor, squared sums, and the accuracy of
 // a discriminator's outputs.
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "nn/layers/reduce.hpp"
+#include "nn/ops/reduce.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 

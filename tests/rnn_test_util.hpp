@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "conformance/rnn_util.hpp"
-#include "nn/layers/optim.hpp"
+#include "nn/optim/optim.hpp"
 #include "nn/layers/recurrent.hpp"
 #include "conformance/reference/rnn_common.hpp"
 #include "tests/test_data.hpp"

@@ -1,9 +1,9 @@
-// Sequence helpers (nn/layers/sequence_ops.hpp, kernels/sequence.cl): each backward of the reference
+// Sequence helpers (nn/ops/sequence_ops.hpp, kernels/sequence.cl): each backward of the reference
 // against finite differences of its forward, and the device forward and backward against the
 // reference: frame offsets, the 21 -> 16 joint subset, time reversal, concatenation, last step.
 #include <gtest/gtest.h>
 
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/ops/sequence_ops.hpp"
 #include "conformance/reference/sequence.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"

@@ -35,8 +35,8 @@
 #include "nn/networks/discriminator_inputs.hpp"
 #include "nn/layers/loss.hpp"
 #include "nn/networks/networks.hpp"
-#include "nn/layers/optim.hpp"
-#include "nn/layers/reduce.hpp"
+#include "nn/optim/optim.hpp"
+#include "nn/ops/reduce.hpp"
 #include "train/batches.hpp"
 #include "train/config.hpp"
 

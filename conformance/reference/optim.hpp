@@ -1,4 +1,4 @@
-// Reference optimizer steps in double precision (the update rules of nn/layers/optim.hpp).
+// Reference optimizer steps in double precision (the update rules of nn/optim/optim.hpp).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Reference sequence helpers (the definitions of nn/layers/sequence_ops.hpp) and their backward
+// Reference sequence helpers (the definitions of nn/ops/sequence_ops.hpp) and their backward
 // passes, double precision. Sequences are (T, B, F) with BF = B * F values per step.
 #pragma once
 

@@ -20,7 +20,7 @@ void Dense::forward(const Buffer<float>& x, int N, Buffer<float>& y) {
   N_ = N;
   x_ = &x;
   y_ = &y;
-  // y = x W^T: an NT product (nn/layers/gemm.hpp picks dot products for a batch of rows, as the
+  // y = x W^T: an NT product (nn/ops/gemm.hpp picks dot products for a batch of rows, as the
   // discriminators' dense layers on B sequences, and transpose + NN for T*B rows).
   gemm_.run(GemmForm::NT, N, O_, I_, 1.0f, {&x, 0, I_}, {&weight.value, 0, I_}, 0.0f, {&y, 0, O_}, &bias.value);
   if (activation_ != Activation::Linear) {

@@ -4,9 +4,9 @@
 // forward() keeps references to x and y for backward(): both must stay alive until then.
 #pragma once
 
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 #include "nn/layers/param.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -2,12 +2,12 @@
 // unweighted mean) into value[slot] on the device and the gradient w.r.t. its input into grad,
 // scaled by `weight` and written, or added when accumulate is true, so that one gradient buffer
 // can collect several objectives (the generator's adversarial, MSE, continuity and finger
-// terms). Sums are deterministic (nn/layers/reduce.hpp); nothing is read back to the host.
+// terms). Sums are deterministic (nn/ops/reduce.hpp); nothing is read back to the host.
 #pragma once
 
 #include <vector>
 
-#include "nn/layers/reduce.hpp"
+#include "nn/ops/reduce.hpp"
 #include "nn/replicas.hpp"
 
 namespace gesturecl::nn {

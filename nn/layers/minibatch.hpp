@@ -10,10 +10,10 @@
 // process does, not within a replica's share.
 #pragma once
 
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 #include "nn/layers/param.hpp"
 #include "nn/replicas.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

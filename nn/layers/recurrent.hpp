@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "nn/layers/dropout.hpp"
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 #include "nn/layers/param.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -11,7 +11,7 @@
 // gradient.
 #pragma once
 
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
 

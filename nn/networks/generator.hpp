@@ -8,7 +8,7 @@
 #include "nn/layers/batchnorm.hpp"
 #include "nn/layers/dense.hpp"
 #include "nn/layers/gru.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 #include "nn/networks/network.hpp"
 #include "nn/networks/network_config.hpp"
 

@@ -11,11 +11,11 @@
 #pragma once
 
 #include "nn/layers/dense.hpp"
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 #include "nn/layers/minibatch.hpp"
 #include "nn/networks/network.hpp"
 #include "nn/networks/network_config.hpp"
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -9,7 +9,7 @@
 #include "nn/layers/lstm.hpp"
 #include "nn/networks/network.hpp"
 #include "nn/networks/network_config.hpp"
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -1,4 +1,4 @@
-#include "nn/layers/reduce.hpp"
+#include "nn/ops/reduce.hpp"
 
 #include "nn/layers/param.hpp"
 

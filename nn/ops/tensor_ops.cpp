@@ -1,4 +1,4 @@
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "nn/layers/gemm.hpp"
+#include "nn/ops/gemm.hpp"
 
 #include <algorithm>
 

@@ -7,8 +7,8 @@
 
 #include "backend/kernel.hpp"
 #include "nn/layers/param.hpp"
-#include "nn/layers/reduce.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/reduce.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -1,4 +1,4 @@
-#include "nn/layers/sequence_ops.hpp"
+#include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
 

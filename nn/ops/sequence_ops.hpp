@@ -4,7 +4,7 @@
 // or add to it when accumulate is true.
 #pragma once
 
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

@@ -7,7 +7,7 @@
 
 #include "backend/kernel.hpp"
 #include "backend/call_log.hpp"
-#include "nn/layers/tensor_ops.hpp"
+#include "nn/ops/tensor_ops.hpp"
 
 namespace gesturecl::nn {
 

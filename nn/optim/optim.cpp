@@ -1,4 +1,4 @@
-#include "nn/layers/optim.hpp"
+#include "nn/optim/optim.hpp"
 
 #include <cmath>
 
