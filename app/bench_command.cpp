@@ -1,6 +1,5 @@
 #include <unistd.h>
 
-#include <climits>
 #include <memory>
 #include <cstring>
 #include <iostream>

@@ -126,8 +126,9 @@ std::vector<std::string> check_and_reorder(CLI::App& cli, int argc, char** argv)
       rest.push_back(a);
     }
   }
+  const std::vector<CLI::App*> subs = cli.get_subcommands([](const CLI::App*) { return true; });
   std::vector<std::string> names;
-  for (const CLI::App* s : cli.get_subcommands([](const CLI::App*) { return true; })) names.push_back(s->get_name());
+  for (const CLI::App* s : subs) names.push_back(s->get_name());
   const auto help_or_version = [](const std::string& a) { return a == "-h" || a == "--help" || a == "--version"; };
   std::size_t at = 0;
   while (at < rest.size() && help_or_version(rest[at])) ++at;
@@ -135,7 +136,7 @@ std::vector<std::string> check_and_reorder(CLI::App& cli, int argc, char** argv)
     const std::string& word = rest[at];
     if (is_option_word(word)) throw UsageError("unknown option '" + word + "'" + closest(word, {"--device", "--quiet", "--verbose", "--help", "--version"}));
     CLI::App* sub = nullptr;
-    for (CLI::App* s : cli.get_subcommands([](const CLI::App*) { return true; }))
+    for (CLI::App* s : subs)
       if (s->get_name() == word) sub = s;
     if (sub == nullptr) throw UsageError("unknown command '" + word + "'" + closest(word, names) + " (the commands: " + joined(names) + ")");
     // The subcommand's options.
