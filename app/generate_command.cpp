@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "app/command.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/motion_export.hpp"
 #include "train/generate.hpp"
 
@@ -31,9 +31,9 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   o.allow_narrowband = args.allow_narrowband;
   const train::Generated g = train::generate_motion(ctx, model, args.speech, o);
   for (const std::string& w : g.warnings) std::cerr << "gesturecl: warning: " << w << "\n";
-  std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  std::vector<std::string> names(config::model_joint_names().begin(), config::model_joint_names().end());
   data::MotionMeta meta;
-  meta.parents = data::model_joint_parents();
+  meta.parents = config::model_joint_parents();
   meta.bone_lengths = model.bone_lengths;  // the training skeleton's, when the model records them
   data::write_motion(args.output, format, names, g.positions, g.frames, g.fps, meta);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

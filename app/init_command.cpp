@@ -11,7 +11,7 @@
 #include "backend/context.hpp"
 #include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "train/dataset_cache.hpp"
 
 namespace gesturecl::app {
@@ -28,7 +28,7 @@ int run_init(const GlobalOptions& global, const InitArgs& args) {
   const std::string& dataset = args.dataset;
   const std::optional<std::uint64_t> seed =
       args.seed.empty() ? std::optional<std::uint64_t>() : seed_value(args.seed);
-  train::Config config = config_path.empty() ? train::default_config() : train::load_config(config_path);
+  config::Config config = config_path.empty() ? config::default_config() : config::load_config(config_path);
   if (seed) config.seed = *seed;
   Context ctx(select_device_from_env(global.device));
   nn::Networks nets(ctx, config.networks);

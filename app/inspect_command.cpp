@@ -10,7 +10,7 @@
 #include <set>
 
 #include "app/command.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "nn/checkpoint.hpp"
 
 namespace gesturecl::app {
@@ -110,12 +110,12 @@ std::string describe_provenance(const std::string& text) {
           << d.value("seconds", 0.0) << " s, dataset.json FNV-1a " << d.value("index_fnv1a64", std::string("?")) << "\n";
     }
     if (p.contains("skeleton") && p["skeleton"].is_object() && p["skeleton"].contains("bone_lengths_cm") &&
-        p["skeleton"]["bone_lengths_cm"].is_array() && p["skeleton"]["bone_lengths_cm"].size() == size_t(data::kModelJoints)) {
+        p["skeleton"]["bone_lengths_cm"].is_array() && p["skeleton"]["bone_lengths_cm"].size() == size_t(config::kModelJoints)) {
       out << "  training skeleton, bone lengths (cm, from each joint's parent):";
       out << std::fixed << std::setprecision(1);
-      for (int j = 0; j < data::kModelJoints; ++j) {
+      for (int j = 0; j < config::kModelJoints; ++j) {
         const nlohmann::json& v = p["skeleton"]["bone_lengths_cm"][size_t(j)];
-        out << " " << data::model_joint_names()[size_t(j)] << " " << (v.is_number() ? v.get<double>() : 0.0);
+        out << " " << config::model_joint_names()[size_t(j)] << " " << (v.is_number() ? v.get<double>() : 0.0);
       }
       out << std::defaultfloat << "\n";
     }

@@ -21,9 +21,9 @@ int run_prepare(const PrepareArgs& args) {
   const std::string& cache_dir = args.cache_dir;
   const std::string& config_path = args.config;
   const std::string& joint_map = args.joint_map;
-  const train::Config config = config_path.empty() ? train::default_config() : train::load_config(config_path);
-  const std::string map_path = train::joint_map_path(config, joint_map.empty() ? config.data.joint_map : joint_map);
-  const data::JointMap map = train::load_joint_map(map_path);
+  const config::Config config = config_path.empty() ? config::default_config() : config::load_config(config_path);
+  const std::string map_path = config::joint_map_path(config, joint_map.empty() ? config.data.joint_map : joint_map);
+  const config::JointMap map = config::load_joint_map(map_path);
   std::cout << "prepare: " << data_dir << " -> " << cache_dir << " (joint map '" << map.name << "', " << map_path
             << ")" << std::endl;
   const train::DatasetCache c = train::prepare_dataset(

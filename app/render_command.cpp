@@ -25,7 +25,7 @@
 #include "app/motion_input.hpp"
 #include "io/atomic_file.hpp"
 #include "data/audio.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 
 extern char** environ;
 
@@ -141,8 +141,8 @@ int run_render(const RenderArgs& args, bool quiet) {
                       {"probe", args.probe < 0 ? nlohmann::json() : nlohmann::json(args.probe)},
                       {"probe_out", args.output + ".probe.json"}, {"quiet", quiet}};
   for (const std::string& m : args.motions) s["names"].push_back(fs::path(m).filename().string());
-  const std::vector<int> parents = data::model_joint_parents();
-  for (int j = 0; j < data::kModelJoints; ++j) s["bones"].push_back({parents[size_t(j)], j});
+  const std::vector<int> parents = config::model_joint_parents();
+  for (int j = 0; j < config::kModelJoints; ++j) s["bones"].push_back({parents[size_t(j)], j});
   io::write_file_atomic(spec.path, s.dump());
   std::cout << "render: " << frames << " frames at " << fps << " fps (" << frames / fps << " s), 1280x720"
             << (args.audio.empty() ? "" : ", with " + args.audio) << "\n";

@@ -11,7 +11,7 @@
 #include "io/text.hpp"
 #include "io/atomic_file.hpp"
 #include "backend/context.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "train/distributed.hpp"
 #include "train/provenance.hpp"
 #include "train/schedule.hpp"
@@ -69,7 +69,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   namespace fs = std::filesystem;
   const train::World& world = dist.world();
   if (args.run_dir.empty()) throw std::runtime_error("-o: the run folder is empty ('')");
-  train::Config config = args.config.empty() ? train::default_config() : train::load_config(args.config);
+  config::Config config = args.config.empty() ? config::default_config() : config::load_config(args.config);
   train::TrainOptions options;
   options.resume = args.resume;
   options.mse_only = args.mse_only;

@@ -17,11 +17,11 @@
 #include "app/motion_input.hpp"
 #include "io/atomic_file.hpp"
 #include "data/joint_map.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/motion.hpp"
 #include "data/motion_export.hpp"
 #include "data/phases.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "viewer_html.hpp"
 
 namespace gesturecl::app {
@@ -53,8 +53,8 @@ std::string base64(const std::string& bytes) {
 // The model skeleton's bones as (parent, child) model joints; -1: the locked root at the origin.
 std::vector<std::pair<int, int>> model_bones() {
   std::vector<std::pair<int, int>> b;
-  const std::vector<int> parents = data::model_joint_parents();
-  for (int j = 0; j < data::kModelJoints; ++j) b.push_back({parents[size_t(j)], j});
+  const std::vector<int> parents = config::model_joint_parents();
+  for (int j = 0; j < config::kModelJoints; ++j) b.push_back({parents[size_t(j)], j});
   return b;
 }
 
@@ -78,7 +78,7 @@ int run_view(const ViewArgs& args) {
   }
   std::ostringstream data;
   data << std::fixed << std::setprecision(2) << "{\"joints\": [";
-  for (int m = 0; m < data::kModelJoints; ++m) data << (m ? ", " : "") << "\"" << data::model_joint_names()[size_t(m)] << "\"";
+  for (int m = 0; m < config::kModelJoints; ++m) data << (m ? ", " : "") << "\"" << config::model_joint_names()[size_t(m)] << "\"";
   data << "],\n\"bones\": [";
   const auto bones = model_bones();
   for (size_t k = 0; k < bones.size(); ++k) data << (k ? ", " : "") << "[" << bones[k].first << ", " << bones[k].second << "]";

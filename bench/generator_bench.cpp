@@ -11,7 +11,7 @@
 #include "bench/flops.hpp"
 #include "bench/onednn_peer.hpp"
 #include "nn/networks/generator.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 
 namespace gesturecl::bench {
 
@@ -29,7 +29,7 @@ std::vector<float> unit_normal(std::size_t n) {
 void generator_forward_case(benchmark::State& state) {
   const int T = kFrames, B = int(state.range(0));
   Context& ctx = bench_context();
-  const nn::NetworksConfig paper;
+  const config::NetworksConfig paper;
   const auto& c = paper.generator;
   nn::Generator g(ctx, c);
   g.init(1);

@@ -24,12 +24,12 @@ void minibatch_case(benchmark::State& state) {
     mbd.backward(dout, &dx);
   });
 }
-// The network at the paper's sizes (nn/networks/network_config.hpp defaults), training mode (dropout
+// The network at the paper's sizes (config/networks.hpp defaults), training mode (dropout
 // on), the gradient to its input too (as when the generator learns through it).
 void minibatch_discriminator_case(benchmark::State& state) {
   constexpr int B = 32;
   Context& ctx = bench_context();
-  const nn::NetworksConfig paper;
+  const config::NetworksConfig paper;
   const auto& c = paper.minibatch_discriminator;
   const int T = paper.frames, A = T * c.features;
   nn::MinibatchDiscriminator d(ctx, c, T);

@@ -45,8 +45,8 @@ namespace gesturecl::bench {
 
 namespace {
 
-train::Config config_with_frames(int T) {
-  train::Config c = train::default_config();
+config::Config config_with_frames(int T) {
+  config::Config c = config::default_config();
   c.networks.frames = T;
   return c;
 }
@@ -75,7 +75,7 @@ struct StepBench {
     batch.upload(ctx, b);
     steps = std::make_unique<train::Steps>(ctx, nets, config, norm);
   }
-  train::Config config;
+  config::Config config;
   nn::Networks nets;
   data::Normalisation norm;
   train::DeviceBatch batch;
@@ -206,7 +206,7 @@ void adversarial_pair_case(benchmark::State& state, int T) {
     const auto& c = a->s->config.train.adversarial;
     a->s->nets.generator.set_stage(true);
     a->gen = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
-    if (c.objective_optimizer == train::AdversarialConfig::ObjectiveOptimizer::Own) {
+    if (c.objective_optimizer == config::AdversarialConfig::ObjectiveOptimizer::Own) {
       a->objective = std::make_unique<nn::RmsProp>(ctx, a->s->nets.generator.params(), c.generator_learning_rate);
     }
     for (int k = 0; k < train::kAdversaries; ++k) {

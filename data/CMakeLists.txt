@@ -25,7 +25,7 @@ add_library(gesturecl::data ALIAS gesturecl_data)
 target_compile_features(gesturecl_data PUBLIC cxx_std_17)
 target_include_directories(gesturecl_data PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(gesturecl_data
-    PUBLIC gesturecl::io
+    PUBLIC gesturecl::io gesturecl::config
     PRIVATE PkgConfig::SNDFILE PkgConfig::SAMPLERATE PkgConfig::FFTW3F PkgConfig::AUBIO PkgConfig::ASSIMP pugixml::pugixml Threads::Threads
             nlohmann_json::nlohmann_json
             gesturecl::warnings)

@@ -15,13 +15,13 @@ namespace fs = std::filesystem;
 namespace {
 
 // The head's median distance from the (locked) hips says whether the map's scale gives cm.
-void check_centimetres(const std::vector<float>& joints, const JointMap& map, const std::string& path) {
-  const int head = model_joint("head");
-  const size_t frames = joints.size() / (size_t(kModelJoints) * 3);
+void check_centimetres(const std::vector<float>& joints, const config::JointMap& map, const std::string& path) {
+  const int head = config::model_joint("head");
+  const size_t frames = joints.size() / (size_t(config::kModelJoints) * 3);
   if (frames == 0) return;
   std::vector<double> d(frames);
   for (size_t f = 0; f < frames; ++f) {
-    const float* p = &joints[(f * kModelJoints + size_t(head)) * 3];
+    const float* p = &joints[(f * config::kModelJoints + size_t(head)) * 3];
     d[f] = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
   }
   std::nth_element(d.begin(), d.begin() + long(frames / 2), d.end());
@@ -121,7 +121,7 @@ std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* u
   return takes;
 }
 
-std::string narrowband_problem(const std::string& path, int source_rate, const FeatureConfig& c) {
+std::string narrowband_problem(const std::string& path, int source_rate, const config::FeatureConfig& c) {
   const double band = source_rate / 2.0;
   if (band >= c.mel_high) return "";
   // Filters whose centre lies above the recording's band see only resampling's empty spectrum.
@@ -168,7 +168,7 @@ PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
   p.frames = std::min(f.frames, clip.frames);
   const int S = f.mfcc + 1;
   p.speech.assign(f.values.begin(), f.values.begin() + long(size_t(p.frames) * S));
-  p.motion.assign(joints.begin(), joints.begin() + long(size_t(p.frames) * kModelJoints * 3));
+  p.motion.assign(joints.begin(), joints.begin() + long(size_t(p.frames) * config::kModelJoints * 3));
   // The last guard before the cache: every reader checks its own output, and this checks what
   // the pipeline made of it (a NaN here would turn the whole dataset's normalisation to null).
   const auto finite = [&](const std::vector<float>& v, int columns, const std::string& file, const char* what) {
@@ -180,7 +180,7 @@ PreparedTake prepare_take(const Take& take, const PrepareOptions& o) {
     }
   };
   finite(p.speech, S, take.audio, "speech feature");
-  finite(p.motion, kModelJoints * 3, take.motion, "motion value");
+  finite(p.motion, config::kModelJoints * 3, take.motion, "motion value");
   p.phase6.assign(size_t(p.frames), kUnannotated);
   p.phase4.assign(size_t(p.frames), kUnannotated);
   if (!take.annotation.empty()) {

@@ -35,8 +35,8 @@ std::vector<Take> find_takes(const std::string& dir, std::vector<std::string>* u
                              std::string* layout = nullptr);
 
 struct PrepareOptions {
-  FeatureConfig features;
-  JointMap joint_map;
+  config::FeatureConfig features;
+  config::JointMap joint_map;
   double length_tolerance = 0.5;  // seconds
   std::string annotation_tier;    // ELAN tier / ANVIL track; empty: auto
   bool allow_narrowband = false;  // accept audio whose band ends below mel_high (with a warning)
@@ -58,7 +58,7 @@ struct PreparedTake {
 // log floor) unless allow_narrowband, then warned. The motion, in centimetres after the joint
 // map's scale, must put the head 20 to 250 cm from the hips (the median over frames); outside
 // that the map's scale is wrong for the file.
-std::string narrowband_problem(const std::string& path, int source_rate, const FeatureConfig& features);
+std::string narrowband_problem(const std::string& path, int source_rate, const config::FeatureConfig& features);
 PreparedTake prepare_take(const Take& take, const PrepareOptions& options);
 
 }  // namespace gesturecl::data

@@ -17,7 +17,7 @@ double hz_to_mel(double f) { return 2595.0 * std::log10(1.0 + f / 700.0); }
 double mel_to_hz(double m) { return 700.0 * (std::pow(10.0, m / 2595.0) - 1.0); }
 
 // (mel_filters, fft_size / 2 + 1) triangular weights at the bins' frequencies.
-std::vector<double> mel_filterbank(const FeatureConfig& c) {
+std::vector<double> mel_filterbank(const config::FeatureConfig& c) {
   const int bins = c.fft_size / 2 + 1;
   std::vector<double> edges(size_t(c.mel_filters) + 2);
   const double lo = hz_to_mel(c.mel_low), hi = hz_to_mel(c.mel_high);
@@ -34,7 +34,7 @@ std::vector<double> mel_filterbank(const FeatureConfig& c) {
   return w;
 }
 
-void check(const FeatureConfig& c, const std::string& source) {
+void check(const config::FeatureConfig& c, const std::string& source) {
   if (c.window < 16 || c.hop <= 0 || c.fft_size < c.window || c.mel_filters <= 0 ||
       c.coefficients <= 0 || c.coefficients > c.mel_filters || !(c.mel_high > c.mel_low) ||
       c.mel_high > c.sample_rate / 2.0f || c.pitch_buffer < c.window) {
@@ -48,9 +48,9 @@ void check(const FeatureConfig& c, const std::string& source) {
 
 }  // namespace
 
-int analysis_frames(long samples, const FeatureConfig& c) { return samples > 0 ? int(1 + (samples - 1) / c.hop) : 0; }
+int analysis_frames(long samples, const config::FeatureConfig& c) { return samples > 0 ? int(1 + (samples - 1) / c.hop) : 0; }
 
-std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& c, int& frames) {
+std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& c, int& frames) {
   const int N = static_cast<int>(samples.size());
   frames = analysis_frames(N, c);
   const int bins = c.fft_size / 2 + 1, M = c.mel_filters, K = c.coefficients;
@@ -99,7 +99,7 @@ std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& 
   return out;
 }
 
-std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig& c, int frames) {
+std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& c, int frames) {
   // aubio's call k sees the last pitch_buffer samples before (k+1)*hop, and YIN's difference
   // function compares the first half of that buffer with its shifts, so its estimate belongs to
   // about the buffer's first half: centre (k+1)*hop - 3*buffer/4 (measured: with buffer/2 as
@@ -133,7 +133,7 @@ std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig&
   return f0;
 }
 
-void clean_pitch(std::vector<float>& f0, const FeatureConfig& c) {
+void clean_pitch(std::vector<float>& f0, const config::FeatureConfig& c) {
   const size_t T = f0.size();
   // Voiced runs [begin, end).
   std::vector<std::pair<size_t, size_t>> runs;
@@ -167,7 +167,7 @@ void clean_pitch(std::vector<float>& f0, const FeatureConfig& c) {
   }
 }
 
-SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& c, const std::string& source) {
+SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig& c, const std::string& source) {
   check(c, source);
   if (audio.sample_rate != c.sample_rate) {
     throw DataError(source + ": audio at " + std::to_string(audio.sample_rate) + " Hz, features need " +

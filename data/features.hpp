@@ -23,32 +23,10 @@
 #include <string>
 #include <vector>
 
+#include "config/features.hpp"
 #include "data/audio.hpp"
 
 namespace gesturecl::data {
-
-struct FeatureConfig {
-  int sample_rate = 16000;
-  int window = 320;  // samples: 20 ms (§3.1)
-  int hop = 160;     // samples: 10 ms, 100 fps
-  float preemphasis = 0.97f;
-  int fft_size = 512;
-  int mel_filters = 26;
-  int coefficients = 26;
-  int lifter = 22;
-  float mel_low = 0.0f;
-  float mel_high = 8000.0f;
-  std::string pitch_method = "yin";
-  int pitch_buffer = 1024;  // samples: 64 ms, two periods of 31 Hz
-  float pitch_tolerance = 0.15f;  // aubio's yin/yinfast/yinfft threshold; 0: aubio's default
-  float pitch_silence = -60.0f;   // dB: quieter buffers are unvoiced
-  float voicing_confidence = 0.5f;
-  float f0_min = 60.0f;
-  float f0_max = 500.0f;
-  int min_voiced_frames = 3;        // shorter voiced runs become unvoiced (1: keep all)
-  int octave_window = 25;           // frames each side for the octave check (0: off)
-  float octave_threshold = 0.7f;    // octaves from the run's median beyond which F0 is halved/doubled
-};
 
 struct SpeechFeatures {
   int frames = 0;
@@ -60,16 +38,16 @@ struct SpeechFeatures {
 };
 
 // audio must be mono at config.sample_rate; `source` names it in errors.
-SpeechFeatures extract_features(const Audio& audio, const FeatureConfig& config,
+SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig& config,
                                 const std::string& source = "audio");
 
 // Frames of a signal of `samples` samples: frame t is centred on sample t * hop (time t * hop /
 // sample_rate, where motion frame t is), for every centre inside the signal.
-int analysis_frames(long samples, const FeatureConfig& config);
+int analysis_frames(long samples, const config::FeatureConfig& config);
 
 // The pieces, for tests. pitch() is the raw detector; clean_pitch() the post-processing above.
-std::vector<float> mfcc(const std::vector<float>& samples, const FeatureConfig& config, int& frames);
-std::vector<float> pitch(const std::vector<float>& samples, const FeatureConfig& config, int frames);
-void clean_pitch(std::vector<float>& f0, const FeatureConfig& config);
+std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& config, int& frames);
+std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& config, int frames);
+void clean_pitch(std::vector<float>& f0, const config::FeatureConfig& config);
 
 }  // namespace gesturecl::data

@@ -1,5 +1,7 @@
 #include "data/windows.hpp"
 
+#include "config/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -158,8 +160,8 @@ std::vector<std::vector<Window>> make_batches(const std::vector<Window>& windows
   return out;
 }
 
-void speech_frame(const std::vector<float>& features, int frames, int S, int f, SpeechFrames how, float* out) {
-  if (how.mode == SpeechFrames::Pick) {
+void speech_frame(const std::vector<float>& features, int frames, int S, int f, config::SpeechFrames how, float* out) {
+  if (how.mode == config::SpeechFrames::Pick) {
     std::copy(features.begin() + long(size_t(f) * S), features.begin() + long(size_t(f + 1) * S), out);
     return;
   }
@@ -236,6 +238,14 @@ std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V,
     }
   }
   return out;
+}
+
+WindowOptions window_options(const config::Config& c) {
+  WindowOptions o;
+  o.frames = c.networks.frames;
+  o.speech = c.speech_frames;
+  o.warmup = c.warmup_frames;
+  return o;
 }
 
 }  // namespace gesturecl::data

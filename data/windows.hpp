@@ -16,7 +16,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "config/features.hpp"
 #include "data/dataset.hpp"
+
+namespace gesturecl::config {
+struct Config;
+}
 
 namespace gesturecl::data {
 
@@ -34,25 +39,18 @@ struct Segment {
   int start = 0, end = 0;  // 100 fps frames, [start, end)
 };
 
-// How a 20 fps speech frame comes from the 100 fps features ([model] speech_frames and
-// speech_window): Pick takes 100 fps frame 5t + o (our reading of §3.1), Mean the mean of the
-// `window` frames centred on it (a low-pass before the decimation, as Kucherenko et al.'s 20 fps
-// features are averaged; the ends repeat the edge frame).
-struct SpeechFrames {
-  enum Mode { Pick, Mean };
-  Mode mode = Pick;
-  int window = 5;  // Mean: odd, 100 fps frames
-};
-
 struct WindowOptions {
   int frames = 100;  // T at 20 fps
   int step = 5;      // 100 fps -> 20 fps
-  SpeechFrames speech;
+  config::SpeechFrames speech;
   int warmup = 0;    // P: 20 fps speech frames before each window for the generator to run over first
 };
 
+// The windows of a config: T frames at 20 fps, its speech frames and warm-up.
+WindowOptions window_options(const config::Config& config);
+
 // The raw 20 fps speech frame centred on 100 fps frame f of features (frames, S) into out (S).
-void speech_frame(const std::vector<float>& features, int frames, int S, int f, SpeechFrames how, float* out);
+void speech_frame(const std::vector<float>& features, int frames, int S, int f, config::SpeechFrames how, float* out);
 
 struct Window {
   int take = 0, offset = 0;

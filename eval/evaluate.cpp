@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/phases.hpp"
 #include "data/synth/synth_motion.hpp"
 #include "nn/checkpoint.hpp"
@@ -84,7 +84,7 @@ json discriminators(const std::string& run_dir) {
 // last whole window get -1.
 std::vector<int> classify_sequence(Context& ctx, Steps& steps, const std::vector<float>& motion20, int T20,
                                    const std::vector<float>& speech100, const data::Normalisation& z, int T,
-                                   data::SpeechFrames speech_frames, int C) {
+                                   config::SpeechFrames speech_frames, int C) {
   std::vector<int> labels(size_t(T20), -1);
   const int W = T20 / T, S = 27, V = 63, frames100 = int(speech100.size() / S);
   if (W == 0) return labels;
@@ -124,7 +124,7 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   const std::string model = (fs::path(run_dir) / "model.safetensors").string();
   if (!fs::exists(model)) throw std::runtime_error(model + ": missing (has the run finished?)");
   const nn::CheckpointInfo info = nn::read_checkpoint_info(model);
-  const Config config = parse_config(info.config, model + " (its config)");
+  const config::Config config = config::parse_config(info.config, model + " (its config)");
   std::string cache_dir = o.cache;
   if (cache_dir.empty()) {
     std::ifstream in(fs::path(run_dir) / "dataset.txt");
@@ -159,7 +159,7 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   real.values = gen.values = 63;
   std::vector<int> real_labels, gen_labels;
   std::vector<bool> consecutive;
-  const data::WindowOptions wo = window_options(config);
+  const data::WindowOptions wo = data::window_options(config);
   DeviceBatch b(ctx);
   const data::Window* prev = nullptr;
   for (const auto& windows : batches) {
@@ -203,8 +203,8 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   std::vector<double> ratio(sr.size());
   double arm_ratio = 0;
   for (size_t j = 0; j < sr.size(); ++j) ratio[j] = sr[j] > 0 ? sg[j] / sr[j] : 0.0;
-  for (int j : data::arm_joints()) arm_ratio += ratio[size_t(j)] / data::kArmJoints;
-  const int lw = data::model_joint("left_wrist"), rw = data::model_joint("right_wrist");
+  for (int j : config::arm_joints()) arm_ratio += ratio[size_t(j)] / config::kArmJoints;
+  const int lw = config::model_joint("left_wrist"), rw = config::model_joint("right_wrist");
   const auto both = [&](const Windows& w, std::vector<double> (*f)(const Windows&, int)) {
     std::vector<double> v = f(w, lw), r = f(w, rw);
     v.insert(v.end(), r.begin(), r.end());
@@ -239,7 +239,7 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
   }
   std::vector<double> fr, fg;
   int d = 0;
-  kinematic_features(real, gen, data::arm_joints(), fr, fg, d);
+  kinematic_features(real, gen, config::arm_joints(), fr, fg, d);
   report["frechet"] = {{"features", "positions and velocities of the 16 arm joints, standardised by the real motion"},
                        {"dims", d},
                        {"distance", frechet_distance(fr, fg, d)}};
@@ -253,7 +253,7 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     for (const Windows& w : s)
       for (const char* j : {"left_wrist", "right_wrist"}) {
         if (w.T < 101) continue;
-        sum += spectral_line(w, data::model_joint(j), 20.0);
+        sum += spectral_line(w, config::model_joint(j), 20.0);
         ++n;
       }
     return n ? sum / n : 0.0;
@@ -270,8 +270,8 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     for (const HeldOut::Sequence& q : held.sequences) out["names"].push_back(q.name);
 
     // Beats and phases against what the speech and the takes' annotations say.
-    const int stroke = data::phase_class(data::Phase::Stroke, C), lw = data::model_joint("left_wrist"),
-              rw = data::model_joint("right_wrist");
+    const int stroke = data::phase_class(data::Phase::Stroke, C), lw = config::model_joint("left_wrist"),
+              rw = config::model_joint("right_wrist");
     const double sigma = 0.1;
     double bc_real = 0, bc_gen = 0, st_true = 0, st_real = 0, st_gen = 0, seconds = 0;
     long n_real = 0, n_gen = 0, n_true = 0, n_sreal = 0, n_sgen = 0, n_peaks = 0;

@@ -30,4 +30,4 @@ add_library(gesturecl_nn STATIC
 )
 add_library(gesturecl::nn ALIAS gesturecl_nn)
 target_compile_features(gesturecl_nn PUBLIC cxx_std_17)
-target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend gesturecl::io PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)
+target_link_libraries(gesturecl_nn PUBLIC gesturecl::backend gesturecl::io gesturecl::config PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen gesturecl::warnings)

@@ -462,7 +462,7 @@ class TimedTwin(StepTwin):
         self.speech = torch.randn(T, batch, 27, generator=g)
         self.motion = torch.randn(T, batch, 63, generator=g)
         self.labels = torch.randint(0, classes, (T, batch), generator=g)
-        self.columns = torch.arange(15, 63)  # the 16 arm and hand joints (data/model_skeleton.hpp)
+        self.columns = torch.arange(15, 63)  # the 16 arm and hand joints (config/model_skeleton.hpp)
         self.pairs = torch.tensor([[w + t, w] for w in (7, 15) for t in range(1, 6)])
         self.std = torch.ones(63)
         self.weights = torch.tensor([2.0, 4.0, 4.0, 1.0]) / 11.0

@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import safetensors_io  # noqa: E402
 
 ADVERSARIES = ["phase", "motion", "minibatch", "displacement"]
-ARM_JOINTS = list(range(5, 21))  # data/model_skeleton.hpp: the last 16 of the 21 joints
+ARM_JOINTS = list(range(5, 21))  # config/model_skeleton.hpp: the last 16 of the 21 joints
 
 
 def _lines(run_dir):

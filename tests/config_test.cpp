@@ -1,4 +1,4 @@
-// The TOML configuration (train/config.hpp): configs/paper.toml states exactly the built-in
+// The TOML configuration (config/config.hpp): configs/paper.toml states exactly the built-in
 // defaults, a file overrides only what it states, and bad files are refused with the file,
 // line and key.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <map>
 
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "tests/test_files.hpp"
 
 
@@ -15,8 +15,8 @@ namespace gesturecl {
 namespace {
 
 // Every field, so that a field added to the struct but not to the comparison shows here.
-std::string describe(const train::Config& c) {
-  const nn::NetworksConfig& n = c.networks;
+std::string describe(const config::Config& c) {
+  const config::NetworksConfig& n = c.networks;
   std::ostringstream s;
   const auto& g = n.generator;
   s << n.frames << " " << c.seed << " " << int(c.speech_frames.mode) << " " << c.speech_frames.window << " " << c.warmup_frames << " | " << g.speech_features << " " << g.dense << " " << g.gru << " "
@@ -59,18 +59,18 @@ std::string describe(const train::Config& c) {
 }
 
 TEST(Config, PaperTomlStatesTheDefaults) {
-  const train::Config paper = train::load_config(GESTURECL_SOURCE_DIR "/configs/paper.toml");
-  EXPECT_EQ(describe(paper), describe(train::default_config()));
+  const config::Config paper = config::load_config(GESTURECL_SOURCE_DIR "/configs/paper.toml");
+  EXPECT_EQ(describe(paper), describe(config::default_config()));
   EXPECT_EQ(paper.networks.generator.dense, 256);
   EXPECT_EQ(paper.networks.minibatch_discriminator.kernels, 300);
   EXPECT_NE(paper.text.find("[generator]"), std::string::npos);
 }
 
 TEST(Config, AFileOverridesOnlyWhatItStates) {
-  const train::Config c = train::parse_config(
+  const config::Config c = config::parse_config(
       "[generator]\ngru = 64\n[phase_classifier]\nclasses = 6\n[features]\npitch_method = \"yinfft\"\n"
       "[skeleton]\nfinger_pairs = [[\"right_index_tip\", \"right_wrist\"]]\n", "x.toml");
-  train::Config want = train::default_config();
+  config::Config want = config::default_config();
   want.features.pitch_method = "yinfft";
   want.skeleton.finger_pairs = {17, 15};
   want.networks.generator.gru = 64;
@@ -79,7 +79,7 @@ TEST(Config, AFileOverridesOnlyWhatItStates) {
 }
 
 void expect_error(const std::string& text, const std::string& message) {
-  testing::expect_refusal<train::ConfigError>([&] { train::parse_config(text, "bad.toml"); }, {message});
+  testing::expect_refusal<config::ConfigError>([&] { config::parse_config(text, "bad.toml"); }, {message});
 }
 
 TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
@@ -110,25 +110,25 @@ TEST(Config, BadFilesAreRefusedWithFileLineAndKey) {
   expect_error("[train.adversarial]\nobjective_optimizer = 1\n", "[train.adversarial] objective_optimizer must be a string");
   expect_error("[train.adversarial]\ndiscriminator_ceiling = 0.4\n", "discriminator_ceiling must be in");
   expect_error("[model]\nwarmup_frames = -1\n", "warmup_frames");
-  EXPECT_THROW(train::load_config("/nonexistent/x.toml"), train::ConfigError);
+  EXPECT_THROW(config::load_config("/nonexistent/x.toml"), config::ConfigError);
 }
 
 TEST(Config, TrainTablesOverrideTheirKeys) {
-  const train::Config c = train::parse_config("[train]\nbatch = 8\n[train.adversarial]\nsteps = 7\n", "x.toml");
+  const config::Config c = config::parse_config("[train]\nbatch = 8\n[train.adversarial]\nsteps = 7\n", "x.toml");
   EXPECT_EQ(c.train.batch, 8);
   EXPECT_EQ(c.train.adversarial.steps, 7);
-  EXPECT_EQ(c.train.pretrain.steps, train::default_config().train.pretrain.steps);
+  EXPECT_EQ(c.train.pretrain.steps, config::default_config().train.pretrain.steps);
   // configs/demo.toml and configs/mid.toml are valid configs.
-  EXPECT_NO_THROW(train::load_config(GESTURECL_SOURCE_DIR "/configs/demo.toml"));
-  EXPECT_NO_THROW(train::load_config(GESTURECL_SOURCE_DIR "/configs/mid.toml"));
+  EXPECT_NO_THROW(config::load_config(GESTURECL_SOURCE_DIR "/configs/demo.toml"));
+  EXPECT_NO_THROW(config::load_config(GESTURECL_SOURCE_DIR "/configs/mid.toml"));
 }
 
 // Table 3: the classifier without pitch takes the 48 offsets alone.
 TEST(Config, ClassifierWithoutPitch) {
-  const train::Config c = train::parse_config("[phase_classifier]\npitch = false\ninputs = 48\n", "x.toml");
+  const config::Config c = config::parse_config("[phase_classifier]\npitch = false\ninputs = 48\n", "x.toml");
   EXPECT_FALSE(c.networks.phase_classifier.pitch);
   EXPECT_EQ(c.networks.phase_classifier.inputs, 48);
-  EXPECT_TRUE(train::default_config().networks.phase_classifier.pitch);
+  EXPECT_TRUE(config::default_config().networks.phase_classifier.pitch);
 }
 
 // Every value the paper does not give says so in configs/paper.toml, and docs/configuration.md's list of

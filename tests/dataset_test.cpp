@@ -87,10 +87,10 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
                                          int(std::lround(a * 120)), 120.0));
   fs::copy_file(kSpeech + "0880.wav", take("orphan", ".wav"));
 
-  train::Config config = train::default_config();
+  config::Config config = config::default_config();
   config.data.validation_segments = 2;
   config.data.validation_seconds = 1.0f;
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
   std::vector<std::string> lines;
   const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config, map,
                                                        [&](const std::string& l) { lines.push_back(l); });
@@ -156,10 +156,10 @@ TEST_F(DatasetTest, ATakeNamedInLatin1IsKept) {
   const std::string name = "caf\xe9";
   fs::copy_file(kSpeech + "0870.wav", take(name, ".wav"));
   write_cmu_cut(fk, 0, int(std::lround(wav_seconds(kSpeech + "0870.wav") * 120.0)), take(name, ".bvh"));
-  train::Config config = train::default_config();
+  config::Config config = config::default_config();
   config.data.validation_segments = 0;
   const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
-      train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"), [](const std::string&) {});
+      config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"), [](const std::string&) {});
   ASSERT_EQ(c.takes.size(), 1u);
   EXPECT_EQ(c.takes[0].name, "caf_");
   const train::DatasetCache r = train::read_cache(cache_dir.string());
@@ -186,12 +186,12 @@ TEST_F(DatasetTest, GeneaLayoutsInSiblingFolders) {
   fs::create_directories(data_dir / "notes");
   fs::copy_file(kSpeech + "0880.wav", data_dir / "notes" / "Recording_003.wav");  // not a layout folder
 
-  train::Config config = train::default_config();
+  config::Config config = config::default_config();
   config.data.validation_segments = 1;
   config.data.validation_seconds = 1.0f;
   std::vector<std::string> lines;
   const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
-      train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"),
+      config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"),
       [&](const std::string& l) { lines.push_back(l); });
   ASSERT_EQ(c.takes.size(), 2u);
   EXPECT_EQ(c.takes[0].name, "Recording_001");
@@ -232,16 +232,16 @@ TEST_F(DatasetTest, CmuTakesStartWithoutTheirTPose) {
   fs::copy_file(kSpeech + "0870.wav", take("cmu", ".wav"));
   write_cmu_cut(fk, 0, int(std::lround(seconds * 120.0)), take("cmu", ".bvh"));
   data::PrepareOptions o;
-  o.joint_map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  o.joint_map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
   const auto largest_jump = [&](int* at) {
     const data::PreparedTake p = data::prepare_take({"cmu", take("cmu", ".wav"), take("cmu", ".bvh"), ""}, o);
     double worst = 0;
     for (int t = 1; t < p.frames; ++t)
-      for (int j = 0; j < data::kModelJoints; ++j) {
+      for (int j = 0; j < config::kModelJoints; ++j) {
         double d2 = 0;
         for (int c = 0; c < 3; ++c) {
-          const double d = p.motion[(size_t(t) * data::kModelJoints + size_t(j)) * 3 + size_t(c)] -
-                           p.motion[(size_t(t - 1) * data::kModelJoints + size_t(j)) * 3 + size_t(c)];
+          const double d = p.motion[(size_t(t) * config::kModelJoints + size_t(j)) * 3 + size_t(c)] -
+                           p.motion[(size_t(t - 1) * config::kModelJoints + size_t(j)) * 3 + size_t(c)];
           d2 += d * d;
         }
         if (std::sqrt(d2) > worst) { worst = std::sqrt(d2); *at = t; }
@@ -275,7 +275,7 @@ TEST_F(DatasetTest, NarrowBandAudioIsRefusedUnlessAllowed) {
   sf_close(f);
   write_cmu_cut(fk, 0, int(std::lround(wide.seconds() * 120.0)), take("phone", ".bvh"));
   data::PrepareOptions o;
-  o.joint_map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
+  o.joint_map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
   const data::Take t{"phone", take("phone", ".wav"), take("phone", ".bvh"), ""};
   testing::expect_refusal<data::DataError>([&] { data::prepare_take(t, o); },
                                            {take("phone", ".wav"), "recorded at 8000 Hz", "nothing above 4000 Hz",
@@ -320,12 +320,12 @@ TEST(Dataset, SpeechAndMotionRowsDescribeTheSameInstant) {
   sf_writef_float(f, audio.data(), sf_count_t(audio.size()));
   sf_close(f);
 
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   std::vector<std::string> names = {map.root};
   for (const auto& candidates : map.joints) names.push_back(candidates.front());
-  const int frames = 360, wrist = 1 + data::model_joint("left_wrist");  // 3 s at 120 fps
+  const int frames = 360, wrist = 1 + config::model_joint("left_wrist");  // 3 s at 120 fps
   std::vector<float> positions(size_t(frames) * names.size() * 3, 0.0f);
-  const size_t head = 1 + size_t(data::model_joint("head"));
+  const size_t head = 1 + size_t(config::model_joint("head"));
   for (int t = 0; t < frames; ++t) positions[(size_t(t) * names.size() + head) * 3 + 1] = 60.0f;  // 60 cm up
   for (int t = 180; t < frames; ++t) positions[(size_t(t) * names.size() + size_t(wrist)) * 3] = 10.0f;  // from 1.5 s
   data::write_bvh(dir.file("t.bvh"), data::positions_as_bvh(names, positions, frames, 120.0));
@@ -340,7 +340,7 @@ TEST(Dataset, SpeechAndMotionRowsDescribeTheSameInstant) {
   for (int t = 0; t < p.frames && speech_onset < 0; ++t)
     if (c0(t) > half) speech_onset = t;
   for (int t = 0; t < p.frames && motion_onset < 0; ++t)
-    if (p.motion[(size_t(t) * data::kModelJoints + size_t(wrist - 1)) * 3] > 5.0f) motion_onset = t;
+    if (p.motion[(size_t(t) * config::kModelJoints + size_t(wrist - 1)) * 3] > 5.0f) motion_onset = t;
   EXPECT_EQ(motion_onset, 150);
   EXPECT_EQ(speech_onset, 150);
 }
@@ -443,7 +443,7 @@ TEST(Windows, WarmUpContextAndMeanSpeechFrames) {
   // Mean: the values are linear in the frame, so the mean of f-2 .. f+2 is f's own away from the
   // edges; at the take's first frame the edge repeats: (0 + 0 + 0 + 1 + 2) / 5.
   float frame[27];
-  const data::SpeechFrames mean5 = {data::SpeechFrames::Mean, 5}, mean25 = {data::SpeechFrames::Mean, 25};
+  const config::SpeechFrames mean5 = {config::SpeechFrames::Mean, 5}, mean25 = {config::SpeechFrames::Mean, 25};
   data::speech_frame(takes[0].speech, 2000, 27, 500, mean5, frame);
   EXPECT_NEAR(frame[3], 503.0f, 1e-3);
   data::speech_frame(takes[0].speech, 2000, 27, 0, mean5, frame);
@@ -454,7 +454,7 @@ TEST(Windows, WarmUpContextAndMeanSpeechFrames) {
   EXPECT_NEAR(frame[3], 503.0f, 1e-3);
   data::speech_frame(takes[0].speech, 2000, 27, 3, mean25, frame);
   EXPECT_NEAR(frame[0], 4.8f, 1e-4);
-  data::speech_frame(takes[0].speech, 2000, 27, 1999, {data::SpeechFrames::Pick, 25}, frame);
+  data::speech_frame(takes[0].speech, 2000, 27, 1999, {config::SpeechFrames::Pick, 25}, frame);
   EXPECT_EQ(frame[0], 1999.0f) << "pick ignores the window";
 }
 

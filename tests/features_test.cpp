@@ -27,7 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using data::Audio;
-using data::FeatureConfig;
+using config::FeatureConfig;
 
 const char* kLibrivox = "/usr/share/pocketsphinx/test/data/librivox";
 

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "data/features.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/motion.hpp"
 #include "data/motion_export.hpp"
 #include "nn/checkpoint.hpp"
@@ -52,7 +52,7 @@ data::Normalisation some_normalisation() {
 
 // A model file as `gesturecl train` writes one: networks, config and normalisation.
 void save_model(const std::string& path, const std::string& normalisation, bool with_generator = true) {
-  const train::Config c = train::parse_config(kConfig, "generate_test.toml");
+  const config::Config c = config::parse_config(kConfig, "generate_test.toml");
   nn::Networks nets(test_context(), c.networks);
   nets.init(7);
   nn::CheckpointInfo info = checkpoint_info(kConfig, "adversarial", 0);
@@ -144,7 +144,7 @@ Smoothness smoothness(const std::vector<float>& positions, int frames) {
   Smoothness s;
   double v100 = 0, v20 = 0;
   for (const char* name : {"left_wrist", "right_wrist"}) {
-    const int j = data::model_joint(name);
+    const int j = config::model_joint(name);
     for (double v : train::joint_speeds(w100, j)) v100 += v / (frames - 1);
     for (double v : train::joint_speeds(w20, j)) v20 += v / (w20.T - 1);
     s.line_20hz = std::max(s.line_20hz, train::spectral_line(w100, j, 20.0));
@@ -213,7 +213,7 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
   Context& ctx = test_context();
   train::Model m = train::load_model(ctx, model_path());
   const train::Generated g = train::generate_motion(ctx, m, kSpeech + "0880.wav", {});
-  const std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  const std::vector<std::string> names(config::model_joint_names().begin(), config::model_joint_names().end());
   // The point BVH, through assimp and our forward kinematics: each joint where it was written.
   data::write_motion(dir.file("p.bvh"), data::motion_format("points-bvh", "p.bvh"), names, g.positions, g.frames, g.fps);
   const data::MotionClip clip = data::import_motion(dir.file("p.bvh"));
@@ -229,7 +229,7 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
   // The rotation BVH (the default for .bvh): the generator's bones vary in length, which a rig
   // cannot; every bone keeps its direction exactly and one length over the frames.
   data::MotionMeta rig;
-  rig.parents = data::model_joint_parents();
+  rig.parents = config::model_joint_parents();
   data::write_motion(dir.file("g.bvh"), data::motion_format("", "g.bvh"), names, g.positions, g.frames, g.fps, rig);
   const data::MotionClip r = data::import_motion(dir.file("g.bvh"));
   ASSERT_EQ(r.frames, g.frames);
@@ -260,7 +260,7 @@ TEST_F(GenerateTest, EveryFormatReadsBack) {
   EXPECT_LT(worst_length, 1e-3) << "cm, a bone's length over the frames";
   // JSON: frame rate, unit, joint names, values.
   data::MotionMeta meta;
-  meta.parents = data::model_joint_parents();
+  meta.parents = config::model_joint_parents();
   data::write_motion(dir.file("g.json"), data::MotionFormat::Json, names, g.positions, g.frames, g.fps, meta);
   std::ifstream jin(dir.file("g.json"));
   const nlohmann::json j = nlohmann::json::parse(jin);

@@ -16,7 +16,7 @@
 #include "io/atomic_file.hpp"
 #include "io/safetensors.hpp"
 #include "tests/synthetic_corpus.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "train/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 
@@ -279,10 +279,10 @@ class CacheIndex : public ::testing::Test {
   static void SetUpTestSuite() {
     if (testing::synthetic_corpus().empty()) return;
     source_ = new ScratchDir("gesturecl_hostile_cache");
-    train::Config config = train::default_config();
+    config::Config config = config::default_config();
     config.data.validation_segments = 1;
     config.data.validation_seconds = 2.0f;
-    const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+    const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
     train::prepare_dataset(testing::synthetic_corpus(), source_->file("cache"), config, map, [](const std::string&) {});
   }
   static void TearDownTestSuite() { delete source_; }
@@ -343,9 +343,9 @@ TEST_F(CacheIndex, AFailedPrepareLeavesThePreviousCacheWhole) {
   fs::create_directories(bad);
   std::ofstream(bad + "/take.wav") << "not audio";
   std::ofstream(bad + "/take.bvh") << "not motion";
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   const std::string before = index().dump();
-  EXPECT_THROW(train::prepare_dataset(bad, cache, train::default_config(), map, [](const std::string&) {}), data::DataError);
+  EXPECT_THROW(train::prepare_dataset(bad, cache, config::default_config(), map, [](const std::string&) {}), data::DataError);
   EXPECT_EQ(index().dump(), before);
   EXPECT_EQ(train::read_cache(cache).takes.size(), 1u);
   for (const auto& e : fs::directory_iterator(dir.path()))
@@ -356,9 +356,9 @@ TEST_F(CacheIndex, AFolderOfTheUsersIsNeverReplaced) {
   const std::string mine = dir.file("mine");
   fs::create_directories(mine);
   std::ofstream(mine + "/notes.txt") << "keep me";
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   expect_refusal<data::DataError>(
-      [&] { train::prepare_dataset(testing::synthetic_corpus(), mine, train::default_config(), map, [](const std::string&) {}); },
+      [&] { train::prepare_dataset(testing::synthetic_corpus(), mine, config::default_config(), map, [](const std::string&) {}); },
       {mine, "is not a prepared dataset", "nothing was changed"});
   EXPECT_TRUE(fs::exists(mine + "/notes.txt"));
 }
@@ -372,7 +372,7 @@ TEST(JointMapFile, NonFiniteOrAbsurdScalesAreRefused) {
   const std::string before = text.substr(0, at), after = text.substr(text.find('\n', at));
   for (const char* bad : {"inf", "nan", "-1.0", "0.0", "1e300"}) {
     std::ofstream(dir.file("m.toml")) << before << "scale = " << bad << after;
-    expect_refusal<train::ConfigError>([&] { train::load_joint_map(dir.file("m.toml")); },
+    expect_refusal<config::ConfigError>([&] { config::load_joint_map(dir.file("m.toml")); },
                                        {dir.file("m.toml"), "scale must be a finite number"});
   }
 }

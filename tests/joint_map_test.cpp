@@ -13,9 +13,9 @@
 #include <unistd.h>
 
 #include "data/joint_map.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/motion.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "tests/reference/bvh_fk.hpp"
 #include "tests/test_files.hpp"
 
@@ -29,12 +29,12 @@ const std::string kCmu = "/usr/share/assimp/models/BVH/01_01.bvh";
 
 TEST(JointMap, ShippedMapsLoad) {
   for (const char* name : {"cmu", "genea2020", "synthetic"}) {
-    const data::JointMap m = train::load_joint_map(kMaps + name + ".toml");
+    const config::JointMap m = config::load_joint_map(kMaps + name + ".toml");
     EXPECT_EQ(m.name, name);
     EXPECT_EQ(m.root, "Hips");
     for (const auto& candidates : m.joints) EXPECT_FALSE(candidates.empty());
   }
-  const data::JointMap g = train::load_joint_map(kMaps + "genea2020.toml");
+  const config::JointMap g = config::load_joint_map(kMaps + "genea2020.toml");
   EXPECT_EQ(g.joints[8], (std::vector<std::string>{"LeftHandThumb4", "EndSite_LeftHandThumb3", "LeftHandThumb3"}));
 }
 
@@ -122,7 +122,7 @@ TEST(JointMap, Genea2020MapOnTheTrinityHierarchy) {
   const std::string moving = dir.file("Recording_001.bvh"), still = dir.file("still.bvh");
   std::ofstream(moving) << trinity_bvh(frames, 60.0, false);
   std::ofstream(still) << trinity_bvh(frames, 60.0, true);
-  const data::JointMap map = train::load_joint_map(kMaps + "genea2020.toml");
+  const config::JointMap map = config::load_joint_map(kMaps + "genea2020.toml");
   data::ImportOptions o;
   o.lock_root = true;
   o.root = map.root;
@@ -143,10 +143,10 @@ TEST(JointMap, Genea2020MapOnTheTrinityHierarchy) {
       "EndSite_LeftHandThumb3", "EndSite_LeftHandIndex3", "EndSite_LeftHandMiddle3", "EndSite_LeftHandRing3",
       "EndSite_LeftHandPinky3", "RightArm", "RightForeArm", "RightHand", "EndSite_RightHandThumb3",
       "EndSite_RightHandIndex3", "EndSite_RightHandMiddle3", "EndSite_RightHandRing3", "EndSite_RightHandPinky3"};
-  ASSERT_EQ(expected.size(), size_t(data::kModelJoints));
+  ASSERT_EQ(expected.size(), size_t(config::kModelJoints));
   double worst = 0;
   for (int f = 0; f < frames; ++f)
-    for (int m = 0; m < data::kModelJoints; ++m) {
+    for (int m = 0; m < config::kModelJoints; ++m) {
       const size_t j = index(expected[size_t(m)]);
       for (int c = 0; c < 3; ++c)
         worst = std::max(worst, std::abs(double(v[(size_t(f) * 21 + size_t(m)) * 3 + size_t(c)]) -
@@ -155,8 +155,8 @@ TEST(JointMap, Genea2020MapOnTheTrinityHierarchy) {
   EXPECT_LT(worst, 1e-3) << "cm, the largest difference of any joint in any frame";
   // The map's scale is 1: the forearm (LeftForeArm to LeftHand) keeps the file's 25 cm.
   for (int f : {0, frames - 1}) {
-    const float* e = &v[(size_t(f) * 21 + size_t(data::model_joint("left_elbow"))) * 3];
-    const float* w = &v[(size_t(f) * 21 + size_t(data::model_joint("left_wrist"))) * 3];
+    const float* e = &v[(size_t(f) * 21 + size_t(config::model_joint("left_elbow"))) * 3];
+    const float* w = &v[(size_t(f) * 21 + size_t(config::model_joint("left_wrist"))) * 3];
     EXPECT_NEAR(std::sqrt((e[0] - w[0]) * (e[0] - w[0]) + (e[1] - w[1]) * (e[1] - w[1]) + (e[2] - w[2]) * (e[2] - w[2])),
                 25.0, 1e-3);
   }
@@ -164,7 +164,7 @@ TEST(JointMap, Genea2020MapOnTheTrinityHierarchy) {
 
 TEST(JointMap, CmuMapOnRealMotionCapture) {
   if (!fs::exists(kCmu)) GTEST_SKIP() << kCmu << " is missing (Debian assimp-testmodels)";
-  const data::JointMap map = train::load_joint_map(kMaps + "cmu.toml");
+  const config::JointMap map = config::load_joint_map(kMaps + "cmu.toml");
   data::ImportOptions o;
   o.lock_root = true;
   o.root = map.root;
@@ -188,7 +188,7 @@ TEST(JointMap, CmuMapOnRealMotionCapture) {
 // 7.158 units in the file) is 40.4 cm, where a scale of 1 left it at 7.2.
 TEST(JointMap, CmuMapGivesCentimetres) {
   if (!fs::exists(kCmu)) GTEST_SKIP() << kCmu << " is missing (Debian assimp-testmodels)";
-  const data::JointMap map = train::load_joint_map(kMaps + "cmu.toml");
+  const config::JointMap map = config::load_joint_map(kMaps + "cmu.toml");
   const data::MotionClip clip = data::import_motion(kCmu, {});
   const int hip = clip.skeleton.find("LeftUpLeg"), knee = clip.skeleton.find("LeftLeg");
   ASSERT_GE(hip, 0);
@@ -200,12 +200,12 @@ TEST(JointMap, CmuMapGivesCentimetres) {
     EXPECT_NEAR(units * map.scale, 40.4, 0.1) << "the femur in cm";
   }
   EXPECT_EQ(map.hold_frames, 1) << "the T-pose frame";
-  EXPECT_EQ(train::load_joint_map(kMaps + "synthetic.toml").scale, 1.0) << "gesturecl synth writes cm";
+  EXPECT_EQ(config::load_joint_map(kMaps + "synthetic.toml").scale, 1.0) << "gesturecl synth writes cm";
 }
 
 TEST(JointMap, MissingJointIsRefusedWithFileMapAndJoint) {
   if (!fs::exists(kCmu)) GTEST_SKIP() << kCmu << " is missing (Debian assimp-testmodels)";
-  const data::JointMap map = train::load_joint_map(kMaps + "synthetic.toml");
+  const config::JointMap map = config::load_joint_map(kMaps + "synthetic.toml");
   const data::MotionClip clip = data::import_motion(kCmu);
   try {
     data::apply_joint_map(clip, map, kCmu);
@@ -228,9 +228,9 @@ TEST(JointMap, BadMapFilesAreRefused) {
     const std::string path = dir + "/bad.toml";
     std::ofstream(path) << text;
     try {
-      train::load_joint_map(path);
+      config::load_joint_map(path);
       ADD_FAILURE() << "accepted: " << problem;
-    } catch (const train::ConfigError& e) {
+    } catch (const config::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }

@@ -108,7 +108,7 @@ TEST_P(LstmFusedStep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), 
 TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
 INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
-// The widest layer a config allows (train/config.cpp: H up to 4096). In the passes form one
+// The widest layer a config allows (config/config.cpp: H up to 4096). In the passes form one
 // work-item of the fused backward step would loop past llvmpipe's budget there, and rusticl
 // returned wrong gradients; the layer takes the unfused steps instead (Lstm::backward_step_fits).
 TEST(LstmWidest, BackwardStepStaysWithinTheLoopBudget) {

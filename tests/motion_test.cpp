@@ -14,7 +14,7 @@
 #include <random>
 
 #include "data/bvh.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "data/rotation_bvh.hpp"
 #include "data/motion.hpp"
 #include "tests/reference/bvh_fk.hpp"
@@ -173,8 +173,8 @@ TEST(Motion, PositionsBvhRoundTrip) {
 // through the independent forward kinematics and through assimp, every joint is where the
 // positions put it (well within 0.1 cm), and every bone keeps one length over the frames.
 TEST(Motion, RotationBvhOfARigidSkeletonGivesItsPositionsBack) {
-  const int frames = 60, J = data::kModelJoints;
-  const std::vector<int> parents = data::model_joint_parents();
+  const int frames = 60, J = config::kModelJoints;
+  const std::vector<int> parents = config::model_joint_parents();
   std::vector<std::array<double, 3>> offset(J);
   offset[0] = {0, 10, 1};
   offset[1] = {0, 11, 0};
@@ -183,7 +183,7 @@ TEST(Motion, RotationBvhOfARigidSkeletonGivesItsPositionsBack) {
   offset[4] = {0, 10, 2};
   for (int side = 0; side < 2; ++side) {
     const double s = side ? -1.0 : 1.0;
-    const int shoulder = data::kFirstArmJoint + 8 * side;
+    const int shoulder = config::kFirstArmJoint + 8 * side;
     offset[size_t(shoulder)] = {18 * s, 4, 0};
     offset[size_t(shoulder + 1)] = {28 * s, 0, 0};
     offset[size_t(shoulder + 2)] = {25 * s, -1, 0};
@@ -220,7 +220,7 @@ TEST(Motion, RotationBvhOfARigidSkeletonGivesItsPositionsBack) {
       for (int c = 0; c < 3; ++c) pos[(size_t(f) * J + size_t(j)) * 3 + size_t(c)] = float(p[size_t(j)][size_t(c)]);
     }
   }
-  const std::vector<std::string> names(data::model_joint_names().begin(), data::model_joint_names().end());
+  const std::vector<std::string> names(config::model_joint_names().begin(), config::model_joint_names().end());
   TempDir dir("gesturecl_rotation_bvh");
   data::write_bvh(dir.file("r.bvh"), data::positions_as_rotation_bvh(names, parents, pos, frames, 20.0));
   const reference::BvhFk fk = reference::bvh_forward_kinematics(dir.file("r.bvh"));

@@ -12,8 +12,8 @@
 namespace gesturecl::testing {
 
 // Every size small and distinct (a transposed shape would not fit), the paper's dropout rates.
-inline nn::NetworksConfig tiny_config(int frames = 6) {
-  nn::NetworksConfig c;
+inline config::NetworksConfig tiny_config(int frames = 6) {
+  config::NetworksConfig c;
   c.frames = frames;
   c.generator.speech_features = 5;
   c.generator.dense = 7;

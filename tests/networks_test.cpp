@@ -18,7 +18,7 @@
 #include "nn/layers/loss.hpp"
 #include "nn/optim/optim.hpp"
 #include "io/safetensors.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "tests/network_test_util.hpp"
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
@@ -267,8 +267,8 @@ TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {
 // discriminators tell inputs in [0, 1) ("real") from inputs in [-1, 0) ("fake"), the minibatch
 // one (which sees only similarities) a diverse real batch from a collapsed fake one.
 constexpr double kFactor = 0.5;
-nn::NetworksConfig smoke_config(int T) {
-  nn::NetworksConfig c = tiny_config(T);
+config::NetworksConfig smoke_config(int T) {
+  config::NetworksConfig c = tiny_config(T);
   c.generator.dense = c.generator.gru = 16;
   c.phase_classifier.dense = c.phase_classifier.lstm = c.phase_classifier.bilstm = 16;
   c.phase_discriminator.dense = c.phase_discriminator.bilstm = 16;
@@ -362,27 +362,27 @@ class AdversarialChain : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(AdversarialChain, GeneratorGradientMatchesFiniteDifferences) {
   Context& ctx = test_context();
-  nn::NetworksConfig config = tiny_config(kT);
+  config::NetworksConfig config = tiny_config(kT);
   // "phase_discriminator_without_pitch": the classifier of Table 3, offsets only.
   const bool pitch = GetParam() != "phase_discriminator_without_pitch";
   const std::string which = pitch ? GetParam() : "phase_discriminator";
-  config.generator.joints = data::kModelJoints;
+  config.generator.joints = config::kModelJoints;
   config.phase_classifier.pitch = pitch;
-  config.phase_classifier.inputs = 3 * data::kArmJoints + (pitch ? 1 : 0);
-  config.motion_discriminator.inputs = 3 * data::kModelJoints + config.generator.speech_features;
-  config.displacement_discriminator.inputs = 3 * data::kArmJoints;
-  config.minibatch_discriminator.features = 3 * data::kModelJoints;
+  config.phase_classifier.inputs = 3 * config::kArmJoints + (pitch ? 1 : 0);
+  config.motion_discriminator.inputs = 3 * config::kModelJoints + config.generator.speech_features;
+  config.displacement_discriminator.inputs = 3 * config::kArmJoints;
+  config.minibatch_discriminator.features = 3 * config::kModelJoints;
   // Per frame, eq. 2's |M_i - M_j| kinks are T times as many and central differences of h 1e-3
   // cross one (measured: one element off by 8 %, converging as h shrinks); the per-frame chain is
   // checked exactly against PyTorch's autograd (tests/train_torch_test.cpp), and here the
   // flattened window's.
-  config.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
+  config.minibatch_discriminator.input = config::MinibatchDiscriminatorConfig::Input::Window;
   nn::Networks nets(ctx, config);
   nets.init(9);
   auto& g = nets.generator;
   auto& cls = nets.phase_classifier;
   const int S = g.input_features(), J = g.output_features(), C = cls.classes(), R = kT * kB;
-  nn::DiscriminatorInputs inputs(ctx, data::arm_joint_columns(), J, S, pitch);
+  nn::DiscriminatorInputs inputs(ctx, config::arm_joint_columns(), J, S, pitch);
   ASSERT_EQ(inputs.classifier_features(), cls.input_features());
   nn::Discriminator* d = which == "phase_discriminator" ? (nn::Discriminator*)&nets.phase_discriminator
                          : which == "motion_discriminator" ? (nn::Discriminator*)&nets.motion_discriminator
@@ -472,7 +472,7 @@ INSTANTIATE_TEST_SUITE_P(Discriminators, AdversarialChain,
 
 TEST(NetworkInit, KerasDefaults) {
   Context& ctx = test_context();
-  nn::NetworksConfig config = tiny_config();
+  config::NetworksConfig config = tiny_config();
   nn::Networks nets(ctx, config);
   nets.init(17);
   // Glorot uniform: inside the limit, variance near limit^2 / 3 (a 27 x 256 matrix).
@@ -507,7 +507,7 @@ TEST(NetworkInit, KerasDefaults) {
 
 TEST(NetworkInit, SameSeedSameValuesWhateverElseIsBuilt) {
   Context& ctx = test_context();
-  const nn::NetworksConfig config = tiny_config();
+  const config::NetworksConfig config = tiny_config();
   nn::Networks all(ctx, config);
   all.init(5);
   nn::Generator alone(ctx, config.generator);
@@ -527,7 +527,7 @@ TEST(NetworkInit, SameSeedSameValuesWhateverElseIsBuilt) {
 // built) is the count of the built networks, for the paper's sizes and for odd ones.
 TEST(Networks, PlannedParameterCountIsTheBuiltOne) {
   Context& ctx = test_context();
-  nn::NetworksConfig odd;
+  config::NetworksConfig odd;
   odd.frames = 7;
   odd.generator.dense = 9;
   odd.generator.gru = 5;
@@ -545,10 +545,10 @@ TEST(Networks, PlannedParameterCountIsTheBuiltOne) {
   odd.minibatch_discriminator.dims = 3;
   odd.minibatch_discriminator.dense = 10;
   odd.minibatch_discriminator.hidden = 6;
-  nn::NetworksConfig window = odd;  // the minibatch discriminator on flattened windows, raw frames beside
-  window.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
+  config::NetworksConfig window = odd;  // the minibatch discriminator on flattened windows, raw frames beside
+  window.minibatch_discriminator.input = config::MinibatchDiscriminatorConfig::Input::Window;
   window.minibatch_discriminator.raw_input = true;
-  for (const nn::NetworksConfig& config : {nn::NetworksConfig{}, odd, window}) {
+  for (const config::NetworksConfig& config : {config::NetworksConfig{}, odd, window}) {
     nn::Networks nets(ctx, config);
     std::size_t built = 0;
     for (nn::Network* n : nets.all()) built += n->parameter_count();
@@ -558,12 +558,12 @@ TEST(Networks, PlannedParameterCountIsTheBuiltOne) {
 
 TEST(Networks, ConfigsTooLargeForTheDeviceAreRefusedBeforeAnythingIsBuilt) {
   Context& ctx = test_context();
-  nn::NetworksConfig huge;
+  config::NetworksConfig huge;
   huge.phase_classifier.lstm = huge.phase_classifier.bilstm = 4096;
   huge.phase_discriminator.bilstm = huge.motion_discriminator.lstm = huge.displacement_discriminator.lstm = 4096;
   huge.minibatch_discriminator.kernels = 4096;
   huge.minibatch_discriminator.dims = 40;
-  huge.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;  // 6300 x 4096 x 40
+  huge.minibatch_discriminator.input = config::MinibatchDiscriminatorConfig::Input::Window;  // 6300 x 4096 x 40
   const std::uint64_t need = nn::planned_parameter_count(huge) * 16;
   ASSERT_GT(need, ctx.device().global_mem_bytes / 2) << "the test's config fits this device; make it larger";
   const std::uint64_t before = ctx.allocated_bytes();
@@ -574,7 +574,7 @@ TEST(Networks, ConfigsTooLargeForTheDeviceAreRefusedBeforeAnythingIsBuilt) {
 
 TEST(Networks, PaperSizes) {
   Context& ctx = test_context();
-  nn::NetworksConfig config;
+  config::NetworksConfig config;
   nn::Networks nets(ctx, config);
   EXPECT_EQ(nets.generator.input_features(), 27);
   EXPECT_EQ(nets.generator.output_features(), 63);
@@ -599,8 +599,8 @@ TEST(Networks, PaperSizes) {
             size_t(63 * 300 * 5 + (300 * 256 + 256) + (256 * 256 + 256) + 257));
   // Our first reading of the paper: a window's 100 frames flattened (6300 values), beside its
   // similarities into the input layer.
-  nn::NetworksConfig window = config;
-  window.minibatch_discriminator.input = nn::MinibatchDiscriminatorConfig::Input::Window;
+  config::NetworksConfig window = config;
+  window.minibatch_discriminator.input = config::MinibatchDiscriminatorConfig::Input::Window;
   window.minibatch_discriminator.raw_input = true;
   nn::MinibatchDiscriminator flat(ctx, window.minibatch_discriminator, window.frames);
   EXPECT_EQ(flat.minibatch.weight.shape, (std::vector<int>{6300, 300, 5}));
@@ -623,9 +623,9 @@ TEST(Networks, PaperSizes) {
 // and its input is exactly the with-pitch input less the F0 column.
 TEST(Networks, ClassifierInputWithAndWithoutPitch) {
   Context& ctx = test_context();
-  const int T = 4, B = 3, J = 3 * data::kModelJoints, S = 27, R = T * B;
-  nn::DiscriminatorInputs with(ctx, data::arm_joint_columns(), J, S, true);
-  nn::DiscriminatorInputs without(ctx, data::arm_joint_columns(), J, S, false);
+  const int T = 4, B = 3, J = 3 * config::kModelJoints, S = 27, R = T * B;
+  nn::DiscriminatorInputs with(ctx, config::arm_joint_columns(), J, S, true);
+  nn::DiscriminatorInputs without(ctx, config::arm_joint_columns(), J, S, false);
   ASSERT_EQ(with.classifier_features(), 49);
   ASSERT_EQ(without.classifier_features(), 48);
   Buffer<float> y(ctx, to_float(random_values(size_t(R) * J, 3)));
@@ -639,7 +639,7 @@ TEST(Networks, ClassifierInputWithAndWithoutPitch) {
     for (int k = 0; k < 48; ++k) ASSERT_EQ(bv[size_t(r) * 48 + k], av[size_t(r) * 49 + k]) << r << "," << k;
     EXPECT_EQ(av[size_t(r) * 49 + 48], sv[size_t(r) * S + S - 1]) << "F0 last, row " << r;
   }
-  nn::NetworksConfig config;
+  config::NetworksConfig config;
   config.phase_classifier.pitch = false;
   config.phase_classifier.inputs = 48;
   nn::PhaseClassifier cls(ctx, config.phase_classifier);

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "nn/checkpoint.hpp"
 #include "nn/networks/discriminator_inputs.hpp"
 #include "io/safetensors.hpp"
@@ -29,7 +29,7 @@ bool torch_available() {
 }
 
 // config_text: the TOML stored in the checkpoint (the twin reads [phase_classifier] pitch from it).
-void check_against_torch(const nn::NetworksConfig& config, int B, const std::string& label,
+void check_against_torch(const config::NetworksConfig& config, int B, const std::string& label,
                          const std::string& config_text = "# test\n") {
   if (!torch_available()) GTEST_SKIP() << "python3-torch is not installed for /usr/bin/python3 (scripts/install-deps.sh installs it)";
   Context& ctx = test_context();
@@ -55,14 +55,14 @@ void check_against_torch(const nn::NetworksConfig& config, int B, const std::str
   // With the model's joints and speech features, the classifier's input is also built from
   // motion and speech, on the device here and by the twin there, so the pitch switch is
   // checked end to end.
-  const bool joint_sized = config.generator.joints == data::kModelJoints && config.generator.speech_features == 27 &&
-                           config.phase_classifier.inputs == 3 * data::kArmJoints + (config.phase_classifier.pitch ? 1 : 0);
+  const bool joint_sized = config.generator.joints == config::kModelJoints && config.generator.speech_features == 27 &&
+                           config.phase_classifier.inputs == 3 * config::kArmJoints + (config.phase_classifier.pitch ? 1 : 0);
   if (joint_sized) {
-    const int J = 3 * data::kModelJoints, S = 27;
+    const int J = 3 * config::kModelJoints, S = 27;
     const std::vector<double> y = random_values(size_t(T) * B * J, 90, -1.0, 1.0);
     const std::vector<double> s = random_values(size_t(T) * B * S, 91, -1.0, 1.0);
     Buffer<float> yd(ctx, to_float(y)), sd(ctx, to_float(s));
-    nn::DiscriminatorInputs di(ctx, data::arm_joint_columns(), J, S, config.phase_classifier.pitch);
+    nn::DiscriminatorInputs di(ctx, config::arm_joint_columns(), J, S, config.phase_classifier.pitch);
     Buffer<float> cin(ctx, size_t(T) * B * di.classifier_features());
     di.classifier(cin, yd, sd, T, B);
     nets.phase_classifier.forward(cin, T, B, false);
@@ -71,7 +71,7 @@ void check_against_torch(const nn::NetworksConfig& config, int B, const std::str
     inputs.tensors["motion"] = {{T, B, J}, y, "F32"};
     inputs.tensors["speech"] = {{T, B, S}, s, "F32"};
     std::vector<double> cols;
-    for (int c : data::arm_joint_columns()) cols.push_back(c);
+    for (int c : config::arm_joint_columns()) cols.push_back(c);
     inputs.tensors["arm_columns"] = {{long(cols.size())}, cols, "F32"};
     outputs.tensors["phase_classifier.from_motion"] = {{long(p.size())}, to_double(p), "F32"};
   }
@@ -90,7 +90,7 @@ void check_against_torch(const nn::NetworksConfig& config, int B, const std::str
 }
 
 TEST(NetworksTorch, SmallNetworksMatchPyTorch) {
-  nn::NetworksConfig c = tiny_config(20);
+  config::NetworksConfig c = tiny_config(20);
   c.generator.speech_features = 27;
   c.generator.dense = 32;
   c.generator.gru = 24;
@@ -105,7 +105,7 @@ TEST(NetworksTorch, SmallNetworksMatchPyTorch) {
 
 // Table 3's classifier: 48 offsets, no F0; the twin reads pitch = false from the stored config.
 TEST(NetworksTorch, ClassifierWithoutPitchMatchesPyTorch) {
-  nn::NetworksConfig c = tiny_config(20);
+  config::NetworksConfig c = tiny_config(20);
   c.generator.speech_features = 27;
   c.generator.joints = 21;
   c.phase_classifier.pitch = false;
@@ -114,7 +114,7 @@ TEST(NetworksTorch, ClassifierWithoutPitchMatchesPyTorch) {
 }
 
 // The paper's sizes (T = 100, the minibatch discriminator's 6300 inputs) at batch 4.
-TEST(NetworksTorch, PaperSizedNetworksMatchPyTorch) { check_against_torch(nn::NetworksConfig{}, 4, "paper"); }
+TEST(NetworksTorch, PaperSizedNetworksMatchPyTorch) { check_against_torch(config::NetworksConfig{}, 4, "paper"); }
 
 }  // namespace
 }  // namespace gesturecl

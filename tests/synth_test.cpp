@@ -57,8 +57,8 @@ TEST_F(SynthTest, TheSameSeedGivesTheSameFiles) {
 }
 
 TEST_F(SynthTest, PrepareReadsTheCorpusUnchanged) {
-  const train::Config config = train::default_config();
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const config::Config config = config::default_config();
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   const train::DatasetCache c = train::prepare_dataset((root / "a").string(), (root / "cache").string(), config, map,
                                                        [](const std::string& l) { std::cout << "  " << l << "\n"; });
   EXPECT_EQ(c.takes.size(), 2u);
@@ -77,7 +77,7 @@ struct Take {
 
 Take load(const fs::path& stem) {
   Take t;
-  const data::JointMap map = train::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
+  const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   data::ImportOptions io;
   io.lock_root = true;
   io.root = "Hips";
@@ -133,7 +133,7 @@ TEST_F(SynthTest, PhasesCoverTheTakeAndTheMotionMatchesThem) {
 TEST_F(SynthTest, StrokesSitOnProsodicPeaks) {
   const Take t = load(root / "a" / "synth_002");
   const data::Audio speech = data::load_speech((root / "a" / "synth_002.wav").string(), 16000);
-  data::FeatureConfig fc;
+  config::FeatureConfig fc;
   std::vector<bool> active;
   const auto peaks = data::prosodic_peaks(speech, fc, &active);
   int strokes = 0, on_peak = 0;

@@ -46,7 +46,7 @@ TEST(HistoryRule, UpgradesAfterThreeBatchesInARowAndEndsAfterTheLast) {
 }
 
 TEST(AdversarialWeights, PapersRatioAndRenormalisedAblations) {
-  const train::AdversarialConfig c;  // 2:4:4:1
+  const config::AdversarialConfig c;  // 2:4:4:1
   const auto all = train::adversarial_weights(c, {true, true, true, true});
   EXPECT_FLOAT_EQ(all[0], 2.0f / 11);
   EXPECT_FLOAT_EQ(all[1], 4.0f / 11);
@@ -138,16 +138,16 @@ class TrainRunTest : public ::testing::Test {
     so.seed = 5;
     so.take_seconds = 60;
     data::synthesize_corpus(corpus_->file("corpus"), so, [](const std::string&) {});
-    const train::Config c = train::parse_config(tiny_config(), "tiny.toml");
+    const config::Config c = config::parse_config(tiny_config(), "tiny.toml");
     cache_ = corpus_->file("cache");
     train::prepare_dataset(corpus_->file("corpus"), cache_, c,
-                           train::load_joint_map(train::joint_map_path(c, "synthetic")), [](const std::string&) {});
+                           config::load_joint_map(config::joint_map_path(c, "synthetic")), [](const std::string&) {});
   }
   static void TearDownTestSuite() { delete corpus_; }
   void SetUp() override {
     if (!skip_.empty()) GTEST_SKIP() << skip_;
   }
-  train::Config config() const { return train::parse_config(tiny_config(), "tiny.toml"); }
+  config::Config config() const { return config::parse_config(tiny_config(), "tiny.toml"); }
   static std::vector<float> values(const std::string& path, const std::string& tensor) {
     const io::TensorFile f = io::read_safetensors(path);
     const auto& v = f.tensors.at(tensor).values;
@@ -176,7 +176,7 @@ std::string TrainRunTest::cache_, TrainRunTest::skip_;
 TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
   testing::ScratchDir out("gesturecl_train_run");
   const std::string root = out.path().string();
-  const train::Config c = config();
+  const config::Config c = config();
   const auto run_once = [&](const std::string& dir) {
     train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), dir, {});
     train::run_schedule(run);
@@ -238,7 +238,7 @@ TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
 // ablation (--without minibatch) leaves that discriminator untouched.
 TEST_F(TrainRunTest, FreshDiscriminatorsAndAnAblation) {
   testing::ScratchDir out("gesturecl_train_ablation");
-  const train::Config c = config();
+  const config::Config c = config();
   train::TrainOptions o;
   o.active = {true, true, false, true};
   train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), out.path().string(), o);
@@ -263,7 +263,7 @@ TEST_F(TrainRunTest, FreshDiscriminatorsAndAnAblation) {
 TEST_F(TrainRunTest, WithoutPhaseTheClassifierIsLeftOut) {
   testing::ScratchDir out("gesturecl_train_no_phase");
   const std::string dir = out.path().string();
-  const train::Config c = config();
+  const config::Config c = config();
   train::TrainOptions o;
   o.active = {false, true, true, true};
   {
@@ -299,7 +299,7 @@ TEST_F(TrainRunTest, AMissingStageResultIsRefused) {
   testing::ScratchDir out("gesturecl_train_missing");
   train::TrainOptions o;
   o.stages = {"adversarial"};
-  const train::Config c = config();
+  const config::Config c = config();
   train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), out.path().string(), o);
   testing::expect_refusal<std::runtime_error>([&] { train::run_schedule(run); },
                                               {"pretrain.safetensors: missing; stage pretrain has not run"});

@@ -15,7 +15,7 @@
 #include <functional>
 #include <sstream>
 
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "nn/checkpoint.hpp"
 #include "io/safetensors.hpp"
 #include "tests/network_test_util.hpp"
@@ -118,7 +118,7 @@ std::string with_choices(const std::string& choices) {
 
 void every_step_against_torch(const std::string& config_text) {
   Context& ctx = test_context();
-  const train::Config config = train::parse_config(config_text, "train_torch_test.toml");
+  const config::Config config = config::parse_config(config_text, "train_torch_test.toml");
   const int T = config.networks.frames, B = 4, S = 27, J = 63;
   const int C = config.networks.phase_classifier.classes;
   ScratchDir dir("gesturecl_steps_torch");
@@ -145,7 +145,7 @@ void every_step_against_torch(const std::string& config_text) {
   batch.tensors["labels"] = {{T, B}, labels_d, "F32"};
   batch.tensors["motion_std"] = {{J}, to_double(norm.motion_std), "F32"};
   std::vector<double> cols, pairs;
-  for (int c : data::arm_joint_columns()) cols.push_back(c);
+  for (int c : config::arm_joint_columns()) cols.push_back(c);
   for (int p : config.skeleton.finger_pairs) pairs.push_back(p);
   batch.tensors["arm_columns"] = {{long(cols.size())}, cols, "F32"};
   batch.tensors["finger_pairs"] = {{long(pairs.size())}, pairs, "F32"};

@@ -15,7 +15,7 @@ namespace gesturecl::train {
 
 void run_adversarial(TrainRun& run) {
   const std::string stage = "adversarial";
-  const AdversarialConfig& c = run.config.train.adversarial;
+  const config::AdversarialConfig& c = run.config.train.adversarial;
   const auto& active = run.options.active;
   nn::Networks& n = run.nets;
   run.require("pretrain", {&n.generator});
@@ -33,7 +33,7 @@ void run_adversarial(TrainRun& run) {
   std::vector<std::unique_ptr<nn::RmsProp>> dopt(kAdversaries);
   std::vector<nn::StateTensor> extra = gopt.state("optim.generator");
   std::unique_ptr<nn::RmsProp> oopt;
-  if (c.objective_optimizer == AdversarialConfig::ObjectiveOptimizer::Own) {
+  if (c.objective_optimizer == config::AdversarialConfig::ObjectiveOptimizer::Own) {
     oopt = std::make_unique<nn::RmsProp>(run.ctx, n.generator.params(), c.generator_learning_rate);
     for (const nn::StateTensor& t : oopt->state("optim.objective")) extra.push_back(t);
   }

@@ -16,7 +16,7 @@ Confusion evaluate_classifier(TrainRun& run) {
   const int C = cls.classes();
   Confusion conf(C);
   DeviceBatch b(run.ctx);
-  const data::WindowOptions o = window_options(run.config);
+  const data::WindowOptions o = data::window_options(run.config);
   for (const auto& windows : run.validation) {
     const data::Batch host = data::fill_batch(windows, run.cache.takes, run.cache.normalisation, C, o);
     b.upload(run.ctx, host);
@@ -33,7 +33,7 @@ Confusion evaluate_classifier(TrainRun& run) {
 
 void run_classifier(TrainRun& run) {
   const std::string stage = "classifier";
-  const ClassifierTrainConfig& c = run.config.train.classifier;
+  const config::ClassifierTrainConfig& c = run.config.train.classifier;
   nn::PhaseClassifier& cls = run.nets.phase_classifier;
   const int C = cls.classes();
   if (run.classifier_batches.empty()) {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "io/safetensors.hpp"
 
 namespace gesturecl::train {
@@ -129,8 +129,8 @@ void check_normalisation(const data::Normalisation& n, const std::string& source
   };
   check(n.speech_mean, kSpeechColumns, "speech mean", false);
   check(n.speech_std, kSpeechColumns, "speech deviation", true);
-  check(n.motion_mean, 3 * size_t(data::kModelJoints), "motion mean", false);
-  check(n.motion_std, 3 * size_t(data::kModelJoints), "motion deviation", true);
+  check(n.motion_mean, 3 * size_t(config::kModelJoints), "motion mean", false);
+  check(n.motion_std, 3 * size_t(config::kModelJoints), "motion deviation", true);
 }
 
 data::Normalisation parse_normalisation(const std::string& text, const std::string& source) {
@@ -260,8 +260,8 @@ DatasetCache read_cache(const std::string& dir) {
   return c;
 }
 
-DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const Config& config,
-                             const data::JointMap& map, const std::function<void(const std::string&)>& report) {
+DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const config::Config& config,
+                             const config::JointMap& map, const std::function<void(const std::string&)>& report) {
   std::vector<std::string> unpaired;
   std::string layout;
   const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired, &layout);

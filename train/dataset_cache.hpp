@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "data/windows.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 
 namespace gesturecl::train {
 
@@ -29,7 +29,7 @@ struct DatasetCache {
   std::vector<data::Segment> validation;
   data::Normalisation normalisation;
   std::string config;
-  data::JointMap joint_map;  // name, source, scale and hold_frames (its candidates are not kept)
+  config::JointMap joint_map;  // name, source, scale and hold_frames (its candidates are not kept)
 };
 
 // A name with the bytes that are not valid UTF-8 replaced by '_' (take names in the cache).
@@ -51,7 +51,7 @@ DatasetCache read_cache(const std::string& dir);
 // Prepares every take of data_dir into cache_dir. A take that fails is skipped and reported
 // (report receives one line per take, as it goes); the others are kept. Throws when no take
 // could be prepared.
-DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const Config& config,
-                             const data::JointMap& map, const std::function<void(const std::string&)>& report);
+DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const config::Config& config,
+                             const config::JointMap& map, const std::function<void(const std::string&)>& report);
 
 }  // namespace gesturecl::train

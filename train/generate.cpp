@@ -6,7 +6,7 @@
 
 #include "data/dataset.hpp"
 #include "data/features.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "nn/checkpoint.hpp"
 #include "train/dataset_cache.hpp"
 
@@ -26,18 +26,18 @@ Model load_model(Context& ctx, const std::string& path_or_run_dir) {
                                                              : ""));
   }
   const nn::CheckpointInfo info = nn::read_checkpoint_info(m.path);
-  m.config = parse_config(info.config, m.path + " (its config)");
+  m.config = config::parse_config(info.config, m.path + " (its config)");
   m.normalisation = parse_normalisation(info.normalisation, m.path);
   try {
     const nlohmann::json p = nlohmann::json::parse(info.provenance);
     if (p.contains("skeleton") && p["skeleton"].contains("bone_lengths_cm")) {
       const std::vector<double> l = p["skeleton"]["bone_lengths_cm"].get<std::vector<double>>();
-      if (l.size() == size_t(data::kModelJoints)) m.bone_lengths = l;
+      if (l.size() == size_t(config::kModelJoints)) m.bone_lengths = l;
     }
   } catch (const nlohmann::json::exception&) {
     // A provenance that is not what train writes gives no skeleton; generation needs none.
   }
-  const nn::GeneratorConfig& g = m.config.networks.generator;
+  const config::GeneratorConfig& g = m.config.networks.generator;
   if (m.normalisation.speech_mean.size() != size_t(g.speech_features) ||
       m.normalisation.motion_mean.size() != size_t(3 * g.joints)) {
     throw data::DataError(m.path + ": its normalisation has " + std::to_string(m.normalisation.speech_mean.size()) +
@@ -45,11 +45,11 @@ Model load_model(Context& ctx, const std::string& path_or_run_dir) {
                           " motion features, its generator " + std::to_string(g.speech_features) + " and " +
                           std::to_string(3 * g.joints));
   }
-  if (g.speech_features != m.config.features.coefficients + 1 || g.joints != data::kModelJoints) {
+  if (g.speech_features != m.config.features.coefficients + 1 || g.joints != config::kModelJoints) {
     throw data::DataError(m.path + ": its generator takes " + std::to_string(g.speech_features) + " features and gives " +
                           std::to_string(g.joints) + " joints; the feature pipeline gives " +
                           std::to_string(m.config.features.coefficients + 1) + " and the model skeleton has " +
-                          std::to_string(data::kModelJoints));
+                          std::to_string(config::kModelJoints));
   }
   m.generator = std::make_unique<nn::Generator>(ctx, g);
   nn::load_checkpoint(m.path, {m.generator.get()});
@@ -58,7 +58,7 @@ Model load_model(Context& ctx, const std::string& path_or_run_dir) {
 
 Generated generate_motion(Context& ctx, Model& model, const std::string& speech, const GenerateOptions& o) {
   if (o.fps != 100 && o.fps != 20) throw data::DataError("--fps must be 100 or 20, got " + std::to_string(o.fps));
-  const data::FeatureConfig& fc = model.config.features;
+  const config::FeatureConfig& fc = model.config.features;
   Generated out;
   const data::Audio source = data::read_audio(speech);
   out.speech_seconds = source.seconds();
@@ -86,7 +86,7 @@ Generated generate_motion(Context& ctx, Model& model, const std::string& speech,
 std::vector<std::vector<float>> generate_streams(Context& ctx, nn::Generator& generator,
                                                  const data::Normalisation& z,
                                                  const std::vector<const std::vector<float>*>& features,
-                                                 data::SpeechFrames speech) {
+                                                 config::SpeechFrames speech) {
   const int S = generator.input_features(), V = generator.output_features(), B = int(features.size());
   const int step = 5;  // 100 fps -> 20 fps (§3.1): offset 0's frames
   int T = 0;

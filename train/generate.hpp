@@ -12,7 +12,7 @@
 // rates describe one motion. 20 fps frames: ceil(N / 5) of N feature frames; 100 fps frames:
 // 5 (ceil(N / 5) - 1) + 1 <= N (the last few 10 ms after the last 20 fps frame are not
 // extrapolated). Output: joint positions in cm, the model's 21 joints
-// (data/model_skeleton.hpp).
+// (config/model_skeleton.hpp).
 //
 // `gesturecl eval` and the training-time validation call generate_streams, the same path
 // without the audio file, on held-out takes.
@@ -25,13 +25,13 @@
 #include "data/audio.hpp"
 #include "data/windows.hpp"
 #include "nn/networks/generator.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 
 namespace gesturecl::train {
 
 struct Model {
   std::string path;
-  Config config;
+  config::Config config;
   data::Normalisation normalisation;
   std::unique_ptr<nn::Generator> generator;
   // The training skeleton's bone lengths (cm, per model joint; provenance `skeleton`), empty for
@@ -71,6 +71,6 @@ inline int stream_frames(int frames) { return (frames + 4) / 5; }
 std::vector<std::vector<float>> generate_streams(Context& ctx, nn::Generator& generator,
                                                  const data::Normalisation& normalisation,
                                                  const std::vector<const std::vector<float>*>& features,
-                                                 data::SpeechFrames speech);
+                                                 config::SpeechFrames speech);
 
 }  // namespace gesturecl::train

@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 #include "train/generate.hpp"
 
 namespace gesturecl::train {
@@ -39,8 +39,8 @@ std::vector<double> over(const std::vector<Windows>& s, Differences f, int joint
 }
 
 std::vector<double> wrists(const std::vector<Windows>& s, Differences f) {
-  std::vector<double> v = over(s, f, data::model_joint("left_wrist"));
-  const std::vector<double> r = over(s, f, data::model_joint("right_wrist"));
+  std::vector<double> v = over(s, f, config::model_joint("left_wrist"));
+  const std::vector<double> r = over(s, f, config::model_joint("right_wrist"));
   v.insert(v.end(), r.begin(), r.end());
   return v;
 }
@@ -97,7 +97,7 @@ HeldOut held_out(const std::vector<data::PreparedTake>& takes, const std::vector
 }
 
 HeldOutMotion generate_held_out(Context& ctx, nn::Generator& generator, const data::Normalisation& z, const HeldOut& h,
-                                data::SpeechFrames speech) {
+                                config::SpeechFrames speech) {
   HeldOutMotion m;
   // In batches of 16 sequences (long takes at B = 16 stay within a few hundred MiB).
   const size_t chunk = 16;
@@ -127,15 +127,15 @@ json compare_kinematics(const std::vector<Windows>& real, const std::vector<Wind
   const std::vector<double> jr = wrists(real, joint_jerks), jg = wrists(gen, joint_jerks);
   const std::vector<double> sr = joint_spread(pooled(real)), sg = joint_spread(pooled(gen));
   double arms = 0;
-  for (int j : data::arm_joints()) arms += (sr[size_t(j)] > 0 ? sg[size_t(j)] / sr[size_t(j)] : 0.0) / data::kArmJoints;
+  for (int j : config::arm_joints()) arms += (sr[size_t(j)] > 0 ? sg[size_t(j)] / sr[size_t(j)] : 0.0) / config::kArmJoints;
   // GENEA: every joint.
   double acc_r = 0, acc_g = 0, jerk_r = 0, jerk_g = 0, speed_h = 0;
-  for (int j = 0; j < data::kModelJoints; ++j) {
-    acc_r += mean_of(over(real, joint_accelerations, j)) / data::kModelJoints;
-    acc_g += mean_of(over(gen, joint_accelerations, j)) / data::kModelJoints;
-    jerk_r += mean_of(over(real, joint_jerks, j)) / data::kModelJoints;
-    jerk_g += mean_of(over(gen, joint_jerks, j)) / data::kModelJoints;
-    speed_h += histogram_distance(over(real, joint_speeds, j), over(gen, joint_speeds, j)) / data::kModelJoints;
+  for (int j = 0; j < config::kModelJoints; ++j) {
+    acc_r += mean_of(over(real, joint_accelerations, j)) / config::kModelJoints;
+    acc_g += mean_of(over(gen, joint_accelerations, j)) / config::kModelJoints;
+    jerk_r += mean_of(over(real, joint_jerks, j)) / config::kModelJoints;
+    jerk_g += mean_of(over(gen, joint_jerks, j)) / config::kModelJoints;
+    speed_h += histogram_distance(over(real, joint_speeds, j), over(gen, joint_speeds, j)) / config::kModelJoints;
   }
   return {{"fps", real.empty() ? 0.0 : real[0].fps},
           {"wrist_speed_cm_s", {{"real", mean_of(vr)}, {"generated", mean_of(vg)}, {"hellinger", histogram_distance(vr, vg)}}},

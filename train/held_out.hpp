@@ -44,7 +44,7 @@ struct HeldOutMotion {
   std::vector<Windows> real100, gen100, real20, gen20;
 };
 HeldOutMotion generate_held_out(Context& ctx, nn::Generator& generator, const data::Normalisation& normalisation,
-                                const HeldOut& held_out, data::SpeechFrames speech);
+                                const HeldOut& held_out, config::SpeechFrames speech);
 
 // Generated against real motion at one rate (sequences paired by index), each with its unit:
 //   wrist_speed_cm_s, wrist_acceleration_cm_s2: means (real, generated) and the Hellinger

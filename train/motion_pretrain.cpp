@@ -11,7 +11,7 @@ namespace gesturecl::train {
 
 void run_motion_pretrain(TrainRun& run) {
   const std::string stage = "motion_pretrain";
-  const MotionPretrainConfig& c = run.config.train.motion_pretrain;
+  const config::MotionPretrainConfig& c = run.config.train.motion_pretrain;
   nn::Generator fresh(run.ctx, run.config.networks.generator);
   fresh.init(run.config.seed + 4);  // not the schedule's generator: another seed
   fresh.set_stage(false);

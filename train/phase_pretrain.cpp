@@ -15,7 +15,7 @@ namespace gesturecl::train {
 
 void run_phase_pretrain(TrainRun& run) {
   const std::string stage = "phase_pretrain";
-  const PhasePretrainConfig& c = run.config.train.phase_pretrain;
+  const config::PhasePretrainConfig& c = run.config.train.phase_pretrain;
   run.require("classifier", {&run.nets.phase_classifier});
   const int K = run.dir.history_count();
   if (K == 0) {

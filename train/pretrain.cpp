@@ -12,7 +12,7 @@ namespace gesturecl::train {
 
 void run_pretrain(TrainRun& run) {
   const std::string stage = "pretrain";
-  const PretrainConfig& c = run.config.train.pretrain;
+  const config::PretrainConfig& c = run.config.train.pretrain;
   nn::Generator& g = run.nets.generator;
   g.set_stage(false);
   nn::Adam opt(run.ctx, g.params(), c.learning_rate);

@@ -8,7 +8,7 @@
 
 #include "build_info.hpp"
 #include "io/atomic_file.hpp"
-#include "data/model_skeleton.hpp"
+#include "config/model_skeleton.hpp"
 
 namespace gesturecl::train {
 
@@ -27,7 +27,7 @@ std::string fnv1a64_hex(const std::string& bytes) {
 }
 
 std::vector<double> rest_bone_lengths(const DatasetCache& cache) {
-  const std::vector<int> parents = data::model_joint_parents();
+  const std::vector<int> parents = config::model_joint_parents();
   std::vector<double> out(parents.size(), 0.0);
   for (size_t j = 0; j < parents.size(); ++j) {
     std::vector<double> l;

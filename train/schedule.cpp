@@ -37,7 +37,7 @@ int batch_share(int B, int P) {
   return B / P;
 }
 
-TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, const std::string& run_dir,
+TrainRun::TrainRun(Context& ctx_, const config::Config& config_, DatasetCache cache_, const std::string& run_dir,
                    const TrainOptions& options_, nn::Replicas* replicas_)
     : ctx(ctx_),
       config(config_),
@@ -51,7 +51,7 @@ TrainRun::TrainRun(Context& ctx_, const Config& config_, DatasetCache cache_, co
       options(options_),
       nets(ctx_, config_.networks),
       steps(ctx_, nets, config_, cache.normalisation, replicas),
-      held_out(cache.takes, cache.validation, cache.normalisation, window_options(config_)) {
+      held_out(cache.takes, cache.validation, cache.normalisation, data::window_options(config_)) {
   nets.init(config.seed);
   nets.set_replicas(replicas);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
@@ -67,7 +67,7 @@ nlohmann::json TrainRun::validate(nn::Generator& g, std::string& line) {
 }
 
 void TrainRun::load_batch(BatchOrder& order, const BatchList& list, long step, DeviceBatch& b, int classes) {
-  const data::WindowOptions o = window_options(config);
+  const data::WindowOptions o = data::window_options(config);
   const std::vector<data::Window>& all = list[order.at(step)];
   if (replicas == nullptr) {
     b.upload(ctx, data::fill_batch(all, cache.takes, cache.normalisation, classes, o));

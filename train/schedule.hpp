@@ -47,11 +47,11 @@ int batch_share(int B, int P);
 
 // Everything the stages share.
 struct TrainRun {
-  TrainRun(Context& ctx, const Config& config, DatasetCache cache, const std::string& run_dir,
+  TrainRun(Context& ctx, const config::Config& config, DatasetCache cache, const std::string& run_dir,
            const TrainOptions& options, nn::Replicas* replicas = nullptr);
 
   Context& ctx;
-  const Config& config;
+  const config::Config& config;
   nn::Replicas* replicas;  // null: one process
   DatasetCache cache;
   int T, B;       // B: the global batch ([train] batch)

@@ -11,7 +11,7 @@ constexpr int kJointValues = 63;
 // key.tensor, so uses 1000 apart never share a mask.
 nn::RngKey use(nn::RngKey key, std::uint32_t k) { return {key.seed, key.step, key.tensor + 1000u * k}; }
 
-std::vector<int> arm_columns(const Config& c) {
+std::vector<int> arm_columns(const config::Config& c) {
   std::vector<int> cols;
   for (int j : c.skeleton.arm_joints)
     for (int k = 0; k < 3; ++k) cols.push_back(3 * j + k);
@@ -29,7 +29,7 @@ const char* adversary_name(Adversary a) {
   return "?";
 }
 
-std::array<float, kAdversaries> adversarial_weights(const AdversarialConfig& c,
+std::array<float, kAdversaries> adversarial_weights(const config::AdversarialConfig& c,
                                                     const std::array<bool, kAdversaries>& active) {
   const std::array<float, kAdversaries> w = {c.weight_phase, c.weight_motion, c.weight_minibatch,
                                              c.weight_displacement};
@@ -41,7 +41,7 @@ std::array<float, kAdversaries> adversarial_weights(const AdversarialConfig& c,
   return out;
 }
 
-Steps::Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm,
+Steps::Steps(Context& ctx, nn::Networks& nets, const config::Config& config, const data::Normalisation& norm,
              nn::Replicas* replicas)
     : ctx_(ctx),
       nets_(nets),
@@ -264,7 +264,7 @@ void Steps::generator_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBat
 }
 
 void Steps::objective_step(nn::Generator& g, nn::Optimizer& opt, const DeviceBatch& b, nn::RngKey key) {
-  const AdversarialConfig& c = config_.train.adversarial;
+  const config::AdversarialConfig& c = config_.train.adversarial;
   const int R = b.T * b.B, J = g.output_features(), n = R * J;
   const int P = static_cast<int>(config_.skeleton.finger_pairs.size() / 2);
   grads_.zero(g.params());

@@ -38,7 +38,7 @@
 #include "nn/optim/optim.hpp"
 #include "nn/ops/reduce.hpp"
 #include "train/batches.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 
 namespace gesturecl::train {
 
@@ -49,7 +49,7 @@ const char* adversary_name(Adversary a);  // "phase", "motion", "minibatch", "di
 
 // eq. 3's weights w_p, w_r, w_m, w_d, each divided by their sum; a discriminator left out
 // (--without) has weight 0 and the others renormalise, as eq. 3's denominator implies.
-std::array<float, kAdversaries> adversarial_weights(const AdversarialConfig& c,
+std::array<float, kAdversaries> adversarial_weights(const config::AdversarialConfig& c,
                                                     const std::array<bool, kAdversaries>& active);
 
 // Slots of values().
@@ -72,7 +72,7 @@ inline int disc_slot(Slot base, Adversary a) { return base + 2 * int(a); }
 class Steps {
  public:
   // norm: the dataset's normalisation (the finger penalty de-normalises by its deviations).
-  Steps(Context& ctx, nn::Networks& nets, const Config& config, const data::Normalisation& norm,
+  Steps(Context& ctx, nn::Networks& nets, const config::Config& config, const data::Normalisation& norm,
         nn::Replicas* replicas = nullptr);
 
   // §4.2. class_weights (C) may be null.
@@ -129,7 +129,7 @@ class Steps {
   Context& ctx_;
   nn::Networks& nets_;
   nn::Replicas* replicas_;
-  const Config& config_;
+  const config::Config& config_;
   nn::Loss loss_;
   nn::Reduce reduce_;
   nn::GradTools grads_;

@@ -261,7 +261,7 @@ BvhMotion synthetic_skeleton() {
   return m;
 }
 
-std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const FeatureConfig& c, std::vector<bool>* active_out) {
+std::vector<ProsodicPeak> prosodic_peaks(const Audio& a, const config::FeatureConfig& c, std::vector<bool>* active_out) {
   // F0 alone (the MFCCs are not needed here), on the feature frames (frame i centred on i * hop).
   const int F = a.samples.size() >= size_t(c.window) ? analysis_frames(long(a.samples.size()), c) : 0;
   std::vector<float> f0 = pitch(a.samples, c, F);
@@ -343,7 +343,7 @@ SynthMotion synthesize_motion(const Audio& speech16k, double seconds, std::mt199
   const size_t J = m.joints.size();
 
   // Plan the phases and key poses from the prosodic peaks.
-  FeatureConfig fc;
+  config::FeatureConfig fc;
   fc.sample_rate = speech16k.sample_rate;
   std::vector<bool> active;
   out.peaks = prosodic_peaks(speech16k, fc, &active);

@@ -45,7 +45,7 @@ BvhMotion synthetic_skeleton();
 // (dB) and F0, at least 0.45 s apart, in frames with speech.
 // `active` (optional) receives, per 10 ms frame, whether it holds speech (energy within 35 dB of
 // the loudest frame).
-std::vector<ProsodicPeak> prosodic_peaks(const Audio& speech16k, const FeatureConfig& features,
+std::vector<ProsodicPeak> prosodic_peaks(const Audio& speech16k, const config::FeatureConfig& features,
                                          std::vector<bool>* active = nullptr);
 // The same peak picking on per-frame energy (dB) and F0 (Hz, 0 unvoiced) that are already
 // computed (`gesturecl eval` takes them from a cache's features: F0, and the first MFCC as the

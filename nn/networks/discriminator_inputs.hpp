@@ -17,7 +17,7 @@ namespace gesturecl::nn {
 
 class DiscriminatorInputs {
  public:
-  // arm_columns: the 48 columns of the 16 arm and hand joints (data/model_skeleton.hpp);
+  // arm_columns: the 48 columns of the 16 arm and hand joints (config/model_skeleton.hpp);
   // joint_values: the generator's outputs (63); speech_features: 27, F0 the last;
   // classifier_pitch: whether the phase classifier's input ends with F0
   // ([phase_classifier] pitch).

@@ -8,7 +8,7 @@ namespace {
 constexpr std::uint32_t kRngBase = 100;  // dropout sites: 0 fc_in, 1-2 gru
 }
 
-Generator::Generator(Context& ctx, const GeneratorConfig& c)
+Generator::Generator(Context& ctx, const config::GeneratorConfig& c)
     : Network("generator", kRngBase),
       fc_in(ctx, "generator.fc_in", c.speech_features, c.dense, Activation::Relu),
       drop(ctx),

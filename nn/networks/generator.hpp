@@ -10,14 +10,14 @@
 #include "nn/layers/gru.hpp"
 #include "nn/ops/tensor_ops.hpp"
 #include "nn/networks/network.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 
 namespace gesturecl::nn {
 
 class Generator : public Network {
  public:
-  Generator(Context& ctx, const GeneratorConfig& config);
-  const GeneratorConfig& config() const { return config_; }
+  Generator(Context& ctx, const config::GeneratorConfig& config);
+  const config::GeneratorConfig& config() const { return config_; }
   int input_features() const { return config_.speech_features; }
   int output_features() const { return 3 * config_.joints; }
 
@@ -45,7 +45,7 @@ class Generator : public Network {
 
  private:
   Context& ctx_;
-  GeneratorConfig config_;
+  config::GeneratorConfig config_;
   TensorOps ops_;
   int T_ = 0, B_ = 0, P_ = 0;  // P_: warm-up frames
   Buffer<float> a1_, a2_, h_, y_;  // ((P+T)*B, 256) fc_in out, bn out; (P+T, B, 256) gru out; (T*B, 63)

@@ -8,11 +8,11 @@ namespace {
 constexpr std::uint32_t kRngBase = 600;  // sites: 0 drop
 }
 
-MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const MinibatchDiscriminatorConfig& c,
+MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const config::MinibatchDiscriminatorConfig& c,
                                                int frames)
     : Discriminator("minibatch_discriminator", kRngBase),
-      minibatch(ctx, "minibatch_discriminator.minibatch", minibatch_sample_values(c, frames), c.kernels, c.dims),
-      fc_in(ctx, "minibatch_discriminator.fc_in", (c.raw_input ? minibatch_sample_values(c, frames) : 0) + c.kernels,
+      minibatch(ctx, "minibatch_discriminator.minibatch", config::minibatch_sample_values(c, frames), c.kernels, c.dims),
+      fc_in(ctx, "minibatch_discriminator.fc_in", (c.raw_input ? config::minibatch_sample_values(c, frames) : 0) + c.kernels,
             c.dense, Activation::Relu),
       drop(ctx),
       fc_hidden(ctx, "minibatch_discriminator.fc_hidden", c.dense, c.hidden, Activation::Relu),
@@ -23,7 +23,7 @@ MinibatchDiscriminator::MinibatchDiscriminator(Context& ctx, const MinibatchDisc
       ops_(ctx),
       config_(c),
       frames_(frames),
-      per_frame_(c.input == MinibatchDiscriminatorConfig::Input::Frames),
+      per_frame_(c.input == config::MinibatchDiscriminatorConfig::Input::Frames),
       rows_(ctx, 1), m_(ctx, 1), f_(ctx, 1), a1_(ctx, 1), a2_(ctx, 1), pooled_(ctx, 1), logits_(ctx, 1),
       da2_(ctx, 1), dpooled_(ctx, 1), da1d_(ctx, 1), df_(ctx, 1), dm_(ctx, 1), drows_(ctx, 1), dx_tmp_(ctx, 1),
       ones_(ctx, std::vector<float>(size_t(std::max(frames, 1)), 1.0f)) {

@@ -14,7 +14,7 @@
 #include "nn/ops/gemm.hpp"
 #include "nn/layers/minibatch.hpp"
 #include "nn/networks/network.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 #include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
@@ -22,7 +22,7 @@ namespace gesturecl::nn {
 class MinibatchDiscriminator : public Discriminator {
  public:
   // frames: T, fixed by the flattened input size.
-  MinibatchDiscriminator(Context& ctx, const MinibatchDiscriminatorConfig& config, int frames);
+  MinibatchDiscriminator(Context& ctx, const config::MinibatchDiscriminatorConfig& config, int frames);
   int input_features() const override { return config_.features; }
   int frames() const { return frames_; }
   void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}) override;
@@ -43,7 +43,7 @@ class MinibatchDiscriminator : public Discriminator {
   Gemm gemm_;
   SequenceOps seq_;
   TensorOps ops_;
-  MinibatchDiscriminatorConfig config_;
+  config::MinibatchDiscriminatorConfig config_;
   int frames_;
   bool per_frame_;  // config input Frames
   int B_ = 0, N_ = 0;  // N_: the samples eq. 2 compares (B, or T * B per frame)

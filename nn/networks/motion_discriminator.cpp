@@ -12,7 +12,7 @@ std::uint32_t rng_base(const std::string& name) {
 }  // namespace
 
 MotionDiscriminator::MotionDiscriminator(Context& ctx, const std::string& name,
-                                         const MotionDiscriminatorConfig& c)
+                                         const config::MotionDiscriminatorConfig& c)
     : Discriminator(name, rng_base(name)),
       fc_in(ctx, name + ".fc_in", c.inputs, c.dense, Activation::Relu),
       drop(ctx),

@@ -10,14 +10,14 @@
 #include "nn/layers/dense.hpp"
 #include "nn/layers/lstm.hpp"
 #include "nn/networks/network.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 
 namespace gesturecl::nn {
 
 class MotionDiscriminator : public Discriminator {
  public:
   // name: "motion_discriminator" or "displacement_discriminator" (the tensor prefix).
-  MotionDiscriminator(Context& ctx, const std::string& name, const MotionDiscriminatorConfig& config);
+  MotionDiscriminator(Context& ctx, const std::string& name, const config::MotionDiscriminatorConfig& config);
   int input_features() const override { return config_.inputs; }
   void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}) override;
   void backward(const Buffer<float>& dlogits, Buffer<float>* dx,
@@ -33,7 +33,7 @@ class MotionDiscriminator : public Discriminator {
 
  private:
   Context& ctx_;
-  MotionDiscriminatorConfig config_;
+  config::MotionDiscriminatorConfig config_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, h_, logits_;
   Buffer<float> dh_n_, da1d_;

@@ -16,7 +16,7 @@ u64 batchnorm(u64 n) { return 2 * n; }
 
 }  // namespace
 
-std::uint64_t planned_parameter_count(const NetworksConfig& c) {
+std::uint64_t planned_parameter_count(const config::NetworksConfig& c) {
   const auto& g = c.generator;
   const u64 generator = dense(u64(g.speech_features), u64(g.dense)) + batchnorm(u64(g.dense)) +
                         gru(u64(g.dense), u64(g.gru)) + dense(u64(g.gru), 3 * u64(g.joints));
@@ -32,14 +32,14 @@ std::uint64_t planned_parameter_count(const NetworksConfig& c) {
     motion += dense(u64(m->inputs), u64(m->dense)) + lstm(u64(m->dense), u64(m->lstm)) + dense(u64(m->lstm), 1);
   }
   const auto& mb = c.minibatch_discriminator;
-  const u64 sample = u64(minibatch_sample_values(mb, c.frames));
+  const u64 sample = u64(config::minibatch_sample_values(mb, c.frames));
   const u64 minibatch = sample * u64(mb.kernels) * u64(mb.dims) +
                         dense((mb.raw_input ? sample : 0) + u64(mb.kernels), u64(mb.dense)) +
                         dense(u64(mb.dense), u64(mb.hidden)) + dense(u64(mb.hidden), 1);
   return generator + classifier + phase + motion + minibatch;
 }
 
-void check_networks_fit(const Context& ctx, const NetworksConfig& config) {
+void check_networks_fit(const Context& ctx, const config::NetworksConfig& config) {
   const u64 params = planned_parameter_count(config), need = params * 16;
   const u64 have = ctx.device().global_mem_bytes / 2;
   if (have != 0 && need > have) {

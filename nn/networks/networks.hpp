@@ -1,4 +1,4 @@
-// The paper's six networks built from one configuration (nn/networks/network_config.hpp), in the order
+// The paper's six networks built from one configuration (config/networks.hpp), in the order
 // of the training schedule. The displacement discriminator shares the motion discriminator's
 // architecture under its own name.
 #pragma once
@@ -16,16 +16,16 @@ namespace gesturecl::nn {
 
 // The parameters the six networks of `config` hold, from their shapes alone (nothing is
 // allocated): what Networks checks against the device before it builds anything.
-std::uint64_t planned_parameter_count(const NetworksConfig& config);
+std::uint64_t planned_parameter_count(const config::NetworksConfig& config);
 
 // Throws BackendError when training the networks of `config` could not fit the device: their
 // parameters with a gradient and two optimizer moments each (16 bytes a parameter) must fit
 // into half the device's global memory (the other half is left for activations). Said with the
 // numbers, before anything is allocated or initialised.
-void check_networks_fit(const Context& ctx, const NetworksConfig& config);
+void check_networks_fit(const Context& ctx, const config::NetworksConfig& config);
 
 struct Networks {
-  Networks(Context& ctx, const NetworksConfig& config)
+  Networks(Context& ctx, const config::NetworksConfig& config)
       : fits((check_networks_fit(ctx, config), true)),
         generator(ctx, config.generator),
         phase_classifier(ctx, config.phase_classifier),

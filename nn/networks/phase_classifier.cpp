@@ -8,7 +8,7 @@ namespace {
 constexpr std::uint32_t kRngBase = 200;  // sites: 0 drop_in, 1 drop_lstm, 2 drop_bilstm
 }
 
-PhaseClassifier::PhaseClassifier(Context& ctx, const PhaseClassifierConfig& c)
+PhaseClassifier::PhaseClassifier(Context& ctx, const config::PhaseClassifierConfig& c)
     : Network("phase_classifier", kRngBase),
       fc_in(ctx, "phase_classifier.fc_in", c.inputs, c.dense, Activation::Linear),
       drop_in(ctx), drop_lstm(ctx), drop_bilstm(ctx),

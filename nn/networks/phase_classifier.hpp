@@ -11,15 +11,15 @@
 #include "nn/layers/dense.hpp"
 #include "nn/layers/lstm.hpp"
 #include "nn/networks/network.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 #include "nn/layers/softmax.hpp"
 
 namespace gesturecl::nn {
 
 class PhaseClassifier : public Network {
  public:
-  PhaseClassifier(Context& ctx, const PhaseClassifierConfig& config);
-  const PhaseClassifierConfig& config() const { return config_; }
+  PhaseClassifier(Context& ctx, const config::PhaseClassifierConfig& config);
+  const config::PhaseClassifierConfig& config() const { return config_; }
   int input_features() const { return config_.inputs; }
   int classes() const { return config_.classes; }
 
@@ -47,7 +47,7 @@ class PhaseClassifier : public Network {
 
  private:
   Context& ctx_;
-  PhaseClassifierConfig config_;
+  config::PhaseClassifierConfig config_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, h1_, h2_, a3_, logits_, prob_;
   Buffer<float> dlogits_, da3_, dh2d_, dh1d_, da1d_;

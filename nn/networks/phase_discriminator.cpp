@@ -8,7 +8,7 @@ namespace {
 constexpr std::uint32_t kRngBase = 300;  // sites: 0 drop, 1-4 bilstm (input, recurrent) x 2
 }
 
-PhaseDiscriminator::PhaseDiscriminator(Context& ctx, const PhaseDiscriminatorConfig& c,
+PhaseDiscriminator::PhaseDiscriminator(Context& ctx, const config::PhaseDiscriminatorConfig& c,
                                        int classes)
     : Discriminator("phase_discriminator", kRngBase),
       fc_in(ctx, "phase_discriminator.fc_in", classes + 1, c.dense, Activation::Relu),

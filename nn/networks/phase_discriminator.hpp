@@ -8,7 +8,7 @@
 #include "nn/layers/dense.hpp"
 #include "nn/layers/lstm.hpp"
 #include "nn/networks/network.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/networks.hpp"
 #include "nn/ops/sequence_ops.hpp"
 
 namespace gesturecl::nn {
@@ -16,7 +16,7 @@ namespace gesturecl::nn {
 class PhaseDiscriminator : public Discriminator {
  public:
   // classes: the phase classifier's; the input has classes + 1 features (F0 last).
-  PhaseDiscriminator(Context& ctx, const PhaseDiscriminatorConfig& config, int classes);
+  PhaseDiscriminator(Context& ctx, const config::PhaseDiscriminatorConfig& config, int classes);
   int input_features() const override { return inputs_; }
   void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}) override;
   void backward(const Buffer<float>& dlogits, Buffer<float>* dx,
@@ -33,7 +33,7 @@ class PhaseDiscriminator : public Discriminator {
  private:
   Context& ctx_;
   SequenceOps seq_;
-  PhaseDiscriminatorConfig config_;
+  config::PhaseDiscriminatorConfig config_;
   int inputs_;
   int T_ = 0, B_ = 0;
   Buffer<float> a1_, out_, final_, logits_;

@@ -25,7 +25,7 @@
 #include "backend/device.hpp"
 #include "nn/networks/networks.hpp"
 #include "train/batches.hpp"
-#include "train/config.hpp"
+#include "config/config.hpp"
 #include "train/distributed.hpp"
 #include "tests/recording_sgd.hpp"
 #include "train/steps.hpp"
@@ -46,9 +46,9 @@ testing::RecordingSgd recording_sgd(std::vector<nn::Param*> params, const std::s
                                });
 }
 
-train::Config test_config() {
-  train::Config c = train::default_config();
-  nn::NetworksConfig& n = c.networks;
+config::Config test_config() {
+  config::Config c = config::default_config();
+  config::NetworksConfig& n = c.networks;
   n.frames = kT;
   n.generator.dense = 24;  // 16 + a tail of 8 in batch norm's kernels
   n.generator.gru = 16;
@@ -111,7 +111,7 @@ data::Batch share(const data::Batch& g, int first, int n) {
 
 // The whole sequence of steps; returns the recorded gradients, then the losses of each step,
 // then every parameter and state tensor.
-Record run_steps(Context& ctx, const train::Config& config, const data::Batch& host, nn::Replicas* replicas) {
+Record run_steps(Context& ctx, const config::Config& config, const data::Batch& host, nn::Replicas* replicas) {
   nn::Networks nets(ctx, config.networks);
   nets.init(config.seed);
   nets.set_replicas(replicas);
@@ -187,7 +187,7 @@ int main() {
     }
     const int rank = dist.world().rank;
     Context ctx(select_device_from_env());
-    const train::Config config = test_config();
+    const config::Config config = test_config();
     const data::Batch whole = global_batch(config.networks.phase_classifier.classes);
     const Record mine = run_steps(ctx, config, share(whole, rank * kB / 2, kB / 2), dist.replicas());
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace gesturecl::data {
+namespace gesturecl::config {
 
 constexpr int kModelJoints = 21;
 constexpr int kArmJoints = 16;
@@ -79,4 +79,4 @@ inline std::vector<int> finger_wrist_pairs() {
   return pairs;
 }
 
-}  // namespace gesturecl::data
+}  // namespace gesturecl::config

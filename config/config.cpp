@@ -1,6 +1,7 @@
-#include "train/config.hpp"
+#include "config/config.hpp"
 
 #include "io/atomic_file.hpp"
+#include "io/error.hpp"
 #include "io/resources.hpp"
 #include "io/text.hpp"
 
@@ -15,7 +16,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
-namespace gesturecl::train {
+namespace gesturecl::config {
 
 namespace {
 
@@ -178,7 +179,7 @@ class Keys {
   int joint(const toml::node& e, const char* key) const {
     const auto name = e.value_exact<std::string>();
     if (!name) fail(e, std::string(key) + ": joints are given by name (strings)");
-    const int j = data::model_joint(*name);
+    const int j = config::model_joint(*name);
     if (j < 0) fail(e, std::string(key) + ": '" + *name + "' is not one of the 21 model joints");
     return j;
   }
@@ -189,7 +190,7 @@ class Keys {
   std::map<std::string, std::function<void(const Keys&, const toml::node&)>> setters_;
 };
 
-Keys motion_keys(const std::string& source, const std::string& table, nn::MotionDiscriminatorConfig& m) {
+Keys motion_keys(const std::string& source, const std::string& table, config::MotionDiscriminatorConfig& m) {
   Keys k(source, table);
   k.size("inputs", m.inputs).size("dense", m.dense).size("lstm", m.lstm)
       .probability("dropout", m.dropout).probability("rnn_dropout", m.rnn_dropout)
@@ -198,14 +199,6 @@ Keys motion_keys(const std::string& source, const std::string& table, nn::Motion
 }
 
 }  // namespace
-
-data::WindowOptions window_options(const Config& c) {
-  data::WindowOptions o;
-  o.frames = c.networks.frames;
-  o.speech = c.speech_frames;
-  o.warmup = c.warmup_frames;
-  return o;
-}
 
 Config default_config() {
   Config c;
@@ -223,7 +216,7 @@ namespace {
 // counted in 64 bits and refused past 2^31 - 1 with the sizes that make it. What does fit int
 // but not the device's memory is refused when it is allocated (backend/buffer.hpp).
 void check_tensor_sizes(const Config& c, const std::string& source) {
-  const nn::NetworksConfig& n = c.networks;
+  const config::NetworksConfig& n = c.networks;
   constexpr std::uint64_t kLimit = 2147483647;
   const auto refuse_past = [&](std::uint64_t elements, const std::string& what) {
     if (elements > kLimit) {
@@ -251,8 +244,8 @@ void check_tensor_sizes(const Config& c, const std::string& source) {
             {m->inputs, m->dense, m->lstm});
   }
   const auto& mb = n.minibatch_discriminator;
-  const bool per_frame = mb.input == nn::MinibatchDiscriminatorConfig::Input::Frames;
-  const std::uint64_t sample = std::uint64_t(nn::minibatch_sample_values(mb, n.frames));
+  const bool per_frame = mb.input == config::MinibatchDiscriminatorConfig::Input::Frames;
+  const std::uint64_t sample = std::uint64_t(config::minibatch_sample_values(mb, n.frames));
   const std::string values = per_frame ? "features" : "features x frames";
   refuse_past(sample * std::uint64_t(mb.kernels) * std::uint64_t(mb.dims),
               "[minibatch_discriminator]: its tensor T (" + values + " x kernels x dims)");
@@ -278,10 +271,10 @@ Config parse_config(const std::string& text, const std::string& source) {
   Config c = default_config();
   c.text = text;
   c.source = source;
-  nn::NetworksConfig& n = c.networks;
+  config::NetworksConfig& n = c.networks;
   std::map<std::string, Keys> tables;
   tables.emplace("model", Keys(source, "model").size("frames", n.frames, kMaxFrames).seed("seed", c.seed)
-                              .choice("speech_frames", c.speech_frames.mode, {{"pick", data::SpeechFrames::Pick}, {"mean", data::SpeechFrames::Mean}})
+                              .choice("speech_frames", c.speech_frames.mode, {{"pick", config::SpeechFrames::Pick}, {"mean", config::SpeechFrames::Mean}})
                               .size("speech_window", c.speech_frames.window, kMaxSpeechWindow)
                               .nonnegative("warmup_frames", c.warmup_frames));
   {
@@ -317,8 +310,8 @@ Config parse_config(const std::string& text, const std::string& source) {
     Keys k(source, "minibatch_discriminator");
     k.size("features", m.features).size("kernels", m.kernels).size("dims", m.dims)
         .size("dense", m.dense).probability("dropout", m.dropout).size("hidden", m.hidden)
-        .boolean("raw_input", m.raw_input).choice("input", m.input, {{"window", nn::MinibatchDiscriminatorConfig::Input::Window},
-                                   {"frames", nn::MinibatchDiscriminatorConfig::Input::Frames}});
+        .boolean("raw_input", m.raw_input).choice("input", m.input, {{"window", config::MinibatchDiscriminatorConfig::Input::Window},
+                                   {"frames", config::MinibatchDiscriminatorConfig::Input::Frames}});
     tables.emplace("minibatch_discriminator", k);
   }
 
@@ -436,8 +429,8 @@ Config parse_config(const std::string& text, const std::string& source) {
   agree(n.motion_discriminator.inputs, joints + n.generator.speech_features,
         "[motion_discriminator] inputs (3 x [generator] joints + speech_features)");
   agree(n.minibatch_discriminator.features, joints, "[minibatch_discriminator] features (3 x [generator] joints)");
-  if (n.generator.joints != data::kModelJoints) {
-    throw ConfigError(source + ": [generator] joints must be " + std::to_string(data::kModelJoints) +
+  if (n.generator.joints != config::kModelJoints) {
+    throw ConfigError(source + ": [generator] joints must be " + std::to_string(config::kModelJoints) +
                       " (the model joints the data pipeline produces), got " + std::to_string(n.generator.joints));
   }
   const auto& adv = c.train.adversarial;
@@ -456,11 +449,11 @@ Config parse_config(const std::string& text, const std::string& source) {
   return c;
 }
 
-data::JointMap load_joint_map(const std::string& path) {
+config::JointMap load_joint_map(const std::string& path) {
   std::string text;
   try {
     text = io::read_small_file(path, "a joint map (TOML)");
-  } catch (const data::DataError& e) {
+  } catch (const io::InputError& e) {
     throw ConfigError(e.what());
   }
   toml::table root;
@@ -469,10 +462,10 @@ data::JointMap load_joint_map(const std::string& path) {
   } catch (const toml::parse_error& e) {
     throw ConfigError(where(path, e.source()) + ": " + std::string(e.description()));
   }
-  data::JointMap map;
+  config::JointMap map;
   map.source = path;
-  const auto& names = data::model_joint_names();
-  std::array<bool, data::kModelJoints> seen{};
+  const auto& names = config::model_joint_names();
+  std::array<bool, config::kModelJoints> seen{};
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
     if (key == "name" || key == "root") {
@@ -493,7 +486,7 @@ data::JointMap load_joint_map(const std::string& path) {
       for (auto&& [jk, jv] : *v.as_table()) {
         const std::string joint(jk.str());
         int m = -1;
-        for (int i = 0; i < data::kModelJoints; ++i)
+        for (int i = 0; i < config::kModelJoints; ++i)
           if (joint == names[size_t(i)]) m = i;
         if (m < 0) throw ConfigError(where(path, jk.source()) + ": '" + joint + "' is not one of the 21 model joints");
         std::vector<std::string>& out = map.joints[size_t(m)];
@@ -514,7 +507,7 @@ data::JointMap load_joint_map(const std::string& path) {
     }
   }
   if (map.name.empty()) throw ConfigError(path + ": the joint map has no name");
-  for (int m = 0; m < data::kModelJoints; ++m) {
+  for (int m = 0; m < config::kModelJoints; ++m) {
     if (!seen[size_t(m)]) throw ConfigError(path + ": [joints] has no entry for " + names[size_t(m)]);
   }
   return map;
@@ -540,9 +533,9 @@ std::string joint_map_path(const Config& config, const std::string& name_or_path
 Config load_config(const std::string& path) {
   try {
     return parse_config(io::read_small_file(path, "a config file (TOML)"), path);
-  } catch (const data::DataError& e) {
+  } catch (const io::InputError& e) {
     throw ConfigError(e.what());
   }
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::config

@@ -1,11 +1,11 @@
 // The sizes and dropout rates of the paper's six networks (§4.2, §5.1, §6; Figures 4-6). The
 // defaults here are the paper's, or, where the paper is silent, ours (marked "not in the paper");
-// configs/paper.toml states the same values and train/config reads it (a test keeps the two
+// configs/paper.toml states the same values and config/config reads it (a test keeps the two
 // equal). Dropout rates are drop probabilities. Recurrent layers take Keras' two rates: `dropout`
 // on the input x_t and `recurrent_dropout` on h_{t-1} (nn/layers/recurrent.hpp).
 #pragma once
 
-namespace gesturecl::nn {
+namespace gesturecl::config {
 
 struct GeneratorConfig {
   int speech_features = 27;  // 26 MFCC + F0
@@ -85,4 +85,4 @@ struct NetworksConfig {
   MinibatchDiscriminatorConfig minibatch_discriminator;
 };
 
-}  // namespace gesturecl::nn
+}  // namespace gesturecl::config

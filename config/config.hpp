@@ -1,6 +1,6 @@
 // The TOML configuration (configs/paper.toml is the reference file; toml++ parses it). A file
 // states only what it changes: every key has a built-in default, the paper's
-// (nn/networks/network_config.hpp). Unknown tables or keys, values of the wrong type and values out of
+// (config/networks.hpp). Unknown tables or keys, values of the wrong type and values out of
 // range are refused with ConfigError naming the file, the line and the key.
 #pragma once
 
@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "data/features.hpp"
-#include "data/joint_map.hpp"
-#include "data/windows.hpp"
-#include "nn/networks/network_config.hpp"
+#include "config/features.hpp"
+#include "config/joint_map.hpp"
+#include "config/model_skeleton.hpp"
+#include "config/networks.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::config {
 
 // [data]: how `gesturecl prepare` reads a dataset folder.
 struct DataConfig {
@@ -29,8 +29,8 @@ struct DataConfig {
 // [skeleton]: which of the 21 model joints feed the phase classifier and the displacement
 // discriminator, and the (fingertip, wrist) pairs of the finger penalty (eq. 5), by name.
 struct SkeletonConfig {
-  std::vector<int> arm_joints = data::arm_joints();     // model joint indices
-  std::vector<int> finger_pairs = data::finger_wrist_pairs();  // (tip, wrist) flattened
+  std::vector<int> arm_joints = config::arm_joints();     // model joint indices
+  std::vector<int> finger_pairs = config::finger_wrist_pairs();  // (tip, wrist) flattened
 };
 
 // [train] and its sub-tables: every number of the schedule (train/schedule.hpp). The paper gives
@@ -90,14 +90,14 @@ struct TrainConfig {               // [train]
 };
 
 struct Config {
-  nn::NetworksConfig networks;
+  config::NetworksConfig networks;
   // [model] speech_frames and speech_window: the mean of 25 100 fps frames (250 ms) centred on
   // each 20 fps frame; not in the paper.
-  data::SpeechFrames speech_frames = {data::SpeechFrames::Mean, 25};
+  config::SpeechFrames speech_frames = {config::SpeechFrames::Mean, 25};
   int warmup_frames = 20;  // [model] warmup_frames: speech before each training window; not in the paper
   TrainConfig train;
   SkeletonConfig skeleton;
-  data::FeatureConfig features;
+  config::FeatureConfig features;
   DataConfig data;
   std::uint64_t seed = 1;
   std::string text;    // the file's text, kept in checkpoints
@@ -118,15 +118,13 @@ Config load_config(const std::string& path);
 Config parse_config(const std::string& text, const std::string& source);
 // The built-in defaults (the paper's settings).
 Config default_config();
-// The windows of a config: T frames at 20 fps, its speech frames.
-data::WindowOptions window_options(const Config& config);
 
 // A joint map file (configs/joint_maps/*.toml): name, root, scale and a [joints] table that maps
 // each of the 21 model joints to a name or a list of candidate names. Every model joint must be
 // there; unknown keys are refused.
-data::JointMap load_joint_map(const std::string& path);
+config::JointMap load_joint_map(const std::string& path);
 // The joint map a config names: a path (relative to the config's folder), or a name looked up
 // as joint_maps/NAME.toml beside the config, then in gesturecl's own configs/ (io/resources.hpp: the source tree's, or PREFIX/share/gesturecl's once installed).
 std::string joint_map_path(const Config& config, const std::string& name_or_path);
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::config
