@@ -12,7 +12,7 @@
 #include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
 #include "config/config.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 namespace gesturecl::app {
 
@@ -37,7 +37,7 @@ int run_init(const GlobalOptions& global, const InitArgs& args) {
   info.config = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
   info.stage = "init";
   info.step = 0;
-  if (!dataset.empty()) info.normalisation = train::normalisation_json(train::read_cache(dataset).normalisation);
+  if (!dataset.empty()) info.normalisation = data::normalisation_json(data::read_cache(dataset).normalisation);
   nn::save_checkpoint(output, nets.all(), info);
   std::size_t params = 0;
   for (nn::Network* n : nets.all()) params += n->parameter_count();

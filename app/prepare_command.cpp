@@ -1,12 +1,12 @@
 // `gesturecl prepare DATA_DIR -o CACHE [-c CONFIG] [--joint-map MAP]`: extracts the speech
-// features, the model joints and the phase labels of every take once (train/dataset_cache.hpp),
+// features, the model joints and the phase labels of every take once (data/dataset_cache.hpp),
 // with a line per take; a take that fails is reported and skipped, the others are kept.
 #include <iostream>
 #include <memory>
 
 #include "app/command.hpp"
 #include "io/text.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 namespace gesturecl::app {
 
@@ -26,7 +26,7 @@ int run_prepare(const PrepareArgs& args) {
   const config::JointMap map = config::load_joint_map(map_path);
   std::cout << "prepare: " << data_dir << " -> " << cache_dir << " (joint map '" << map.name << "', " << map_path
             << ")" << std::endl;
-  const train::DatasetCache c = train::prepare_dataset(
+  const data::DatasetCache c = data::prepare_dataset(
       data_dir, cache_dir, config, map, [](const std::string& line) { std::cout << "  " << line << std::endl; });
   long frames = 0, annotated = 0;
   for (const auto& t : c.takes) {

@@ -95,7 +95,7 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
   }
   // Refuse before any work what would fail later: no discriminator left, a cache of another
   // layout, a run folder of another config on --resume.
-  train::DatasetCache cache = train::read_cache(args.cache);
+  data::DatasetCache cache = data::read_cache(args.cache);
   bool unannotated = false;
   if (options.active[size_t(train::Adversary::Phase)] && !train::has_phase_annotations(cache)) {
     options.active[size_t(train::Adversary::Phase)] = false;

@@ -14,6 +14,7 @@ add_library(gesturecl_data STATIC
     bvh.cpp
     rotation_bvh.cpp
     dataset.cpp
+    dataset_cache.cpp
     motion.cpp
     motion_export.cpp
     phases.cpp

@@ -3,7 +3,7 @@
 // the 27 speech features (data/features.hpp), the 63 model joint values (data/motion.hpp, the
 // root locked, resampled to 100 fps, data/joint_map.hpp) and the per-frame phase classes in both
 // schemes (data/phases.hpp). Audio and motion must agree in length within `length_tolerance`
-// seconds; both are then cut to the shorter. Training reads these through train/dataset_cache
+// seconds; both are then cut to the shorter. Training reads these through data/dataset_cache
 // and data/windows.hpp (20 fps from 5 offsets, 5 s windows).
 #pragma once
 

@@ -12,7 +12,7 @@
 #include "data/synth/synth_motion.hpp"
 #include "nn/checkpoint.hpp"
 #include "train/batches.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "train/held_out.hpp"
 #include "train/metrics.hpp"
 #include "train/motion_metrics.hpp"
@@ -131,9 +131,9 @@ json evaluate_run(Context& ctx, const std::string& run_dir, const EvalOptions& o
     std::getline(in, cache_dir);
     if (cache_dir.empty()) throw std::runtime_error(run_dir + ": does not say which dataset it was trained on; pass --data CACHE");
   }
-  DatasetCache cache = read_cache(cache_dir);
+  data::DatasetCache cache = data::read_cache(cache_dir);
   // The model's normalisation is the one it was trained with.
-  cache.normalisation = parse_normalisation(info.normalisation, model);
+  cache.normalisation = data::parse_normalisation(info.normalisation, model);
   std::vector<data::Segment> segments = cache.validation;
   if (o.all) {
     segments.clear();

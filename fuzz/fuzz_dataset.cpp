@@ -1,12 +1,12 @@
 // libFuzzer target: a prepared cache's index (dataset.json) beside one valid take, read by
-// train::read_cache as `init --dataset`, `train` and `eval` do. The take is written once from
+// data::read_cache as `init --dataset`, `train` and `eval` do. The take is written once from
 // $GESTURECL_FUZZ_TAKE (scripts/fuzz.sh sets it; without it the index refers to no take).
 // Seeds: a real dataset.json.
 #include <cstdlib>
 #include <filesystem>
 
 #include "fuzz/fuzz_input.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace fs = std::filesystem;
@@ -21,6 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   std::ofstream(cache + "/dataset.json", std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), std::streamsize(size));
-  gesturecl::fuzz::expect_clean([&] { gesturecl::train::read_cache(cache); });
+  gesturecl::fuzz::expect_clean([&] { data::read_cache(cache); });
   return 0;
 }

@@ -1,4 +1,4 @@
-// Datasets end to end (data/dataset.hpp, data/windows.hpp, train/dataset_cache.hpp): a folder
+// Datasets end to end (data/dataset.hpp, data/windows.hpp, data/dataset_cache.hpp): a folder
 // of takes built from real recordings (pocketsphinx-testdata's LibriVox speech) and real motion
 // capture (CMU 01_01.bvh, cut to each recording's length through our BVH writer), with good
 // takes and one of each kind of bad input; `prepare` keeps the good ones, reports each bad one
@@ -15,7 +15,7 @@
 #include "data/bvh.hpp"
 #include "data/dataset.hpp"
 #include "tests/reference/bvh_fk.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 
 
@@ -92,7 +92,7 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
   config.data.validation_seconds = 1.0f;
   const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml");
   std::vector<std::string> lines;
-  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config, map,
+  const data::DatasetCache c = data::prepare_dataset(data_dir.string(), cache_dir.string(), config, map,
                                                        [&](const std::string& l) { lines.push_back(l); });
   for (const auto& l : lines) std::cout << "  " << l << "\n";
   ASSERT_EQ(c.takes.size(), 2u);
@@ -126,7 +126,7 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
   EXPECT_EQ(c.validation.size(), 2u);
 
   // The cache reads back the same.
-  const train::DatasetCache r = train::read_cache(cache_dir.string());
+  const data::DatasetCache r = data::read_cache(cache_dir.string());
   ASSERT_EQ(r.takes.size(), 2u);
   EXPECT_EQ(r.takes[0].speech, g.speech);
   EXPECT_EQ(r.takes[0].motion, g.motion);
@@ -144,7 +144,7 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
 
   // A cache of format version 1 (speech rows 10 ms late, CMU motion in its own units) is refused.
   std::ofstream(cache_dir / "dataset.json") << "{\"format\": \"gesturecl-dataset\", \"format_version\": 1}";
-  testing::expect_refusal<data::DataError>([&] { train::read_cache(cache_dir.string()); },
+  testing::expect_refusal<data::DataError>([&] { data::read_cache(cache_dir.string()); },
                                            {(cache_dir / "dataset.json").string(), "format version 1",
                                             "run gesturecl prepare again"});
 }
@@ -158,14 +158,14 @@ TEST_F(DatasetTest, ATakeNamedInLatin1IsKept) {
   write_cmu_cut(fk, 0, int(std::lround(wav_seconds(kSpeech + "0870.wav") * 120.0)), take(name, ".bvh"));
   config::Config config = config::default_config();
   config.data.validation_segments = 0;
-  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
+  const data::DatasetCache c = data::prepare_dataset(data_dir.string(), cache_dir.string(), config,
       config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"), [](const std::string&) {});
   ASSERT_EQ(c.takes.size(), 1u);
   EXPECT_EQ(c.takes[0].name, "caf_");
-  const train::DatasetCache r = train::read_cache(cache_dir.string());
+  const data::DatasetCache r = data::read_cache(cache_dir.string());
   ASSERT_EQ(r.takes.size(), 1u);
   EXPECT_EQ(r.takes[0].speech, c.takes[0].speech);
-  EXPECT_EQ(train::utf8_name("d\xc3\xa9j\xe0 vu"), "d\xc3\xa9j_ vu") << "valid UTF-8 stays, a stray byte goes";
+  EXPECT_EQ(data::utf8_name("d\xc3\xa9j\xe0 vu"), "d\xc3\xa9j_ vu") << "valid UTF-8 stays, a stray byte goes";
 }
 
 // The GENEA challenges' layouts: speech and motion in sibling folders (GENEA 2020: Audio/ and
@@ -190,7 +190,7 @@ TEST_F(DatasetTest, GeneaLayoutsInSiblingFolders) {
   config.data.validation_segments = 1;
   config.data.validation_seconds = 1.0f;
   std::vector<std::string> lines;
-  const train::DatasetCache c = train::prepare_dataset(data_dir.string(), cache_dir.string(), config,
+  const data::DatasetCache c = data::prepare_dataset(data_dir.string(), cache_dir.string(), config,
       config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/cmu.toml"),
       [&](const std::string& l) { lines.push_back(l); });
   ASSERT_EQ(c.takes.size(), 2u);

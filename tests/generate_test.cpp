@@ -22,7 +22,7 @@
 #include "tests/test_context.hpp"
 #include "tests/test_data.hpp"
 #include "tests/test_files.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "train/generate.hpp"
 #include "train/motion_metrics.hpp"
 
@@ -79,7 +79,7 @@ class GenerateTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kSpeech + "0870.wav")) GTEST_SKIP() << "needs pocketsphinx-testdata";
-    save_model(model_path(), train::normalisation_json(some_normalisation()));
+    save_model(model_path(), data::normalisation_json(some_normalisation()));
   }
   std::string model_path() const { return dir.file("model.safetensors"); }
   ScratchDir dir{"gesturecl_generate"};
@@ -392,14 +392,14 @@ TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {
   const auto bad_model = [&](const std::string& path, std::initializer_list<std::string> parts) {
     expect_refusal<std::exception>([&] { train::load_model(ctx, path); }, parts);
   };
-  save_model(dir.file("nogen.safetensors"), train::normalisation_json(some_normalisation()), false);
+  save_model(dir.file("nogen.safetensors"), data::normalisation_json(some_normalisation()), false);
   bad_model(dir.file("nogen.safetensors"), {"nogen.safetensors", "generator"});
   save_model(dir.file("nonorm.safetensors"), "{}");
   bad_model(dir.file("nonorm.safetensors"), {dir.file("nonorm.safetensors"), "holds no normalisation"});
   data::Normalisation small = some_normalisation();
   small.speech_mean.resize(26);
   small.speech_std.resize(26);
-  save_model(dir.file("other.safetensors"), train::normalisation_json(small));
+  save_model(dir.file("other.safetensors"), data::normalisation_json(small));
   bad_model(dir.file("other.safetensors"), {dir.file("other.safetensors"), "26 speech means, not 27"});
   bad_model(dir.file("none.safetensors"), {dir.file("none.safetensors"), "no such model"});
 }

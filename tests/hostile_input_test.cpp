@@ -17,7 +17,7 @@
 #include "io/safetensors.hpp"
 #include "tests/synthetic_corpus.hpp"
 #include "config/config.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 
 namespace gesturecl {
@@ -283,7 +283,7 @@ class CacheIndex : public ::testing::Test {
     config.data.validation_segments = 1;
     config.data.validation_seconds = 2.0f;
     const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
-    train::prepare_dataset(testing::synthetic_corpus(), source_->file("cache"), config, map, [](const std::string&) {});
+    data::prepare_dataset(testing::synthetic_corpus(), source_->file("cache"), config, map, [](const std::string&) {});
   }
   static void TearDownTestSuite() { delete source_; }
   void SetUp() override {
@@ -297,7 +297,7 @@ class CacheIndex : public ::testing::Test {
     nlohmann::json j = original;
     change(j);
     std::ofstream(cache + "/dataset.json") << j.dump();
-    expect_refusal<data::DataError>([&] { train::read_cache(cache); }, {cache + "/dataset.json", problem});
+    expect_refusal<data::DataError>([&] { data::read_cache(cache); }, {cache + "/dataset.json", problem});
   }
   static ScratchDir* source_;
   ScratchDir dir{"gesturecl_hostile_copy"};
@@ -306,7 +306,7 @@ class CacheIndex : public ::testing::Test {
 };
 ScratchDir* CacheIndex::source_ = nullptr;
 
-TEST_F(CacheIndex, ACopyReads) { EXPECT_EQ(train::read_cache(cache).takes.size(), 1u); }
+TEST_F(CacheIndex, ACopyReads) { EXPECT_EQ(data::read_cache(cache).takes.size(), 1u); }
 
 TEST_F(CacheIndex, NormalisationOfTheWrongLength) {
   expect_index_refused([](nlohmann::json& j) { j["normalisation"]["speech_mean"].erase(0); }, "26 speech means, not 27");
@@ -345,9 +345,9 @@ TEST_F(CacheIndex, AFailedPrepareLeavesThePreviousCacheWhole) {
   std::ofstream(bad + "/take.bvh") << "not motion";
   const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   const std::string before = index().dump();
-  EXPECT_THROW(train::prepare_dataset(bad, cache, config::default_config(), map, [](const std::string&) {}), data::DataError);
+  EXPECT_THROW(data::prepare_dataset(bad, cache, config::default_config(), map, [](const std::string&) {}), data::DataError);
   EXPECT_EQ(index().dump(), before);
-  EXPECT_EQ(train::read_cache(cache).takes.size(), 1u);
+  EXPECT_EQ(data::read_cache(cache).takes.size(), 1u);
   for (const auto& e : fs::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
 }
@@ -358,7 +358,7 @@ TEST_F(CacheIndex, AFolderOfTheUsersIsNeverReplaced) {
   std::ofstream(mine + "/notes.txt") << "keep me";
   const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
   expect_refusal<data::DataError>(
-      [&] { train::prepare_dataset(testing::synthetic_corpus(), mine, config::default_config(), map, [](const std::string&) {}); },
+      [&] { data::prepare_dataset(testing::synthetic_corpus(), mine, config::default_config(), map, [](const std::string&) {}); },
       {mine, "is not a prepared dataset", "nothing was changed"});
   EXPECT_TRUE(fs::exists(mine + "/notes.txt"));
 }

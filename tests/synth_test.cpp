@@ -12,7 +12,7 @@
 
 #include "data/synth/synth_corpus.hpp"
 #include "data/synth/synth_motion.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "tests/test_files.hpp"
 
 
@@ -59,7 +59,7 @@ TEST_F(SynthTest, TheSameSeedGivesTheSameFiles) {
 TEST_F(SynthTest, PrepareReadsTheCorpusUnchanged) {
   const config::Config config = config::default_config();
   const config::JointMap map = config::load_joint_map(GESTURECL_SOURCE_DIR "/configs/joint_maps/synthetic.toml");
-  const train::DatasetCache c = train::prepare_dataset((root / "a").string(), (root / "cache").string(), config, map,
+  const data::DatasetCache c = data::prepare_dataset((root / "a").string(), (root / "cache").string(), config, map,
                                                        [](const std::string& l) { std::cout << "  " << l << "\n"; });
   EXPECT_EQ(c.takes.size(), 2u);
   EXPECT_TRUE(c.skipped.empty());

@@ -140,7 +140,7 @@ class TrainRunTest : public ::testing::Test {
     data::synthesize_corpus(corpus_->file("corpus"), so, [](const std::string&) {});
     const config::Config c = config::parse_config(tiny_config(), "tiny.toml");
     cache_ = corpus_->file("cache");
-    train::prepare_dataset(corpus_->file("corpus"), cache_, c,
+    data::prepare_dataset(corpus_->file("corpus"), cache_, c,
                            config::load_joint_map(config::joint_map_path(c, "synthetic")), [](const std::string&) {});
   }
   static void TearDownTestSuite() { delete corpus_; }
@@ -178,7 +178,7 @@ TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
   const std::string root = out.path().string();
   const config::Config c = config();
   const auto run_once = [&](const std::string& dir) {
-    train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), dir, {});
+    train::TrainRun run(testing::test_context(), c, data::read_cache(cache_), dir, {});
     train::run_schedule(run);
   };
   const std::string a = root + "/a", b = root + "/b";
@@ -241,7 +241,7 @@ TEST_F(TrainRunTest, FreshDiscriminatorsAndAnAblation) {
   const config::Config c = config();
   train::TrainOptions o;
   o.active = {true, true, false, true};
-  train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), out.path().string(), o);
+  train::TrainRun run(testing::test_context(), c, data::read_cache(cache_), out.path().string(), o);
   const std::vector<float> mb0 = run.nets.minibatch_discriminator.fc_in.weight.value.download();
   const std::vector<float> disp0 = run.nets.displacement_discriminator.fc_in.weight.value.download();
   train::run_schedule(run);
@@ -267,7 +267,7 @@ TEST_F(TrainRunTest, WithoutPhaseTheClassifierIsLeftOut) {
   train::TrainOptions o;
   o.active = {false, true, true, true};
   {
-    train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), dir, o);
+    train::TrainRun run(testing::test_context(), c, data::read_cache(cache_), dir, o);
     train::run_schedule(run);
   }
   EXPECT_FALSE(fs::exists(dir + "/classifier.safetensors"));
@@ -300,7 +300,7 @@ TEST_F(TrainRunTest, AMissingStageResultIsRefused) {
   train::TrainOptions o;
   o.stages = {"adversarial"};
   const config::Config c = config();
-  train::TrainRun run(testing::test_context(), c, train::read_cache(cache_), out.path().string(), o);
+  train::TrainRun run(testing::test_context(), c, data::read_cache(cache_), out.path().string(), o);
   testing::expect_refusal<std::runtime_error>([&] { train::run_schedule(run); },
                                               {"pretrain.safetensors: missing; stage pretrain has not run"});
 }

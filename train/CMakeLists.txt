@@ -1,5 +1,4 @@
 add_library(gesturecl_train STATIC
-    dataset_cache.cpp
     batches.cpp
     metrics.cpp
     steps.cpp

@@ -8,7 +8,7 @@
 #include "data/features.hpp"
 #include "config/model_skeleton.hpp"
 #include "nn/checkpoint.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -27,7 +27,7 @@ Model load_model(Context& ctx, const std::string& path_or_run_dir) {
   }
   const nn::CheckpointInfo info = nn::read_checkpoint_info(m.path);
   m.config = config::parse_config(info.config, m.path + " (its config)");
-  m.normalisation = parse_normalisation(info.normalisation, m.path);
+  m.normalisation = data::parse_normalisation(info.normalisation, m.path);
   try {
     const nlohmann::json p = nlohmann::json::parse(info.provenance);
     if (p.contains("skeleton") && p["skeleton"].contains("bone_lengths_cm")) {

@@ -26,7 +26,7 @@ std::string fnv1a64_hex(const std::string& bytes) {
   return o.str();
 }
 
-std::vector<double> rest_bone_lengths(const DatasetCache& cache) {
+std::vector<double> rest_bone_lengths(const data::DatasetCache& cache) {
   const std::vector<int> parents = config::model_joint_parents();
   std::vector<double> out(parents.size(), 0.0);
   for (size_t j = 0; j < parents.size(); ++j) {
@@ -48,7 +48,7 @@ std::vector<double> rest_bone_lengths(const DatasetCache& cache) {
   return out;
 }
 
-nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const DatasetCache& cache,
+nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const data::DatasetCache& cache,
                                    int ranks) {
   namespace fs = std::filesystem;
   const std::string index = (fs::path(cache_dir) / "dataset.json").string();

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "backend/device.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 namespace gesturecl::train {
 
@@ -26,9 +26,9 @@ std::string build_commit();
 std::string fnv1a64_hex(const std::string& bytes);
 
 // The training skeleton's bone lengths (see above), every 5th frame of every take.
-std::vector<double> rest_bone_lengths(const DatasetCache& cache);
+std::vector<double> rest_bone_lengths(const data::DatasetCache& cache);
 
-nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const DatasetCache& cache,
+nlohmann::json training_provenance(const DeviceInfo& device, const std::string& cache_dir, const data::DatasetCache& cache,
                                    int ranks);
 
 }  // namespace gesturecl::train

@@ -16,7 +16,7 @@ const std::vector<std::string> kStages = {"classifier", "pretrain", "phase_pretr
 namespace {
 
 // The generator's training batches; refused when there are none.
-BatchList checked_training_batches(const DatasetCache& cache, int B, int T) {
+BatchList checked_training_batches(const data::DatasetCache& cache, int B, int T) {
   BatchList batches = training_batches(cache.takes, cache.validation, B, T, false);
   if (batches.empty()) {
     throw std::runtime_error("the dataset has no run of " + std::to_string(B) + " consecutive " +
@@ -37,7 +37,7 @@ int batch_share(int B, int P) {
   return B / P;
 }
 
-TrainRun::TrainRun(Context& ctx_, const config::Config& config_, DatasetCache cache_, const std::string& run_dir,
+TrainRun::TrainRun(Context& ctx_, const config::Config& config_, data::DatasetCache cache_, const std::string& run_dir,
                    const TrainOptions& options_, nn::Replicas* replicas_)
     : ctx(ctx_),
       config(config_),
@@ -101,7 +101,7 @@ nn::CheckpointInfo TrainRun::info(const std::string& stage, long step) const {
   i.config = config.text.empty() ? "# the built-in defaults (configs/paper.toml)\n" : config.text;
   i.stage = stage;
   i.step = step;
-  i.normalisation = normalisation_json(cache.normalisation);
+  i.normalisation = data::normalisation_json(cache.normalisation);
   if (!provenance.is_null()) i.provenance = provenance.dump();
   return i;
 }
@@ -162,7 +162,7 @@ void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Netw
   remove(dir.resume());
 }
 
-bool has_phase_annotations(const DatasetCache& cache) {
+bool has_phase_annotations(const data::DatasetCache& cache) {
   for (const data::PreparedTake& t : cache.takes)
     if (t.annotated_frames() > 0) return true;
   return false;

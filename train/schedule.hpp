@@ -24,7 +24,7 @@
 
 #include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 #include "train/held_out.hpp"
 #include "train/metrics.hpp"
 #include "train/run_dir.hpp"
@@ -47,13 +47,13 @@ int batch_share(int B, int P);
 
 // Everything the stages share.
 struct TrainRun {
-  TrainRun(Context& ctx, const config::Config& config, DatasetCache cache, const std::string& run_dir,
+  TrainRun(Context& ctx, const config::Config& config, data::DatasetCache cache, const std::string& run_dir,
            const TrainOptions& options, nn::Replicas* replicas = nullptr);
 
   Context& ctx;
   const config::Config& config;
   nn::Replicas* replicas;  // null: one process
-  DatasetCache cache;
+  data::DatasetCache cache;
   int T, B;       // B: the global batch ([train] batch)
   int shard;      // this rank's share of it (B / ranks)
   int ranks() const { return replicas ? replicas->count() : 1; }
@@ -101,7 +101,7 @@ struct TrainRun {
 
 // Whether any take of the dataset has phase annotations. Without them the classifier cannot be
 // trained, so train leaves out the classifier and the phase discriminator, as --without phase.
-bool has_phase_annotations(const DatasetCache& cache);
+bool has_phase_annotations(const data::DatasetCache& cache);
 
 // Runs the selected stages in order, then writes model.safetensors when the generator is final.
 // Without the phase discriminator (options.active), the classifier stage is left out too.

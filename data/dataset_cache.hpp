@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "data/windows.hpp"
 #include "config/config.hpp"
+#include "data/windows.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::data {
 
 // Version 2: speech rows centred on t * 10 ms, motion in centimetres, the joint map recorded.
 constexpr int kDatasetFormatVersion = 2;
@@ -54,4 +54,4 @@ DatasetCache read_cache(const std::string& dir);
 DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const config::Config& config,
                              const config::JointMap& map, const std::function<void(const std::string&)>& report);
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::data

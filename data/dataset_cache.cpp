@@ -1,4 +1,4 @@
-#include "train/dataset_cache.hpp"
+#include "data/dataset_cache.hpp"
 
 #include "io/atomic_file.hpp"
 #include "io/text.hpp"
@@ -17,7 +17,7 @@
 #include "config/model_skeleton.hpp"
 #include "io/safetensors.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::data {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -332,4 +332,4 @@ DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cac
   return c;
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::data
