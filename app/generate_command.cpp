@@ -1,5 +1,5 @@
 // `gesturecl generate MODEL SPEECH -o OUT [--format F] [--fps 100|20] [--allow-narrowband]`:
-// a trained model's motion for a speech recording (train/generate.hpp), written in one of the
+// a trained model's motion for a speech recording (eval/generate.hpp), written in one of the
 // formats of data/motion_export.hpp, with the speech length, the frames and the real-time factor.
 #include <chrono>
 #include <iomanip>
@@ -9,7 +9,7 @@
 #include "app/command.hpp"
 #include "config/model_skeleton.hpp"
 #include "data/motion_export.hpp"
-#include "train/generate.hpp"
+#include "eval/generate.hpp"
 
 namespace gesturecl::app {
 
@@ -25,11 +25,11 @@ int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   const data::MotionFormat format = data::motion_format(args.format, args.output);
   Context ctx(select_device_from_env(global.device));
   const auto t0 = std::chrono::steady_clock::now();
-  train::Model model = train::load_model(ctx, args.model);
-  train::GenerateOptions o;
+  eval::Model model = eval::load_model(ctx, args.model);
+  eval::GenerateOptions o;
   o.fps = args.fps;
   o.allow_narrowband = args.allow_narrowband;
-  const train::Generated g = train::generate_motion(ctx, model, args.speech, o);
+  const eval::Generated g = eval::generate_motion(ctx, model, args.speech, o);
   for (const std::string& w : g.warnings) std::cerr << "gesturecl: warning: " << w << "\n";
   std::vector<std::string> names(config::model_joint_names().begin(), config::model_joint_names().end());
   data::MotionMeta meta;

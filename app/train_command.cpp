@@ -12,6 +12,8 @@
 #include "io/atomic_file.hpp"
 #include "backend/context.hpp"
 #include "config/config.hpp"
+#include "data/windows.hpp"
+#include "eval/held_out.hpp"
 #include "train/distributed.hpp"
 #include "train/provenance.hpp"
 #include "train/schedule.hpp"
@@ -143,7 +145,10 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
               << "discriminator are left out (as --without phase), eq. 3 renormalised over the others\n";
   }
   const nlohmann::json provenance = train::training_provenance(ctx.device(), args.cache, cache, world.size);
-  train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas());
+  // The generator measured on the validation segments as `generate` would write them, at every log step.
+  const eval::Validation held_out(cache.takes, cache.validation, cache.normalisation, data::window_options(config));
+  train::TrainRun run(ctx, config, std::move(cache), args.run_dir, options, dist.replicas(),
+                      held_out.empty() ? nullptr : &held_out);
   run.provenance = provenance;
   run.dir.write_text("dataset.txt", fs::absolute(args.cache).string() + "\n");  // what eval reads by default
   run_schedule(run);

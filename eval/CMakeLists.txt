@@ -1,7 +1,10 @@
 # eval/: a finished run measured on held-out data (gesturecl eval): the window view and the
-# output view through the generation path training validates with (train/held_out.hpp).
+# output view through the generation path training validates with (eval/held_out.hpp).
 add_library(gesturecl_eval STATIC
-    evaluate.cpp)
+    evaluate.cpp
+    generate.cpp
+    held_out.cpp
+    motion_metrics.cpp)
 add_library(gesturecl::eval ALIAS gesturecl_eval)
 target_compile_features(gesturecl_eval PUBLIC cxx_std_17)
 target_include_directories(gesturecl_eval PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -13,9 +13,9 @@
 #include "nn/checkpoint.hpp"
 #include "train/batches.hpp"
 #include "data/dataset_cache.hpp"
-#include "train/held_out.hpp"
+#include "eval/held_out.hpp"
 #include "train/metrics.hpp"
-#include "train/motion_metrics.hpp"
+#include "eval/motion_metrics.hpp"
 #include "train/steps.hpp"
 
 namespace gesturecl::eval {

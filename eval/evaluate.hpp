@@ -1,10 +1,10 @@
 // `gesturecl eval RUN_DIR`: a finished run measured on held-out data, as the paper reports it
 // (classifier F1 in Table 2's layout, discriminator accuracies over adversarial training) and
-// beyond (train/motion_metrics.hpp), in two views: the window view, generated vs real motion on
+// beyond (eval/motion_metrics.hpp), in two views: the window view, generated vs real motion on
 // the validation windows (or all windows), each window generated as in training (from a zero
 // state, or after the config's warm-up frames), compared at 20 fps in cm; and the output view,
 // each held-out sequence whole (a validation segment, or every take) through generate's own
-// path (train/held_out.hpp: one 20 fps stream from a zero state, interpolated to 100 fps).
+// path (eval/held_out.hpp: one 20 fps stream from a zero state, interpolated to 100 fps).
 //
 // The report (JSON, and a text table):
 //   classifier       per-class and weighted F1 of the frozen classifier on real motion

@@ -1,4 +1,4 @@
-// Generation (train/generate.hpp, data/motion_export.hpp, `gesturecl generate`): a small model
+// Generation (eval/generate.hpp, data/motion_export.hpp, `gesturecl generate`): a small model
 // saved as a run would save it generates from real speech (pocketsphinx-testdata's LibriVox
 // recordings); the 20 fps output is the generator's one stream, run by hand and de-normalised,
 // and the 100 fps output passes through it every fifth frame; the 100 fps motion is smooth (no
@@ -23,8 +23,8 @@
 #include "tests/test_data.hpp"
 #include "tests/test_files.hpp"
 #include "data/dataset_cache.hpp"
-#include "train/generate.hpp"
-#include "train/motion_metrics.hpp"
+#include "eval/generate.hpp"
+#include "eval/motion_metrics.hpp"
 
 namespace gesturecl {
 namespace {
@@ -87,12 +87,12 @@ class GenerateTest : public ::testing::Test {
 
 TEST_F(GenerateTest, OneStreamOfTheGeneratorDenormalised) {
   Context& ctx = test_context();
-  train::Model m = train::load_model(ctx, dir.path().string());  // the run folder works too
+  eval::Model m = eval::load_model(ctx, dir.path().string());  // the run folder works too
   const std::string wav = kSpeech + "0870.wav";
-  const train::Generated g100 = train::generate_motion(ctx, m, wav, {});
-  train::GenerateOptions o20;
+  const eval::Generated g100 = eval::generate_motion(ctx, m, wav, {});
+  eval::GenerateOptions o20;
   o20.fps = 20;
-  const train::Generated g20 = train::generate_motion(ctx, m, wav, o20);
+  const eval::Generated g20 = eval::generate_motion(ctx, m, wav, o20);
 
   // By hand: the features, offset 0 (100 fps frames 0, 5, 10, ...) as a batch of one, de-normalised.
   const data::SpeechFeatures f = data::extract_features(data::load_speech(wav, 16000), m.config.features, wav);
@@ -124,18 +124,18 @@ TEST_F(GenerateTest, OneStreamOfTheGeneratorDenormalised) {
 
 // The speed and spectrum of a 100 fps motion (frames, 21 joints) at its wrists: the mean speed
 // over the mean speed of the same motion at every fifth frame, and the 20 Hz line
-// (train/motion_metrics.hpp: about 1 or below where there is none).
+// (eval/motion_metrics.hpp: about 1 or below where there is none).
 struct Smoothness {
   double speed_ratio = 0, line_20hz = 0;
 };
 Smoothness smoothness(const std::vector<float>& positions, int frames) {
-  train::Windows w100;
+  eval::Windows w100;
   w100.count = 1;
   w100.T = frames;
   w100.values = 63;
   w100.fps = 100;
   w100.x = positions;
-  train::Windows w20 = w100;
+  eval::Windows w20 = w100;
   w20.T = (frames + 4) / 5;
   w20.fps = 20;
   w20.x.clear();
@@ -145,9 +145,9 @@ Smoothness smoothness(const std::vector<float>& positions, int frames) {
   double v100 = 0, v20 = 0;
   for (const char* name : {"left_wrist", "right_wrist"}) {
     const int j = config::model_joint(name);
-    for (double v : train::joint_speeds(w100, j)) v100 += v / (frames - 1);
-    for (double v : train::joint_speeds(w20, j)) v20 += v / (w20.T - 1);
-    s.line_20hz = std::max(s.line_20hz, train::spectral_line(w100, j, 20.0));
+    for (double v : eval::joint_speeds(w100, j)) v100 += v / (frames - 1);
+    for (double v : eval::joint_speeds(w20, j)) v20 += v / (w20.T - 1);
+    s.line_20hz = std::max(s.line_20hz, eval::spectral_line(w100, j, 20.0));
   }
   s.speed_ratio = v100 / v20;
   return s;
@@ -161,9 +161,9 @@ Smoothness smoothness(const std::vector<float>& positions, int frames) {
 // eval_test's spectral-line case covers).
 TEST_F(GenerateTest, OneSmoothMotionAtOneHundredFramesASecond) {
   Context& ctx = test_context();
-  train::Model m = train::load_model(ctx, model_path());
+  eval::Model m = eval::load_model(ctx, model_path());
   for (const char* clip : {"0870.wav", "0880.wav"}) {
-    const train::Generated g = train::generate_motion(ctx, m, kSpeech + clip, {});
+    const eval::Generated g = eval::generate_motion(ctx, m, kSpeech + clip, {});
     const Smoothness s = smoothness(g.positions, g.frames);
     std::cout << "  " << clip << ": 100 fps / 20 fps wrist speed " << s.speed_ratio << ", 20 Hz line " << s.line_20hz << "\n";
     EXPECT_LE(s.speed_ratio, 1.1) << clip;
@@ -173,7 +173,7 @@ TEST_F(GenerateTest, OneSmoothMotionAtOneHundredFramesASecond) {
     const data::SpeechFeatures f = data::extract_features(data::load_speech(kSpeech + clip, 16000), m.config.features);
     std::vector<std::vector<float>> shifted(5);
     for (int k = 0; k < 5; ++k) shifted[size_t(k)].assign(f.values.begin() + long(size_t(k) * 27), f.values.end());
-    const auto streams = train::generate_streams(ctx, *m.generator, m.normalisation,
+    const auto streams = eval::generate_streams(ctx, *m.generator, m.normalisation,
                                                  {&shifted[0], &shifted[1], &shifted[2], &shifted[3], &shifted[4]},
                                                  m.config.speech_frames);
     const int T = int(streams[4].size() / 63);
@@ -193,14 +193,14 @@ TEST_F(GenerateTest, OneSmoothMotionAtOneHundredFramesASecond) {
 // lookahead), since nothing is windowed.
 TEST_F(GenerateTest, TenMinutesInOnePassWithoutSeams) {
   Context& ctx = test_context();
-  train::Model m = train::load_model(ctx, model_path());
+  eval::Model m = eval::load_model(ctx, model_path());
   std::vector<float> clip = data::load_speech(kSpeech + "0870.wav", 16000).samples, ten;
   while (ten.size() < size_t(600 * 16000)) ten.insert(ten.end(), clip.begin(), clip.end());
   ten.resize(size_t(600 * 16000));
   write_wav(dir.file("ten.wav"), ten, 16000);
   write_wav(dir.file("fifty.wav"), std::vector<float>(ten.begin(), ten.begin() + 50 * 16000), 16000);
-  const train::Generated a = train::generate_motion(ctx, m, dir.file("ten.wav"), {});
-  const train::Generated b = train::generate_motion(ctx, m, dir.file("fifty.wav"), {});
+  const eval::Generated a = eval::generate_motion(ctx, m, dir.file("ten.wav"), {});
+  const eval::Generated b = eval::generate_motion(ctx, m, dir.file("fifty.wav"), {});
   EXPECT_EQ(a.frames, 59996);  // 12,000 frames at 20 fps, the last at 100 fps frame 59,995
   EXPECT_EQ(b.frames, 4996);
   double worst = 0;
@@ -211,8 +211,8 @@ TEST_F(GenerateTest, TenMinutesInOnePassWithoutSeams) {
 
 TEST_F(GenerateTest, EveryFormatReadsBack) {
   Context& ctx = test_context();
-  train::Model m = train::load_model(ctx, model_path());
-  const train::Generated g = train::generate_motion(ctx, m, kSpeech + "0880.wav", {});
+  eval::Model m = eval::load_model(ctx, model_path());
+  const eval::Generated g = eval::generate_motion(ctx, m, kSpeech + "0880.wav", {});
   const std::vector<std::string> names(config::model_joint_names().begin(), config::model_joint_names().end());
   // The point BVH, through assimp and our forward kinematics: each joint where it was written.
   data::write_motion(dir.file("p.bvh"), data::motion_format("points-bvh", "p.bvh"), names, g.positions, g.frames, g.fps);
@@ -371,9 +371,9 @@ TEST(MotionFiles, BadPositionFilesAreRefusedWithThePlace) {
 
 TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {
   Context& ctx = test_context();
-  train::Model m = train::load_model(ctx, model_path());
+  eval::Model m = eval::load_model(ctx, model_path());
   const auto refused = [&](const std::string& speech, std::initializer_list<std::string> parts) {
-    expect_refusal<std::exception>([&] { train::generate_motion(ctx, m, speech, {}); }, parts);
+    expect_refusal<std::exception>([&] { eval::generate_motion(ctx, m, speech, {}); }, parts);
   };
   { std::ofstream(dir.file("text.wav")) << "not audio"; }
   refused(dir.file("text.wav"), {dir.file("text.wav"), "cannot read as audio"});
@@ -384,13 +384,13 @@ TEST_F(GenerateTest, BadInputIsRefusedWithTheFileAndTheProblem) {
   const data::Audio phone = data::resample(data::load_speech(kSpeech + "0870.wav", 16000), 8000);
   write_wav(dir.file("phone.wav"), phone.samples, 8000);
   refused(dir.file("phone.wav"), {dir.file("phone.wav"), "8000 Hz", "--allow-narrowband"});
-  train::GenerateOptions allow;
+  eval::GenerateOptions allow;
   allow.allow_narrowband = true;
-  EXPECT_EQ(train::generate_motion(ctx, m, dir.file("phone.wav"), allow).warnings.size(), 1u);
+  EXPECT_EQ(eval::generate_motion(ctx, m, dir.file("phone.wav"), allow).warnings.size(), 1u);
 
   // Models: no generator, no normalisation, a normalisation of another size, no file.
   const auto bad_model = [&](const std::string& path, std::initializer_list<std::string> parts) {
-    expect_refusal<std::exception>([&] { train::load_model(ctx, path); }, parts);
+    expect_refusal<std::exception>([&] { eval::load_model(ctx, path); }, parts);
   };
   save_model(dir.file("nogen.safetensors"), data::normalisation_json(some_normalisation()), false);
   bad_model(dir.file("nogen.safetensors"), {"nogen.safetensors", "generator"});

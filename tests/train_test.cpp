@@ -18,6 +18,7 @@
 #include "tests/test_context.hpp"
 #include "tests/test_files.hpp"
 #include "eval/evaluate.hpp"
+#include "eval/held_out.hpp"
 #include "train/schedule.hpp"
 
 namespace gesturecl {
@@ -178,7 +179,10 @@ TEST_F(TrainRunTest, TheWholeScheduleLearnsAndIsDeterministic) {
   const std::string root = out.path().string();
   const config::Config c = config();
   const auto run_once = [&](const std::string& dir) {
-    train::TrainRun run(testing::test_context(), c, data::read_cache(cache_), dir, {});
+    data::DatasetCache cache = data::read_cache(cache_);
+    const eval::Validation held_out(cache.takes, cache.validation, cache.normalisation, data::window_options(c));
+    ASSERT_FALSE(held_out.empty());
+    train::TrainRun run(testing::test_context(), c, std::move(cache), dir, {}, nullptr, &held_out);
     train::run_schedule(run);
   };
   const std::string a = root + "/a", b = root + "/b";

@@ -10,9 +10,6 @@ add_library(gesturecl_train STATIC
     phase_pretrain.cpp
     motion_pretrain.cpp
     adversarial.cpp
-    generate.cpp
-    held_out.cpp
-    motion_metrics.cpp
     provenance.cpp)
 add_library(gesturecl::train ALIAS gesturecl_train)
 # build_info.hpp (the version and git commit, for the provenance that models record), rewritten

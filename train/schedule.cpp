@@ -38,7 +38,7 @@ int batch_share(int B, int P) {
 }
 
 TrainRun::TrainRun(Context& ctx_, const config::Config& config_, data::DatasetCache cache_, const std::string& run_dir,
-                   const TrainOptions& options_, nn::Replicas* replicas_)
+                   const TrainOptions& options_, nn::Replicas* replicas_, const GeneratorMeasure* held_out_)
     : ctx(ctx_),
       config(config_),
       replicas(nn::distributed(replicas_) ? replicas_ : nullptr),
@@ -51,7 +51,7 @@ TrainRun::TrainRun(Context& ctx_, const config::Config& config_, data::DatasetCa
       options(options_),
       nets(ctx_, config_.networks),
       steps(ctx_, nets, config_, cache.normalisation, replicas),
-      held_out(cache.takes, cache.validation, cache.normalisation, data::window_options(config_)) {
+      held_out(held_out_) {
   nets.init(config.seed);
   nets.set_replicas(replicas);
   classifier_batches = training_batches(cache.takes, cache.validation, B, T, true);
@@ -60,9 +60,9 @@ TrainRun::TrainRun(Context& ctx_, const config::Config& config_, data::DatasetCa
 
 nlohmann::json TrainRun::validate(nn::Generator& g, std::string& line) {
   line.clear();
-  if (held_out.empty()) return nullptr;
-  nlohmann::json m = held_out.measure(ctx, g);
-  line = Validation::line(m);
+  if (held_out == nullptr) return nullptr;
+  nlohmann::json m = held_out->measure(ctx, g);
+  line = held_out->line(m);
   return m;
 }
 

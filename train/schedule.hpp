@@ -25,7 +25,7 @@
 #include "nn/checkpoint.hpp"
 #include "nn/networks/networks.hpp"
 #include "data/dataset_cache.hpp"
-#include "train/held_out.hpp"
+#include "train/generator_measure.hpp"
 #include "train/metrics.hpp"
 #include "train/run_dir.hpp"
 #include "train/steps.hpp"
@@ -47,8 +47,9 @@ int batch_share(int B, int P);
 
 // Everything the stages share.
 struct TrainRun {
+  // held_out: the generator's measure at the log steps (train/generator_measure.hpp); null: none.
   TrainRun(Context& ctx, const config::Config& config, data::DatasetCache cache, const std::string& run_dir,
-           const TrainOptions& options, nn::Replicas* replicas = nullptr);
+           const TrainOptions& options, nn::Replicas* replicas = nullptr, const GeneratorMeasure* held_out = nullptr);
 
   Context& ctx;
   const config::Config& config;
@@ -65,10 +66,9 @@ struct TrainRun {
   nn::Networks nets;
   Steps steps;
   BatchList classifier_batches, validation;
-  // The generator measured on the validation segments as `generate` would write them, at every
-  // log step of the stages that train it (train/held_out.hpp).
-  Validation held_out;
-  // held_out's measures as a log field and a progress-line part ("" when there is no validation).
+  // The generator's measure at every log step of the stages that train it (null: none).
+  const GeneratorMeasure* held_out;
+  // held_out's measures as a log field and a progress-line part (null and "" without one).
   nlohmann::json validate(nn::Generator& g, std::string& line);
 
   // The batch of step `step` of a stage drawn from `list` into the device: this rank's share.

@@ -1,4 +1,4 @@
-#include "train/held_out.hpp"
+#include "eval/held_out.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "config/model_skeleton.hpp"
-#include "train/generate.hpp"
+#include "eval/generate.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 using nlohmann::json;
 
@@ -206,7 +206,7 @@ json Validation::measure(Context& ctx, nn::Generator& g) const {
   return out;
 }
 
-std::string Validation::line(const json& m) {
+std::string Validation::line(const json& m) const {
   std::ostringstream o;
   const auto gen = [&](const char* key) { return m[key]["generated"].get<double>(); };
   const auto real = [&](const char* key) { return m[key]["real"].get<double>(); };
@@ -218,4 +218,4 @@ std::string Validation::line(const json& m) {
   return o.str();
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

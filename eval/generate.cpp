@@ -1,4 +1,4 @@
-#include "train/generate.hpp"
+#include "eval/generate.hpp"
 #include "io/text.hpp"
 
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 namespace fs = std::filesystem;
 
@@ -114,4 +114,4 @@ std::vector<std::vector<float>> generate_streams(Context& ctx, nn::Generator& ge
   return out;
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

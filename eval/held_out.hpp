@@ -1,9 +1,10 @@
 // Held-out speech and motion measured as users get them: each held-out sequence (a validation
 // segment, or a whole take) goes through the generation path of `gesturecl generate`
-// (train/generate.hpp: one 20 fps stream per recording from a zero state, interpolated to
+// (eval/generate.hpp: one 20 fps stream per recording from a zero state, interpolated to
 // 100 fps) and is compared with its real motion at 100 fps and at 20 fps. `gesturecl eval`
 // reports this as its output view; training logs a short form of it at every log step
-// (Validation below), so a run can be judged while it trains.
+// (Validation below, which `gesturecl train` hands the schedule as its train::GeneratorMeasure),
+// so a run can be judged while it trains.
 //
 // Beside it, eval keeps the window view (5 s windows as training sees them: from a zero state,
 // or after the config's warm-up frames of speech): eq. 4's jump between consecutive windows is a
@@ -17,9 +18,10 @@
 #include "backend/context.hpp"
 #include "data/windows.hpp"
 #include "nn/networks/generator.hpp"
-#include "train/motion_metrics.hpp"
+#include "eval/motion_metrics.hpp"
+#include "train/generator_measure.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 // Whole sequences of prepared takes at 100 fps.
 struct HeldOut {
@@ -61,14 +63,14 @@ nlohmann::json compare_kinematics(const std::vector<Windows>& real, const std::v
 //   at 100 fps, whole segments through the generation path, and
 //   {"window_jump_cm2": {"generated", "real"}}   eq. 4 over consecutive validation windows of
 //   offset 0, each generated as in training (the window view).
-class Validation {
+class Validation : public train::GeneratorMeasure {
  public:
   Validation(const std::vector<data::PreparedTake>& takes, const std::vector<data::Segment>& segments,
              const data::Normalisation& normalisation, const data::WindowOptions& windows);
   bool empty() const { return held_out_.sequences.empty(); }
-  nlohmann::json measure(Context& ctx, nn::Generator& generator) const;
+  nlohmann::json measure(Context& ctx, nn::Generator& generator) const override;
   // "val wrist 24.1/23.0 cm/s jerk 1.3e+04/1.2e+04 jump 3.1/2.4" (generated/real)
-  static std::string line(const nlohmann::json& measured);
+  std::string line(const nlohmann::json& measured) const override;
 
  private:
   HeldOut held_out_;
@@ -80,4 +82,4 @@ class Validation {
   double real_speed_ = 0, real_jerk_ = 0, real_jump_ = 0;
 };
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

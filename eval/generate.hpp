@@ -27,7 +27,7 @@
 #include "nn/networks/generator.hpp"
 #include "config/config.hpp"
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 struct Model {
   std::string path;
@@ -73,4 +73,4 @@ std::vector<std::vector<float>> generate_streams(Context& ctx, nn::Generator& ge
                                                  const std::vector<const std::vector<float>*>& features,
                                                  config::SpeechFrames speech);
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

@@ -1,11 +1,11 @@
-#include "train/motion_metrics.hpp"
+#include "eval/motion_metrics.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 namespace {
 
@@ -307,4 +307,4 @@ void kinematic_features(const Windows& real, const Windows& gen, const std::vect
   }
 }
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval

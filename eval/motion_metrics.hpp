@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace gesturecl::train {
+namespace gesturecl::eval {
 
 struct Windows {
   int count = 0, T = 0, values = 0;  // values: joints * 3
@@ -91,4 +91,4 @@ double frechet_distance(const std::vector<double>& a, const std::vector<double>&
 void kinematic_features(const Windows& real, const Windows& generated, const std::vector<int>& joints,
                         std::vector<double>& real_rows, std::vector<double>& generated_rows, int& d);
 
-}  // namespace gesturecl::train
+}  // namespace gesturecl::eval
