@@ -62,8 +62,9 @@ PeerCall wall_timer(std::function<void()> work);
 // The peer is timed side by side with us: one call of it after each of our iterations (outside
 // the benchmark's timing), so both sides run as many times, interleaved, and both are judged
 // by their best. A shared 2-core machine has slow phases of seconds (the other vCPU taken
-// from us); interleaving spreads them over both sides. Until issue 16's last round the peer
-// ran its calls before ours and the ratio put our mean against the peer's best.
+// from us); interleaving spreads them over both sides. In the first training-step rounds
+// (docs/performance-log.md) the peer ran its calls before ours and the ratio put our mean
+// against the peer's best.
 void run_device_case(benchmark::State& state, double amount, const std::function<void()>& work,
                      const PeerCall& peer = nullptr, const std::string& unit = "GFLOP/s");
 

@@ -1,4 +1,4 @@
-// Whole training steps at the paper's sizes (issue 16), timed through the very functions that
+// Whole training steps at the paper's sizes, timed through the very functions that
 // `gesturecl train` runs (train/steps.hpp), on a synthetic batch (normalised speech and motion
 // drawn from a unit normal, labels uniform): one classifier step (§4.2, Adam), one MSE
 // pretraining step (§5.2, Adam), and a pair of adversarial steps (§7: generate, the four

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The benchmarks' regression verdict, on the ours/peer ratio (issue 20).
+"""The benchmarks' regression verdict, on the ours/peer ratio.
 
   bench_compare.py BASELINE CURRENT [--summary OUT.md] [--threshold T] [--fail-on-regression]
   bench_compare.py BASELINE_DIR CURRENT ...   (the baseline in the folder measured on CURRENT's device)

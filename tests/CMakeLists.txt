@@ -170,7 +170,7 @@ add_test(NAME cli_bad_input_and_interruptions
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.sh" $<TARGET_FILE:gesturecl> 3)
 set_tests_properties(cli_bad_input_and_interruptions PROPERTIES LABELS "app" TIMEOUT 600)
 
-# ---- Other drivers and small work-group limits (issue 18).
+# ---- Other drivers and small work-group limits.
 # The kernel suites on PoCL with every work-group capped at 8 work-items (llvmpipe allows 32):
 # local sizes are fitted to the limit by the backend, so a kernel that assumed its work-group
 # shape, or a global range rounded up past an unguarded index, fails here.
@@ -244,7 +244,7 @@ list(REMOVE_ITEM rusticl_kernel_suites rusticl_conformance_quick rusticl_loop_li
 set_tests_properties(rusticl_conformance_quick PROPERTIES DEPENDS "${rusticl_kernel_suites}")
 set_tests_properties(${rusticl_tests} PROPERTIES LABELS "rusticl" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
-# `gesturecl bench --json` (issue 20): the file, its context block and counters.
+# `gesturecl bench --json`: the file, its context block and counters.
 if(GESTURECL_BUILD_BENCH)
   add_test(NAME bench_json_output
            COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_json_test.sh" $<TARGET_FILE:gesturecl>)

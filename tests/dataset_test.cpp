@@ -150,7 +150,7 @@ TEST_F(DatasetTest, PrepareKeepsGoodTakesAndReportsEachBadOne) {
 }
 
 // A take named in Latin-1 (not UTF-8) is kept: its name in the cache has '_' for the byte that
-// JSON cannot hold, where before the whole index failed and every good take was lost (issue 17).
+// JSON cannot hold, where before the whole index failed and every good take was lost.
 TEST_F(DatasetTest, ATakeNamedInLatin1IsKept) {
   const reference::BvhFk fk = reference::bvh_forward_kinematics(kCmu);
   const std::string name = "caf\xe9";

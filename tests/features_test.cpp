@@ -2,7 +2,7 @@
 // LibriVox recordings of Debian's pocketsphinx-testdata. MFCCs against torchaudio configured
 // identically (tests/data/torchaudio_mfcc.py; correlation >= 0.99 per coefficient); F0 against
 // SPTK's RAPT (`sptk pitch -a 0`; within 5 % on >= 90 % of the frames both call voiced), and
-// against Praat beside RAPT on all of pocketsphinx-testdata's and alsa-utils' speech (issue 13's
+// against Praat beside RAPT on all of pocketsphinx-testdata's and alsa-utils' speech (the pitch
 // targets); the rows' timing on pitch steps; the octave clean-up. And the audio reader's
 // handling of stereo, resampling and bad files. The same MFCC and F0 checks
 // run on a generated take of the synthetic corpus (tests/synthetic_corpus.hpp). Skipped, with the reason,
@@ -206,7 +206,7 @@ TEST(Features, F0MatchesSptkRapt) {
   }
 }
 
-// Issue 13's target, on real speech of several speakers (male and female): against Praat, our
+// The pitch target, on real speech of several speakers (male and female): against Praat, our
 // gross F0 error rate (more than 20 % off) on the frames all three call voiced is within 1.5x
 // RAPT's on the same frames, and our voiced/unvoiced decisions agree with Praat's on >= 93 %
 // of the frames. aubio's plain YIN with its old settings (confidence 0.7, no clean-up) gave

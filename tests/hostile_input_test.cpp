@@ -1,4 +1,4 @@
-// Hostile input (issue 17): every reader refuses a malformed file with an error naming the file
+// Hostile input: every reader refuses a malformed file with an error naming the file
 // and the problem, and never crashes, hangs or allocates what the input cannot justify. One
 // test per class of failure that a sanitizer build and the fuzzers (fuzz/) found or could find;
 // every crash a fuzzer finds becomes a case here.

@@ -351,7 +351,7 @@ TEST(Motion, BadFilesAreRefusedWithTheirName) {
   };
   const size_t ft = text.find("Frame Time:");
   const std::string frame_time = text.substr(ft, text.find('\n', ft) - ft);
-  // Issue 17: a Frame Time of 0 reached a NaN index and a crash in resampling.
+  // A Frame Time of 0 reached a NaN index and a crash in resampling.
   expect_error(variant("zero_rate.bvh", frame_time, "Frame Time: 0"), "positive number of seconds");
   expect_error(variant("slow_rate.bvh", frame_time, "Frame Time: 100000"), "outside [1, 10000]");
   // A non-finite channel value: refused with its frame and joint, never a NaN position.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every command with a table of bad inputs (issue 17): each must exit with status 1 (or CLI11's
+# Every command with a table of bad inputs: each must exit with status 1 (or CLI11's
 # usage status for a bad flag) and a one-line message that names the file or the flag and the
 # problem, never a crash (status >= 128), never a C++ library's words (std::, basic_filebuf,
 # _M_, type_error). Then interruptions: synth, prepare and init are killed (SIGKILL and
