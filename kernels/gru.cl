@@ -103,6 +103,41 @@ __kernel void gru_gate_blocks(__global float* Wb, __global const float* W, const
 #ifndef GRU_STEP_ROWS
 #define GRU_STEP_ROWS 8
 #endif
+#if GESTURECL_WIDE_VECTORS && GRU_STEP_ROWS > 1
+// Rows b0 .. b0 + GRU_STEP_ROWS - 1 of A (row stride H; rows past B read row B-1) times the 48
+// columns w[k * 48 ..] for k < K, one pass: r[i], z[i], n[i] are the three gates' sixteen units
+// of row b0 + i (24 float16 accumulators at 8 rows, in registers as rnn.cl's tiles).
+typedef struct {
+  float16 r[GRU_STEP_ROWS], z[GRU_STEP_ROWS], n[GRU_STEP_ROWS];
+} GruTile;
+
+RNN_INLINE GruTile gru_tile(__global const float* A, const int H, const int b0, const int B,
+                        __global const float* w, const int K) {
+  __global const float* a[GRU_STEP_ROWS];
+  GruTile t;
+#pragma unroll
+  for (int i = 0; i < GRU_STEP_ROWS; ++i) {
+    a[i] = A + min(b0 + i, B - 1) * H;
+    t.r[i] = 0.0f;
+    t.z[i] = 0.0f;
+    t.n[i] = 0.0f;
+  }
+  for (int k = 0; k < K; ++k) {
+    const float16 w0 = vload16(0, w + k * 48);
+    const float16 w1 = vload16(0, w + k * 48 + 16);
+    const float16 w2 = vload16(0, w + k * 48 + 32);
+#pragma unroll
+    for (int i = 0; i < GRU_STEP_ROWS; ++i) {
+      const float16 x = (float16)(a[i][k]);
+      t.r[i] = GESTURECL_FMA(x, w0, t.r[i]);
+      t.z[i] = GESTURECL_FMA(x, w1, t.z[i]);
+      t.n[i] = GESTURECL_FMA(x, w2, t.n[i]);
+    }
+  }
+  return t;
+}
+#endif
+
 __kernel void gru_forward_step(__global const float* Wb, __global float* XP, const int xp_off,
                                __global float* HR, __global const float* bias_hh,
                                __global float* hs, __global float* hd, const int h_prev_off,
@@ -132,64 +167,30 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
   }
 #elif GESTURECL_WIDE_VECTORS
-  // 4 or 8 rows in one pass; cq_r: gate q (r, z, n) of row r, sixteen units.
-  __global const float* a0 = hd + h_prev_off + b0 * H;
-  float16 c0_0 = 0.0f, c1_0 = 0.0f, c2_0 = 0.0f;
-  __global const float* a1 = hd + h_prev_off + min(b0 + 1, B - 1) * H;
-  __global const float* a2 = hd + h_prev_off + min(b0 + 2, B - 1) * H;
-  __global const float* a3 = hd + h_prev_off + min(b0 + 3, B - 1) * H;
-  float16 c0_1 = 0.0f, c1_1 = 0.0f, c2_1 = 0.0f, c0_2 = 0.0f, c1_2 = 0.0f, c2_2 = 0.0f;
-  float16 c0_3 = 0.0f, c1_3 = 0.0f, c2_3 = 0.0f;
-#if GRU_STEP_ROWS == 8
-  __global const float* a4 = hd + h_prev_off + min(b0 + 4, B - 1) * H;
-  __global const float* a5 = hd + h_prev_off + min(b0 + 5, B - 1) * H;
-  __global const float* a6 = hd + h_prev_off + min(b0 + 6, B - 1) * H;
-  __global const float* a7 = hd + h_prev_off + min(b0 + 7, B - 1) * H;
-  float16 c0_4 = 0.0f, c1_4 = 0.0f, c2_4 = 0.0f, c0_5 = 0.0f, c1_5 = 0.0f, c2_5 = 0.0f;
-  float16 c0_6 = 0.0f, c1_6 = 0.0f, c2_6 = 0.0f, c0_7 = 0.0f, c1_7 = 0.0f, c2_7 = 0.0f;
-#endif
-  __global const float* w = Wb + (j0 / 16) * 48 * H;
-  for (int k = 0; k < H; ++k) {
-    const float16 w0 = vload16(0, w + k * 48);
-    const float16 w1 = vload16(0, w + k * 48 + 16);
-    const float16 w2 = vload16(0, w + k * 48 + 32);
-#define GRU_STEP_ROW(r)                    \
-  {                                        \
-    const float16 a = (float16)(a##r[k]);  \
-    c0_##r = GESTURECL_FMA(a, w0, c0_##r); \
-    c1_##r = GESTURECL_FMA(a, w1, c1_##r); \
-    c2_##r = GESTURECL_FMA(a, w2, c2_##r); \
-  }
-    GRU_STEP_ROW(0) GRU_STEP_ROW(1) GRU_STEP_ROW(2) GRU_STEP_ROW(3)
-#if GRU_STEP_ROWS == 8
-    GRU_STEP_ROW(4) GRU_STEP_ROW(5) GRU_STEP_ROW(6) GRU_STEP_ROW(7)
-#endif
-#undef GRU_STEP_ROW
-  }
+  // 4 or 8 rows in one pass (GruTile below): gate q (r, z, n) of row r, sixteen units each.
+  const GruTile t = gru_tile(hd + h_prev_off, H, b0, B, Wb + (j0 / 16) * 48 * H, H);
   const float16 br = vload16(0, bias_hh + j0), bz = vload16(0, bias_hh + H + j0);
   const float16 bn = vload16(0, bias_hh + 2 * H + j0);
-#define GRU_STEP_STORE(r)                                   \
-  if (b0 + r < B) {                                         \
-    __global float* hr = HR + xp_off + (b0 + r) * G3 + j0;  \
-    vstore16(c0_##r + br, 0, hr);                           \
-    vstore16(c1_##r + bz, 0, hr + H);                       \
-    vstore16(c2_##r + bn, 0, hr + 2 * H);                   \
+#pragma unroll
+  for (int r = 0; r < GRU_STEP_ROWS; ++r) {
+    if (b0 + r < B) {
+      __global float* hr = HR + xp_off + (b0 + r) * G3 + j0;
+      vstore16(t.r[r] + br, 0, hr);
+      vstore16(t.z[r] + bz, 0, hr + H);
+      vstore16(t.n[r] + bn, 0, hr + 2 * H);
+    }
   }
-  GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
-#if GRU_STEP_ROWS == 8
-  GRU_STEP_STORE(4) GRU_STEP_STORE(5) GRU_STEP_STORE(6) GRU_STEP_STORE(7)
-#endif
-#undef GRU_STEP_STORE
 #else
   // Passes of 4 rows x 16 columns (rnn.cl), one per gate q (r, z, n) and group of 4 rows.
-  for (int rb = b0; rb < min(b0 + GRU_STEP_ROWS, B); rb += 4)
-  for (int q = 0; q < 3; ++q) {
-    RNN_PASS_4X16(hd + h_prev_off, H, rb, B, Wb + (j0 / 16) * 48 * H + q * 16, 48, H)
-    const float16 bq = vload16(0, bias_hh + q * H + j0);
-#define GRU_STEP_STORE(r) \
-    if (rb + r < B) vstore16(q##r + bq, 0, HR + xp_off + (rb + r) * G3 + q * H + j0);
-    GRU_STEP_STORE(0) GRU_STEP_STORE(1) GRU_STEP_STORE(2) GRU_STEP_STORE(3)
-#undef GRU_STEP_STORE
+  for (int rb = b0; rb < min(b0 + GRU_STEP_ROWS, B); rb += 4) {
+    for (int q = 0; q < 3; ++q) {
+      const RnnPass4x16 p = rnn_pass_4x16(hd + h_prev_off, H, rb, B, Wb + (j0 / 16) * 48 * H + q * 16, 48, H);
+      const float16 bq = vload16(0, bias_hh + q * H + j0);
+#pragma unroll
+      for (int r = 0; r < 4; ++r) {
+        if (rb + r < B) vstore16(p.q[r] + bq, 0, HR + xp_off + (rb + r) * G3 + q * H + j0);
+      }
+    }
   }
 #endif
   for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {
@@ -232,7 +233,7 @@ __kernel void gru_backward_step(__global const float* Wp, __global float* dHR, c
   if (j0 >= H || b0 >= B) return;
   const int G3 = 3 * H;
   if (has_next) {
-    RNN_TILE_8X32_INTO(dhrec, H, j0, dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3)
+    rnn_tile_8x32_into(dhrec, H, j0, dHR + next_off, G3, b0, B, Wp + (j0 / 32) * 32 * G3, 32, G3);
   }
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     for (int u = j0; u < j0 + 32; u += 16) {

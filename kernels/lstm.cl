@@ -97,8 +97,89 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
 // b_ih) on entry and the activated gates on exit; b_hh is added here. hd holds both the
 // previous slot (read) and this step's (written). Rows past B read row B-1 and are not stored.
 // Two directions' arguments (a BiLSTM's forward and reverse steps of the same index, one
-// launch for both: dimension 2 picks the set); a single LSTM launches dimension 2 of size 1.
-// Dimension 0 is the group of 8 sequences, 1 the panel (Lstm::step_items says why).
+// launch for both: dimension 2 picks the set, once, as an LstmForwardDir); a single LSTM
+// launches dimension 2 of size 1. Dimension 0 is the group of 8 sequences, 1 the panel
+// (Lstm::step_items says why).
+typedef struct {
+  __global const float* Wb;
+  __global float* G;
+  int g_off;
+  __global const float* bias_hh;
+  __global float* cs;
+  int c_prev_off, c_off;
+  __global float* hd;
+  int hd_prev_off, hd_off;
+  __global const float* mask_h;
+  int out_off;
+} LstmForwardDir;
+
+RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, const int ld_out, const int B,
+                              const int H, const int b0, const int jb) {
+  const int G4 = 4 * H, j0 = jb * 8;
+  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the tile's input projection (RNN_PREFETCH)
+    __global const float* g = d.G + d.g_off + b * G4 + j0;
+    RNN_PREFETCH(g);
+    RNN_PREFETCH(g + H);
+    RNN_PREFETCH(g + 2 * H);
+    RNN_PREFETCH(g + 3 * H);
+  }
+#if GESTURECL_WIDE_VECTORS
+  // lo[r]: gates i | f of row r (16 lanes: 8 units each); hi[r]: gates g | o.
+  const RnnTile8x32 t = rnn_tile_8x32(d.hd + d.hd_prev_off, H, b0, B, d.Wb + jb * 32 * H, 32, H);
+  const float8 bi = vload8(0, d.bias_hh + j0), bf = vload8(0, d.bias_hh + H + j0);
+  const float8 bg = vload8(0, d.bias_hh + 2 * H + j0), bo = vload8(0, d.bias_hh + 3 * H + j0);
+  // Pre-activations into G_t first (the accumulators die here), then the update of
+  // lstm_forward_pointwise from G_t, on float8 vectors.
+#pragma unroll
+  for (int r = 0; r < 8; ++r) {
+    if (b0 + r < B) {
+      __global float* g = d.G + d.g_off + (b0 + r) * G4 + j0;
+      vstore8(t.lo[r].lo + vload8(0, g) + bi, 0, g);
+      vstore8(t.lo[r].hi + vload8(0, g + H) + bf, 0, g + H);
+      vstore8(t.hi[r].lo + vload8(0, g + 2 * H) + bg, 0, g + 2 * H);
+      vstore8(t.hi[r].hi + vload8(0, g + 3 * H) + bo, 0, g + 3 * H);
+    }
+  }
+#else
+  // The product in passes of 4 rows x 16 columns (rnn.cl): columns 0-15 of the panel are
+  // gates i | f of the eight units, 16-31 gates g | o. Each pass adds its pre-activations and
+  // b_hh into G_t; the update below reads them back.
+  for (int rb = b0; rb < min(b0 + 8, B); rb += 4) {
+    for (int h = 0; h < 2; ++h) {
+      const RnnPass4x16 p = rnn_pass_4x16(d.hd + d.hd_prev_off, H, rb, B, d.Wb + jb * 32 * H + h * 16, 32, H);
+      const int q = 2 * h * H;  // first gate of this half: i (h 0) or g (h 1)
+      const float8 b_lo = vload8(0, d.bias_hh + q + j0), b_hi = vload8(0, d.bias_hh + q + H + j0);
+#pragma unroll
+      for (int r = 0; r < 4; ++r) {
+        if (rb + r < B) {
+          __global float* g = d.G + d.g_off + (rb + r) * G4 + q + j0;
+          vstore8(p.q[r].lo + vload8(0, g) + b_lo, 0, g);
+          vstore8(p.q[r].hi + vload8(0, g + H) + b_hi, 0, g + H);
+        }
+      }
+    }
+  }
+#endif
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    __global float* g = d.G + d.g_off + b * G4 + j0;
+    const float8 i_g = rnn_sigmoid8(vload8(0, g));
+    const float8 f_g = rnn_sigmoid8(vload8(0, g + H));
+    const float8 g_g = rnn_tanh8(vload8(0, g + 2 * H));
+    const float8 o_g = rnn_sigmoid8(vload8(0, g + 3 * H));
+    vstore8(i_g, 0, g);
+    vstore8(f_g, 0, g + H);
+    vstore8(g_g, 0, g + 2 * H);
+    vstore8(o_g, 0, g + 3 * H);
+    const int bj = b * H + j0;
+    const float8 c = f_g * vload8(0, d.cs + d.c_prev_off + bj) + i_g * g_g;
+    vstore8(c, 0, d.cs + d.c_off + bj);
+    const float8 h = o_g * rnn_tanh8(c);
+    vstore8(h, 0, out + d.out_off + b * ld_out + j0);
+    vstore8(d.mask_h ? h * vload8(0, d.mask_h + bj) : h, 0, d.hd + d.hd_off + bj);
+  }
+}
+
+// The kernel's parameters: each direction's in LstmForwardDir's order (set n), then the shared.
 #define LSTM_FORWARD_DIR(n)                                                                       \
   __global const float *Wb##n, __global float *G##n, const int g_off##n,                          \
       __global const float *bias_hh##n, __global float *cs##n, const int c_prev_off##n,           \
@@ -109,81 +190,11 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   const int jb = get_global_id(1);
   const int b0 = get_global_id(0) * 8;
   if (jb * 8 >= H || b0 >= B) return;
-  const int dir = get_global_id(2);
-  __global const float* Wb = dir ? Wb1 : Wb0;
-  __global float* G = dir ? G1 : G0;
-  const int g_off = dir ? g_off1 : g_off0;
-  __global const float* bias_hh = dir ? bias_hh1 : bias_hh0;
-  __global float* cs = dir ? cs1 : cs0;
-  const int c_prev_off = dir ? c_prev_off1 : c_prev_off0, c_off = dir ? c_off1 : c_off0;
-  __global float* hd = dir ? hd1 : hd0;
-  const int hd_prev_off = dir ? hd_prev_off1 : hd_prev_off0, hd_off = dir ? hd_off1 : hd_off0;
-  __global const float* mask_h = dir ? mask_h1 : mask_h0;
-  const int out_off = dir ? out_off1 : out_off0;
-  const int G4 = 4 * H, j0 = jb * 8;
-  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the tile's input projection (RNN_PREFETCH)
-    __global const float* g = G + g_off + b * G4 + j0;
-    RNN_PREFETCH(g);
-    RNN_PREFETCH(g + H);
-    RNN_PREFETCH(g + 2 * H);
-    RNN_PREFETCH(g + 3 * H);
-  }
-#if GESTURECL_WIDE_VECTORS
-  // c0r: gates i | f of row r (16 lanes: 8 units each); c1r: gates g | o.
-  RNN_TILE_8X32(hd + hd_prev_off, H, b0, B, Wb + jb * 32 * H, 32, H)
-  const float8 bi = vload8(0, bias_hh + j0), bf = vload8(0, bias_hh + H + j0);
-  const float8 bg = vload8(0, bias_hh + 2 * H + j0), bo = vload8(0, bias_hh + 3 * H + j0);
-  // Pre-activations into G_t first (the accumulators die here), then the update of
-  // lstm_forward_pointwise from G_t, on float8 vectors.
-#define LSTM_STEP_STORE(r)                                                       \
-  if (b0 + r < B) {                                                              \
-    __global float* g = G + g_off + (b0 + r) * G4 + j0;                          \
-    vstore8(c0##r.lo + vload8(0, g) + bi, 0, g);                                 \
-    vstore8(c0##r.hi + vload8(0, g + H) + bf, 0, g + H);                         \
-    vstore8(c1##r.lo + vload8(0, g + 2 * H) + bg, 0, g + 2 * H);                 \
-    vstore8(c1##r.hi + vload8(0, g + 3 * H) + bo, 0, g + 3 * H);                 \
-  }
-  LSTM_STEP_STORE(0) LSTM_STEP_STORE(1) LSTM_STEP_STORE(2) LSTM_STEP_STORE(3)
-  LSTM_STEP_STORE(4) LSTM_STEP_STORE(5) LSTM_STEP_STORE(6) LSTM_STEP_STORE(7)
-#undef LSTM_STEP_STORE
-#else
-  // The product in four passes of 4 rows x 16 columns (rnn.cl): columns 0-15 of the panel are
-  // gates i | f of the eight units, 16-31 gates g | o. Each pass adds its pre-activations and
-  // b_hh into G_t; the update below reads them back.
-  for (int pass = 0; pass < 4; ++pass) {
-    const int rb = b0 + (pass >> 1) * 4, h = pass & 1;
-    if (rb >= B) break;  // rows 4-7 of a tile past the batch's end
-    RNN_PASS_4X16(hd + hd_prev_off, H, rb, B, Wb + jb * 32 * H + h * 16, 32, H)
-    const int q = 2 * h * H;  // first gate of this half: i (h 0) or g (h 1)
-    const float8 b_lo = vload8(0, bias_hh + q + j0), b_hi = vload8(0, bias_hh + q + H + j0);
-#define LSTM_STEP_STORE(r)                                         \
-    if (rb + r < B) {                                              \
-      __global float* g = G + g_off + (rb + r) * G4 + q + j0;      \
-      vstore8(q##r.lo + vload8(0, g) + b_lo, 0, g);                \
-      vstore8(q##r.hi + vload8(0, g + H) + b_hi, 0, g + H);        \
-    }
-    LSTM_STEP_STORE(0) LSTM_STEP_STORE(1) LSTM_STEP_STORE(2) LSTM_STEP_STORE(3)
-#undef LSTM_STEP_STORE
-  }
-#endif
-  for (int b = b0; b < min(b0 + 8, B); ++b) {
-    __global float* g = G + g_off + b * G4 + j0;
-    const float8 i_g = rnn_sigmoid8(vload8(0, g));
-    const float8 f_g = rnn_sigmoid8(vload8(0, g + H));
-    const float8 g_g = rnn_tanh8(vload8(0, g + 2 * H));
-    const float8 o_g = rnn_sigmoid8(vload8(0, g + 3 * H));
-    vstore8(i_g, 0, g);
-    vstore8(f_g, 0, g + H);
-    vstore8(g_g, 0, g + 2 * H);
-    vstore8(o_g, 0, g + 3 * H);
-    const int bj = b * H + j0;
-    const float8 c = f_g * vload8(0, cs + c_prev_off + bj) + i_g * g_g;
-    vstore8(c, 0, cs + c_off + bj);
-    const float8 h = o_g * rnn_tanh8(c);
-    vstore8(h, 0, out + out_off + b * ld_out + j0);
-    vstore8(mask_h ? h * vload8(0, mask_h + bj) : h, 0, hd + hd_off + bj);
-  }
+  const LstmForwardDir d0 = {Wb0, G0, g_off0, bias_hh0, cs0, c_prev_off0, c_off0, hd0, hd_prev_off0, hd_off0, mask_h0, out_off0};
+  const LstmForwardDir d1 = {Wb1, G1, g_off1, bias_hh1, cs1, c_prev_off1, c_off1, hd1, hd_prev_off1, hd_off1, mask_h1, out_off1};
+  lstm_forward_tile(get_global_id(2) ? d1 : d0, out, ld_out, B, H, b0, jb);
 }
+#undef LSTM_FORWARD_DIR
 
 // One backward step of eight sequences b0.. and 32 hidden units j0.. (H % 32 == 0): first
 // dhrec = dG_next (B, 4H) x W_hh (4H, H) for the tile (the gradient through the next step's
@@ -194,7 +205,62 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
 // the work-item streams its 32 units' block contiguously instead of reading 32 floats from
 // each of 4H rows H floats apart (that took 7-15 % longer a step: medians of ten alternating
 // runs at H 256, 133 -> 114 us at B 32, 239 -> 216 at B 64).
-// Two directions' arguments and the work-items' order, as lstm_forward_step.
+// Two directions' arguments (picked once, as an LstmBackwardDir) and the work-items' order, as
+// lstm_forward_step.
+typedef struct {
+  __global const float* Wp;
+  __global float* dG;
+  int next_off, has_next, g_off;
+  __global const float* Gact;
+  __global const float* cs;
+  int c_prev_off, c_off;
+  __global const float* dH;
+  int dh_off, ld_dh;
+  __global const float* dh_extra;
+  __global float* dhrec;
+  __global const float* mask_h;
+  __global float* dc_carry;
+} LstmBackwardDir;
+
+RNN_INLINE void lstm_backward_tile(const LstmBackwardDir d, const int B, const int H, const int b0, const int j0) {
+  const int G4 = 4 * H;
+  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the update's gates, cells and dH (RNN_PREFETCH)
+    for (int u = j0; u < j0 + 32; u += 16) {
+      __global const float* g = d.Gact + d.g_off + b * G4 + u;
+      RNN_PREFETCH(g);
+      RNN_PREFETCH(g + H);
+      RNN_PREFETCH(g + 2 * H);
+      RNN_PREFETCH(g + 3 * H);
+      RNN_PREFETCH(d.cs + d.c_off + b * H + u);
+      RNN_PREFETCH(d.cs + d.c_prev_off + b * H + u);
+      if (d.dH) RNN_PREFETCH(d.dH + d.dh_off + b * d.ld_dh + u);
+    }
+  }
+  if (d.has_next) {
+    rnn_tile_8x32_into(d.dhrec, H, j0, d.dG + d.next_off, G4, b0, B, d.Wp + (j0 / 32) * 32 * G4, 32, G4);
+  }
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    for (int u = j0; u < j0 + 32; u += 16) {
+      const int bj = b * H + u;
+      float16 dh = d.dH ? vload16(0, d.dH + d.dh_off + b * d.ld_dh + u) : (float16)0.0f;
+      if (d.dh_extra) dh += vload16(0, d.dh_extra + bj);
+      if (d.has_next) dh += d.mask_h ? vload16(0, d.dhrec + bj) * vload16(0, d.mask_h + bj) : vload16(0, d.dhrec + bj);
+      __global const float* g = d.Gact + d.g_off + b * G4 + u;
+      const float16 i_g = vload16(0, g), f_g = vload16(0, g + H);
+      const float16 g_g = vload16(0, g + 2 * H), o_g = vload16(0, g + 3 * H);
+      const float16 tc = rnn_tanh16(vload16(0, d.cs + d.c_off + bj));
+      const float16 dc = vload16(0, d.dc_carry + bj) + dh * o_g * (1.0f - tc * tc);
+      vstore16(dc * f_g, 0, d.dc_carry + bj);
+      __global float* dg = d.dG + d.g_off + b * G4 + u;
+      vstore16(dc * g_g * i_g * (1.0f - i_g), 0, dg);
+      vstore16(dc * vload16(0, d.cs + d.c_prev_off + bj) * f_g * (1.0f - f_g), 0, dg + H);
+      vstore16(dc * i_g * (1.0f - g_g * g_g), 0, dg + 2 * H);
+      vstore16(dh * tc * o_g * (1.0f - o_g), 0, dg + 3 * H);
+    }
+  }
+}
+
+// The kernel's parameters: each direction's in LstmBackwardDir's order (set n), then the shared.
 #define LSTM_BACKWARD_DIR(n)                                                                     \
   __global const float *Wp##n, __global float *dG##n, const int next_off##n,                     \
       const int has_next##n, const int g_off##n, __global const float *Gact##n,                  \
@@ -207,53 +273,10 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
   const int j0 = get_global_id(1) * 32;
   const int b0 = get_global_id(0) * 8;
   if (j0 >= H || b0 >= B) return;
-  const int dir = get_global_id(2);
-  __global const float* Wp = dir ? Wp1 : Wp0;
-  __global float* dG = dir ? dG1 : dG0;
-  const int next_off = dir ? next_off1 : next_off0, has_next = dir ? has_next1 : has_next0;
-  const int g_off = dir ? g_off1 : g_off0;
-  __global const float* Gact = dir ? Gact1 : Gact0;
-  __global const float* cs = dir ? cs1 : cs0;
-  const int c_prev_off = dir ? c_prev_off1 : c_prev_off0, c_off = dir ? c_off1 : c_off0;
-  __global const float* dH = dir ? dH1 : dH0;
-  const int dh_off = dir ? dh_off1 : dh_off0, ld_dh = dir ? ld_dh1 : ld_dh0;
-  __global const float* dh_extra = dir ? dh_extra1 : dh_extra0;
-  __global float* dhrec = dir ? dhrec1 : dhrec0;
-  __global const float* mask_h = dir ? mask_h1 : mask_h0;
-  __global float* dc_carry = dir ? dc_carry1 : dc_carry0;
-  const int G4 = 4 * H;
-  for (int b = b0; b < min(b0 + 8, B); ++b) {  // the update's gates, cells and dH (RNN_PREFETCH)
-    for (int u = j0; u < j0 + 32; u += 16) {
-      __global const float* g = Gact + g_off + b * G4 + u;
-      RNN_PREFETCH(g);
-      RNN_PREFETCH(g + H);
-      RNN_PREFETCH(g + 2 * H);
-      RNN_PREFETCH(g + 3 * H);
-      RNN_PREFETCH(cs + c_off + b * H + u);
-      RNN_PREFETCH(cs + c_prev_off + b * H + u);
-      if (dH) RNN_PREFETCH(dH + dh_off + b * ld_dh + u);
-    }
-  }
-  if (has_next) {
-    RNN_TILE_8X32_INTO(dhrec, H, j0, dG + next_off, G4, b0, B, Wp + (j0 / 32) * 32 * G4, 32, G4)
-  }
-  for (int b = b0; b < min(b0 + 8, B); ++b) {
-    for (int u = j0; u < j0 + 32; u += 16) {
-      const int bj = b * H + u;
-      float16 dh = dH ? vload16(0, dH + dh_off + b * ld_dh + u) : (float16)0.0f;
-      if (dh_extra) dh += vload16(0, dh_extra + bj);
-      if (has_next) dh += mask_h ? vload16(0, dhrec + bj) * vload16(0, mask_h + bj) : vload16(0, dhrec + bj);
-      __global const float* g = Gact + g_off + b * G4 + u;
-      const float16 i_g = vload16(0, g), f_g = vload16(0, g + H);
-      const float16 g_g = vload16(0, g + 2 * H), o_g = vload16(0, g + 3 * H);
-      const float16 tc = rnn_tanh16(vload16(0, cs + c_off + bj));
-      const float16 dc = vload16(0, dc_carry + bj) + dh * o_g * (1.0f - tc * tc);
-      vstore16(dc * f_g, 0, dc_carry + bj);
-      __global float* dg = dG + g_off + b * G4 + u;
-      vstore16(dc * g_g * i_g * (1.0f - i_g), 0, dg);
-      vstore16(dc * vload16(0, cs + c_prev_off + bj) * f_g * (1.0f - f_g), 0, dg + H);
-      vstore16(dc * i_g * (1.0f - g_g * g_g), 0, dg + 2 * H);
-      vstore16(dh * tc * o_g * (1.0f - o_g), 0, dg + 3 * H);
-    }
-  }
+  const LstmBackwardDir d0 = {Wp0, dG0, next_off0, has_next0, g_off0, Gact0, cs0, c_prev_off0, c_off0,
+                              dH0, dh_off0, ld_dh0, dh_extra0, dhrec0, mask_h0, dc_carry0};
+  const LstmBackwardDir d1 = {Wp1, dG1, next_off1, has_next1, g_off1, Gact1, cs1, c_prev_off1, c_off1,
+                              dH1, dh_off1, ld_dh1, dh_extra1, dhrec1, mask_h1, dc_carry1};
+  lstm_backward_tile(get_global_id(2) ? d1 : d0, B, H, b0, j0);
 }
+#undef LSTM_BACKWARD_DIR

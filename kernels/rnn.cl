@@ -100,88 +100,98 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
 // The register tiles of the fused step kernels (lstm.cl, gru.cl), in the two forms of gemm.cl
 // (GESTURECL_WIDE_VECTORS, from Context::wide_vectors): one pass over 8 rows x 32 columns where
 // a register holds 16 floats (AVX-512), passes of 4 rows x 16 columns otherwise (AVX2, GPUs).
+// They are inline functions over small structs of float16 accumulators: every loop over rows
+// has a constant trip count and is unrolled, so after inlining each accumulator is a register
+// (LLVM's SROA splits the struct), as the named variables of the macros these replace were; the
+// fused steps measured the same with both (docs/performance-log.md, 2026-12-24). RNN_INLINE
+// forces the inlining: PoCL left a plain `inline` tile out of line, its accumulators returned
+// through memory.
+#define RNN_INLINE inline __attribute__((always_inline))
 #if GESTURECL_WIDE_VECTORS
-// The 8 x 32 register tile of the fused LSTM step kernels (lstm.cl): rows b0 .. b0+7 of A (row
-// stride lda; rows past B read row B-1) times the 32 columns W[k * ldw .. k * ldw + 31] for
-// k < K. Declares c0r (columns 0-15) and c1r (16-31) of row r, as named float16 variables so
-// that LLVM keeps them in registers (gemm.cl measured arrays at about half the speed).
-#define RNN_TILE_ROW(r)                   \
-  {                                       \
-    const float16 a = (float16)(a##r[k]); \
-    c0##r = GESTURECL_FMA(a, w0, c0##r);  \
-    c1##r = GESTURECL_FMA(a, w1, c1##r);  \
-  }
-#define RNN_TILE_8X32(A, lda, b0, B, W, ldw, K)                                                    \
-  __global const float* a0 = (A) + min((b0) + 0, (B) - 1) * (lda);                                \
-  __global const float* a1 = (A) + min((b0) + 1, (B) - 1) * (lda);                                \
-  __global const float* a2 = (A) + min((b0) + 2, (B) - 1) * (lda);                                \
-  __global const float* a3 = (A) + min((b0) + 3, (B) - 1) * (lda);                                \
-  __global const float* a4 = (A) + min((b0) + 4, (B) - 1) * (lda);                                \
-  __global const float* a5 = (A) + min((b0) + 5, (B) - 1) * (lda);                                \
-  __global const float* a6 = (A) + min((b0) + 6, (B) - 1) * (lda);                                \
-  __global const float* a7 = (A) + min((b0) + 7, (B) - 1) * (lda);                                \
-  float16 c00 = 0.0f, c01 = 0.0f, c02 = 0.0f, c03 = 0.0f, c04 = 0.0f, c05 = 0.0f, c06 = 0.0f, c07 = 0.0f; \
-  float16 c10 = 0.0f, c11 = 0.0f, c12 = 0.0f, c13 = 0.0f, c14 = 0.0f, c15 = 0.0f, c16 = 0.0f, c17 = 0.0f; \
-  for (int k = 0; k < (K); ++k) {                                                                  \
-    const float16 w0 = vload16(0, (W) + k * (ldw));                                                \
-    const float16 w1 = vload16(0, (W) + k * (ldw) + 16);                                           \
-    RNN_TILE_ROW(0) RNN_TILE_ROW(1) RNN_TILE_ROW(2) RNN_TILE_ROW(3)                                \
-    RNN_TILE_ROW(4) RNN_TILE_ROW(5) RNN_TILE_ROW(6) RNN_TILE_ROW(7)                                \
-  }
+// Rows b0 .. b0+7 of A (row stride lda; rows past B read row B-1) times the 32 columns
+// W[k * ldw .. k * ldw + 31] for k < K: lo[r] holds columns 0-15 of row r, hi[r] columns 16-31.
+typedef struct {
+  float16 lo[8], hi[8];
+} RnnTile8x32;
 
-// Stores the tile of RNN_TILE_8X32 to rows b0 .. of C (row stride ldc), columns col ..
-// col + 31; rows past B are not stored (the backward steps' dhrec).
-#define RNN_TILE_STORE_ROW(C, ldc, col, b0, B, r)                 \
-  if ((b0) + r < (B)) {                                           \
-    vstore16(c0##r, 0, (C) + ((b0) + r) * (ldc) + (col));         \
-    vstore16(c1##r, 0, (C) + ((b0) + r) * (ldc) + (col) + 16);    \
+RNN_INLINE RnnTile8x32 rnn_tile_8x32(__global const float* A, const int lda, const int b0, const int B,
+                                 __global const float* W, const int ldw, const int K) {
+  __global const float* a[8];
+  RnnTile8x32 t;
+#pragma unroll
+  for (int r = 0; r < 8; ++r) {
+    a[r] = A + min(b0 + r, B - 1) * lda;
+    t.lo[r] = 0.0f;
+    t.hi[r] = 0.0f;
   }
-#define RNN_TILE_STORE_8X32(C, ldc, col, b0, B)                                                \
-  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 0) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 1)         \
-  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 2) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 3)         \
-  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 4) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 5)         \
-  RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 6) RNN_TILE_STORE_ROW(C, ldc, col, b0, B, 7)
+  for (int k = 0; k < K; ++k) {
+    const float16 w0 = vload16(0, W + k * ldw);
+    const float16 w1 = vload16(0, W + k * ldw + 16);
+#pragma unroll
+    for (int r = 0; r < 8; ++r) {
+      const float16 x = (float16)(a[r][k]);
+      t.lo[r] = GESTURECL_FMA(x, w0, t.lo[r]);
+      t.hi[r] = GESTURECL_FMA(x, w1, t.hi[r]);
+    }
+  }
+  return t;
+}
 
 // C (row stride ldc), rows b0 .. b0+7 (rows past B not stored), columns col .. col + 31 =
 // rows b0 .. of A times the 32 columns W[k * ldw ..] for k < K: the backward steps' dhrec.
-#define RNN_TILE_8X32_INTO(C, ldc, col, A, lda, b0, B, W, ldw, K) \
-  {                                                                \
-    RNN_TILE_8X32(A, lda, b0, B, W, ldw, K)                        \
-    RNN_TILE_STORE_8X32(C, ldc, col, b0, B)                        \
+RNN_INLINE void rnn_tile_8x32_into(__global float* C, const int ldc, const int col, __global const float* A,
+                               const int lda, const int b0, const int B, __global const float* W,
+                               const int ldw, const int K) {
+  const RnnTile8x32 t = rnn_tile_8x32(A, lda, b0, B, W, ldw, K);
+#pragma unroll
+  for (int r = 0; r < 8; ++r) {
+    if (b0 + r < B) {
+      vstore16(t.lo[r], 0, C + (b0 + r) * ldc + col);
+      vstore16(t.hi[r], 0, C + (b0 + r) * ldc + col + 16);
+    }
   }
+}
 #else  // passes of 4 x 16
-// RNN_PASS_4X16 declares q0 .. q3, rows rb .. rb+3 of A (row stride lda;
-// rows past B read row B-1) times the 16 columns W[k * ldw .. k * ldw + 15] for k < K. Four
-// float16 accumulators are 8 of AVX2's 16 ymm registers. There, one pass over 8 rows x 32
-// columns (16 float16, 32 registers; the GRU's forward 8 x 48, 48) kept most of its accumulators
-// on the stack, with a load and a store beside each FMA, as gemm.cl's did.
-#define RNN_PASS_4X16(A, lda, rb, B, W, ldw, K)                                  \
-  __global const float* p0 = (A) + min((rb) + 0, (B) - 1) * (lda);              \
-  __global const float* p1 = (A) + min((rb) + 1, (B) - 1) * (lda);              \
-  __global const float* p2 = (A) + min((rb) + 2, (B) - 1) * (lda);              \
-  __global const float* p3 = (A) + min((rb) + 3, (B) - 1) * (lda);              \
-  float16 q0 = 0.0f, q1 = 0.0f, q2 = 0.0f, q3 = 0.0f;                           \
-  for (int k = 0; k < (K); ++k) {                                               \
-    const float16 w = vload16(0, (W) + k * (ldw));                              \
-    q0 = GESTURECL_FMA((float16)(p0[k]), w, q0);                                \
-    q1 = GESTURECL_FMA((float16)(p1[k]), w, q1);                                \
-    q2 = GESTURECL_FMA((float16)(p2[k]), w, q2);                                \
-    q3 = GESTURECL_FMA((float16)(p3[k]), w, q3);                                \
+// Rows rb .. rb+3 of A (row stride lda; rows past B read row B-1) times the 16 columns
+// W[k * ldw .. k * ldw + 15] for k < K: q[r] is row rb + r. Four float16 accumulators are 8 of
+// AVX2's 16 ymm registers. There, one pass over 8 rows x 32 columns (16 float16, 32 registers;
+// the GRU's forward 8 x 48, 48) kept most of its accumulators on the stack, with a load and a
+// store beside each FMA, as gemm.cl's did.
+typedef struct {
+  float16 q[4];
+} RnnPass4x16;
+
+RNN_INLINE RnnPass4x16 rnn_pass_4x16(__global const float* A, const int lda, const int rb, const int B,
+                                 __global const float* W, const int ldw, const int K) {
+  __global const float* a[4];
+  RnnPass4x16 p;
+#pragma unroll
+  for (int r = 0; r < 4; ++r) {
+    a[r] = A + min(rb + r, B - 1) * lda;
+    p.q[r] = 0.0f;
   }
+  for (int k = 0; k < K; ++k) {
+    const float16 w = vload16(0, W + k * ldw);
+#pragma unroll
+    for (int r = 0; r < 4; ++r) p.q[r] = GESTURECL_FMA((float16)(a[r][k]), w, p.q[r]);
+  }
+  return p;
+}
 
 // C (row stride ldc), rows b0 .. b0+7 (rows past B not stored), columns col .. col + 31 =
-// rows b0 .. of A times the 32 columns W[k * ldw ..] for k < K, in four passes of 4 x 16: the
-// backward steps' dhrec.
-#define RNN_PASS_STORE(C, ldc, col, rb, B, r) \
-  if ((rb) + r < (B)) vstore16(q##r, 0, (C) + ((rb) + r) * (ldc) + (col));
-#define RNN_TILE_8X32_INTO(C, ldc, col, A, lda, b0, B, W, ldw, K)            \
-  for (int pass = 0; pass < 4; ++pass) {                                     \
-    const int rb = (b0) + (pass >> 1) * 4, h = (pass & 1) * 16;              \
-    if (rb >= (B)) break; /* rows 4-7 of a tile past the batch's end */     \
-    RNN_PASS_4X16(A, lda, rb, B, (W) + h, ldw, K)                            \
-    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 0)                              \
-    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 1)                              \
-    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 2)                              \
-    RNN_PASS_STORE(C, ldc, (col) + h, rb, B, 3)                              \
+// rows b0 .. of A times the 32 columns W[k * ldw ..] for k < K, in passes of 4 x 16 (rows 4-7
+// not computed past the batch's end): the backward steps' dhrec.
+RNN_INLINE void rnn_tile_8x32_into(__global float* C, const int ldc, const int col, __global const float* A,
+                               const int lda, const int b0, const int B, __global const float* W,
+                               const int ldw, const int K) {
+  for (int rb = b0; rb < min(b0 + 8, B); rb += 4) {
+    for (int h = 0; h < 32; h += 16) {
+      const RnnPass4x16 p = rnn_pass_4x16(A, lda, rb, B, W + h, ldw, K);
+#pragma unroll
+      for (int r = 0; r < 4; ++r) {
+        if (rb + r < B) vstore16(p.q[r], 0, C + (rb + r) * ldc + col + h);
+      }
+    }
   }
+}
 #endif
