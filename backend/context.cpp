@@ -29,7 +29,9 @@ Context::Context(DeviceInfo device) : device_(std::move(device)) {
   queue_ = cl::CommandQueue(context_, device_.device, CL_QUEUE_PROFILING_ENABLE, &err);
   cl_check(err, "clCreateCommandQueue", device_.device_name);
 
-  base_options_ = "-cl-std=CL1.2";
+  // -cl-kernel-arg-info: the kernels' argument names, which the layers check their positional
+  // argument lists against (Kernel::expect_arg_names).
+  base_options_ = "-cl-std=CL1.2 -cl-kernel-arg-info";
   base_options_ += device_.fp64 ? " -DGESTURECL_HAS_FP64=1" : " -DGESTURECL_HAS_FP64=0";
   if (device_.type == "CPU") base_options_ += " -DGESTURECL_DEVICE_CPU=1";
   if (device_.type == "GPU") base_options_ += " -DGESTURECL_DEVICE_GPU=1";

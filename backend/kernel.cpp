@@ -46,7 +46,35 @@ Kernel Kernel::from_program(Context& ctx, const cl::Program& program, const std:
   cl_check(k.kernel_.getInfo(CL_KERNEL_NUM_ARGS, &k.num_args_), "clGetKernelInfo(CL_KERNEL_NUM_ARGS)", name);
   k.set_.assign(k.num_args_, false);
   k.unset_ = k.num_args_;
+  for (cl_uint i = 0; i < k.num_args_; ++i) {
+    std::string arg;
+    if (k.kernel_.getArgInfo(i, CL_KERNEL_ARG_NAME, &arg) != CL_SUCCESS) {
+      k.arg_names_.clear();  // CL_KERNEL_ARG_INFO_NOT_AVAILABLE: no names at all
+      break;
+    }
+    while (!arg.empty() && arg.back() == '\0') arg.pop_back();
+    k.arg_names_.push_back(arg);
+  }
   return k;
+}
+
+bool Kernel::expect_arg_names(cl_uint first, const std::vector<std::string>& names) const {
+  check_count(first, names.size(), false);
+  if (arg_names_.empty()) return false;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& have = arg_names_[first + i];
+    if (have != names[i]) {
+      throw BackendError("kernel " + name_ + ": argument " + std::to_string(first + i) + " is '" + have +
+                         "' in the kernel source, the host binds '" + names[i] + "' there");
+    }
+  }
+  return true;
+}
+
+std::string Kernel::describe_arg(cl_uint index) const {
+  std::string s = std::to_string(index);
+  if (index < arg_names_.size()) s += " (" + arg_names_[index] + ")";
+  return s;
 }
 
 void Kernel::check_count(cl_uint first, std::size_t count, bool all) const {
@@ -86,7 +114,7 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
   if (unset_ != 0) {
     cl_uint first = 0;
     while (first < num_args_ && set_[first]) ++first;
-    throw BackendError("kernel " + name_ + ": argument " + std::to_string(first) + " of " + std::to_string(num_args_) +
+    throw BackendError("kernel " + name_ + ": argument " + describe_arg(first) + " of " + std::to_string(num_args_) +
                        " was never set (" + std::to_string(unset_) + " unset)");
   }
   const bool driver_chooses = local.size[0] == 0;

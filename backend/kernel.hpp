@@ -58,6 +58,15 @@ class Kernel {
 
   // The kernel's argument count, CL_KERNEL_NUM_ARGS, read when the kernel is created.
   cl_uint num_args() const { return num_args_; }
+  // The arguments' names as the kernel source declares them (CL_KERNEL_ARG_NAME; programs are
+  // built with -cl-kernel-arg-info), read when the kernel is created; empty where the driver
+  // does not report them.
+  const std::vector<std::string>& arg_names() const { return arg_names_; }
+  // Checks that arguments first, first + 1, ... are named `names` in the kernel: a host whose
+  // positional argument list fell out of step with a reordered or renamed kernel parameter
+  // fails here, naming the position and both names, before any launch. Returns false (nothing
+  // checked) where the driver reports no names; throws BackendError on a mismatch.
+  bool expect_arg_names(cl_uint first, const std::vector<std::string>& names) const;
 
   // Sets every argument, 0, 1, ... in order: exactly num_args() values, or a BackendError that
   // names the kernel and both counts (a host call that fell out of step with its kernel fails
@@ -85,6 +94,7 @@ class Kernel {
 
  private:
   void check_count(cl_uint first, std::size_t count, bool all) const;
+  std::string describe_arg(cl_uint index) const;  // "5 (Wb1)", or "5" without names
   void mark_set(cl_uint index) {
     if (!set_[index]) {
       set_[index] = true;
@@ -126,6 +136,7 @@ class Kernel {
   std::string name_;
   std::size_t max_work_group_size_ = 0;
   cl_uint num_args_ = 0;
+  std::vector<std::string> arg_names_;
   std::vector<bool> set_;  // which arguments have been set since creation
   cl_uint unset_ = 0;      // how many have not
 };

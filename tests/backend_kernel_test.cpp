@@ -76,6 +76,58 @@ TEST(Kernel, UnknownKernelNameIsNamedInTheError) {
   }
 }
 
+// Arguments are checked against the kernel: the count (CL_KERNEL_NUM_ARGS), the range a group
+// of them is set in, that every one was set before a launch, and their names.
+TEST(KernelArguments, ACountThatDiffersFromTheKernelsIsRefusedNamingBoth) {
+  Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");  // (n, a, x, y)
+  ASSERT_EQ(axpy.num_args(), 4u);
+  Buffer<float> x(test_context(), 4), y(test_context(), 4);
+  try {
+    axpy.args(4, 2.0f, x);
+    FAIL() << "three values for four arguments";
+  } catch (const BackendError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("smoke_axpy takes 4 arguments"), std::string::npos) << m;
+    EXPECT_NE(m.find("the host gives 3"), std::string::npos) << m;
+  }
+  EXPECT_THROW(axpy.args_from(2, x, y, 1), BackendError) << "arguments 2 .. 4 of 0 .. 3";
+  EXPECT_NO_THROW(axpy.args_from(2, x, y));
+}
+
+TEST(KernelArguments, ALaunchWithAnArgumentNeverSetNamesIt) {
+  Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+  Buffer<float> x(test_context(), 4), y(test_context(), 4);
+  axpy.args_from(2, x, y);
+  try {
+    axpy.launch(4, 1);
+    FAIL() << "n and a were never set";
+  } catch (const BackendError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("argument 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("never set (2 unset)"), std::string::npos) << m;
+    if (!axpy.arg_names().empty()) {
+      EXPECT_NE(m.find("argument 0 (n)"), std::string::npos) << m;
+    }
+  }
+}
+
+TEST(KernelArguments, NamesAreTheSourcesAndAHostOutOfStepWithThemIsRefused) {
+  Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
+  if (axpy.arg_names().empty()) GTEST_SKIP() << "this driver reports no argument names";
+  EXPECT_EQ(axpy.arg_names(), (std::vector<std::string>{"n", "a", "x", "y"}));
+  EXPECT_TRUE(axpy.expect_arg_names(0, {"n", "a", "x", "y"}));
+  EXPECT_TRUE(axpy.expect_arg_names(2, {"x", "y"}));
+  try {
+    axpy.expect_arg_names(1, {"a", "y"});
+    FAIL() << "argument 2 is x";
+  } catch (const BackendError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("smoke_axpy: argument 2 is 'x' in the kernel source, the host binds 'y' there"), std::string::npos)
+        << m;
+  }
+  EXPECT_THROW(axpy.expect_arg_names(3, {"y", "z"}), BackendError) << "past the last argument";
+}
+
 TEST(Kernel, LocalSizeAboveTheKernelLimitIsFittedToItAndTheResultIsUnchanged) {
   Kernel axpy(test_context(), {"smoke.cl"}, "smoke_axpy");
   const size_t limit = axpy.max_work_group_size();

@@ -3,11 +3,16 @@
 // the shape sweep and the paper's sizes, with guard regions around every output.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "nn/layers/dense.hpp"
 #include "nn/layers/lstm.hpp"
 #include "conformance/reference/lstm.hpp"
 #include "tests/rnn_test_util.hpp"
 #include "tests/test_context.hpp"
+#include "tests/test_files.hpp"
+#include "tests/scoped_env.hpp"
+#include "backend/kernel_source.hpp"
 
 namespace gesturecl {
 namespace {
@@ -164,6 +169,37 @@ TEST(Lstm, PassesAreLoggedWithTheirShapesAndTheirGemmsAreNot) {
 
 // At I 32, H 128, T*B 160: the input projection reads W_ih^T's panels, and both steps are
 // fused (W_hh's gate blocks forward, its panels backward).
+// The fused steps' arguments are bound by position and checked by name when the layer is made:
+// two parameters of the same type swapped in the kernel source (here c_prev_off and c_off of
+// the forward step, which no count or type check sees) are refused, naming both.
+TEST(Lstm, AFusedStepWhoseParametersWereReorderedIsRefusedWhenTheLayerIsMade) {
+  Context probe(select_device_from_env());
+  if (Kernel(probe, {"rnn.cl", "lstm.cl"}, "lstm_forward_step").arg_names().empty()) {
+    GTEST_SKIP() << "this driver reports no argument names";
+  }
+  testing::ScratchDir dir("gesturecl_lstm_kernels");
+  const std::string lstm = kernel_source("lstm.cl");
+  const std::string from = "const int c_prev_off##n,           \\\n      const int c_off##n,";
+  const std::size_t at = lstm.find(from);
+  ASSERT_NE(at, std::string::npos) << "the forward step's parameter list changed; update this test";
+  std::string swapped = lstm;
+  swapped.replace(at, from.size(), "const int c_off##n,           \\\n      const int c_prev_off##n,");
+  for (const std::string& file : embedded_kernel_files()) {
+    std::ofstream(dir.path() / file) << (file == "lstm.cl" ? swapped : kernel_source(file));
+  }
+  testing::ScopedEnv use("GESTURECL_KERNEL_DIR", dir.path().string().c_str());
+  Context ctx(select_device_from_env());
+  try {
+    nn::Lstm layer(ctx, "lstm", 8, 8, false);
+    FAIL() << "the swapped parameters were not seen";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("lstm_forward_step: argument 5 is 'c_off0' in the kernel source, the host "
+                                         "binds 'c_prev_off0' there"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Lstm, WeightLayoutsFollowTheWeights) {
   Context& ctx = test_context();
   const RnnShape s{4, 40, 32, 128};

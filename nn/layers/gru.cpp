@@ -12,7 +12,15 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
       forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
       backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step"),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
-      dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {}
+      dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {
+  // The fused steps' arguments by name, in the order forward() and backward() bind them.
+  for (Kernel* k : {&forward_step_, &forward_step_rows4_, &forward_step_row_}) {
+    k->expect_arg_names(0, {"Wb", "XP", "xp_off", "HR", "bias_hh", "hs", "hd", "h_prev_off", "h_off", "mask_h",
+                            "out", "out_off", "ld_out", "B", "H"});
+  }
+  backward_step_.expect_arg_names(0, {"Wp", "dHR", "next_off", "has_next", "xp_off", "XP", "HR", "hs", "h_prev_off",
+                                      "dH", "dh_off", "ld_dh", "dhrec", "mask_h", "carry", "dXP", "B", "H"});
+}
 
 void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                   bool train, RngKey key) {

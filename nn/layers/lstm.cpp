@@ -21,6 +21,22 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
   };
   check(forward_step_, kForwardStepArgs, 4);
   check(backward_step_, kBackwardStepArgs, 2);
+  // And by name: the order forward_step_args and backward_step_args bind them in.
+  const auto named = [](const std::vector<std::string>& names, int set) {
+    std::vector<std::string> out;
+    for (const std::string& n : names) out.push_back(n + std::to_string(set));
+    return out;
+  };
+  const std::vector<std::string> fwd = {"Wb", "G", "g_off", "bias_hh", "cs", "c_prev_off", "c_off",
+                                        "hd", "hd_prev_off", "hd_off", "mask_h", "out_off"};
+  const std::vector<std::string> bwd = {"Wp", "dG", "next_off", "has_next", "g_off", "Gact", "cs", "c_prev_off",
+                                        "c_off", "dH", "dh_off", "ld_dh", "dh_extra", "dhrec", "mask_h", "dc_carry"};
+  for (int set = 0; set < 2; ++set) {
+    forward_step_.expect_arg_names(set * kForwardStepArgs, named(fwd, set));
+    backward_step_.expect_arg_names(set * kBackwardStepArgs, named(bwd, set));
+  }
+  forward_step_.expect_arg_names(2 * kForwardStepArgs, {"out", "ld_out", "B", "H"});
+  backward_step_.expect_arg_names(2 * kBackwardStepArgs, {"B", "H"});
 }
 
 void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
