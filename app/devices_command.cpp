@@ -4,6 +4,7 @@
 
 #include "app/command.hpp"
 #include "io/resources.hpp"
+#include "backend/context.hpp"
 #include "backend/device.hpp"
 #include "backend/error.hpp"
 
@@ -57,6 +58,13 @@ int run_devices(const GlobalOptions& global) {
                           : env != nullptr && *env  ? std::string("GESTURECL_DEVICE=") + env
                                                     : "the default";
   std::cout << "selected: " << selected.label() << " (" << why << ")\n";
+  try {
+    Context ctx(selected);
+    const Context::KernelFamily family = ctx.kernel_family();
+    std::cout << "kernel family: " << Context::family_name(family) << " (" << ctx.kernel_family_reason() << ")\n";
+  } catch (const std::exception& e) {
+    std::cout << "kernel family: not known (" << e.what() << ")\n";
+  }
   if (global.verbose) {
     // Where this binary finds what comes with it (io/resources.hpp).
     for (const char* name : {"configs", "scripts"}) {

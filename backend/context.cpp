@@ -102,6 +102,34 @@ const cl::Program& Context::program(const std::vector<std::string>& files,
   return *programs_.emplace(std::move(key), std::move(program)).first->second;
 }
 
+Context::KernelFamily Context::kernel_family() {
+  if (family_ >= 0) return KernelFamily(family_);
+  KernelFamily f = KernelFamily::Cpu;
+  if (const char* v = std::getenv("GESTURECL_KERNEL_FAMILY"); v != nullptr && *v != '\0') {
+    const std::string s = v;
+    if (s != "cpu" && s != "simt") throw BackendError("GESTURECL_KERNEL_FAMILY='" + s + "': expected 'cpu' or 'simt'");
+    f = s == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
+    family_reason_ = "GESTURECL_KERNEL_FAMILY=" + s;
+  } else if (device_.type == "GPU") {
+    f = KernelFamily::Simt;
+    family_reason_ = "a GPU";
+  } else if (device_.local_mem_dedicated) {
+    f = KernelFamily::Simt;
+    family_reason_ = "local memory on chip (CL_LOCAL)";
+  } else {
+    cl_int err = CL_SUCCESS;
+    cl::Kernel probe(program({"smoke.cl"}), "smoke_axpy", &err);
+    cl_check(err, "clCreateKernel", "smoke_axpy");
+    std::size_t multiple = 1;
+    cl_check(probe.getWorkGroupInfo(device_.device, CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE, &multiple),
+             "clGetKernelWorkGroupInfo(CL_KERNEL_PREFERRED_WORK_GROUP_SIZE_MULTIPLE)", "smoke_axpy");
+    if (multiple >= 32) f = KernelFamily::Simt;
+    family_reason_ = "local memory in global memory, work-groups preferred in multiples of " + std::to_string(multiple);
+  }
+  family_ = int(f);
+  return f;
+}
+
 bool Context::timestamps_usable() {
   if (timestamps_usable_ >= 0) return timestamps_usable_ == 1;
   const char* ignore = std::getenv("GESTURECL_IGNORE_TIMESTAMPS");

@@ -48,6 +48,24 @@ class Context {
   // the choice (the tests run both on any machine); any other value throws.
   bool wide_vectors() const { return wide_vectors_; }
 
+  // Which shape of the kernel families that have two (so far the GEMM: kernels/gemm.cl and
+  // kernels/gemm_simt.cl) this device gets. Cpu: few work-items, each with a large register
+  // tile, no local memory (PoCL's CPU device, where a work-group is one task on one core).
+  // Simt: work-groups of lanes that stage tiles in local memory (a GPU, a device whose local
+  // memory is on chip, CL_LOCAL, or one whose kernels prefer work-groups in multiples of 32 or
+  // more, as Mesa's llvmpipe, which runs work-items as vector lanes). Chosen from those
+  // properties, never from names; $GESTURECL_KERNEL_FAMILY = "cpu" or "simt" overrides it (the
+  // tests run both on any driver); any other value throws. Decided on the first call (the
+  // preferred multiple needs a built kernel: smoke.cl's).
+  enum class KernelFamily { Cpu, Simt };
+  KernelFamily kernel_family();
+  // Why kernel_family() chose as it did ("a GPU", "GESTURECL_KERNEL_FAMILY=simt", ...).
+  const std::string& kernel_family_reason() {
+    kernel_family();
+    return family_reason_;
+  }
+  static const char* family_name(KernelFamily f) { return f == KernelFamily::Simt ? "simt" : "cpu"; }
+
   // The program made of the given kernel files (concatenated in order, so a file of shared
   // helpers can come first), built with build_options() + " " + extra_options. Throws BuildError
   // with the full log on failure.
@@ -111,6 +129,8 @@ class Context {
   cl::CommandQueue queue_;
   std::string base_options_;
   bool wide_vectors_ = false;
+  int family_ = -1;  // KernelFamily, -1 until kernel_family() decides
+  std::string family_reason_;
   std::uint64_t launches_ = 0;
   LaunchProfile* profile_ = nullptr;
   mutable std::atomic<std::uint64_t> host_waits_{0};

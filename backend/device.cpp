@@ -79,6 +79,7 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
   info.compute_units = device_value<CL_DEVICE_MAX_COMPUTE_UNITS, cl_uint>(device);
   info.global_mem_bytes = device_value<CL_DEVICE_GLOBAL_MEM_SIZE, cl_ulong>(device);
   info.local_mem_bytes = device_value<CL_DEVICE_LOCAL_MEM_SIZE, cl_ulong>(device);
+  info.local_mem_dedicated = device_value<CL_DEVICE_LOCAL_MEM_TYPE, cl_device_local_mem_type>(device) == CL_LOCAL;
   info.max_alloc_bytes = device_value<CL_DEVICE_MAX_MEM_ALLOC_SIZE, cl_ulong>(device);
   info.max_work_group_size = device_value<CL_DEVICE_MAX_WORK_GROUP_SIZE, size_t>(device);
   info.max_work_item_sizes = device_value<CL_DEVICE_MAX_WORK_ITEM_SIZES, std::vector<size_t>>(device);

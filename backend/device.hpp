@@ -44,6 +44,7 @@ struct DeviceInfo {
   std::uint32_t compute_units = 0;
   std::uint64_t global_mem_bytes = 0;
   std::uint64_t local_mem_bytes = 0;
+  bool local_mem_dedicated = false;  // CL_DEVICE_LOCAL_MEM_TYPE is CL_LOCAL (on-chip), not CL_GLOBAL
   std::uint64_t max_alloc_bytes = 0;
   std::size_t max_work_group_size = 0;
   std::vector<std::size_t> max_work_item_sizes;

@@ -97,8 +97,15 @@ gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M
 # gemm_nt_dot with oclgrind's uninitialised-value check off: that check crashes (a segfault in
 # oclgrind 21.10's Uninitialized plugin) on this kernel's loop; bounds and races stay checked.
 gesturecl_add_oclgrind_test(gemm_nt_dot_oclgrind gemm_test "*NtDot*M7_N93_K33*:*NtDot*M33_N7_K1*:*NtDot*M33_N93_K33*:*NtDot*k_blocks*")
+# Both in the CPU family, which oclgrind (a GPU) would not get by default.
 if(TARGET gemm_test AND OCLGRIND_EXECUTABLE)
-  set_tests_properties(gemm_nt_dot_oclgrind PROPERTIES ENVIRONMENT "OCLGRIND_UNINITIALIZED=0")
+  set_tests_properties(gemm_oclgrind PROPERTIES ENVIRONMENT "GESTURECL_KERNEL_FAMILY=cpu")
+  set_tests_properties(gemm_nt_dot_oclgrind PROPERTIES ENVIRONMENT "OCLGRIND_UNINITIALIZED=0;GESTURECL_KERNEL_FAMILY=cpu")
+endif()
+# The SIMT shape of the GEMM on oclgrind: its barriers and local memory, races included.
+gesturecl_add_oclgrind_test(gemm_simt_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:Gemm.*:-*NtDot*")
+if(OCLGRIND_EXECUTABLE)
+  set_tests_properties(gemm_simt_oclgrind PROPERTIES ENVIRONMENT "GESTURECL_KERNEL_FAMILY=simt")
 endif()
 gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
 gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*:*N21_A7_K3_C5_groups7*")
@@ -194,6 +201,24 @@ foreach(t gemm_test lstm_test bilstm_test gru_test)
   endforeach()
 endforeach()
 
+# The GEMM's two kernel families (Context::kernel_family: the CPU shape of kernels/gemm.cl, and
+# the SIMT shape of kernels/gemm_simt.cl, work-groups staging tiles in local memory), each forced
+# whatever this driver would pick, on the same shapes; the SIMT one also with work-groups capped
+# at 8 (where it takes smaller tiles), and under the layers built on the GEMM.
+foreach(family cpu simt)
+  add_test(NAME gemm_test_family_${family} COMMAND gemm_test "--gtest_filter=${small_workgroup_filter}")
+  set_tests_properties(gemm_test_family_${family} PROPERTIES LABELS "kernels;families"
+                       ENVIRONMENT "GESTURECL_KERNEL_FAMILY=${family}" TIMEOUT 600)
+endforeach()
+add_test(NAME gemm_test_family_simt_workgroups_of_8 COMMAND gemm_test "--gtest_filter=${small_workgroup_filter}")
+set_tests_properties(gemm_test_family_simt_workgroups_of_8 PROPERTIES LABELS "kernels;families;small_workgroups"
+                     ENVIRONMENT "GESTURECL_KERNEL_FAMILY=simt;GESTURECL_MAX_WORK_GROUP_SIZE=8" TIMEOUT 600)
+foreach(t lstm_test bilstm_test gru_test dense_test minibatch_test)
+  add_test(NAME ${t}_family_simt COMMAND ${t} "--gtest_filter=${small_workgroup_filter}")
+  set_tests_properties(${t}_family_simt PROPERTIES LABELS "kernels;families"
+                       ENVIRONMENT "GESTURECL_KERNEL_FAMILY=simt" TIMEOUT 600)
+endforeach()
+
 # The llvmpipe loop limit's reproducer (tests/drivers/README.md): it passes on PoCL, and on
 # rusticl it is expected to show the bug; that test fails once a Mesa release fixes it.
 add_executable(llvmpipe_loop_limit drivers/llvmpipe_loop_limit.c)
@@ -233,6 +258,11 @@ endforeach()
 # beside the LSTM suite (31 s with a cold Mesa cache).
 add_test(NAME rusticl_lstm_widest COMMAND "${rusticl}" $<TARGET_FILE:lstm_test> "--gtest_filter=LstmWidest.*")
 list(APPEND rusticl_tests rusticl_lstm_widest)
+# rusticl_gemm_test takes the family llvmpipe gets (SIMT, Context::kernel_family); the CPU
+# shape there too, forced.
+add_test(NAME rusticl_gemm_test_family_cpu COMMAND "${rusticl}" $<TARGET_FILE:gemm_test> "--gtest_filter=*")
+set_tests_properties(rusticl_gemm_test_family_cpu PROPERTIES ENVIRONMENT "GESTURECL_KERNEL_FAMILY=cpu")
+list(APPEND rusticl_tests rusticl_gemm_test_family_cpu)
 # llvmpipe compiles each kernel variant at its first launch and caches it (Mesa's shader cache).
 # The conformance run needs the kernels of the suites, so it waits for them and finds them in
 # the cache. With a cold cache the label took 136 s on the 2-core AVX2 machine (2026-12-22), since

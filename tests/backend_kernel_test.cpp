@@ -76,6 +76,44 @@ TEST(Kernel, UnknownKernelNameIsNamedInTheError) {
   }
 }
 
+// The kernel family follows $GESTURECL_KERNEL_FAMILY when set, refuses any other value, and
+// otherwise comes from the device's properties: PoCL's CPU device (local memory in global
+// memory, work-groups preferred in multiples of 8) gets the CPU shape.
+TEST(KernelFamily, TheEnvironmentPicksEitherAndABadValueIsRefused) {
+  {
+    ScopedEnv simt("GESTURECL_KERNEL_FAMILY", "simt");
+    Context ctx(select_device_from_env());
+    EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Simt);
+  }
+  {
+    ScopedEnv cpu("GESTURECL_KERNEL_FAMILY", "cpu");
+    Context ctx(select_device_from_env());
+    EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Cpu);
+  }
+  ScopedEnv bad("GESTURECL_KERNEL_FAMILY", "gpu");
+  Context ctx(select_device_from_env());
+  try {
+    ctx.kernel_family();
+    FAIL() << "'gpu' is not a family";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("GESTURECL_KERNEL_FAMILY='gpu': expected 'cpu' or 'simt'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(KernelFamily, PoclsCpuDeviceGetsTheCpuShapeAndADedicatedLocalMemoryTheSimtOne) {
+  ScopedEnv none("GESTURECL_KERNEL_FAMILY", nullptr);
+  Context ctx(select_device_from_env());
+  const DeviceInfo& d = ctx.device();
+  if (d.type == "GPU" || d.local_mem_dedicated) {
+    EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Simt) << d.label();
+  } else if (d.platform_name == "Portable Computing Language" && d.type == "CPU") {
+    EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Cpu) << d.label();
+  } else {
+    GTEST_SKIP() << d.label() << ": decided by its preferred work-group multiple";
+  }
+}
+
 // Arguments are checked against the kernel: the count (CL_KERNEL_NUM_ARGS), the range a group
 // of them is set in, that every one was set before a launch, and their names.
 TEST(KernelArguments, ACountThatDiffersFromTheKernelsIsRefusedNamingBoth) {

@@ -9,22 +9,37 @@ std::string tile_option(const Context& ctx) {
   return "-DGEMM_TM=" + std::to_string(Gemm::rows_per_item(ctx));
 }
 static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
+// Local memory stages the operands where it is on chip (CL_LOCAL); where it is global memory
+// (llvmpipe), the staging costs two barriers a slice and buys nothing the cache does not give:
+// on llvmpipe the GEMM's conformance run took 2945 ms staged, 710 direct (the CPU shape 2082).
+std::string simt_option(const Context& ctx) {
+  return "-DGEMM_SIMT_WG=" + std::to_string(Gemm::kSimtGroup) + " -DGEMM_SIMT_WPT=" + std::to_string(Gemm::kSimtOutputs) +
+         " -DGEMM_SIMT_LOCAL=" + (ctx.device().local_mem_dedicated ? "1" : "0");
+}
 }
 
 Gemm::Gemm(Context& ctx)
     : ctx_(ctx),
       ops_(ctx),
+      simt_(ctx.kernel_family() == Context::KernelFamily::Simt),
       nn_(ctx, {"gemm.cl"}, "gemm_nn", tile_option(ctx)),
       tn_(ctx, {"gemm.cl"}, "gemm_tn", tile_option(ctx)),
       nt_(ctx, {"gemm.cl"}, "gemm_nt", tile_option(ctx)),
       nt_dot_(ctx, {"gemm.cl"}, "gemm_nt_dot", tile_option(ctx)),
       nn_panels_(ctx, {"gemm.cl"}, "gemm_nn_panels", tile_option(ctx)),
       pack_panels_(ctx, {"gemm.cl"}, "gemm_pack_panels", tile_option(ctx)),
-      transposed_(ctx, 1), panels_(ctx, 1) {}
+      transposed_(ctx, 1), panels_(ctx, 1) {
+  if (simt_) {
+    simt_nn_ = Kernel(ctx, {"gemm_simt.cl"}, "gemm_simt_nn", simt_option(ctx));
+    simt_tn_ = Kernel(ctx, {"gemm_simt.cl"}, "gemm_simt_tn", simt_option(ctx));
+    simt_nt_ = Kernel(ctx, {"gemm_simt.cl"}, "gemm_simt_nt", simt_option(ctx));
+  }
+}
 
 cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                     float beta, MatView C, const Buffer<float>* bias) {
   if (logged) GemmCallLog::record({form, M, N, K});
+  if (simt_) return launch_simt(form, M, N, K, alpha, A, B, beta, C, bias);
   if (form == GemmForm::TN) {  // A stored (K, M) -> A^T (M, K)
     ensure_transposed(size_t(M) * K);
     ops_.transpose(transposed_, *A.buffer, K, M, A.offset, A.ld);
@@ -49,7 +64,7 @@ cl::Event Gemm::run(GemmForm form, int M, int N, int K, float alpha, MatView A, 
 }
 
 bool Gemm::packs_b(int M, int N, int K) const {
-  return b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
+  return !simt_ && b_panels && K > 0 && N % kColsPerItem == 0 && N >= kPanelMinCols && M >= kPanelMinRows;
 }
 
 cl::Event Gemm::run_packed(int M, int N, int K, float alpha, MatView A, const Buffer<float>& panels,
@@ -120,6 +135,7 @@ void Gemm::ensure_transposed(std::size_t n) {
 
 cl::Event Gemm::run_direct(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
                            float beta, MatView C, const Buffer<float>* bias) {
+  if (simt_) return launch_simt(form, M, N, K, alpha, A, B, beta, C, bias);
   return launch_tiles(form == GemmForm::NN ? nn_ : form == GemmForm::TN ? tn_ : nt_, M, N, K, alpha,
                       A, B, beta, C, bias);
 }
@@ -135,6 +151,21 @@ cl::Event Gemm::launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatVie
   const std::size_t row_groups = (static_cast<std::size_t>(M) + rows - 1) / rows;
   return k.launch(Range(col_groups, row_groups),
                   Range(1, std::min<std::size_t>(4, k.max_work_group_size())));
+}
+
+cl::Event Gemm::launch_simt(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                            float beta, MatView C, const Buffer<float>* bias) {
+  Kernel& k = form == GemmForm::NN ? simt_nn_ : form == GemmForm::TN ? simt_tn_ : simt_nt_;
+  k.args(M, N, K, alpha, *A.buffer, A.offset, A.ld, *B.buffer, B.offset, B.ld, beta, *C.buffer,
+         C.offset, C.ld, bias, bias ? 1 : 0);
+  // The kernel reads its work-group's size: a driver that allows fewer than 16 x 16 work-items
+  // gets smaller tiles, and the grid follows the work-group it will really launch with.
+  const Range local = k.fit_local(Range(kSimtGroup, kSimtGroup));
+  const std::size_t tile_n = local.size[0] * kSimtOutputs, tile_m = local.size[1] * kSimtOutputs;
+  const std::size_t groups_n = (static_cast<std::size_t>(N) + tile_n - 1) / tile_n;
+  const std::size_t groups_m = (static_cast<std::size_t>(M) + tile_m - 1) / tile_m;
+  return k.launch(Range(std::max<std::size_t>(groups_n, 1) * local.size[0], std::max<std::size_t>(groups_m, 1) * local.size[1]),
+                  local);
 }
 
 }  // namespace gesturecl::nn

@@ -48,6 +48,12 @@ using GemmCallLog = CallLog<GemmCall>;
 // crashes (a segfault inside the simulator) on gemm_nt_dot's loop; the oclgrind test
 // gemm_nt_dot_oclgrind forces the dot path there with that one check off (bounds and races on). run_direct() runs the direct kernel of any form, for tests
 // and benchmarks; it does not split K.
+//
+// On a device of the SIMT family (Context::kernel_family) every product, direct or not, runs
+// as one launch of kernels/gemm_simt.cl's local-memory tiles in its own form (no transpose, no
+// panels, no K blocks: the staging in local memory does what those do for the CPU shape);
+// pack_panels and run_packed keep the CPU shape's kernels, which the recurrent layers' weight
+// layouts use.
 class Gemm {
  public:
   bool logged = true;  // recorded by a live GemmCallLog (see above)
@@ -74,6 +80,10 @@ class Gemm {
   // where the context has wide vectors (AVX-512), else 6 x 32 in two passes of 16 columns
   // (Context::wide_vectors, kernels/gemm.cl).
   static int rows_per_item(const Context& ctx) { return ctx.wide_vectors() ? 8 : 6; }
+  // The SIMT shape: work-groups of up to kSimtGroup x kSimtGroup work-items, each computing
+  // kSimtOutputs x kSimtOutputs outputs (GEMM_SIMT_WG and GEMM_SIMT_WPT in gemm_simt.cl).
+  static constexpr int kSimtGroup = 16, kSimtOutputs = 4;
+  bool simt() const { return simt_; }
   static constexpr int kColsPerItem = 32;
   // run() splits a long K into blocks whose slice of B (k_block(N) x N floats) stays in a
   // core's L2 cache (1 MiB, half of the development machine's 2 MiB), accumulating with
@@ -114,9 +124,14 @@ class Gemm {
   // One launch of a tile kernel (gemm_nn, gemm_tn, gemm_nt or gemm_nn_panels) over C.
   cl::Event launch_tiles(Kernel& k, int M, int N, int K, float alpha, MatView A, MatView B,
                          float beta, MatView C, const Buffer<float>* bias);
+  // One launch of gemm_simt.cl's kernel of `form`, its grid sized from the fitted work-group.
+  cl::Event launch_simt(GemmForm form, int M, int N, int K, float alpha, MatView A, MatView B,
+                        float beta, MatView C, const Buffer<float>* bias);
   Context& ctx_;
   TensorOps ops_;
+  bool simt_;
   Kernel nn_, tn_, nt_, nt_dot_, nn_panels_, pack_panels_;
+  Kernel simt_nn_, simt_tn_, simt_nt_;  // built on a SIMT device only
   Buffer<float> transposed_;  // workspace: A^T of a TN product, B^T of an NT product
   Buffer<float> panels_;      // workspace: B in column panels for gemm_nn_panels
 };
