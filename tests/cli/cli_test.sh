@@ -31,9 +31,12 @@ count=$(sed -E 's/.* networks, ([0-9]+) parameters.*/\1/' <<<"$out")
 
 # Global options before or after the command; --quiet leaves a file-writing command silent
 # (its file still written); --verbose shows each kernel build.
-a=$("$exe" --device 0 devices | tail -1)
-b=$("$exe" devices --device 0 | tail -1)
+a=$("$exe" --device 0 devices | grep "^selected:")
+b=$("$exe" devices --device 0 | grep "^selected:")
 [[ $a == "$b" && $a == *"(--device 0)"* ]] || fail "--device after the subcommand: '$a' vs '$b'"
+# devices names the kernel family the selected device gets, and why.
+fam=$(GESTURECL_KERNEL_FAMILY=simt "$exe" devices | grep "^kernel family:")
+[[ $fam == "kernel family: simt (GESTURECL_KERNEL_FAMILY=simt)" ]] || fail "devices' kernel family line: '$fam'"
 out=$("$exe" init -o "$dir/q.safetensors" -c "$dir/small.toml" --seed 3 --quiet 2>&1)
 [[ -z $out && -s "$dir/q.safetensors" ]] || fail "init --quiet printed '$out' or wrote nothing"
 cmp -s "$dir/q.safetensors" "$dir/a.safetensors" || fail "init --quiet wrote another checkpoint"
