@@ -97,10 +97,9 @@ gesturecl_add_oclgrind_test(gemm_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M
 # gemm_nt_dot with oclgrind's uninitialised-value check off: that check crashes (a segfault in
 # oclgrind 21.10's Uninitialized plugin) on this kernel's loop; bounds and races stay checked.
 gesturecl_add_oclgrind_test(gemm_nt_dot_oclgrind gemm_test "*NtDot*M7_N93_K33*:*NtDot*M33_N7_K1*:*NtDot*M33_N93_K33*:*NtDot*k_blocks*")
-# Both in the CPU family, which oclgrind (a GPU) would not get by default.
+# (run_oclgrind.sh runs the CPU kernel family unless a test sets GESTURECL_KERNEL_FAMILY.)
 if(TARGET gemm_test AND OCLGRIND_EXECUTABLE)
-  set_tests_properties(gemm_oclgrind PROPERTIES ENVIRONMENT "GESTURECL_KERNEL_FAMILY=cpu")
-  set_tests_properties(gemm_nt_dot_oclgrind PROPERTIES ENVIRONMENT "OCLGRIND_UNINITIALIZED=0;GESTURECL_KERNEL_FAMILY=cpu")
+  set_tests_properties(gemm_nt_dot_oclgrind PROPERTIES ENVIRONMENT "OCLGRIND_UNINITIALIZED=0")
 endif()
 # The SIMT shape of the GEMM on oclgrind: its barriers and local memory, races included.
 gesturecl_add_oclgrind_test(gemm_simt_oclgrind gemm_test "*M7_N93_K33*:*M33_N7_K1*:*M33_N93_K33*:Gemm.*:-*NtDot*")

@@ -17,6 +17,10 @@ export OCL_ICD_VENDORS="$dir"
 # does, for a kernel that check crashes on); bounds and data races are always checked.
 export OCLGRIND_DATA_RACES=1 OCLGRIND_UNINITIALIZED="${OCLGRIND_UNINITIALIZED:-1}" OCLGRIND_LOG="$dir/oclgrind.log"
 export GESTURECL_DEVICE=oclgrind
+# The CPU kernel family unless a test asks for the other: oclgrind calls itself a GPU and would
+# get the SIMT GEMM, whose local-memory staging it simulates 20-40 times slower (the layer
+# suites took 436 s instead of 10); gemm_simt_oclgrind checks that shape on its own.
+export GESTURECL_KERNEL_FAMILY="${GESTURECL_KERNEL_FAMILY:-cpu}"
 
 # The command's own status (PIPESTATUS right after the pipeline: an `|| status=$?` would
 # replace it with that assignment's 0, and a failing command would pass).
