@@ -148,7 +148,14 @@ kill_at_random() {  # signal, then the command
   return 0
 }
 listing() { (cd "$1" && find . -type f -print0 | sort -z | xargs -0 sha1sum) 2>/dev/null; }
-no_tmp() { if find . -name '*.tmp' | grep -q .; then fail "$1: left $(find . -name '*.tmp' | head -3 | tr '\n' ' ')"; fi; }
+# A .tmp that was not there before ($2: the list then): a SIGTERM must not leave its own. One
+# that a SIGKILL left before may still be there when the SIGTERM came before the command reached
+# its write (a slow start: the sanitizer build); the next run for the same output removes it.
+no_new_tmp() {
+  local new
+  new=$(comm -13 <(echo "$2") <(find . -name '*.tmp' | sort) | grep . | head -3 | tr '\n' ' ')
+  if [[ -n $new ]]; then fail "$1: left $new"; fi
+}
 
 "$exe" synth -o k_corpus --minutes 0.1 --seed 5 >/dev/null
 good_corpus=$(listing k_corpus)
@@ -158,6 +165,7 @@ cp model.safetensors k_model.safetensors
 good_model=$(sha1sum < k_model.safetensors)
 for ((r = 0; r < rounds; ++r)); do
   for sig in KILL TERM; do
+    before=$(find . -name '*.tmp' | sort)
     kill_at_random $sig "$exe" synth -o k_corpus --minutes 0.5 --seed 6
     now=$(listing k_corpus)
     if [[ $now != "$good_corpus" ]]; then
@@ -176,13 +184,15 @@ for ((r = 0; r < rounds; ++r)); do
     [[ $now == "$good_model" ]] || "$exe" inspect k_model.safetensors >/dev/null 2>&1 ||
       fail "init killed ($sig): k_model.safetensors is neither the previous checkpoint nor a readable one"
     good_model=$now
-    if [[ $sig == TERM ]]; then no_tmp "a SIGTERM"; fi
+    if [[ $sig == TERM ]]; then no_new_tmp "a SIGTERM" "$before"; fi
     echo "ok   round $r, SIG$sig: synth, prepare and init left a good state"
   done
 done
 # What SIGKILL left (staging folders, a .tmp) is cleaned by the next run for the same output.
 "$exe" synth -o k_corpus --minutes 0.1 --seed 5 >/dev/null || fail "synth after the kills"
 "$exe" prepare corpus -o k_cache >/dev/null || fail "prepare after the kills"
+"$exe" init -o k_model.safetensors -c small.toml --seed 9 >/dev/null || fail "init after the kills"
+if find . -name '*.tmp' | grep -q .; then fail "a .tmp of a killed run remains after the next run: $(find . -name '*.tmp' | tr '\n' ' ')"; fi
 if ls -d k_corpus.partial-* k_cache.partial-* k_corpus.old-* k_cache.old-* 2>/dev/null | grep -q .; then
   fail "leftovers of killed runs remain after the next run: $(ls -d ./*.partial-* ./*.old-* 2>/dev/null | tr '\n' ' ')"
 fi
