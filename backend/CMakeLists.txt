@@ -8,6 +8,7 @@ add_library(gesturecl_backend STATIC
     kernel.cpp
     kernel_source.cpp
     profiling.cpp
+    tuning.cpp
     verbosity.cpp
     "${embedded_cpp}")
 add_library(gesturecl::backend ALIAS gesturecl_backend)

@@ -22,7 +22,7 @@ std::string join(const std::vector<std::string>& parts, const char* sep) {
 
 }  // namespace
 
-Context::Context(DeviceInfo device) : device_(std::move(device)) {
+Context::Context(DeviceInfo device, Tuning tuning) : device_(std::move(device)), tuning_(std::move(tuning)) {
   cl_int err = CL_SUCCESS;
   context_ = cl::Context(device_.device, nullptr, nullptr, nullptr, &err);
   cl_check(err, "clCreateContext", device_.device_name);
@@ -36,14 +36,28 @@ Context::Context(DeviceInfo device) : device_(std::move(device)) {
   if (device_.type == "CPU") base_options_ += " -DGESTURECL_DEVICE_CPU=1";
   if (device_.type == "GPU") base_options_ += " -DGESTURECL_DEVICE_GPU=1";
   wide_vectors_ = device_.native_float_width >= 16;
-  if (const char* tile = std::getenv("GESTURECL_REGISTER_TILE"); tile != nullptr && *tile != '\0') {
+  const char* tile = std::getenv("GESTURECL_REGISTER_TILE");
+  const bool tile_forced = tile != nullptr && *tile != '\0';
+  if (tile_forced) {
     const std::string t = tile;
     if (t != "wide" && t != "passes") {
       throw BackendError("GESTURECL_REGISTER_TILE='" + t + "': expected 'wide' or 'passes'");
     }
     wide_vectors_ = t == "wide";
   }
-  base_options_ += wide_vectors_ ? " -DGESTURECL_WIDE_VECTORS=1" : " -DGESTURECL_WIDE_VECTORS=0";
+  // Each kernel's register tile (a program's -DGESTURECL_WIDE_VECTORS, tile_option()).
+  const char* tile_parameters[3] = {"gemm.register_tile", "lstm.register_tile", "gru.register_tile"};
+  for (int user = 0; user < 3; ++user) {
+    const auto tuned = tuning_.get(tile_parameters[user]);
+    wide_tiles_[user] = tile_forced || !tuned ? wide_vectors_ : *tuned == "wide";
+  }
+  if (const auto v = tuning_.get("lstm.steps")) fused_steps_[int(TileUser::Lstm)] = *v == "fused";
+  if (const auto v = tuning_.get("gru.steps")) fused_steps_[int(TileUser::Gru)] = *v == "fused";
+  gemm_simt_.local = device_.local_mem_dedicated;
+  if (const auto v = tuning_.get("gemm.simt_group")) gemm_simt_.group = std::stoi(*v);
+  if (const auto v = tuning_.get("gemm.simt_outputs")) gemm_simt_.outputs = std::stoi(*v);
+  if (const auto v = tuning_.get("gemm.simt_depth")) gemm_simt_.depth = std::stoi(*v);
+  if (const auto v = tuning_.get("gemm.simt_local")) gemm_simt_.local = *v == "1";
   // The kernels' multiply-adds (GESTURECL_FMA(a, b, c) = a * b + c): fma() where the device
   // fuses in hardware (CL_FP_FMA), mad() where it does not. There fma() must give the correctly
   // rounded result and is emulated lane by lane: on Mesa's llvmpipe, creating the GRU's fused
@@ -110,6 +124,9 @@ Context::KernelFamily Context::kernel_family() {
     if (s != "cpu" && s != "simt") throw BackendError("GESTURECL_KERNEL_FAMILY='" + s + "': expected 'cpu' or 'simt'");
     f = s == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
     family_reason_ = "GESTURECL_KERNEL_FAMILY=" + s;
+  } else if (const auto tuned = tuning_.get("gemm.family")) {
+    f = *tuned == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
+    family_reason_ = "tuned: " + tuning_.source;
   } else if (device_.type == "GPU") {
     f = KernelFamily::Simt;
     family_reason_ = "a GPU";

@@ -23,12 +23,16 @@
 #include "backend/device.hpp"
 #include "backend/opencl.hpp"
 #include "backend/profiling.hpp"
+#include "backend/tuning.hpp"
 
 namespace gesturecl {
 
 class Context {
  public:
-  explicit Context(DeviceInfo device);
+  // tuning: the parameters the layers' kernels are built with where they differ from the
+  // device's defaults (backend/tuning.hpp); empty, every parameter takes its default. The
+  // commands pass the device's tuning file (tune/tuning_file.hpp), the tests nothing.
+  explicit Context(DeviceInfo device, Tuning tuning = {});
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
@@ -39,14 +43,39 @@ class Context {
   // The device-derived options every program is built with.
   const std::string& build_options() const { return base_options_; }
 
-  // Which register tiles the GEMM and the fused recurrent steps are built with
-  // (-DGESTURECL_WIDE_VECTORS=1 or 0 in build_options()): true where a SIMD register holds 16
-  // floats (native_float_width >= 16: AVX-512), where one pass over a tile of 8 rows x 32
-  // columns keeps its 16 float16 accumulators in 16 of the 32 registers; false otherwise
-  // (AVX2, GPUs), where the tiles are computed in passes of 16 columns whose accumulators fit
-  // (kernels/gemm.cl, kernels/rnn.cl). $GESTURECL_REGISTER_TILE = "wide" or "passes" overrides
-  // the choice (the tests run both on any machine); any other value throws.
+  // The tuning this context was made with (backend/tuning.hpp): source names its file, or is
+  // empty where every parameter has its default.
+  const Tuning& tuning() const { return tuning_; }
+
+  // The register tiles of the GEMM's CPU shape and of the fused recurrent steps: true, one pass
+  // over a tile of 8 rows x 32 columns, whose 16 float16 accumulators take 16 of the 32
+  // registers where a SIMD register holds 16 floats (AVX-512); false, passes of 16 columns whose
+  // accumulators fit in AVX2's (kernels/gemm.cl, kernels/rnn.cl). wide_vectors() is the
+  // device's default, native_float_width >= 16; each kernel's own choice, wide_tile(), is the
+  // tuning's (gemm.register_tile, lstm.register_tile, gru.register_tile) where it has one.
+  // $GESTURECL_REGISTER_TILE = "wide" or "passes" overrides both for every kernel (the tests run
+  // both on any machine); any other value throws.
   bool wide_vectors() const { return wide_vectors_; }
+  enum class TileUser { Gemm, Lstm, Gru };
+  bool wide_tile(TileUser user) const { return wide_tiles_[int(user)]; }
+  // The build option that gives a program the tile of `user`: -DGESTURECL_WIDE_VECTORS=1 or 0.
+  std::string tile_option(TileUser user) const {
+    return wide_tile(user) ? "-DGESTURECL_WIDE_VECTORS=1" : "-DGESTURECL_WIDE_VECTORS=0";
+  }
+
+  // Whether the recurrent layers of `user` (Lstm or Gru) run each time step as one fused kernel
+  // (the default) or as a GEMM and a pointwise kernel: the tuning's lstm.steps and gru.steps.
+  bool fused_steps(TileUser user) const { return fused_steps_[int(user)]; }
+
+  // The SIMT GEMM's shape (kernels/gemm_simt.cl): work-groups of up to group x group
+  // work-items, each computing outputs x outputs of C; local: operands staged in local memory
+  // in slices of `depth` along k (the default where local memory is on chip, CL_LOCAL), else
+  // read directly. The tuning's gemm.simt_* where it has them, else 16, 4, 16 and the default.
+  struct GemmSimtShape {
+    int group = 16, outputs = 4, depth = 16;
+    bool local = false;
+  };
+  const GemmSimtShape& gemm_simt() const { return gemm_simt_; }
 
   // Which shape of the kernel families that have two (so far the GEMM: kernels/gemm.cl and
   // kernels/gemm_simt.cl) this device gets. Cpu: few work-items, each with a large register
@@ -55,8 +84,8 @@ class Context {
   // memory is on chip, CL_LOCAL, or one whose kernels prefer work-groups in multiples of 32 or
   // more, as Mesa's llvmpipe, which runs work-items as vector lanes). Chosen from those
   // properties, never from names; $GESTURECL_KERNEL_FAMILY = "cpu" or "simt" overrides it (the
-  // tests run both on any driver); any other value throws. Decided on the first call (the
-  // preferred multiple needs a built kernel: smoke.cl's).
+  // tests run both on any driver), then the tuning's gemm.family; any other value throws.
+  // Decided on the first call (the preferred multiple needs a built kernel: smoke.cl's).
   enum class KernelFamily { Cpu, Simt };
   KernelFamily kernel_family();
   // Why kernel_family() chose as it did ("a GPU", "GESTURECL_KERNEL_FAMILY=simt", ...).
@@ -128,7 +157,11 @@ class Context {
   cl::Context context_;
   cl::CommandQueue queue_;
   std::string base_options_;
+  Tuning tuning_;
   bool wide_vectors_ = false;
+  bool wide_tiles_[3] = {false, false, false};
+  bool fused_steps_[3] = {true, true, true};
+  GemmSimtShape gemm_simt_;
   int family_ = -1;  // KernelFamily, -1 until kernel_family() decides
   std::string family_reason_;
   std::uint64_t launches_ = 0;

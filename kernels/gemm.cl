@@ -10,8 +10,8 @@
 //
 // Work decomposition (CPU first, DESIGN.md "Kernel design"): work-item (ng, mg) computes a
 // register tile of GEMM_TM rows x 32 columns, m = mg*GEMM_TM .., n = ng*32 .., in one of two
-// forms that the host picks by the device's SIMD width (Context::wide_vectors, which sets
-// GEMM_TM through nn::Gemm::rows_per_item):
+// forms that the host picks by the device's SIMD width or the tuning (Context::wide_tile, which
+// sets GEMM_TM through nn::Gemm::rows_per_item):
 //   GEMM_TM 8 (wide vectors, AVX-512): one pass over 8 rows x 32 columns, 2 x 8 float16
 //     accumulators, per k two float16 of B, 8 broadcasts of A and 16 16-wide FMAs. A float16 is
 //     one of 32 zmm registers, so the 16 accumulators stay in registers.

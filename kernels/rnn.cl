@@ -98,8 +98,9 @@ __kernel void rnn_activations(__global float* out, __global const float* x, cons
 }
 
 // The register tiles of the fused step kernels (lstm.cl, gru.cl), in the two forms of gemm.cl
-// (GESTURECL_WIDE_VECTORS, from Context::wide_vectors): one pass over 8 rows x 32 columns where
-// a register holds 16 floats (AVX-512), passes of 4 rows x 16 columns otherwise (AVX2, GPUs).
+// (GESTURECL_WIDE_VECTORS, each layer's Context::tile_option): one pass over 8 rows x 32 columns
+// by default where a register holds 16 floats (AVX-512), passes of 4 rows x 16 columns
+// otherwise (AVX2, GPUs); the tuning may choose either per layer.
 // They are inline functions over small structs of float16 accumulators: every loop over rows
 // has a constant trip count and is unrolled, so after inlining each accumulator is a register
 // (LLVM's SROA splits the struct), as the named variables of the macros these replace were; the

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,62 @@ TEST(KernelFamily, TheEnvironmentPicksEitherAndABadValueIsRefused) {
     EXPECT_NE(std::string(e.what()).find("GESTURECL_KERNEL_FAMILY='gpu': expected 'cpu' or 'simt'"), std::string::npos)
         << e.what();
   }
+}
+
+// A tuning's values shape the kernels where the environment does not: the family, each
+// layer's register tile on its own, and the SIMT GEMM's shape; the environment still wins.
+TEST(Tuning, ItsValuesReachTheKernelsAndTheEnvironmentOverridesThem) {
+  ScopedEnv no_family("GESTURECL_KERNEL_FAMILY", nullptr);
+  ScopedEnv no_tile("GESTURECL_REGISTER_TILE", nullptr);
+  Tuning t;
+  t.set("gemm.family", "simt");
+  t.set("gemm.simt_group", "8");
+  t.set("gemm.simt_outputs", "2");
+  t.set("gemm.simt_local", "1");
+  t.set("gemm.simt_depth", "32");
+  t.set("lstm.register_tile", "wide");
+  t.set("gru.register_tile", "passes");
+  t.source = "a test";
+  Context ctx(select_device_from_env(), t);
+  EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Simt);
+  EXPECT_EQ(ctx.kernel_family_reason(), "tuned: a test");
+  EXPECT_EQ(ctx.gemm_simt().group, 8);
+  EXPECT_EQ(ctx.gemm_simt().outputs, 2);
+  EXPECT_EQ(ctx.gemm_simt().depth, 32);
+  EXPECT_TRUE(ctx.gemm_simt().local);
+  EXPECT_TRUE(ctx.wide_tile(Context::TileUser::Lstm));
+  EXPECT_FALSE(ctx.wide_tile(Context::TileUser::Gru));
+  EXPECT_EQ(ctx.wide_tile(Context::TileUser::Gemm), ctx.wide_vectors()) << "not tuned: the device's default";
+  {
+    ScopedEnv cpu("GESTURECL_KERNEL_FAMILY", "cpu");
+    ScopedEnv passes("GESTURECL_REGISTER_TILE", "passes");
+    Context forced(select_device_from_env(), t);
+    EXPECT_EQ(forced.kernel_family(), Context::KernelFamily::Cpu);
+    EXPECT_FALSE(forced.wide_tile(Context::TileUser::Lstm));
+  }
+  Context defaults(select_device_from_env());
+  EXPECT_EQ(defaults.gemm_simt().group, 16);
+  EXPECT_EQ(defaults.gemm_simt().outputs, 4);
+  EXPECT_EQ(defaults.gemm_simt().local, defaults.device().local_mem_dedicated);
+  EXPECT_TRUE(defaults.tuning().empty());
+}
+
+TEST(Tuning, AnUnknownParameterOrValueIsRefusedByName) {
+  Tuning t;
+  try {
+    t.set("gemm.simt_group", "12");
+    FAIL() << "12 is not a work-group side";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gemm.simt_group = '12': expected one of 8, 16"), std::string::npos) << e.what();
+  }
+  try {
+    t.set("gemm.tile", "8");
+    FAIL() << "gemm.tile is not a parameter";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown tuning parameter 'gemm.tile'"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(t.empty());
+  EXPECT_EQ(t.describe(), "defaults");
 }
 
 TEST(KernelFamily, PoclsCpuDeviceGetsTheCpuShapeAndADedicatedLocalMemoryTheSimtOne) {
@@ -381,15 +438,19 @@ TEST(RegisterTile, FollowsTheDeviceWidthUnlessOverridden) {
     ScopedEnv wide("GESTURECL_REGISTER_TILE", "wide");
     Context ctx(device);
     EXPECT_TRUE(ctx.wide_vectors());
-    EXPECT_NE(ctx.build_options().find("-DGESTURECL_WIDE_VECTORS=1"), std::string::npos)
-        << ctx.build_options();
+    for (auto user : {Context::TileUser::Gemm, Context::TileUser::Lstm, Context::TileUser::Gru}) {
+      EXPECT_TRUE(ctx.wide_tile(user));
+      EXPECT_EQ(ctx.tile_option(user), "-DGESTURECL_WIDE_VECTORS=1");
+    }
   }
   {
     ScopedEnv passes("GESTURECL_REGISTER_TILE", "passes");
     Context ctx(device);
     EXPECT_FALSE(ctx.wide_vectors());
-    EXPECT_NE(ctx.build_options().find("-DGESTURECL_WIDE_VECTORS=0"), std::string::npos)
-        << ctx.build_options();
+    for (auto user : {Context::TileUser::Gemm, Context::TileUser::Lstm, Context::TileUser::Gru}) {
+      EXPECT_FALSE(ctx.wide_tile(user));
+      EXPECT_EQ(ctx.tile_option(user), "-DGESTURECL_WIDE_VECTORS=0");
+    }
   }
   ScopedEnv bad("GESTURECL_REGISTER_TILE", "narrow");
   try {

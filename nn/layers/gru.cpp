@@ -2,17 +2,23 @@
 
 namespace gesturecl::nn {
 
+namespace {
+// Every program of the GRU is built with its register tile (Context::tile_option).
+std::string gru_tile(const Context& ctx) { return ctx.tile_option(Context::TileUser::Gru); }
+}  // namespace
+
 Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_size, bool reverse)
     : Recurrent(ctx, prefix, input_size, hidden_size, 3, reverse),
-      forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise"),
-      backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise"),
-      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks"),
-      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=8"),
-      forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=4"),
-      forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", "-DGRU_STEP_ROWS=1"),
-      backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step"),
+      forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise", gru_tile(ctx)),
+      backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise", gru_tile(ctx)),
+      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks", gru_tile(ctx)),
+      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=8"),
+      forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=4"),
+      forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=1"),
+      backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step", gru_tile(ctx)),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
       dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {
+  fused_step = ctx.fused_steps(Context::TileUser::Gru);  // the tuning's gru.steps, else fused
   // The fused steps' arguments by name, in the order forward() and backward() bind them.
   for (Kernel* k : {&forward_step_, &forward_step_rows4_, &forward_step_row_}) {
     k->expect_arg_names(0, {"Wb", "XP", "xp_off", "HR", "bias_hh", "hs", "hd", "h_prev_off", "h_off", "mask_h",

@@ -26,7 +26,8 @@ class Gru : public Recurrent {
 
   // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step),
   // and per backward step where H % 32 == 0 (gru_backward_step); false keeps the GEMM +
-  // pointwise pairs (tests compare the two; benchmarks measure both).
+  // pointwise pairs (tests compare the two; benchmarks measure both). Made from the context's
+  // fused_steps (a device's tuning may choose the pairs: lstm.steps, gru.steps).
   bool fused_step = true;
 
  private:

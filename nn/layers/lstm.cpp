@@ -4,13 +4,14 @@ namespace gesturecl::nn {
 
 Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_size, bool reverse)
     : Recurrent(ctx, prefix, input_size, hidden_size, 4, reverse),
-      forward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_pointwise"),
-      backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise"),
-      gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks"),
-      forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step"),
-      backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step"),
+      forward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_pointwise", ctx.tile_option(Context::TileUser::Lstm)),
+      backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise", ctx.tile_option(Context::TileUser::Lstm)),
+      gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks", ctx.tile_option(Context::TileUser::Lstm)),
+      forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step", ctx.tile_option(Context::TileUser::Lstm)),
+      backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step", ctx.tile_option(Context::TileUser::Lstm)),
       cs_(ctx, 1), hd_(ctx, 1), d_gates_(ctx, 1), dc_carry_(ctx, 1), dhrec_(ctx, 1), c_n_(ctx, 1),
       w_hh_panels_(ctx, static_cast<size_t>(4) * hidden_size * hidden_size) {
+  fused_step = ctx.fused_steps(Context::TileUser::Lstm);  // the tuning's lstm.steps, else fused
   // The fused steps take two direction sets and a tail (kernels/lstm.cl): the host's set sizes
   // must be the kernel's, checked against CL_KERNEL_NUM_ARGS once, here.
   const auto check = [](const Kernel& k, cl_uint set, cl_uint tail) {

@@ -31,7 +31,8 @@ class Lstm : public Recurrent {
 
   // One fused launch per forward step where H % 8 == 0 (kernels/lstm.cl, lstm_forward_step)
   // and per backward step where H % 32 == 0 (lstm_backward_step); false keeps the GEMM +
-  // pointwise pairs (tests compare the two; benchmarks measure both).
+  // pointwise pairs (tests compare the two; benchmarks measure both). Made from the context's
+  // fused_steps (a device's tuning may choose the pairs: lstm.steps, gru.steps).
   bool fused_step = true;
 
   // Whether one work-item of lstm_backward_step stays within kWorkItemLoopBudget at width H:
@@ -58,7 +59,7 @@ class Lstm : public Recurrent {
   int batch() const { return B_; }   // B of the last forward
   bool fused_forward() const { return fused_step && H_ % 8 == 0; }
   bool fused_backward() const {
-    return fused_step && H_ % 32 == 0 && backward_step_fits(H_, ctx_.wide_vectors());
+    return fused_step && H_ % 32 == 0 && backward_step_fits(H_, ctx_.wide_tile(Context::TileUser::Lstm));
   }
   // Everything before the time loop (transposes, masks, input projection, initial state, the
   // fused step's weight panels).

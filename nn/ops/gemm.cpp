@@ -9,14 +9,15 @@ std::string tile_option(const Context& ctx) {
   return "-DGEMM_TM=" + std::to_string(Gemm::rows_per_item(ctx));
 }
 static_assert(Gemm::kColsPerItem == 32, "GEMM_TN in gemm.cl is 32");
-// Local memory stages the operands where it is on chip (CL_LOCAL); where it is global memory
-// (llvmpipe), the staging costs two barriers a slice and buys nothing the cache does not give:
-// on llvmpipe the GEMM's conformance run took 2945 ms staged, 710 direct (the CPU shape 2082).
+// Local memory stages the operands by default where it is on chip (CL_LOCAL); where it is global
+// memory (llvmpipe), the staging costs two barriers a slice and buys nothing the cache does not
+// give: on llvmpipe the GEMM's conformance run took 2945 ms staged, 710 direct (the CPU shape
+// 2082). The tuning may choose otherwise (Context::gemm_simt).
 std::string simt_option(const Context& ctx) {
-  return "-DGEMM_SIMT_WG=" + std::to_string(Gemm::kSimtGroup) + " -DGEMM_SIMT_WPT=" + std::to_string(Gemm::kSimtOutputs) +
-         " -DGEMM_SIMT_LOCAL=" + (ctx.device().local_mem_dedicated ? "1" : "0");
-}
-}
+  const Context::GemmSimtShape& shape = ctx.gemm_simt();
+  return "-DGEMM_SIMT_WG=" + std::to_string(shape.group) + " -DGEMM_SIMT_WPT=" + std::to_string(shape.outputs) +
+         " -DGEMM_SIMT_TK=" + std::to_string(shape.depth) + " -DGEMM_SIMT_LOCAL=" + (shape.local ? "1" : "0");
+}}
 
 Gemm::Gemm(Context& ctx)
     : ctx_(ctx),
@@ -160,8 +161,10 @@ cl::Event Gemm::launch_simt(GemmForm form, int M, int N, int K, float alpha, Mat
          C.offset, C.ld, bias, bias ? 1 : 0);
   // The kernel reads its work-group's size: a driver that allows fewer than 16 x 16 work-items
   // gets smaller tiles, and the grid follows the work-group it will really launch with.
-  const Range local = k.fit_local(Range(kSimtGroup, kSimtGroup));
-  const std::size_t tile_n = local.size[0] * kSimtOutputs, tile_m = local.size[1] * kSimtOutputs;
+  const Context::GemmSimtShape& shape = ctx_.gemm_simt();
+  const Range local = k.fit_local(Range(shape.group, shape.group));
+  const std::size_t outputs = static_cast<std::size_t>(shape.outputs);
+  const std::size_t tile_n = local.size[0] * outputs, tile_m = local.size[1] * outputs;
   const std::size_t groups_n = (static_cast<std::size_t>(N) + tile_n - 1) / tile_n;
   const std::size_t groups_m = (static_cast<std::size_t>(M) + tile_m - 1) / tile_m;
   return k.launch(Range(std::max<std::size_t>(groups_n, 1) * local.size[0], std::max<std::size_t>(groups_m, 1) * local.size[1]),

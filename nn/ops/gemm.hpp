@@ -77,12 +77,11 @@ class Gemm {
   // n rows replaced. Throws when the workspace does not hold those rows.
   MatView transposed_block(MatView A, int rows, int cols, int first_row);
   // The tile of C one work-item computes (GEMM_TM x GEMM_TN in gemm.cl): 8 x 32 in one pass
-  // where the context has wide vectors (AVX-512), else 6 x 32 in two passes of 16 columns
-  // (Context::wide_vectors, kernels/gemm.cl).
-  static int rows_per_item(const Context& ctx) { return ctx.wide_vectors() ? 8 : 6; }
-  // The SIMT shape: work-groups of up to kSimtGroup x kSimtGroup work-items, each computing
-  // kSimtOutputs x kSimtOutputs outputs (GEMM_SIMT_WG and GEMM_SIMT_WPT in gemm_simt.cl).
-  static constexpr int kSimtGroup = 16, kSimtOutputs = 4;
+  // where the GEMM's tile is wide (AVX-512, or gemm.register_tile=wide), else 6 x 32 in two
+  // passes of 16 columns (Context::wide_tile, kernels/gemm.cl).
+  static int rows_per_item(const Context& ctx) { return ctx.wide_tile(Context::TileUser::Gemm) ? 8 : 6; }
+  // The SIMT shape (work-group side, outputs per work-item, staging) is the context's
+  // (Context::gemm_simt: GEMM_SIMT_WG, GEMM_SIMT_WPT, GEMM_SIMT_TK, GEMM_SIMT_LOCAL).
   bool simt() const { return simt_; }
   static constexpr int kColsPerItem = 32;
   // run() splits a long K into blocks whose slice of B (k_block(N) x N floats) stays in a
