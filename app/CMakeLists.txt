@@ -13,6 +13,7 @@ add_executable(gesturecl
     smoke_command.cpp
     synth_command.cpp
     train_command.cpp
+    tune_command.cpp
     view_command.cpp)
 # The viewer page (app/viewer.html), embedded as a string; editing it reconfigures.
 file(READ "${CMAKE_CURRENT_SOURCE_DIR}/viewer.html" GESTURECL_VIEWER_HTML)
@@ -23,6 +24,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_
 target_include_directories(gesturecl PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_features(gesturecl PRIVATE cxx_std_17)
 target_compile_definitions(gesturecl PRIVATE GESTURECL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gesturecl PRIVATE gesturecl::eval gesturecl::train gesturecl::conformance CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
+target_link_libraries(gesturecl PRIVATE gesturecl::eval gesturecl::train gesturecl::conformance gesturecl::tune CLI11::CLI11 nlohmann_json::nlohmann_json gesturecl::warnings)
 # The binary lands at build/gesturecl, the path the README uses.
 set_target_properties(gesturecl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

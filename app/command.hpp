@@ -10,6 +10,9 @@
 #include <functional>
 #include <string>
 
+#include "backend/device.hpp"
+#include "backend/tuning.hpp"
+
 namespace gesturecl::app {
 
 // Options of the root that every subcommand sees; they work before or after the subcommand.
@@ -40,6 +43,11 @@ Command add_eval_command(CLI::App& cli, const GlobalOptions& global);
 Command add_view_command(CLI::App& cli, const GlobalOptions& global);
 Command add_render_command(CLI::App& cli, const GlobalOptions& global);
 Command add_inspect_command(CLI::App& cli, const GlobalOptions& global);
+Command add_tune_command(CLI::App& cli, const GlobalOptions& global);
+
+// The tuning every command builds its kernels with on `device`: its tuning file, or
+// $GESTURECL_TUNING (tune/tuning_file.hpp, find_tuning); with --verbose, a line saying which.
+Tuning device_tuning(const DeviceInfo& device);
 
 // Checks shared by several commands' options.
 // A seed: a decimal integer in [0, 2^64); "-1", "", "1.5", "0x10" and values past 2^64 refused.

@@ -30,13 +30,14 @@ int run_conformance(const GlobalOptions& global, const ConformanceArgs& args) {
       return 1;
     }
   }
-  Context ctx(select_device_from_env(global.device));
+  const DeviceInfo device = select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   // The peer for the time column: the first PoCL device, unless it is the device under test.
   std::unique_ptr<Context> peer;
   if (!args.no_peer) {
     for (const DeviceInfo& d : list_devices()) {
       if (d.platform_name != "Portable Computing Language") continue;
-      if (d.device() != ctx.device().device()) peer = std::make_unique<Context>(d);
+      if (d.device() != ctx.device().device()) peer = std::make_unique<Context>(d, device_tuning(d));
       break;
     }
   }

@@ -5,6 +5,7 @@
 #include "app/command.hpp"
 #include "io/resources.hpp"
 #include "backend/context.hpp"
+#include "tune/tuning_file.hpp"
 #include "backend/device.hpp"
 #include "backend/error.hpp"
 
@@ -58,8 +59,19 @@ int run_devices(const GlobalOptions& global) {
                           : env != nullptr && *env  ? std::string("GESTURECL_DEVICE=") + env
                                                     : "the default";
   std::cout << "selected: " << selected.label() << " (" << why << ")\n";
+  // The tuning file the other commands would use (a bad one fails them, and this, with its name).
+  tune::TuningChoice tuning;
+  int status = 0;
   try {
-    Context ctx(selected);
+    tuning = tune::find_tuning(selected);
+    std::cout << "tuning: " << tuning.why << "\n";
+    if (!tuning.tuning.empty()) std::cout << "tuned: " << tuning.tuning.describe() << "\n";
+  } catch (const std::exception& e) {
+    std::cout << "tuning: error: " << e.what() << "\n";
+    status = 1;
+  }
+  try {
+    Context ctx(selected, tuning.tuning);
     const Context::KernelFamily family = ctx.kernel_family();
     std::cout << "kernel family: " << Context::family_name(family) << " (" << ctx.kernel_family_reason() << ")\n";
   } catch (const std::exception& e) {
@@ -77,7 +89,7 @@ int run_devices(const GlobalOptions& global) {
     const char* cache = std::getenv("POCL_CACHE_DIR");
     std::cout << "PoCL's kernel cache: " << (cache && *cache ? cache : "$XDG_CACHE_HOME/pocl or ~/.cache/pocl") << "\n";
   }
-  return 0;
+  return status;
 }
 }  // namespace
 

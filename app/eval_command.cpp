@@ -24,7 +24,8 @@ struct EvalArgs {
 int run_eval(const GlobalOptions& global, const EvalArgs& args) {
   if (args.split != "validation" && args.split != "all")
     throw std::runtime_error("--split must be validation or all, got '" + args.split + "'");
-  Context ctx(select_device_from_env(global.device));
+  const DeviceInfo device = select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   eval::EvalOptions o;
   o.cache = args.cache;
   o.all = args.split == "all";

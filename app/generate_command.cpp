@@ -23,7 +23,8 @@ struct GenerateArgs {
 
 int run_generate(const GlobalOptions& global, const GenerateArgs& args) {
   const data::MotionFormat format = data::motion_format(args.format, args.output);
-  Context ctx(select_device_from_env(global.device));
+  const DeviceInfo device = select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   const auto t0 = std::chrono::steady_clock::now();
   eval::Model model = eval::load_model(ctx, args.model);
   eval::GenerateOptions o;

@@ -30,7 +30,8 @@ int run_init(const GlobalOptions& global, const InitArgs& args) {
       args.seed.empty() ? std::optional<std::uint64_t>() : seed_value(args.seed);
   config::Config config = config_path.empty() ? config::default_config() : config::load_config(config_path);
   if (seed) config.seed = *seed;
-  Context ctx(select_device_from_env(global.device));
+  const DeviceInfo device = select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   nn::Networks nets(ctx, config.networks);
   nets.init(config.seed);
   nn::CheckpointInfo info;

@@ -16,6 +16,7 @@
 #include "backend/verbosity.hpp"
 #include "io/atomic_file.hpp"
 #include "io/text.hpp"
+#include "tune/tuning_file.hpp"
 
 #ifndef GESTURECL_VERSION
 #define GESTURECL_VERSION "unknown"
@@ -42,6 +43,12 @@ std::uint64_t seed_value(const std::string& checked_text) {
   std::uint64_t v = 0;
   std::from_chars(checked_text.data(), checked_text.data() + checked_text.size(), v);  // checked by kSeed
   return v;
+}
+
+Tuning device_tuning(const DeviceInfo& device) {
+  tune::TuningChoice choice = tune::find_tuning(device);
+  if (verbosity() == Verbosity::Verbose) std::cerr << "[gesturecl] tuning: " << choice.why << "\n";
+  return std::move(choice.tuning);
 }
 
 namespace {
@@ -186,7 +193,7 @@ int run(int argc, char** argv) {
       add_bench_command(cli, global),    add_init_command(cli, global),    add_inspect_command(cli, global),
       add_prepare_command(cli, global),  add_synth_command(cli, global),   add_train_command(cli, global),
       add_generate_command(cli, global), add_eval_command(cli, global),    add_view_command(cli, global),
-      add_render_command(cli, global)};
+      add_render_command(cli, global),   add_tune_command(cli, global)};
 
   try {
     const std::vector<std::string> args = check_and_reorder(cli, argc, argv);

@@ -13,7 +13,8 @@ namespace gesturecl::app {
 
 namespace {
 int run_smoke(const GlobalOptions& global, int count) {
-  Context ctx(select_device_from_env(global.device));
+  const DeviceInfo device = select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   const int n = count;
   const float a = 0.5f;
   std::vector<float> x(n), y(n);

@@ -130,8 +130,9 @@ int train_in_world(const GlobalOptions& global, const TrainArgs& args, train::Di
     }
   }
   if (dist.active()) train::batch_share(config.train.batch, world.size);  // before any device work
-  Context ctx(dist.active() ? select_device_for_rank(global.device, world.local_rank)
-                            : select_device_from_env(global.device));
+  const DeviceInfo device = dist.active() ? select_device_for_rank(global.device, world.local_rank)
+                                          : select_device_from_env(global.device);
+  Context ctx(device, device_tuning(device));
   std::cout << "train: " << args.cache << " (" << io::count(long(cache.takes.size()), "take") << ") -> " << args.run_dir << " on "
             << ctx.device().device_name << ", config " << config.source << "\n";
   if (dist.active()) {

@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
   try {
     gesturecl::Context& ctx = gesturecl::bench::bench_context();
     std::cerr << "gesturecl_bench on " << ctx.device().label()
-              << (gesturecl::bench::short_mode() ? " (short mode)" : "") << "\n";
+              << (gesturecl::bench::short_mode() ? " (short mode)" : "") << ", tuning: "
+              << (ctx.tuning().empty() ? "defaults" : ctx.tuning().source) << "\n";
     const bool timed = ctx.timestamps_usable();
     const gesturecl::DeviceInfo& d = ctx.device();
     benchmark::AddCustomContext("timing", timed ? "device" : "wall");
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
     benchmark::AddCustomContext("gesturecl_platform", d.platform_name);
     benchmark::AddCustomContext("gesturecl_platform_version", d.platform_version);
     benchmark::AddCustomContext("gesturecl_compute_units", std::to_string(d.compute_units));
+    benchmark::AddCustomContext("gesturecl_tuning", ctx.tuning().empty() ? "defaults"
+                                                                        : ctx.tuning().source + ": " + ctx.tuning().describe());
     benchmark::AddCustomContext("cpu_model", cpu_model());
     benchmark::AddCustomContext("build_type", GESTURECL_BUILD_TYPE);
 #ifdef __clang__

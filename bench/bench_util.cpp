@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <iostream>
 
+#include "tune/tuning_file.hpp"
+
 namespace gesturecl::bench {
 
 namespace {
@@ -20,7 +22,12 @@ bool kernel_profile_by_range() { return g_profile_by_range; }
 bool kernel_profile_mode() { return g_profile; }
 
 Context& bench_context() {
-  static Context* ctx = new Context(select_device_from_env());  // never destroyed: see tests
+  // The device's tuning file as every command uses it (tune/tuning_file.hpp; GESTURECL_TUNING=off
+  // for the defaults); bench_main records which in the JSON's context.
+  static Context* ctx = [] {
+    const DeviceInfo device = select_device_from_env();
+    return new Context(device, tune::find_tuning(device).tuning);  // never destroyed: see tests
+  }();
   return *ctx;
 }
 

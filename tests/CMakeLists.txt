@@ -56,6 +56,8 @@ gesturecl_add_test(sequence_test SOURCES sequence_test.cpp LABELS kernels)
 gesturecl_add_test(reduce_test SOURCES reduce_test.cpp LABELS kernels)
 gesturecl_add_test(optim_test SOURCES optim_test.cpp LABELS kernels)
 gesturecl_add_test(conformance_test SOURCES conformance_test.cpp LABELS kernels)
+gesturecl_add_test(tune_test SOURCES tune_test.cpp LABELS kernels)
+target_link_libraries(tune_test PRIVATE gesturecl::tune nlohmann_json::nlohmann_json)
 target_link_libraries(conformance_test PRIVATE nlohmann_json::nlohmann_json)
 gesturecl_add_test(networks_test SOURCES networks_test.cpp LABELS networks)
 gesturecl_add_test(config_test SOURCES config_test.cpp LABELS networks)
@@ -150,6 +152,11 @@ set_tests_properties(install_and_run_from_prefix PROPERTIES LABELS "app" TIMEOUT
 add_test(NAME cli_checkpoint_commands
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TIMEOUT 300)
+
+# `gesturecl tune` end to end: the file, devices' line, the commands using it, bad files.
+add_test(NAME cli_tune
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(cli_tune PROPERTIES LABELS "app;kernels" TIMEOUT 300)
 
 # `gesturecl train` through the command: SIGKILL partway + --resume gives the bits of an
 # uninterrupted run; the command's refusals.
@@ -307,3 +314,11 @@ if(MPI_CXX_FOUND AND MPIRUN_EXECUTABLE)
 else()
   message(STATUS "MPI or mpirun not found: the mpi tests are not registered")
 endif()
+
+# The commands read a tuning file from the user's cache (tune/tuning_file.hpp); the tests never
+# do: every test run through add_test gets a cache folder of the build's own, which no tune
+# writes into (the tests that tune set their own), so a developer's tuning cannot change them.
+get_property(gesturecl_script_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS gesturecl_script_tests)
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "GESTURECL_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-cache")
+endforeach()

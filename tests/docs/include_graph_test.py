@@ -19,9 +19,10 @@ allowed = {
     "data": {"config", "io"},
     "nn": {"backend", "config", "io"},
     "conformance": {"nn", "backend", "config", "io"},
+    "tune": {"conformance", "nn", "backend", "config", "io"},
     "train": {"nn", "data", "backend", "config", "io"},
     "eval": {"train", "nn", "data", "backend", "config", "io"},
-    "app": {"eval", "train", "conformance", "nn", "data", "backend", "config", "io"},
+    "app": {"eval", "train", "tune", "conformance", "nn", "data", "backend", "config", "io"},
     "bench": None,   # everything
     "tests": None,
     "fuzz": None,
