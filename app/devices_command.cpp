@@ -74,6 +74,10 @@ int run_devices(const GlobalOptions& global) {
     Context ctx(selected, tuning.tuning);
     const Context::KernelFamily family = ctx.kernel_family();
     std::cout << "kernel family: " << Context::family_name(family) << " (" << ctx.kernel_family_reason() << ")\n";
+    if (ctx.gemm_family() != family) {
+      std::cout << "gemm family: " << Context::family_name(ctx.gemm_family()) << " (tuned: " << ctx.tuning().source
+                << ")\n";
+    }
   } catch (const std::exception& e) {
     std::cout << "kernel family: not known (" << e.what() << ")\n";
   }

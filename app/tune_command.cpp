@@ -69,8 +69,8 @@ Command add_tune_command(CLI::App& cli, const GlobalOptions& global) {
               "and write the fastest to the device's tuning file, which every command then uses");
   auto args = std::make_shared<TuneArgs>();
   sub->add_flag("--quick", args->quick, "fewer candidates and runs (about a minute on PoCL, 2 cores)");
-  sub->add_option("--family", args->groups, "only these groups (gemm, lstm, gru); repeatable; default all")
-      ->check(CLI::IsMember({"gemm", "lstm", "gru"}));
+  sub->add_option("--family", args->groups, "only these groups (gemm, lstm, gru, batchnorm); repeatable; default all")
+      ->check(CLI::IsMember({"gemm", "lstm", "gru", "batchnorm"}));
   sub->add_option("-o,--output", args->output,
                   "write the tuning file here instead of the device's file in the tuning folder "
                   "($GESTURECL_CACHE_DIR/tuning, else ~/.cache/gesturecl/tuning)")

@@ -124,9 +124,6 @@ Context::KernelFamily Context::kernel_family() {
     if (s != "cpu" && s != "simt") throw BackendError("GESTURECL_KERNEL_FAMILY='" + s + "': expected 'cpu' or 'simt'");
     f = s == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
     family_reason_ = "GESTURECL_KERNEL_FAMILY=" + s;
-  } else if (const auto tuned = tuning_.get("gemm.family")) {
-    f = *tuned == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
-    family_reason_ = "tuned: " + tuning_.source;
   } else if (device_.type == "GPU") {
     f = KernelFamily::Simt;
     family_reason_ = "a GPU";
@@ -145,6 +142,21 @@ Context::KernelFamily Context::kernel_family() {
   }
   family_ = int(f);
   return f;
+}
+
+Context::KernelFamily Context::gemm_family() {
+  const KernelFamily device_family = kernel_family();
+  const char* forced = std::getenv("GESTURECL_KERNEL_FAMILY");
+  if (forced != nullptr && *forced != '\0') return device_family;
+  if (const auto tuned = tuning_.get("gemm.family")) return *tuned == "simt" ? KernelFamily::Simt : KernelFamily::Cpu;
+  return device_family;
+}
+
+int Context::batchnorm_features_per_item() {
+  const char* forced = std::getenv("GESTURECL_KERNEL_FAMILY");
+  const auto tuned = tuning_.get("batchnorm.features_per_item");
+  if (tuned && (forced == nullptr || *forced == '\0')) return std::stoi(*tuned);
+  return kernel_family() == KernelFamily::Simt ? 1 : 16;
 }
 
 bool Context::timestamps_usable() {

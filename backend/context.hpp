@@ -84,8 +84,9 @@ class Context {
   // memory is on chip, CL_LOCAL, or one whose kernels prefer work-groups in multiples of 32 or
   // more, as Mesa's llvmpipe, which runs work-items as vector lanes). Chosen from those
   // properties, never from names; $GESTURECL_KERNEL_FAMILY = "cpu" or "simt" overrides it (the
-  // tests run both on any driver), then the tuning's gemm.family; any other value throws.
-  // Decided on the first call (the preferred multiple needs a built kernel: smoke.cl's).
+  // tests run both on any driver); any other value throws. Decided on the first call (the
+  // preferred multiple needs a built kernel: smoke.cl's). It is the device's family: each
+  // kernel's own comes from it unless the tuning says otherwise (gemm_family(), ...).
   enum class KernelFamily { Cpu, Simt };
   KernelFamily kernel_family();
   // Why kernel_family() chose as it did ("a GPU", "GESTURECL_KERNEL_FAMILY=simt", ...).
@@ -94,6 +95,13 @@ class Context {
     return family_reason_;
   }
   static const char* family_name(KernelFamily f) { return f == KernelFamily::Simt ? "simt" : "cpu"; }
+  // The GEMM's family: the tuning's gemm.family where it has one, else kernel_family();
+  // $GESTURECL_KERNEL_FAMILY overrides both.
+  KernelFamily gemm_family();
+  // Features per work-item of the batch-norm kernels (kernels/batchnorm.cl, BN_PER_ITEM): 16
+  // as one float16 in the CPU family, 1 in the SIMT family; the tuning's
+  // batchnorm.features_per_item where it has one; $GESTURECL_KERNEL_FAMILY overrides it.
+  int batchnorm_features_per_item();
 
   // The program made of the given kernel files (concatenated in order, so a file of shared
   // helpers can come first), built with build_options() + " " + extra_options. Throws BuildError

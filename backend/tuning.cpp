@@ -13,6 +13,7 @@ const std::vector<TuningParameter>& tuning_parameters() {
       {"gemm.simt_outputs", {"2", "4", "8"}, "simt shape: outputs per work-item along each side"},
       {"gemm.simt_local", {"0", "1"}, "simt shape: stage operands in local memory (1) or read them directly (0)"},
       {"gemm.simt_depth", {"8", "16", "32"}, "simt shape, staged: the k depth of a slice"},
+      {"batchnorm.features_per_item", {"1", "16"}, "batch norm: features per work-item (16: one float16, the CPU shape)"},
       {"lstm.register_tile", {"wide", "passes"}, "the LSTM's fused steps: one pass of 8 x 32, or passes of 16 columns"},
       {"lstm.steps", {"fused", "gemm"}, "the LSTM's time steps: one fused kernel each, or a GEMM and a pointwise kernel"},
       {"gru.register_tile", {"wide", "passes"}, "the GRU's fused steps: one pass of 8 x 32, or passes of 16 columns"},
@@ -21,7 +22,7 @@ const std::vector<TuningParameter>& tuning_parameters() {
   return parameters;
 }
 
-std::vector<std::string> tuning_groups() { return {"gemm", "lstm", "gru"}; }
+std::vector<std::string> tuning_groups() { return {"gemm", "lstm", "gru", "batchnorm"}; }
 
 void Tuning::set(const std::string& name, const std::string& value) {
   const auto& all = tuning_parameters();

@@ -31,6 +31,7 @@ struct TuningParameter {
 //   gemm.simt_outputs    2 | 4 | 8      outputs per work-item along each side (GEMM_SIMT_WPT)
 //   gemm.simt_local      0 | 1          operands staged in local memory, or read directly
 //   gemm.simt_depth      8 | 16 | 32    the k depth of a staged slice (GEMM_SIMT_TK)
+//   batchnorm.features_per_item  1 | 16  features per work-item of kernels/batchnorm.cl
 //   lstm.register_tile   wide | passes  the LSTM's fused steps (kernels/rnn.cl, lstm.cl)
 //   lstm.steps           fused | gemm   a fused kernel per time step, or the step's product as a
 //                                       GEMM (the SIMT shape on a SIMT device) and a pointwise
@@ -39,7 +40,7 @@ struct TuningParameter {
 //   gru.steps            fused | gemm   the same for the GRU (nn::Gru::fused_step)
 const std::vector<TuningParameter>& tuning_parameters();
 
-// The operation groups the parameters belong to, in order: "gemm", "lstm", "gru".
+// The operation groups the parameters belong to, in order: "gemm", "lstm", "gru", "batchnorm".
 std::vector<std::string> tuning_groups();
 
 class Tuning {

@@ -10,6 +10,14 @@
 //   inference: the running statistics instead.
 //
 // The bodies are written once over a type V (float or float16) with its load and store.
+//
+// BN_PER_ITEM 1 (the SIMT kernel family, Context::batchnorm_features_per_item): one feature per
+// work-item instead, in work-groups of up to 64, so that neighbouring lanes read neighbouring
+// features of each row: a driver that runs work-items as vector lanes (llvmpipe, GPUs) gets
+// F lanes of work instead of F / 16 work-items, each looping over the rows as before.
+#ifndef BN_PER_ITEM
+#define BN_PER_ITEM 16
+#endif
 #define BN_LOAD1(p) (*(p))
 #define BN_STORE1(v, p) (*(p) = (v))
 #define BN_LOAD16(p) vload16(0, (p))
@@ -80,6 +88,11 @@ __kernel void batchnorm_forward_train(__global float* y, __global const float* x
                                       __global float* running_mean, __global float* running_var,
                                       const int R, const int F, const float momentum,
                                       const float eps) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_FORWARD_TRAIN(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -88,6 +101,7 @@ __kernel void batchnorm_forward_train(__global float* y, __global const float* x
   }
   const int bn_last = F - 1 - f0;
   BN_FORWARD_TRAIN(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 #define BN_FORWARD_INFER(V, LOAD, STORE, f)                                           \
@@ -106,6 +120,11 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
                                       __global const float* running_mean,
                                       __global const float* running_var, const int R,
                                       const int F, const float eps) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_FORWARD_INFER(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -114,6 +133,7 @@ __kernel void batchnorm_forward_infer(__global float* y, __global const float* x
   }
   const int bn_last = F - 1 - f0;
   BN_FORWARD_INFER(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 // Backward's sums over this work-item's R rows, sum dy and sum dy * xhat (declared here), added
@@ -162,6 +182,11 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
                                  __global const float* mean, __global const float* inv_std,
                                  __global float* dgamma, __global float* dbeta, const int R,
                                  const int F, const int training) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_BACKWARD(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -170,6 +195,7 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
   }
   const int bn_last = F - 1 - f0;
   BN_BACKWARD(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 // ---- Synchronised batch norm (data-parallel training, nn/layers/replicas.hpp) ----
@@ -200,6 +226,11 @@ __kernel void batchnorm_backward(__global float* dx, __global const float* dy,
 __kernel void batchnorm_sums(__global float* out, __global const float* x,
                              __global const float* sum_x, const int Rg, const int R,
                              const int F) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_SUMS(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -208,6 +239,7 @@ __kernel void batchnorm_sums(__global float* out, __global const float* x,
   }
   const int bn_last = F - 1 - f0;
   BN_SUMS(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 #define BN_FORWARD_APPLY(V, LOAD, STORE, f)                                           \
@@ -225,6 +257,11 @@ __kernel void batchnorm_forward_apply(__global float* y, __global const float* x
                                       __global const float* sum_x, __global const float* sum_sq,
                                       const int Rg, const int R, const int F,
                                       const float momentum, const float eps) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_FORWARD_APPLY(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -233,6 +270,7 @@ __kernel void batchnorm_forward_apply(__global float* y, __global const float* x
   }
   const int bn_last = F - 1 - f0;
   BN_FORWARD_APPLY(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 #define BN_BACKWARD_SUMS(V, LOAD, STORE, f)                                           \
@@ -249,6 +287,11 @@ __kernel void batchnorm_backward_sums(__global float* sums, __global const float
                                       __global const float* x, __global const float* mean,
                                       __global const float* inv_std, __global float* dgamma,
                                       __global float* dbeta, const int R, const int F) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_BACKWARD_SUMS(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -257,6 +300,7 @@ __kernel void batchnorm_backward_sums(__global float* sums, __global const float
   }
   const int bn_last = F - 1 - f0;
   BN_BACKWARD_SUMS(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }
 
 #define BN_BACKWARD_APPLY(V, LOAD, STORE, f)                                          \
@@ -272,6 +316,11 @@ __kernel void batchnorm_backward_apply(__global float* dx, __global const float*
                                        __global const float* mean, __global const float* inv_std,
                                        __global const float* sums, const int Rg, const int R,
                                        const int F) {
+#if BN_PER_ITEM == 1
+  const int f0 = get_global_id(0);
+  if (f0 >= F) return;
+  BN_BACKWARD_APPLY(float, BN_LOAD1, BN_STORE1, f0)
+#else
   const int f0 = get_global_id(0) * 16;
   if (f0 >= F) return;
   if (f0 + 16 <= F) {
@@ -280,4 +329,5 @@ __kernel void batchnorm_backward_apply(__global float* dx, __global const float*
   }
   const int bn_last = F - 1 - f0;
   BN_BACKWARD_APPLY(float16, BN_LOADT, BN_STORET, f0)
+#endif
 }

@@ -207,7 +207,7 @@ foreach(t gemm_test lstm_test bilstm_test gru_test)
   endforeach()
 endforeach()
 
-# The GEMM's two kernel families (Context::kernel_family: the CPU shape of kernels/gemm.cl, and
+# The two kernel families (Context::kernel_family: the CPU shape of kernels/gemm.cl, and
 # the SIMT shape of kernels/gemm_simt.cl, work-groups staging tiles in local memory), each forced
 # whatever this driver would pick, on the same shapes; the SIMT one also with work-groups capped
 # at 8 (where it takes smaller tiles), and under the layers built on the GEMM.
@@ -219,7 +219,7 @@ endforeach()
 add_test(NAME gemm_test_family_simt_workgroups_of_8 COMMAND gemm_test "--gtest_filter=${small_workgroup_filter}")
 set_tests_properties(gemm_test_family_simt_workgroups_of_8 PROPERTIES LABELS "kernels;families;small_workgroups"
                      ENVIRONMENT "GESTURECL_KERNEL_FAMILY=simt;GESTURECL_MAX_WORK_GROUP_SIZE=8" TIMEOUT 600)
-foreach(t lstm_test bilstm_test gru_test dense_test minibatch_test)
+foreach(t lstm_test bilstm_test gru_test dense_test minibatch_test batchnorm_test)
   add_test(NAME ${t}_family_simt COMMAND ${t} "--gtest_filter=${small_workgroup_filter}")
   set_tests_properties(${t}_family_simt PROPERTIES LABELS "kernels;families"
                        ENVIRONMENT "GESTURECL_KERNEL_FAMILY=simt" TIMEOUT 600)

@@ -116,9 +116,15 @@ TEST(Tuning, ItsValuesReachTheKernelsAndTheEnvironmentOverridesThem) {
   t.set("lstm.register_tile", "wide");
   t.set("gru.register_tile", "passes");
   t.source = "a test";
+  {
+    Tuning bn;
+    bn.set("batchnorm.features_per_item", "1");
+    EXPECT_EQ(Context(select_device_from_env(), bn).batchnorm_features_per_item(), 1);
+  }
   Context ctx(select_device_from_env(), t);
-  EXPECT_EQ(ctx.kernel_family(), Context::KernelFamily::Simt);
-  EXPECT_EQ(ctx.kernel_family_reason(), "tuned: a test");
+  EXPECT_EQ(ctx.gemm_family(), Context::KernelFamily::Simt);
+  EXPECT_EQ(ctx.batchnorm_features_per_item(), ctx.kernel_family() == Context::KernelFamily::Simt ? 1 : 16)
+      << "not tuned: the device's family decides";
   EXPECT_EQ(ctx.gemm_simt().group, 8);
   EXPECT_EQ(ctx.gemm_simt().outputs, 2);
   EXPECT_EQ(ctx.gemm_simt().depth, 32);
@@ -130,7 +136,8 @@ TEST(Tuning, ItsValuesReachTheKernelsAndTheEnvironmentOverridesThem) {
     ScopedEnv cpu("GESTURECL_KERNEL_FAMILY", "cpu");
     ScopedEnv passes("GESTURECL_REGISTER_TILE", "passes");
     Context forced(select_device_from_env(), t);
-    EXPECT_EQ(forced.kernel_family(), Context::KernelFamily::Cpu);
+    EXPECT_EQ(forced.gemm_family(), Context::KernelFamily::Cpu);
+    EXPECT_EQ(forced.batchnorm_features_per_item(), 16);
     EXPECT_FALSE(forced.wide_tile(Context::TileUser::Lstm));
   }
   Context defaults(select_device_from_env());

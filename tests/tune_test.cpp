@@ -108,7 +108,7 @@ TEST(TuningFile, TheCommandsFindTheDevicesFileAndOnlyIt) {
   EXPECT_EQ(found.tuning.values(), mine.tuning.values());
   EXPECT_EQ(found.why, tune::default_tuning_path(key).string());
   Context tuned(device, found.tuning);
-  EXPECT_EQ(tuned.kernel_family(), Context::KernelFamily::Simt);
+  EXPECT_EQ(tuned.gemm_family(), Context::KernelFamily::Simt);
   EXPECT_EQ(tuned.gemm_simt().group, 8);
 
   // A file at that name made on another device (copied in by hand) is not used.
@@ -128,6 +128,17 @@ TEST(TuningFile, TheCommandsFindTheDevicesFileAndOnlyIt) {
   const std::string e = error_of([&] { tune::find_tuning(device); });
   EXPECT_NE(e.find(foreign + " (GESTURECL_TUNING) was tuned on Some Platform / Some Device"), std::string::npos) << e;
   EXPECT_NE(e.find("not on the selected " + key.label()), std::string::npos) << e;
+}
+
+// Without HOME (and the other two), there is no tuning folder: the defaults, and tune says why.
+TEST(TuningFile, WithoutAnyCacheFolderTheCommandsTakeTheDefaults) {
+  testing::ScopedEnv a("GESTURECL_CACHE_DIR", nullptr), b("XDG_CACHE_HOME", nullptr), c("HOME", nullptr);
+  testing::ScopedEnv d("GESTURECL_TUNING", nullptr);
+  const tune::TuningChoice choice = tune::find_tuning(test_context().device());
+  EXPECT_TRUE(choice.tuning.empty());
+  EXPECT_NE(choice.why.find("none of GESTURECL_CACHE_DIR, XDG_CACHE_HOME and HOME is set"), std::string::npos)
+      << choice.why;
+  EXPECT_NE(error_of([] { tune::tuning_dir(); }).find("no folder for tuning files"), std::string::npos);
 }
 
 TEST(TuningFile, DevicesWithTheSameNamesButAnotherDriverGetAnotherFile) {

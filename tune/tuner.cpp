@@ -17,10 +17,12 @@
 #include "backend/profiling.hpp"
 #include "conformance/compare.hpp"
 #include "conformance/random.hpp"
+#include "conformance/reference/batchnorm.hpp"
 #include "conformance/reference/gemm.hpp"
 #include "conformance/reference/gru.hpp"
 #include "conformance/reference/lstm.hpp"
 #include "conformance/rnn_util.hpp"
+#include "nn/layers/batchnorm.hpp"
 #include "nn/layers/gru.hpp"
 #include "nn/layers/lstm.hpp"
 #include "nn/ops/gemm.hpp"
@@ -215,6 +217,43 @@ std::vector<Case> gru_cases(References& refs) {
   return cases;
 }
 
+std::vector<Case> batchnorm_cases(References& refs) {
+  const int R = 6400, F = 256;
+  const double eps = 1e-3, momentum = 0.99;
+  const std::string name = "fwd+bwd training R" + std::to_string(R) + " F" + std::to_string(F);
+  return {{name, [=, key = "batchnorm " + name, &refs](Context& ctx) {
+    const auto x = random_values(size_t(R) * F, 651, -2.0, 3.0);
+    const auto gamma = random_values(F, 652, 0.5, 1.5), beta = random_values(F, 653), dy = random_values(x.size(), 654);
+    auto bn = std::make_shared<nn::BatchNorm>(ctx, "bn", F, static_cast<float>(momentum), static_cast<float>(eps));
+    bn->weight.value.upload(to_float(gamma));
+    bn->bias.value.upload(to_float(beta));
+    auto x_dev = std::make_shared<Buffer<float>>(ctx, to_float(x));
+    auto y = std::make_shared<Buffer<float>>(ctx, x.size());
+    auto dy_dev = std::make_shared<Buffer<float>>(ctx, to_float(dy));
+    auto dx = std::make_shared<Buffer<float>>(ctx, x.size());
+    auto work = [=] {
+      bn->forward(*x_dev, R, *y, true);
+      bn->backward(*dy_dev, dx.get());
+    };
+    auto run = [=, &refs]() -> std::string {
+      work();
+      auto& ref = refs[key];
+      if (ref.empty()) {
+        const reference::BatchNormStats stats = reference::batch_stats(R, F, x);
+        const auto g = reference::batchnorm_backward(R, F, x, gamma, stats, eps, dy, true);
+        ref = {reference::batchnorm_forward(R, F, x, gamma, beta, stats, eps), g.dx, g.dgamma};
+      }
+      const Tolerance tol{3e-5 * std::sqrt(double(R)), 2e-4};
+      for (const std::string& m : {mismatch("y", y->download(), ref[0], {1e-4, 1e-4}), mismatch("dx", dx->download(), ref[1], tol),
+                                   mismatch("weight.grad", bn->weight.grad.download(), ref[2], tol)}) {
+        if (!m.empty()) return m;
+      }
+      return "";
+    };
+    return CaseRun{run, work};
+  }}};
+}
+
 Tuning with(const Tuning& base, const std::vector<std::pair<std::string, std::string>>& values) {
   Tuning t = base;
   for (const auto& [name, value] : values) t.set(name, value);
@@ -267,6 +306,12 @@ Plan plan_group(const std::string& group, const DeviceInfo& device, const Tuning
       if (d.local) v.push_back({"gemm.simt_depth", std::to_string(d.depth)});
       plan.defaults = with(base, v);
     }
+  } else if (group == "batchnorm") {
+    for (const char* n : {"16", "1"}) {
+      plan.candidates.push_back({with(base, {{"batchnorm.features_per_item", n}}),
+                                 std::string(n) + (n[0] == '1' && n[1] == '\0' ? " feature" : " features") + " per work-item"});
+    }
+    plan.defaults = with(base, {{"batchnorm.features_per_item", std::to_string(plain.batchnorm_features_per_item())}});
   } else {
     // Fused steps with either register tile, or each step as a GEMM (the device's GEMM shape:
     // the SIMT one on a SIMT device) and a pointwise kernel, where the tile does not matter.
@@ -319,7 +364,7 @@ TuneReport run_tuner(const DeviceInfo& device, const TuneOptions& options) {
   const std::vector<std::string> all = tuning_groups();
   for (const std::string& g : options.groups) {
     if (std::find(all.begin(), all.end(), g) == all.end()) {
-      throw std::invalid_argument("tune: no group '" + g + "' (the groups: gemm, lstm, gru)");
+      throw std::invalid_argument("tune: no group '" + g + "' (the groups: gemm, lstm, gru, batchnorm)");
     }
   }
   TuneReport report;
@@ -343,7 +388,10 @@ TuneReport run_tuner(const DeviceInfo& device, const TuneOptions& options) {
     if (!options.groups.empty() && std::find(options.groups.begin(), options.groups.end(), group) == options.groups.end()) {
       continue;
     }
-    const std::vector<Case> cases = group == "gemm" ? gemm_cases(refs) : group == "lstm" ? lstm_cases(refs) : gru_cases(refs);
+    const std::vector<Case> cases = group == "gemm"        ? gemm_cases(refs)
+                                    : group == "lstm"      ? lstm_cases(refs)
+                                    : group == "gru"       ? gru_cases(refs)
+                                                           : batchnorm_cases(refs);
     Plan plan = plan_group(group, device, base, options.quick);
     GroupResult result;
     result.group = group;

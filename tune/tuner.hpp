@@ -1,5 +1,5 @@
-// `gesturecl tune`: for each group of tunable kernels (gemm, lstm, gru; backend/tuning.hpp), every
-// candidate set of its parameters is built in a fresh Context on the device, run once on the
+// `gesturecl tune`: for each group of tunable kernels (gemm, lstm, gru, batchnorm;
+// backend/tuning.hpp), every candidate set of its parameters is built in a fresh Context on the device, run once on the
 // group's cases at the paper's shapes and checked against the double-precision host references
 // of conformance/reference/ (the tolerances `gesturecl conformance` uses), then, if it passed,
 // timed: the median of 5 runs per case (--quick: 3), or of as many as fit 3 s (--quick: 1 s),
@@ -17,6 +17,7 @@
 //   lstm  forward + backward, T 100, B 32, I = H = 256
 //   gru   forward + backward at the same shape, and forward alone at B = 1 over 400 steps (the
 //         generator's path)
+//   batchnorm  training forward + backward over 6400 rows x 256 features
 // The candidates:
 //   gemm  the CPU shape with either register tile; the SIMT shape at every work-group side,
 //         outputs per work-item, and staging (direct, or local memory at each slice depth).
@@ -24,6 +25,7 @@
 //         and the device's default staging.
 //   lstm, gru  fused steps with either register tile, or each step as a GEMM and a pointwise
 //         kernel.
+//   batchnorm  16 features per work-item (one float16) or 1.
 #pragma once
 
 #include <ostream>

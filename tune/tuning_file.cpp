@@ -151,7 +151,13 @@ TuningChoice find_tuning(const DeviceInfo& device) {
     choice.why = value + " (GESTURECL_TUNING)";
     return choice;
   }
-  const fs::path path = default_tuning_path(key);
+  fs::path path;
+  try {
+    path = default_tuning_path(key);
+  } catch (const TuningFileError& e) {  // no HOME (a service's environment): no file, not a failure
+    choice.why = std::string("none (") + e.what() + "): defaults";
+    return choice;
+  }
   std::error_code ec;
   if (!fs::exists(path, ec)) {
     choice.why = "none (no file at " + path.string() + "; gesturecl tune writes one): defaults";

@@ -14,7 +14,8 @@
 //   $GESTURECL_TUNING = FILE   that file, which must be for the selected device;
 //   otherwise                  tuning_dir()/<device slug>.json when it exists.
 // tuning_dir() is $GESTURECL_CACHE_DIR/tuning, else $XDG_CACHE_HOME/gesturecl/tuning, else
-// $HOME/.cache/gesturecl/tuning. A file that is not a tuning file, or names a parameter or
+// $HOME/.cache/gesturecl/tuning (none of them set: no file, the defaults). A file that is not a
+// tuning file, or names a parameter or
 // value that does not exist, is an error naming the file and the place, never silently ignored.
 #pragma once
 

@@ -2,6 +2,10 @@
 
 namespace gesturecl::nn {
 
+namespace {
+std::string option(int per_item) { return "-DBN_PER_ITEM=" + std::to_string(per_item); }
+}  // namespace
+
 BatchNorm::BatchNorm(Context& ctx, const std::string& prefix, int features, float momentum,
                      float epsilon)
     : weight(ctx, prefix + ".weight", {features}),
@@ -10,13 +14,14 @@ BatchNorm::BatchNorm(Context& ctx, const std::string& prefix, int features, floa
       running_var(ctx, std::vector<float>(features, 1.0f)),
       running_mean_name(prefix + ".running_mean"),
       running_var_name(prefix + ".running_var"),
-      forward_train_(ctx, {"batchnorm.cl"}, "batchnorm_forward_train"),
-      forward_infer_(ctx, {"batchnorm.cl"}, "batchnorm_forward_infer"),
-      backward_(ctx, {"batchnorm.cl"}, "batchnorm_backward"),
-      sums_(ctx, {"batchnorm.cl"}, "batchnorm_sums"),
-      forward_apply_(ctx, {"batchnorm.cl"}, "batchnorm_forward_apply"),
-      backward_sums_(ctx, {"batchnorm.cl"}, "batchnorm_backward_sums"),
-      backward_apply_(ctx, {"batchnorm.cl"}, "batchnorm_backward_apply"),
+      per_item_(ctx.batchnorm_features_per_item()),
+      forward_train_(ctx, {"batchnorm.cl"}, "batchnorm_forward_train", option(per_item_)),
+      forward_infer_(ctx, {"batchnorm.cl"}, "batchnorm_forward_infer", option(per_item_)),
+      backward_(ctx, {"batchnorm.cl"}, "batchnorm_backward", option(per_item_)),
+      sums_(ctx, {"batchnorm.cl"}, "batchnorm_sums", option(per_item_)),
+      forward_apply_(ctx, {"batchnorm.cl"}, "batchnorm_forward_apply", option(per_item_)),
+      backward_sums_(ctx, {"batchnorm.cl"}, "batchnorm_backward_sums", option(per_item_)),
+      backward_apply_(ctx, {"batchnorm.cl"}, "batchnorm_backward_apply", option(per_item_)),
       F_(features),
       momentum_(momentum),
       epsilon_(epsilon),
@@ -32,8 +37,7 @@ void BatchNorm::forward(const Buffer<float>& x, int R, Buffer<float>& y, bool tr
   R_ = R;
   train_ = train;
   x_ = &x;
-  // Sixteen features a work-item (kernels/batchnorm.cl), in work-groups of one.
-  const Range items((static_cast<std::size_t>(F_) + 15) / 16), local(1);
+  const Range items = grid(), local = group();
   synced_ = train && distributed(replicas_);
   if (synced_) {
     // Equal shares: the global batch has count() * R rows.
@@ -61,7 +65,7 @@ void BatchNorm::backward(const Buffer<float>& dy, Buffer<float>* dx) {
   Buffer<float>* dgamma = weight.frozen ? nullptr : &weight.grad;
   Buffer<float>* dbeta = bias.frozen ? nullptr : &bias.grad;
   if (synced_) {
-    const Range items((static_cast<std::size_t>(F_) + 15) / 16), local(1);
+    const Range items = grid(), local = group();
     backward_sums_.args(grad_sums_, dy, *x_, mean_, inv_std_, dgamma, dbeta, R_, F_).launch(items, local);
     if (dx == nullptr) return;
     replicas_->sum(grad_sums_, 2 * size_t(F_));
@@ -71,7 +75,7 @@ void BatchNorm::backward(const Buffer<float>& dy, Buffer<float>* dx) {
   }
   backward_.args(dx, dy, *x_, weight.value, mean_, inv_std_, dgamma, dbeta, R_, F_,
                  train_ ? 1 : 0)
-      .launch(Range((static_cast<std::size_t>(F_) + 15) / 16), Range(1));
+      .launch(grid(), group());
 }
 
 }  // namespace gesturecl::nn

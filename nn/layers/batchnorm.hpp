@@ -39,6 +39,12 @@ class BatchNorm {
   std::string running_mean_name, running_var_name;
 
  private:
+  // Features per work-item (Context::batchnorm_features_per_item: 16 in the CPU family, 1 in
+  // the SIMT one), the grid over the features and its work-group: one work-item per group in
+  // the CPU family (each is a float16 loop), up to 64 lanes in the SIMT one.
+  int per_item_;
+  Range grid() const { return Range((static_cast<std::size_t>(F_) + per_item_ - 1) / per_item_); }
+  Range group() const { return Range(per_item_ == 1 ? 64 : 1); }
   Kernel forward_train_, forward_infer_, backward_;
   Kernel sums_, forward_apply_, backward_sums_, backward_apply_;  // with replicas
   int F_;

@@ -22,7 +22,7 @@ std::string simt_option(const Context& ctx) {
 Gemm::Gemm(Context& ctx)
     : ctx_(ctx),
       ops_(ctx),
-      simt_(ctx.kernel_family() == Context::KernelFamily::Simt),
+      simt_(ctx.gemm_family() == Context::KernelFamily::Simt),
       nn_(ctx, {"gemm.cl"}, "gemm_nn", tile_option(ctx)),
       tn_(ctx, {"gemm.cl"}, "gemm_tn", tile_option(ctx)),
       nt_(ctx, {"gemm.cl"}, "gemm_nt", tile_option(ctx)),

@@ -17,7 +17,7 @@ checked=0
 for p in "${programs[@]}"; do
   (cd "$dir" && cat $p) > "$tmp/program.cl"
   for options in "-DGESTURECL_WIDE_VECTORS=1 -DGESTURECL_FMA=fma -DGESTURECL_HAS_FP64=1 -DGESTURECL_DEVICE_CPU=1 -DGESTURECL_NATIVE_PREFETCH=1 -DGEMM_SIMT_LOCAL=1" \
-                 "-DGESTURECL_WIDE_VECTORS=0 -DGESTURECL_FMA=mad -DGESTURECL_HAS_FP64=0 -DGESTURECL_DEVICE_GPU=1 -DGESTURECL_NATIVE_PREFETCH=0 -DGEMM_SIMT_LOCAL=0"; do
+                 "-DGESTURECL_WIDE_VECTORS=0 -DGESTURECL_FMA=mad -DGESTURECL_HAS_FP64=0 -DGESTURECL_DEVICE_GPU=1 -DGESTURECL_NATIVE_PREFETCH=0 -DGEMM_SIMT_LOCAL=0 -DBN_PER_ITEM=1"; do
     # shellcheck disable=SC2086
     out=$(clang -x cl -cl-std=CL1.2 -Xclang -finclude-default-header -fsyntax-only -Wall -Wextra $options "$tmp/program.cl" 2>&1)
     checked=$((checked + 1))
