@@ -47,7 +47,8 @@ Command add_tune_command(CLI::App& cli, const GlobalOptions& global);
 
 // The tuning every command builds its kernels with on `device`: its tuning file, or
 // $GESTURECL_TUNING (tune/tuning_file.hpp, find_tuning); with --verbose, a line saying which.
-Tuning device_tuning(const DeviceInfo& device);
+// selected = false for a device used beside the selected one (tune/tuning_file.hpp).
+Tuning device_tuning(const DeviceInfo& device, bool selected = true);
 
 // Checks shared by several commands' options.
 // A seed: a decimal integer in [0, 2^64); "-1", "", "1.5", "0x10" and values past 2^64 refused.

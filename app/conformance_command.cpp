@@ -37,7 +37,7 @@ int run_conformance(const GlobalOptions& global, const ConformanceArgs& args) {
   if (!args.no_peer) {
     for (const DeviceInfo& d : list_devices()) {
       if (d.platform_name != "Portable Computing Language") continue;
-      if (d.device() != ctx.device().device()) peer = std::make_unique<Context>(d, device_tuning(d));
+      if (d.device() != ctx.device().device()) peer = std::make_unique<Context>(d, device_tuning(d, false));
       break;
     }
   }

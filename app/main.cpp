@@ -45,8 +45,8 @@ std::uint64_t seed_value(const std::string& checked_text) {
   return v;
 }
 
-Tuning device_tuning(const DeviceInfo& device) {
-  tune::TuningChoice choice = tune::find_tuning(device);
+Tuning device_tuning(const DeviceInfo& device, bool selected) {
+  tune::TuningChoice choice = tune::find_tuning(device, selected);
   if (verbosity() == Verbosity::Verbose) std::cerr << "[gesturecl] tuning: " << choice.why << "\n";
   return std::move(choice.tuning);
 }

@@ -133,7 +133,7 @@ void write_tuning_file(const fs::path& path, const TuningFile& file) {
   io::write_file_atomic(path.string(), doc.dump(2) + "\n");
 }
 
-TuningChoice find_tuning(const DeviceInfo& device) {
+TuningChoice find_tuning(const DeviceInfo& device, bool selected) {
   const DeviceKey key = DeviceKey::of(device);
   TuningChoice choice;
   if (const char* v = std::getenv("GESTURECL_TUNING"); v != nullptr && *v != '\0') {
@@ -143,6 +143,7 @@ TuningChoice find_tuning(const DeviceInfo& device) {
       return choice;
     }
     TuningFile f = read_tuning_file(value);
+    if (f.key != key && !selected) return find_tuning_file(device, key);
     if (f.key != key) {
       throw TuningFileError(value + " (GESTURECL_TUNING) was tuned on " + f.key.label() + ", not on the selected " +
                             key.label() + ": run gesturecl tune on this device");
@@ -151,6 +152,11 @@ TuningChoice find_tuning(const DeviceInfo& device) {
     choice.why = value + " (GESTURECL_TUNING)";
     return choice;
   }
+  return find_tuning_file(device, key);
+}
+
+TuningChoice find_tuning_file(const DeviceInfo&, const DeviceKey& key) {
+  TuningChoice choice;
   fs::path path;
   try {
     path = default_tuning_path(key);

@@ -71,11 +71,15 @@ void write_tuning_file(const std::filesystem::path& path, const TuningFile& file
 
 // The tuning a command uses on `device` (see the top of this file), with why: the file's path,
 // or the reason none is used. Throws TuningFileError for a bad file, or a $GESTURECL_TUNING file
-// made on another device (naming both).
+// made on another device than the selected one (naming both). selected = false: a second device
+// a command uses beside the selected one (conformance's time peer), which takes a
+// $GESTURECL_TUNING file only when it is its own, and otherwise its file in the tuning folder.
 struct TuningChoice {
   Tuning tuning;
   std::string why;  // "/root/.cache/gesturecl/tuning/x.json", "none (no file ...)", "off (...)"
 };
-TuningChoice find_tuning(const DeviceInfo& device);
+TuningChoice find_tuning(const DeviceInfo& device, bool selected = true);
+// The device's file in the tuning folder alone (no $GESTURECL_TUNING), as find_tuning reads it.
+TuningChoice find_tuning_file(const DeviceInfo& device, const DeviceKey& key);
 
 }  // namespace gesturecl::tune

@@ -73,6 +73,19 @@ out=$(GESTURECL_TUNING="$dir/other.json" "$exe" smoke 2>&1); status=$?
 set -e
 [[ $status == 1 && $out == *"$dir/other.json (GESTURECL_TUNING) was tuned on "*"another device"*"not on the selected"* ]] ||
   fail "a file of another device: $status $out"
+# conformance's PoCL time peer is another device: a GESTURECL_TUNING file of the selected device
+# is not forced on it (the peer takes its own file, if any).
+if tests_rusticl=$(dirname "$0")/../drivers/run_rusticl.sh && [ -x "$tests_rusticl" ]; then
+  set +e
+  "$tests_rusticl" true > /dev/null 2>&1; have_rusticl=$?
+  set -e
+  if [ "$have_rusticl" == 0 ]; then
+    "$tests_rusticl" "$exe" --quiet tune --quick --family batchnorm -o "$dir/rusticl.json" > /dev/null
+    out=$(GESTURECL_TUNING="$dir/rusticl.json" "$tests_rusticl" "$exe" --quiet conformance --quick --family batchnorm 2>&1) ||
+      fail "conformance on rusticl with its tuning file and PoCL as the peer: $out"
+    [[ $out == *"batchnorm   pass"*"x"* ]] || fail "the peer's time column: $out"
+  fi
+fi
 # tune -o onto it refuses to overwrite another device's file.
 set +e
 out=$("$exe" tune --quick --family gru -o "$dir/other.json" 2>&1); status=$?
