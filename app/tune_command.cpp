@@ -46,8 +46,17 @@ int run_tune(const GlobalOptions& global, const TuneArgs& args) {
   options.progress = global.quiet ? nullptr : &std::cerr;
   const tune::TuneReport report = tune::run_tuner(device, options);
   std::cout << tune::format_report(report);
+  // The measured groups' values replace all the file held for them (a SIMT shape's sizes do not
+  // outlive a CPU-shape winner); the other groups' stay.
+  Tuning merged;
+  for (const auto& [name, value] : file.tuning.values()) {
+    bool measured = false;
+    for (const tune::GroupResult& g : report.groups) measured = measured || name.rfind(g.group + ".", 0) == 0;
+    if (!measured) merged.set(name, value);
+  }
   const Tuning best = report.best();
-  for (const auto& [name, value] : best.values()) file.tuning.set(name, value);
+  for (const auto& [name, value] : best.values()) merged.set(name, value);
+  file.tuning = merged;
   file.tuned_json = tune::report_json(report, file.tuned_json);
   tune::write_tuning_file(path, file);
   std::cout << "tune: wrote " << path.string() << " (" << file.tuning.describe() << ")\n";

@@ -307,10 +307,8 @@ Plan plan_group(const std::string& group, const DeviceInfo& device, const Tuning
       plan.defaults = with(base, v);
     }
   } else if (group == "batchnorm") {
-    for (const char* n : {"16", "1"}) {
-      plan.candidates.push_back({with(base, {{"batchnorm.features_per_item", n}}),
-                                 std::string(n) + (n[0] == '1' && n[1] == '\0' ? " feature" : " features") + " per work-item"});
-    }
+    plan.candidates.push_back({with(base, {{"batchnorm.features_per_item", "16"}}), "16 features per work-item"});
+    plan.candidates.push_back({with(base, {{"batchnorm.features_per_item", "1"}}), "1 feature per work-item"});
     plan.defaults = with(base, {{"batchnorm.features_per_item", std::to_string(plain.batchnorm_features_per_item())}});
   } else {
     // Fused steps with either register tile, or each step as a GEMM (the device's GEMM shape:
