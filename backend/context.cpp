@@ -51,8 +51,6 @@ Context::Context(DeviceInfo device, Tuning tuning) : device_(std::move(device)),
     const auto tuned = tuning_.get(tile_parameters[user]);
     wide_tiles_[user] = tile_forced || !tuned ? wide_vectors_ : *tuned == "wide";
   }
-  if (const auto v = tuning_.get("lstm.steps")) fused_steps_[int(TileUser::Lstm)] = *v == "fused";
-  if (const auto v = tuning_.get("gru.steps")) fused_steps_[int(TileUser::Gru)] = *v == "fused";
   gemm_simt_.local = device_.local_mem_dedicated;
   if (const auto v = tuning_.get("gemm.simt_group")) gemm_simt_.group = std::stoi(*v);
   if (const auto v = tuning_.get("gemm.simt_outputs")) gemm_simt_.outputs = std::stoi(*v);
@@ -157,6 +155,15 @@ int Context::batchnorm_features_per_item() {
   const auto tuned = tuning_.get("batchnorm.features_per_item");
   if (tuned && (forced == nullptr || *forced == '\0')) return std::stoi(*tuned);
   return kernel_family() == KernelFamily::Simt ? 1 : 16;
+}
+
+Context::RecurrentSteps Context::recurrent_steps(TileUser user) {
+  const char* forced = std::getenv("GESTURECL_KERNEL_FAMILY");
+  const auto tuned = tuning_.get(user == TileUser::Gru ? "gru.steps" : "lstm.steps");
+  if (tuned && (forced == nullptr || *forced == '\0')) {
+    return *tuned == "fused" ? RecurrentSteps::Fused : *tuned == "simt" ? RecurrentSteps::Simt : RecurrentSteps::Gemm;
+  }
+  return kernel_family() == KernelFamily::Simt ? RecurrentSteps::Simt : RecurrentSteps::Fused;
 }
 
 bool Context::timestamps_usable() {

@@ -63,9 +63,18 @@ class Context {
     return wide_tile(user) ? "-DGESTURECL_WIDE_VECTORS=1" : "-DGESTURECL_WIDE_VECTORS=0";
   }
 
-  // Whether the recurrent layers of `user` (Lstm or Gru) run each time step as one fused kernel
-  // (the default) or as a GEMM and a pointwise kernel: the tuning's lstm.steps and gru.steps.
-  bool fused_steps(TileUser user) const { return fused_steps_[int(user)]; }
+  // How the recurrent layers of `user` (Lstm or Gru) run each time step: Fused, one kernel in
+  // the CPU shape (a few work-items, each a register tile of sequences x units); Simt, one kernel
+  // in the SIMT shape (a work-item per hidden unit of up to four sequences, in work-groups that
+  // share the recurrent product: rnn.cl's RNN_SIMT_*); Gemm, a GEMM (the device's GEMM family) and a
+  // pointwise kernel. The tuning's lstm.steps and gru.steps where it has them, else the
+  // device's family (kernel_family(): cpu -> Fused, simt -> Simt); $GESTURECL_KERNEL_FAMILY
+  // overrides the tuning, as for the batch norm.
+  enum class RecurrentSteps { Fused, Simt, Gemm };
+  RecurrentSteps recurrent_steps(TileUser user);
+  static const char* steps_name(RecurrentSteps s) {
+    return s == RecurrentSteps::Fused ? "fused" : s == RecurrentSteps::Simt ? "simt" : "gemm";
+  }
 
   // The SIMT GEMM's shape (kernels/gemm_simt.cl): work-groups of up to group x group
   // work-items, each computing outputs x outputs of C; local: operands staged in local memory
@@ -168,7 +177,6 @@ class Context {
   Tuning tuning_;
   bool wide_vectors_ = false;
   bool wide_tiles_[3] = {false, false, false};
-  bool fused_steps_[3] = {true, true, true};
   GemmSimtShape gemm_simt_;
   int family_ = -1;  // KernelFamily, -1 until kernel_family() decides
   std::string family_reason_;

@@ -15,9 +15,9 @@ const std::vector<TuningParameter>& tuning_parameters() {
       {"gemm.simt_depth", {"8", "16", "32"}, "simt shape, staged: the k depth of a slice"},
       {"batchnorm.features_per_item", {"1", "16"}, "batch norm: features per work-item (16: one float16, the CPU shape)"},
       {"lstm.register_tile", {"wide", "passes"}, "the LSTM's fused steps: one pass of 8 x 32, or passes of 16 columns"},
-      {"lstm.steps", {"fused", "gemm"}, "the LSTM's time steps: one fused kernel each, or a GEMM and a pointwise kernel"},
+      {"lstm.steps", {"fused", "simt", "gemm"}, "the LSTM's time steps: one fused kernel each in the CPU shape or the SIMT shape, or a GEMM and a pointwise kernel"},
       {"gru.register_tile", {"wide", "passes"}, "the GRU's fused steps: one pass of 8 x 32, or passes of 16 columns"},
-      {"gru.steps", {"fused", "gemm"}, "the GRU's time steps: one fused kernel each, or a GEMM and a pointwise kernel"},
+      {"gru.steps", {"fused", "simt", "gemm"}, "the GRU's time steps: one fused kernel each in the CPU shape or the SIMT shape, or a GEMM and a pointwise kernel"},
   };
   return parameters;
 }

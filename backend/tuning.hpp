@@ -33,11 +33,12 @@ struct TuningParameter {
 //   gemm.simt_depth      8 | 16 | 32    the k depth of a staged slice (GEMM_SIMT_TK)
 //   batchnorm.features_per_item  1 | 16  features per work-item of kernels/batchnorm.cl
 //   lstm.register_tile   wide | passes  the LSTM's fused steps (kernels/rnn.cl, lstm.cl)
-//   lstm.steps           fused | gemm   a fused kernel per time step, or the step's product as a
-//                                       GEMM (the SIMT shape on a SIMT device) and a pointwise
-//                                       kernel (nn::Lstm::fused_step)
+//   lstm.steps   fused | simt | gemm    a fused kernel per time step in the CPU shape or the SIMT
+//                                       shape (lstm_forward_step_simt, ...), or the step's
+//                                       product as a GEMM (the SIMT shape on a SIMT device) and a
+//                                       pointwise kernel (nn::Lstm::steps, Context::recurrent_steps)
 //   gru.register_tile    wide | passes  the GRU's fused steps (kernels/rnn.cl, gru.cl)
-//   gru.steps            fused | gemm   the same for the GRU (nn::Gru::fused_step)
+//   gru.steps    fused | simt | gemm    the same for the GRU (nn::Gru::steps)
 const std::vector<TuningParameter>& tuning_parameters();
 
 // The operation groups the parameters belong to, in order: "gemm", "lstm", "gru", "batchnorm".

@@ -260,3 +260,101 @@ __kernel void gru_backward_step(__global const float* Wp, __global float* dHR, c
     }
   }
 }
+
+// ---- The SIMT shape of the two fused steps (rnn.cl's RNN_SIMT_*): a work-item per hidden unit
+// j (global id 0) of up to RNN_SIMT_FWD_RPI or _BWD_RPI sequences, in work-groups of units x rows, the same
+// arguments as gru_forward_step and gru_backward_step but the weights as the lanes read them:
+// Wt = W_hh^T (H, 3H) for the forward (a lane's gate columns j, H + j, 2H + j), Whh = W_hh
+// (3H, H) for the backward's dhrec = dHR_next W_hh.
+#if RNN_SIMT_LOCAL
+#define GRU_SIMT_SLICES(RPI, Q)                                                                        \
+  __local float As[RNN_SIMT_ROWS * RPI * RNN_SIMT_TK], Ws[RNN_SIMT_TK * Q * RNN_SIMT_UNITS]
+#else
+#define GRU_SIMT_SLICES(RPI, Q) __local float As[1], Ws[1]  /* not staged: unused */
+#endif
+
+// gru_forward_step's step for lane j's sequences: HR_t = hd_prev W_hh^T + b_hh for the three
+// gates (stored: the backward reads them), then the update of gru_forward_pointwise.
+__kernel void gru_forward_step_simt(__global const float* Wt, __global float* XP, const int xp_off,
+                                    __global float* HR, __global const float* bias_hh,
+                                    __global float* hs, __global float* hd, const int h_prev_off,
+                                    const int h_off, __global const float* mask_h,
+                                    __global float* out, const int out_off, const int ld_out,
+                                    const int B, const int H) {
+  GRU_SIMT_SLICES(RNN_SIMT_FWD_RPI, 3);
+  float acc[RNN_SIMT_FWD_RPI][3];
+  rnn_simt_product_gru_forward(acc, hd + h_prev_off, H, B, Wt, 3 * H, H, H, H, As, Ws);
+  const int j = get_global_id(0);
+  if (j >= H) return;
+  const int G3 = 3 * H, R = rnn_simt_rpi(B, RNN_SIMT_FWD_RPI), b0 = rnn_simt_row0(R);
+  const float br = bias_hh[j], bz = bias_hh[H + j], bn = bias_hh[2 * H + j];
+#pragma unroll
+  for (int i = 0; i < RNN_SIMT_FWD_RPI; ++i) {
+    const int b = b0 + i * (int)get_local_size(1);
+    if (i >= R || b >= B) continue;
+    __global float* hr = HR + xp_off + b * G3 + j;
+    const float hr_r = acc[i][0] + br, hr_z = acc[i][1] + bz, hr_n = acc[i][2] + bn;
+    hr[0] = hr_r;
+    hr[H] = hr_z;
+    hr[2 * H] = hr_n;
+    __global float* x = XP + xp_off + b * G3 + j;
+    const float r = rnn_sigmoid(x[0] + hr_r);
+    const float z = rnn_sigmoid(x[H] + hr_z);
+    const float n = rnn_tanh(x[2 * H] + r * hr_n);
+    x[0] = r;
+    x[H] = z;
+    x[2 * H] = n;
+    const int bj = b * H + j;
+    const float h = (1.0f - z) * n + z * hs[h_prev_off + bj];
+    hs[h_off + bj] = h;
+    hd[h_off + bj] = mask_h ? h * mask_h[bj] : h;
+    out[out_off + b * ld_out + j] = h;
+  }
+}
+
+// gru_backward_step's step for lane j's sequences: dhrec = dHR_next (B, 3H) x W_hh (3H, H) at
+// (b, j) (when has_next), kept in registers (dhrec is not written), then gru_backward_pointwise's
+// update.
+__kernel void gru_backward_step_simt(__global const float* Whh, __global float* dHR, const int next_off,
+                                     const int has_next, const int xp_off,
+                                     __global const float* XP, __global const float* HR,
+                                     __global const float* hs, const int h_prev_off,
+                                     __global const float* dH, const int dh_off, const int ld_dh,
+                                     __global float* dhrec, __global const float* mask_h,
+                                     __global float* carry, __global float* dXP, const int B,
+                                     const int H) {
+  GRU_SIMT_SLICES(RNN_SIMT_BWD_RPI, 1);
+  (void)dhrec;
+  const int G3 = 3 * H;
+  float rec[RNN_SIMT_BWD_RPI][1];
+  if (has_next) rnn_simt_product_backward(rec, dHR + next_off, G3, B, Whh, H, 0, G3, H, As, Ws);
+  const int j = get_global_id(0);
+  if (j >= H) return;
+  const int R = rnn_simt_rpi(B, RNN_SIMT_BWD_RPI), b0 = rnn_simt_row0(R);
+#pragma unroll
+  for (int i = 0; i < RNN_SIMT_BWD_RPI; ++i) {
+    const int b = b0 + i * (int)get_local_size(1);
+    if (i >= R || b >= B) continue;
+    const int bj = b * H + j;
+    float dh = carry[bj];
+    if (dH) dh += dH[dh_off + b * ld_dh + j];
+    if (has_next) dh += mask_h ? rec[i][0] * mask_h[bj] : rec[i][0];
+    __global const float* g = XP + xp_off + b * G3 + j;
+    const float r = g[0], z = g[H], n = g[2 * H];
+    const float hn = HR[xp_off + b * G3 + 2 * H + j];
+    const float h_prev = hs[h_prev_off + bj];
+    carry[bj] = dh * z;
+    const float da_n = dh * (1.0f - z) * (1.0f - n * n);
+    const float da_r = da_n * hn * r * (1.0f - r);
+    const float da_z = dh * (h_prev - n) * z * (1.0f - z);
+    __global float* dx = dXP + xp_off + b * G3 + j;
+    __global float* dr = dHR + xp_off + b * G3 + j;
+    dx[0] = da_r;
+    dx[H] = da_z;
+    dx[2 * H] = da_n;
+    dr[0] = da_r;
+    dr[H] = da_z;
+    dr[2 * H] = da_n * r;
+  }
+}
+#undef GRU_SIMT_SLICES

@@ -101,7 +101,7 @@ __kernel void lstm_gate_blocks(__global float* Wb, __global const float* W, cons
 // launches dimension 2 of size 1. Dimension 0 is the group of 8 sequences, 1 the panel
 // (Lstm::step_items says why).
 typedef struct {
-  __global const float* Wb;
+  __global const float* Wb;  // the gate blocks; W_hh^T (H, 4H) in lstm_forward_step_simt
   __global float* G;
   int g_off;
   __global const float* bias_hh;
@@ -180,12 +180,12 @@ RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, c
 }
 
 // The kernel's parameters: each direction's in LstmForwardDir's order (set n), then the shared.
-#define LSTM_FORWARD_DIR(n)                                                                       \
-  __global const float *Wb##n, __global float *G##n, const int g_off##n,                          \
+#define LSTM_FORWARD_DIR(W, n)                                                                    \
+  __global const float *W##n, __global float *G##n, const int g_off##n,                          \
       __global const float *bias_hh##n, __global float *cs##n, const int c_prev_off##n,           \
       const int c_off##n, __global float *hd##n, const int hd_prev_off##n, const int hd_off##n,   \
       __global const float *mask_h##n, const int out_off##n
-__kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __global float* out,
+__kernel void lstm_forward_step(LSTM_FORWARD_DIR(Wb, 0), LSTM_FORWARD_DIR(Wb, 1), __global float* out,
                                 const int ld_out, const int B, const int H) {
   const int jb = get_global_id(1);
   const int b0 = get_global_id(0) * 8;
@@ -194,7 +194,6 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
   const LstmForwardDir d1 = {Wb1, G1, g_off1, bias_hh1, cs1, c_prev_off1, c_off1, hd1, hd_prev_off1, hd_off1, mask_h1, out_off1};
   lstm_forward_tile(get_global_id(2) ? d1 : d0, out, ld_out, B, H, b0, jb);
 }
-#undef LSTM_FORWARD_DIR
 
 // One backward step of eight sequences b0.. and 32 hidden units j0.. (H % 32 == 0): first
 // dhrec = dG_next (B, 4H) x W_hh (4H, H) for the tile (the gradient through the next step's
@@ -208,7 +207,7 @@ __kernel void lstm_forward_step(LSTM_FORWARD_DIR(0), LSTM_FORWARD_DIR(1), __glob
 // Two directions' arguments (picked once, as an LstmBackwardDir) and the work-items' order, as
 // lstm_forward_step.
 typedef struct {
-  __global const float* Wp;
+  __global const float* Wp;  // the column panels; W_hh (4H, H) in lstm_backward_step_simt
   __global float* dG;
   int next_off, has_next, g_off;
   __global const float* Gact;
@@ -261,14 +260,14 @@ RNN_INLINE void lstm_backward_tile(const LstmBackwardDir d, const int B, const i
 }
 
 // The kernel's parameters: each direction's in LstmBackwardDir's order (set n), then the shared.
-#define LSTM_BACKWARD_DIR(n)                                                                     \
-  __global const float *Wp##n, __global float *dG##n, const int next_off##n,                     \
+#define LSTM_BACKWARD_DIR(W, n)                                                                  \
+  __global const float *W##n, __global float *dG##n, const int next_off##n,                     \
       const int has_next##n, const int g_off##n, __global const float *Gact##n,                  \
       __global const float *cs##n, const int c_prev_off##n, const int c_off##n,                  \
       __global const float *dH##n, const int dh_off##n, const int ld_dh##n,                      \
       __global const float *dh_extra##n, __global float *dhrec##n,                               \
       __global const float *mask_h##n, __global float *dc_carry##n
-__kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), const int B,
+__kernel void lstm_backward_step(LSTM_BACKWARD_DIR(Wp, 0), LSTM_BACKWARD_DIR(Wp, 1), const int B,
                                  const int H) {
   const int j0 = get_global_id(1) * 32;
   const int b0 = get_global_id(0) * 8;
@@ -279,4 +278,115 @@ __kernel void lstm_backward_step(LSTM_BACKWARD_DIR(0), LSTM_BACKWARD_DIR(1), con
                               dH1, dh_off1, ld_dh1, dh_extra1, dhrec1, mask_h1, dc_carry1};
   lstm_backward_tile(get_global_id(2) ? d1 : d0, B, H, b0, j0);
 }
+
+// ---- The SIMT shape of the two fused steps (rnn.cl's RNN_SIMT_*): a work-item per hidden unit
+// j (global id 0) of up to RNN_SIMT_FWD_RPI or _BWD_RPI sequences (rnn_simt_rpi, rnn_simt_row0), in work-groups
+// of units x rows; dimension 2 picks the direction's argument set, as above. The same arguments
+// in the same order, but the weights as the lanes read them best: Wt = W_hh^T (H, 4H) for the
+// forward (a lane's four gate columns j, H + j, 2H + j, 3H + j; neighbouring lanes, neighbouring
+// columns), Whh = W_hh (4H, H) itself for the backward's dhrec = dG_next W_hh. The gate blocks
+// and column panels of the CPU shape would put neighbouring units 32 floats or a panel apart.
+#if RNN_SIMT_LOCAL
+#define LSTM_SIMT_SLICES(RPI, Q)                                                                       \
+  __local float As[RNN_SIMT_ROWS * RPI * RNN_SIMT_TK], Ws[RNN_SIMT_TK * Q * RNN_SIMT_UNITS]
+#else
+#define LSTM_SIMT_SLICES(RPI, Q) __local float As[1], Ws[1]  /* not staged: unused */
+#endif
+
+// lstm_forward_step's step for lane j's sequences: the four gates' recurrent product, then the
+// update of lstm_forward_pointwise.
+RNN_INLINE void lstm_forward_simt(const LstmForwardDir d, __global float* out, const int ld_out, const int B,
+                                  const int H, __local float* As, __local float* Ws) {
+  float acc[RNN_SIMT_FWD_RPI][4];
+  rnn_simt_product_lstm_forward(acc, d.hd + d.hd_prev_off, H, B, d.Wb, 4 * H, H, H, H, As, Ws);
+  const int j = get_global_id(0);
+  if (j >= H) return;
+  const int R = rnn_simt_rpi(B, RNN_SIMT_FWD_RPI), b0 = rnn_simt_row0(R);
+  const float bi = d.bias_hh[j], bf = d.bias_hh[H + j], bg = d.bias_hh[2 * H + j], bo = d.bias_hh[3 * H + j];
+#pragma unroll
+  for (int i = 0; i < RNN_SIMT_FWD_RPI; ++i) {
+    const int b = b0 + i * (int)get_local_size(1);
+    if (i >= R || b >= B) continue;
+    __global float* g = d.G + d.g_off + b * 4 * H + j;
+    const float i_g = rnn_sigmoid(acc[i][0] + g[0] + bi);
+    const float f_g = rnn_sigmoid(acc[i][1] + g[H] + bf);
+    const float g_g = rnn_tanh(acc[i][2] + g[2 * H] + bg);
+    const float o_g = rnn_sigmoid(acc[i][3] + g[3 * H] + bo);
+    g[0] = i_g;
+    g[H] = f_g;
+    g[2 * H] = g_g;
+    g[3 * H] = o_g;
+    const int bj = b * H + j;
+    const float c = f_g * d.cs[d.c_prev_off + bj] + i_g * g_g;
+    d.cs[d.c_off + bj] = c;
+    const float h = o_g * rnn_tanh(c);
+    out[d.out_off + b * ld_out + j] = h;
+    d.hd[d.hd_off + bj] = d.mask_h ? h * d.mask_h[bj] : h;
+  }
+}
+
+// The direction's set is picked by a branch, not a select of the two sets' pointers: each
+// branch reads its own arguments, the same for every lane (dimension 2's work-groups are one
+// deep, so the branch is uniform, barriers included), for a compiler that would otherwise load
+// every operand through per-lane selected pointers (llvmpipe measured the same either way).
+__kernel void lstm_forward_step_simt(LSTM_FORWARD_DIR(Wt, 0), LSTM_FORWARD_DIR(Wt, 1), __global float* out,
+                                     const int ld_out, const int B, const int H) {
+  LSTM_SIMT_SLICES(RNN_SIMT_FWD_RPI, 4);
+  if (get_global_id(2) == 0) {
+    const LstmForwardDir d0 = {Wt0, G0, g_off0, bias_hh0, cs0, c_prev_off0, c_off0, hd0, hd_prev_off0, hd_off0, mask_h0, out_off0};
+    lstm_forward_simt(d0, out, ld_out, B, H, As, Ws);
+  } else {
+    const LstmForwardDir d1 = {Wt1, G1, g_off1, bias_hh1, cs1, c_prev_off1, c_off1, hd1, hd_prev_off1, hd_off1, mask_h1, out_off1};
+    lstm_forward_simt(d1, out, ld_out, B, H, As, Ws);
+  }
+}
+
+// lstm_backward_step's step for lane j's sequences: dhrec = dG_next (B, 4H) x W_hh (4H, H) at
+// (b, j) (when has_next), kept in registers (the CPU shape's dhrec buffer is not written), then
+// the update of lstm_backward_pointwise.
+RNN_INLINE void lstm_backward_simt(const LstmBackwardDir d, const int B, const int H, __local float* As,
+                                   __local float* Ws) {
+  const int G4 = 4 * H;
+  float rec[RNN_SIMT_BWD_RPI][1];
+  if (d.has_next) rnn_simt_product_backward(rec, d.dG + d.next_off, G4, B, d.Wp, H, 0, G4, H, As, Ws);
+  const int j = get_global_id(0);
+  if (j >= H) return;
+  const int R = rnn_simt_rpi(B, RNN_SIMT_BWD_RPI), b0 = rnn_simt_row0(R);
+#pragma unroll
+  for (int i = 0; i < RNN_SIMT_BWD_RPI; ++i) {
+    const int b = b0 + i * (int)get_local_size(1);
+    if (i >= R || b >= B) continue;
+    const int bj = b * H + j;
+    float dh = d.dH ? d.dH[d.dh_off + b * d.ld_dh + j] : 0.0f;
+    if (d.dh_extra) dh += d.dh_extra[bj];
+    if (d.has_next) dh += d.mask_h ? rec[i][0] * d.mask_h[bj] : rec[i][0];
+    __global const float* g = d.Gact + d.g_off + b * G4 + j;
+    const float i_g = g[0], f_g = g[H], g_g = g[2 * H], o_g = g[3 * H];
+    const float tc = rnn_tanh(d.cs[d.c_off + bj]);
+    const float dc = d.dc_carry[bj] + dh * o_g * (1.0f - tc * tc);
+    d.dc_carry[bj] = dc * f_g;
+    __global float* dg = d.dG + d.g_off + b * G4 + j;
+    dg[0] = dc * g_g * i_g * (1.0f - i_g);
+    dg[H] = dc * d.cs[d.c_prev_off + bj] * f_g * (1.0f - f_g);
+    dg[2 * H] = dc * i_g * (1.0f - g_g * g_g);
+    dg[3 * H] = dh * tc * o_g * (1.0f - o_g);
+  }
+}
+
+// The direction's set by a branch, as lstm_forward_step_simt.
+__kernel void lstm_backward_step_simt(LSTM_BACKWARD_DIR(Whh, 0), LSTM_BACKWARD_DIR(Whh, 1), const int B,
+                                      const int H) {
+  LSTM_SIMT_SLICES(RNN_SIMT_BWD_RPI, 1);
+  if (get_global_id(2) == 0) {
+    const LstmBackwardDir d0 = {Whh0, dG0, next_off0, has_next0, g_off0, Gact0, cs0, c_prev_off0, c_off0,
+                                dH0, dh_off0, ld_dh0, dh_extra0, dhrec0, mask_h0, dc_carry0};
+    lstm_backward_simt(d0, B, H, As, Ws);
+  } else {
+    const LstmBackwardDir d1 = {Whh1, dG1, next_off1, has_next1, g_off1, Gact1, cs1, c_prev_off1, c_off1,
+                                dH1, dh_off1, ld_dh1, dh_extra1, dhrec1, mask_h1, dc_carry1};
+    lstm_backward_simt(d1, B, H, As, Ws);
+  }
+}
+#undef LSTM_SIMT_SLICES
+#undef LSTM_FORWARD_DIR
 #undef LSTM_BACKWARD_DIR

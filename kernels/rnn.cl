@@ -196,3 +196,110 @@ RNN_INLINE void rnn_tile_8x32_into(__global float* C, const int ldc, const int c
   }
 }
 #endif
+
+// ---- The SIMT shape of the fused steps (lstm_forward_step_simt, ..., Context::recurrent_steps):
+// each work-item holds one hidden unit j (global id 0) of up to RNN_SIMT_RPI sequences, in
+// work-groups of (units, rows) = local sizes (0, 1), at most RNN_SIMT_UNITS x RNN_SIMT_ROWS, so
+// that neighbouring lanes hold neighbouring units: they read neighbouring weights and write
+// neighbouring gates, cells and states, while a row of lanes shares each element of the states
+// it multiplies. Work-group g (global id 1's group) covers sequences g * wy * R .. + wy * R - 1,
+// lane ly those ly + i * wy for i < R, where R = ceil(B / global size 1), at most the kernel's
+// RNN_SIMT_FWD_RPI or RNN_SIMT_BWD_RPI: the host launches ceil(B / that) rows of work-items
+// (Recurrent::simt_grid), so R is that many where the batch allows (R rows share each weight a
+// lane loads: R x Q multiply-adds per R + Q loads instead of Q per 1 + Q), fewer for small
+// batches (R = 1 at B = 1, generation). Each work-item
+// does the recurrent product for its rows' Q outputs (the LSTM forward's four gates, the GRU's
+// three, the backward's one dhrec), then its step's pointwise update in registers: one launch a
+// step, as the CPU shape.
+//   RNN_SIMT_LOCAL 1 (local memory on chip: GPUs): the work-group cooperates on the product.
+//     Per slice of RNN_SIMT_TK along k it stages its rows' slice of A (wy * R x TK) and the slice
+//     of W its lanes need (TK x Q x wx) in local memory, each element read from global memory
+//     once per work-group instead of once per lane; a barrier, the slice's multiply-adds out of
+//     local memory, a barrier.
+//   RNN_SIMT_LOCAL 0 (local memory in global memory: llvmpipe): each lane reads its operands
+//     directly, as gemm_simt.cl's direct form.
+// The host takes the GEMM's choice (Context::gemm_simt().local, gemm.simt_local). Lanes past
+// the batch or the width read the last row or unit and store nothing; every lane reaches every
+// barrier (the callers branch on has_next only, the same for the whole launch).
+#ifndef RNN_SIMT_LOCAL
+#define RNN_SIMT_LOCAL 0
+#endif
+#define RNN_SIMT_UNITS 64  // work-items along the units, at most (the host's Recurrent::simt_local)
+#define RNN_SIMT_ROWS 16   // and down the batch
+#define RNN_SIMT_TK 16     // the k depth of a staged slice
+// Sequences per work-item, at most, of the forward and the backward steps: the host's
+// (Recurrent::simt_rows_per_item, passed as build options by Recurrent::step_options), 1 in a
+// program built without them.
+#ifndef RNN_SIMT_FWD_RPI
+#define RNN_SIMT_FWD_RPI 1
+#endif
+#ifndef RNN_SIMT_BWD_RPI
+#define RNN_SIMT_BWD_RPI 1
+#endif
+
+// This work-item's sequences: R (at most RMAX) and the first, b(i) = rnn_simt_row0(R) + i *
+// get_local_size(1).
+inline int rnn_simt_rpi(const int B, const int RMAX) {
+  return min((B + (int)get_global_size(1) - 1) / (int)get_global_size(1), RMAX);
+}
+inline int rnn_simt_row0(const int R) { return (int)get_group_id(1) * (int)get_local_size(1) * R + (int)get_local_id(1); }
+
+// rnn_simt_product_NAME: acc[i][q] = sum_k A[b(i) * lda + k] * W[k * ldw + q * qs + j] for
+// i < R (rows past R zero), q < Q, k < K, with the rows b(i) clamped to B - 1 and this lane's
+// unit j to N - 1; R at most RMAX. As and Ws: the kernel's local slices (RNN_SIMT_ROWS * RMAX *
+// TK and TK * Q * RNN_SIMT_UNITS floats).
+#define RNN_SIMT_PRODUCT(NAME, RNN_SIMT_RPI, Q)                                                     \
+  RNN_INLINE void rnn_simt_product_##NAME(float acc[RNN_SIMT_RPI][Q], __global const float* A, const int lda, \
+                                      const int B, __global const float* W, const int ldw, const int qs, \
+                                      const int K, const int N, __local float* As, __local float* Ws) { \
+    const int lx = get_local_id(0), ly = get_local_id(1);                                          \
+    const int wx = get_local_size(0), wy = get_local_size(1);                                      \
+    const int j = min((int)get_global_id(0), N - 1);                                               \
+    const int R = rnn_simt_rpi(B, RNN_SIMT_RPI), b0 = rnn_simt_row0(R);                            \
+    int row[RNN_SIMT_RPI];                                                                         \
+    _Pragma("unroll") for (int i = 0; i < RNN_SIMT_RPI; ++i) {                                     \
+      row[i] = min(b0 + i * wy, B - 1) * lda;                                                      \
+      _Pragma("unroll") for (int q = 0; q < Q; ++q) acc[i][q] = 0.0f;                              \
+    }                                                                                              \
+    if (RNN_SIMT_LOCAL) {                                                                          \
+      for (int k0 = 0; k0 < K; k0 += RNN_SIMT_TK) {                                                \
+        for (int i = 0; i < R; ++i) {                                                              \
+          for (int kk = lx; kk < RNN_SIMT_TK; kk += wx) {                                          \
+            const int k = k0 + kk;                                                                 \
+            As[(i * wy + ly) * RNN_SIMT_TK + kk] = k < K ? A[row[i] + k] : 0.0f;                   \
+          }                                                                                        \
+        }                                                                                          \
+        for (int kk = ly; kk < RNN_SIMT_TK; kk += wy) {                                            \
+          const int k = min(k0 + kk, K - 1);                                                       \
+          _Pragma("unroll") for (int q = 0; q < Q; ++q) Ws[(kk * Q + q) * wx + lx] = W[k * ldw + q * qs + j]; \
+        }                                                                                          \
+        barrier(CLK_LOCAL_MEM_FENCE);                                                              \
+        for (int kk = 0; kk < RNN_SIMT_TK; ++kk) {                                                 \
+          float w[Q];                                                                              \
+          _Pragma("unroll") for (int q = 0; q < Q; ++q) w[q] = Ws[(kk * Q + q) * wx + lx];          \
+          _Pragma("unroll") for (int i = 0; i < RNN_SIMT_RPI; ++i) {                               \
+            if (i < R) {                                                                           \
+              const float a = As[(i * wy + ly) * RNN_SIMT_TK + kk];                                \
+              _Pragma("unroll") for (int q = 0; q < Q; ++q) acc[i][q] = GESTURECL_FMA(a, w[q], acc[i][q]); \
+            }                                                                                      \
+          }                                                                                        \
+        }                                                                                          \
+        barrier(CLK_LOCAL_MEM_FENCE);                                                              \
+      }                                                                                            \
+    } else {                                                                                       \
+      for (int k = 0; k < K; ++k) {                                                                \
+        float w[Q];                                                                                \
+        _Pragma("unroll") for (int q = 0; q < Q; ++q) w[q] = W[k * ldw + q * qs + j];              \
+        _Pragma("unroll") for (int i = 0; i < RNN_SIMT_RPI; ++i) {                                 \
+          if (i < R) {                                                                             \
+            const float a = A[row[i] + k];                                                         \
+            _Pragma("unroll") for (int q = 0; q < Q; ++q) acc[i][q] = GESTURECL_FMA(a, w[q], acc[i][q]); \
+          }                                                                                        \
+        }                                                                                          \
+      }                                                                                            \
+    }                                                                                              \
+  }
+RNN_SIMT_PRODUCT(lstm_forward, RNN_SIMT_FWD_RPI, 4)
+RNN_SIMT_PRODUCT(gru_forward, RNN_SIMT_FWD_RPI, 3)
+RNN_SIMT_PRODUCT(backward, RNN_SIMT_BWD_RPI, 1)
+#undef RNN_SIMT_PRODUCT

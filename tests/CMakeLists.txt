@@ -111,8 +111,12 @@ endif()
 gesturecl_add_oclgrind_test(dropout_oclgrind dropout_test "Philox.*:*MaskIsIndependent*:*ApplySequence*")
 gesturecl_add_oclgrind_test(minibatch_oclgrind minibatch_test "*N3_A7_K3_C5*:*N7_A33_K7_C3*:*N21_A7_K3_C5_groups7*")
 set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
-gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}")
-# The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout). The LSTM's fused
+# The SIMT steps run at the sweep's shapes in both forms (rnn.cl's RNN_SIMT_LOCAL): read directly
+# with the sweep's cases, staged through local memory (barriers, races) at a fused-step shape
+# with batch and width tails of the work-groups.
+gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}:*SimtStaged*T4_B3_I33_H32_dropout*")
+# The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout), in the CPU shape
+# and both SIMT forms (GruFusedStep holds all three). The LSTM's CPU-shaped fused
 # forward step stays out: oclgrind 21.10 reports the .hi half of its float16 accumulators as
 # uninitialised (row 0 too, whose values PoCL, rusticl and the references agree on).
 gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}:*GruFusedStep*T4_B5_I33_H32_dropout*")

@@ -38,8 +38,9 @@ TEST(BiLstm, ReferenceBackwardMatchesFiniteDifferences) {
   EXPECT_TRUE(all_close("db_hh_reverse", g.rev.db_hh, finite_difference(pr.b_hh, loss), fd));
 }
 
-// paired: the directions' fused steps in one launch (BiLstm::paired_steps).
-void check_bilstm(const RnnCase& c, bool backward, bool paired = true) {
+// paired: the directions' fused steps in one launch (BiLstm::paired_steps); steps: how both
+// directions run their steps (unset: the context's, check_lstm).
+void check_bilstm(const RnnCase& c, bool backward, bool paired = true, std::optional<Steps> steps = std::nullopt) {
   Context& ctx = test_context();
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TB2H = size_t(s.T) * s.B * 2 * s.H, BH = size_t(s.B) * s.H;
@@ -50,6 +51,7 @@ void check_bilstm(const RnnCase& c, bool backward, bool paired = true) {
   upload_params(bilstm.reverse_direction(), pr);
   bilstm.set_dropout({c.p_input, c.p_recurrent});
   bilstm.paired_steps = paired;
+  if (steps) bilstm.forward_direction().steps = bilstm.reverse_direction().steps = *steps;
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
   EXPECT_EQ(bilstm.params()[4]->name, "bilstm.weight_ih_l0_reverse");
 
@@ -75,7 +77,7 @@ void check_bilstm(const RnnCase& c, bool backward, bool paired = true) {
 
 // The paired launches compute what the directions one after the other compute, bit for bit:
 // outputs, dx and every parameter gradient.
-void check_paired_is_sequential(const RnnCase& c) {
+void check_paired_is_sequential(const RnnCase& c, std::optional<Steps> steps = std::nullopt) {
   Context& ctx = test_context();
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TB2H = size_t(s.T) * s.B * 2 * s.H, BH = size_t(s.B) * s.H;
@@ -90,6 +92,7 @@ void check_paired_is_sequential(const RnnCase& c) {
     upload_params(bilstm.reverse_direction(), pr);
     bilstm.set_dropout({c.p_input, c.p_recurrent});
     bilstm.paired_steps = paired == 1;
+    if (steps) bilstm.forward_direction().steps = bilstm.reverse_direction().steps = *steps;
     Buffer<float> out(ctx, TB2H), dx(ctx, TBI);
     bilstm.forward(x, s.T, s.B, out, train, {5, 2, 40});
     bilstm.backward(&dout, &dh_f, &dh_r, &dx);
@@ -110,6 +113,9 @@ class BiLstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(BiLstmFusedStep, BackwardMatchesReference) { check_bilstm(GetParam(), true); }
 TEST_P(BiLstmFusedStep, UnpairedBackwardMatchesReference) { check_bilstm(GetParam(), true, false); }
 TEST_P(BiLstmFusedStep, PairedIsSequentialBitForBit) { check_paired_is_sequential(GetParam()); }
+// The SIMT shape's steps, the pair in one launch (dimension 2 of its grid) and one by one.
+TEST_P(BiLstmFusedStep, SimtBackwardMatchesReference) { check_bilstm(GetParam(), true, true, Steps::Simt); }
+TEST_P(BiLstmFusedStep, SimtPairedIsSequentialBitForBit) { check_paired_is_sequential(GetParam(), Steps::Simt); }
 INSTANTIATE_TEST_SUITE_P(Shapes, BiLstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
 class BiLstmPaper : public ::testing::TestWithParam<RnnCase> {};

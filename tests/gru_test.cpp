@@ -46,16 +46,16 @@ TEST(Gru, ReferenceBackwardMatchesFiniteDifferences) {
   }
 }
 
-// fused: the layer's fused step kernel where the shape allows it (Gru::fused_step).
-void check_gru(const RnnCase& c, bool reverse, bool backward, bool fused = true) {
-  Context& ctx = test_context();
+// steps: how the layer runs its time steps (Gru::steps); unset, the context's (check_lstm).
+void check_gru(const RnnCase& c, bool reverse, bool backward, std::optional<Steps> steps = std::nullopt,
+                Context& ctx = test_context()) {
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
   const reference::RnnParams p = random_rnn_params(s, 3, 31);
   const auto x = random_values(TBI, 32), h0 = random_values(BH, 33);
   nn::Gru gru(ctx, "gru", s.I, s.H, reverse);
   upload_params(gru, p);
-  gru.fused_step = fused;
+  if (steps) gru.steps = *steps;
   gru.dropout = {c.p_input, c.p_recurrent};
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
 
@@ -87,6 +87,9 @@ class GruSweep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(GruSweep, ForwardMatchesReference) { check_gru(GetParam(), false, false); }
 TEST_P(GruSweep, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
 TEST_P(GruSweep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, true); }
+// The SIMT shape's steps (gru_forward_step_simt, gru_backward_step_simt) at every shape of the sweep.
+TEST_P(GruSweep, SimtBackwardMatchesReference) { check_gru(GetParam(), false, true, Steps::Simt); }
+TEST_P(GruSweep, SimtReverseBackwardMatchesReference) { check_gru(GetParam(), true, true, Steps::Simt); }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, GruSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
 
@@ -104,7 +107,14 @@ std::vector<RnnCase> fused_step_shapes() {
 class GruFusedStep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(GruFusedStep, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
 TEST_P(GruFusedStep, ReverseBackwardMatchesReference) { check_gru(GetParam(), true, true); }
-TEST_P(GruFusedStep, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
+TEST_P(GruFusedStep, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, Steps::Gemm); }
+TEST_P(GruFusedStep, SimtBackwardMatchesReference) { check_gru(GetParam(), false, true, Steps::Simt); }
+TEST_P(GruFusedStep, SimtStagedBackwardMatchesReference) {
+  check_gru(GetParam(), false, true, Steps::Simt, simt_staged_context());
+}
+TEST_P(GruFusedStep, SimtStagedReverseBackwardMatchesReference) {
+  check_gru(GetParam(), true, true, Steps::Simt, simt_staged_context());
+}
 INSTANTIATE_TEST_SUITE_P(Shapes, GruFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
 
 // Where H % 32 == 0 the backward's time loop is one launch a step (gru_backward_step) instead
@@ -121,8 +131,11 @@ TEST(Gru, FusedBackwardIsOneLaunchAStep) {
     for (const bool fused : {false, true}) {
       nn::Gru gru(ctx, "gru", s.I, s.H);
       upload_params(gru, random_rnn_params(s, 3, 53));
-      gru.fused_step = fused;
+      if (!fused) gru.steps = Steps::Gemm;
       gru.forward(x, s.T, s.B, {&out, s.H, 0}, nullptr, false);
+      // The second backward is counted: the first also lays out W_hh (the CPU shape's and the
+      // GEMM steps' column panels; the SIMT steps read W_hh as it is).
+      gru.backward({&dout, s.H, 0}, nullptr, &dx, false, want_dh0 ? &dh0 : nullptr);
       const std::uint64_t before = ctx.launch_count();
       gru.backward({&dout, s.H, 0}, nullptr, &dx, false, want_dh0 ? &dh0 : nullptr);
       launches[fused] = ctx.launch_count() - before;
@@ -133,7 +146,11 @@ TEST(Gru, FusedBackwardIsOneLaunchAStep) {
 
 class GruPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(GruPaper, BackwardMatchesReference) { check_gru(GetParam(), false, true); }
-TEST_P(GruPaper, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, false); }
+TEST_P(GruPaper, UnfusedBackwardMatchesReference) { check_gru(GetParam(), false, true, Steps::Gemm); }
+TEST_P(GruPaper, SimtBackwardMatchesReference) { check_gru(GetParam(), false, true, Steps::Simt); }
+TEST_P(GruPaper, SimtStagedBackwardMatchesReference) {
+  check_gru(GetParam(), false, true, Steps::Simt, simt_staged_context());
+}
 INSTANTIATE_TEST_SUITE_P(Sizes, GruPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
 
 // At I 32, H 192, T*B 160: the input projection reads W_ih^T's panels (3H = 576) and the

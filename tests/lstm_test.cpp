@@ -56,16 +56,17 @@ TEST(Lstm, ReferenceBackwardMatchesFiniteDifferences) {
 }
 
 // Runs forward (and backward) of one case on the device and the reference and compares.
-// fused: the layer's fused step kernels where the shape allows them (Lstm::fused_step).
-void check_lstm(const RnnCase& c, bool reverse, bool backward, bool fused = true) {
-  Context& ctx = test_context();
+// steps: how the layer runs its time steps (Lstm::steps); unset, the context's (the device's
+// family: the CPU shape's fused steps on PoCL, the SIMT shape's where GESTURECL_KERNEL_FAMILY=simt).
+void check_lstm(const RnnCase& c, bool reverse, bool backward, std::optional<Steps> steps = std::nullopt,
+                Context& ctx = test_context()) {
   const RnnShape& s = c.shape;
   const size_t TBI = size_t(s.T) * s.B * s.I, TBH = size_t(s.T) * s.B * s.H, BH = size_t(s.B) * s.H;
   const reference::RnnParams p = random_rnn_params(s, 4, 11);
   const auto x = random_values(TBI, 12), h0 = random_values(BH, 13), c0 = random_values(BH, 14);
   nn::Lstm lstm(ctx, "lstm", s.I, s.H, reverse);
   upload_params(lstm, p);
-  lstm.fused_step = fused;
+  if (steps) lstm.steps = *steps;
   lstm.dropout = {c.p_input, c.p_recurrent};
   const bool train = c.p_input > 0 || c.p_recurrent > 0;
 
@@ -104,13 +105,23 @@ class LstmSweep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmSweep, ForwardMatchesReference) { check_lstm(GetParam(), false, false); }
 TEST_P(LstmSweep, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
 TEST_P(LstmSweep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true); }
+// The SIMT shape's steps (lstm_forward_step_simt, lstm_backward_step_simt) at every shape of the
+// sweep, on whatever device the tests run: any H, batch and width tails of its work-groups.
+TEST_P(LstmSweep, SimtBackwardMatchesReference) { check_lstm(GetParam(), false, true, Steps::Simt); }
+TEST_P(LstmSweep, SimtReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true, Steps::Simt); }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, LstmSweep, ::testing::ValuesIn(rnn_sweep()), case_name);
 
 class LstmFusedStep : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmFusedStep, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
 TEST_P(LstmFusedStep, ReverseBackwardMatchesReference) { check_lstm(GetParam(), true, true); }
-TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
+TEST_P(LstmFusedStep, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, Steps::Gemm); }
+TEST_P(LstmFusedStep, SimtStagedBackwardMatchesReference) {
+  check_lstm(GetParam(), false, true, Steps::Simt, simt_staged_context());
+}
+TEST_P(LstmFusedStep, SimtStagedReverseBackwardMatchesReference) {
+  check_lstm(GetParam(), true, true, Steps::Simt, simt_staged_context());
+}
 INSTANTIATE_TEST_SUITE_P(Shapes, LstmFusedStep, ::testing::ValuesIn(lstm_fused_step_shapes()), case_name);
 
 // The widest layer a config allows (config/config.cpp: H up to 4096). In the passes form one
@@ -127,7 +138,11 @@ TEST(LstmWidest, BackwardMatchesReference) {
 
 class LstmPaper : public ::testing::TestWithParam<RnnCase> {};
 TEST_P(LstmPaper, BackwardMatchesReference) { check_lstm(GetParam(), false, true); }
-TEST_P(LstmPaper, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, false); }
+TEST_P(LstmPaper, UnfusedBackwardMatchesReference) { check_lstm(GetParam(), false, true, Steps::Gemm); }
+TEST_P(LstmPaper, SimtBackwardMatchesReference) { check_lstm(GetParam(), false, true, Steps::Simt); }
+TEST_P(LstmPaper, SimtStagedBackwardMatchesReference) {
+  check_lstm(GetParam(), false, true, Steps::Simt, simt_staged_context());
+}
 INSTANTIATE_TEST_SUITE_P(Sizes, LstmPaper, ::testing::ValuesIn(rnn_paper_sizes()), case_name);
 
 // The logs behind the benchmarks' oneDNN floor of a training step: a recurrent layer's passes

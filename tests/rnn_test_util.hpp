@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "backend/device.hpp"
 #include "conformance/rnn_util.hpp"
 #include "nn/optim/optim.hpp"
 #include "nn/layers/recurrent.hpp"
@@ -96,6 +98,20 @@ using gesturecl::device_masks;
 using gesturecl::grad_tolerance;
 using gesturecl::random_rnn_params;
 using gesturecl::upload_params;
+// How a recurrent layer runs its time steps (nn::Lstm::steps, nn::Gru::steps).
+using Steps = Context::RecurrentSteps;
+
+// A context on the tests' device whose SIMT steps stage the recurrent product in local memory
+// (RNN_SIMT_LOCAL=1, the tuning's gemm.simt_local = 1; the default on devices with on-chip local
+// memory, which PoCL's CPU device has not), so that both forms run everywhere. One per process.
+inline Context& simt_staged_context() {
+  static Context* ctx = [] {  // never destroyed, as test_context()
+    Tuning t;
+    t.set("gemm.simt_local", "1");
+    return new Context(select_device_from_env(), t);
+  }();
+  return *ctx;
+}
 
 // Masks with elements 0 or 1/(1-p), for the finite-difference checks of the references.
 inline std::vector<double> random_mask(size_t n, double p, std::uint32_t seed) {

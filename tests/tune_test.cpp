@@ -152,7 +152,8 @@ TEST(TuningFile, DevicesWithTheSameNamesButAnotherDriverGetAnotherFile) {
   EXPECT_EQ(a.slug().find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-_"), std::string::npos) << a.slug();
 }
 
-// The GRU group at --quick: fused steps with both register tiles and the GEMM steps measured,
+// The GRU group at --quick: fused steps with both register tiles, the SIMT shape's fused steps
+// and the GEMM steps measured,
 // the defaults among them and marked,
 // the winner the fastest that passed, and only gru.* in what it writes.
 TEST(Tuner, MeasuresEveryCandidateWithTheDefaultsAndPicksTheFastest) {
@@ -165,7 +166,7 @@ TEST(Tuner, MeasuresEveryCandidateWithTheDefaultsAndPicksTheFastest) {
   ASSERT_EQ(report.groups.size(), 1u);
   const tune::GroupResult& g = report.groups[0];
   EXPECT_EQ(g.group, "gru");
-  ASSERT_EQ(g.candidates.size(), 3u);
+  ASSERT_EQ(g.candidates.size(), 4u);
   ASSERT_GE(g.default_index, 0);
   ASSERT_GE(g.best, 0);
   double fastest = 1e30;

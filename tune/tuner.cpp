@@ -311,15 +311,23 @@ Plan plan_group(const std::string& group, const DeviceInfo& device, const Tuning
     plan.candidates.push_back({with(base, {{"batchnorm.features_per_item", "1"}}), "1 feature per work-item"});
     plan.defaults = with(base, {{"batchnorm.features_per_item", std::to_string(plain.batchnorm_features_per_item())}});
   } else {
-    // Fused steps with either register tile, or each step as a GEMM (the device's GEMM shape:
-    // the SIMT one on a SIMT device) and a pointwise kernel, where the tile does not matter.
+    // Fused steps in the CPU shape with either register tile, in the SIMT shape (staged in local
+    // memory or not as the GEMM: gemm.simt_local, tuned before), or each step as a GEMM (the
+    // device's GEMM shape: the SIMT one on a SIMT device) and a pointwise kernel, where the tile
+    // does not matter.
     const std::string tile_name = group + ".register_tile", steps = group + ".steps";
     for (const char* t : {"wide", "passes"}) {
       plan.candidates.push_back({with(base, {{steps, "fused"}, {tile_name, t}}), "fused steps, " + tile_label(t)});
     }
+    plan.candidates.push_back({with(base, {{steps, "simt"}}), "fused steps, SIMT shape"});
     plan.candidates.push_back({with(base, {{steps, "gemm"}}), "steps as GEMM + pointwise"});
     const Context::TileUser user = group == "lstm" ? Context::TileUser::Lstm : Context::TileUser::Gru;
-    plan.defaults = with(base, {{steps, "fused"}, {tile_name, tile(plain.wide_tile(user))}});
+    const Context::RecurrentSteps own = plain.recurrent_steps(user);
+    if (own == Context::RecurrentSteps::Fused) {
+      plan.defaults = with(base, {{steps, "fused"}, {tile_name, tile(plain.wide_tile(user))}});
+    } else {
+      plan.defaults = with(base, {{steps, Context::steps_name(own)}});
+    }
   }
   return plan;
 }

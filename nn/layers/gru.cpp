@@ -2,36 +2,39 @@
 
 namespace gesturecl::nn {
 
-namespace {
-// Every program of the GRU is built with its register tile (Context::tile_option).
-std::string gru_tile(const Context& ctx) { return ctx.tile_option(Context::TileUser::Gru); }
-}  // namespace
 
 Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_size, bool reverse)
     : Recurrent(ctx, prefix, input_size, hidden_size, 3, reverse),
-      forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise", gru_tile(ctx)),
-      backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise", gru_tile(ctx)),
-      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks", gru_tile(ctx)),
-      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=8"),
-      forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=4"),
-      forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", gru_tile(ctx) + " -DGRU_STEP_ROWS=1"),
-      backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step", gru_tile(ctx)),
+      forward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_pointwise", step_options(ctx, Context::TileUser::Gru)),
+      backward_pointwise_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_pointwise", step_options(ctx, Context::TileUser::Gru)),
+      gate_blocks_(ctx, {"rnn.cl", "gru.cl"}, "gru_gate_blocks", step_options(ctx, Context::TileUser::Gru)),
+      forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=8"),
+      forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=4"),
+      forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=1"),
+      backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step", step_options(ctx, Context::TileUser::Gru)),
+      forward_step_simt_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step_simt", step_options(ctx, Context::TileUser::Gru)),
+      backward_step_simt_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step_simt", step_options(ctx, Context::TileUser::Gru)),
       hr_(ctx, 1), hs_(ctx, 1), hd_(ctx, 1), d_proj_(ctx, 1), d_rec_(ctx, 1), carry_(ctx, 1),
       dhrec_(ctx, 1), w_hh_panels_(ctx, 1) {
-  fused_step = ctx.fused_steps(Context::TileUser::Gru);  // the tuning's gru.steps, else fused
-  // The fused steps' arguments by name, in the order forward() and backward() bind them.
-  for (Kernel* k : {&forward_step_, &forward_step_rows4_, &forward_step_row_}) {
-    k->expect_arg_names(0, {"Wb", "XP", "xp_off", "HR", "bias_hh", "hs", "hd", "h_prev_off", "h_off", "mask_h",
-                            "out", "out_off", "ld_out", "B", "H"});
+  steps = ctx.recurrent_steps(Context::TileUser::Gru);  // the tuning's gru.steps, else the family's
+  // The fused steps' arguments by name, in the order forward() and backward() bind them; the
+  // SIMT steps read W_hh^T (Wt) and W_hh (Whh) instead of gate blocks and column panels.
+  for (Kernel* k : {&forward_step_, &forward_step_rows4_, &forward_step_row_, &forward_step_simt_}) {
+    k->expect_arg_names(0, {k == &forward_step_simt_ ? "Wt" : "Wb", "XP", "xp_off", "HR", "bias_hh", "hs", "hd",
+                            "h_prev_off", "h_off", "mask_h", "out", "out_off", "ld_out", "B", "H"});
   }
-  backward_step_.expect_arg_names(0, {"Wp", "dHR", "next_off", "has_next", "xp_off", "XP", "HR", "hs", "h_prev_off",
-                                      "dH", "dh_off", "ld_dh", "dhrec", "mask_h", "carry", "dXP", "B", "H"});
+  for (Kernel* k : {&backward_step_, &backward_step_simt_}) {
+    k->expect_arg_names(0, {k == &backward_step_simt_ ? "Whh" : "Wp", "dHR", "next_off", "has_next", "xp_off", "XP",
+                            "HR", "hs", "h_prev_off", "dH", "dh_off", "ld_dh", "dhrec", "mask_h", "carry", "dXP",
+                            "B", "H"});
+  }
 }
 
 void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
                   bool train, RngKey key) {
-  const bool fused = fused_step && hidden_size() % 16 == 0;
-  begin_forward(x, T, B, train, key, !fused);
+  const bool fused = fused_forward();
+  // The CPU shape's fused step reads W_hh in gate blocks, the SIMT shape's and the GEMM W_hh^T.
+  begin_forward(x, T, B, train, key, !fused || simt());
   const int H = H_, BH = B * H, G3 = 3 * H;
   ensure_size(ctx_, hr_, size_t(T) * B * G3);
   ensure_size(ctx_, hs_, size_t(T + 1) * BH);
@@ -40,7 +43,16 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
   init_state_.args(hs_, initial_slot() * BH, hd_, initial_slot() * BH, nullptr, 0, h0, nullptr,
                    mask_h, BH)
       .launch(BH, 64);
-  if (fused) {
+  if (fused && simt()) {
+    const SimtGrid grid = simt_grid(B, H, simt_rows_per_item(Context::TileUser::Gru, false));
+    for (int s = 0; s < T; ++s) {
+      const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
+      forward_step_simt_
+          .args(w_hh_t_, proj_, t * B * G3, hr_, bias_hh.value, hs_, hd_, prev * BH, slot * BH,
+                mask_h, *out.buffer, t * B * out.ld + out.col, out.ld, B, H)
+          .launch(grid.global, grid.local);
+    }
+  } else if (fused) {
     if (w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
       gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, H, 3), Range(std::min(H, 64), 1, 1));
     }
@@ -87,7 +99,7 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   const Buffer<float>* mask_h = recurrent_mask();
   // The step's product reads W_hh from column panels where H % 32 == 0, so that a work-item
   // streams its 32 columns contiguously instead of 128 bytes of rows 4H bytes apart.
-  const bool panels = H % Gemm::kColsPerItem == 0;
+  const bool panels = H % Gemm::kColsPerItem == 0 && !simt();  // (the SIMT step reads W_hh itself)
   if (panels) {
     keep_panels(w_hh_panels_, w_hh_panels_layout_, weight_hh.value, {&weight_hh.value, 0, H}, G3, H);
   }
@@ -102,16 +114,20 @@ void Gru::backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, b
   if (fused_backward()) {
     // One launch per step: the product through step t+1's recurrent weights and step t's
     // update (gru_backward_step, work-items of 32 units x 8 sequences in work-groups of one,
-    // the batch's groups first, as the forward's).
-    const Range step_items((static_cast<std::size_t>(B) + 7) / 8, H / 32);
+    // the batch's groups first, as the forward's; or gru_backward_step_simt, one per sequence
+    // and unit).
+    const SimtGrid grid = simt_grid(B, H, simt_rows_per_item(Context::TileUser::Gru, true));
+    const Range step_items = simt() ? grid.global : Range((static_cast<std::size_t>(B) + 7) / 8, H / 32);
+    const Range step_local = simt() ? grid.local : Range(1, 1);
+    Kernel& step = simt() ? backward_step_simt_ : backward_step_;
     for (int s = T - 1; s >= 0; --s) {
       const int t = time_of(s), prev = prev_slot_of(t);
       const bool first = s == T - 1;
-      backward_step_
-          .args(w_hh_panels_, d_rec_, first ? 0 : time_of(s + 1) * B * G3, first ? 0 : 1,
+      step
+          .args(simt() ? weight_hh.value : w_hh_panels_, d_rec_, first ? 0 : time_of(s + 1) * B * G3, first ? 0 : 1,
                 t * B * G3, proj_, hr_, hs_, prev * BH, dout.buffer, t * B * dout.ld + dout.col,
                 dout.ld, dhrec_, mask_h, carry_, d_proj_, B, H)
-          .launch(step_items, Range(1, 1));
+          .launch(step_items, step_local);
     }
     if (dh0) recurrent_product(time_of(0));  // the gradient through the first step's product
   } else {

@@ -1,9 +1,10 @@
 // GRU layer over whole sequences in PyTorch's form (kernels/gru.cl + gemm.cl): gate order
 // r, z, n; n = tanh(W_in x + b_in + r * (W_hn h + b_hn)); h' = (1 - z) n + z h. One recurrent
 // GEMM per step. Keras dropout (nn/layers/recurrent.hpp). Launches per forward: 2 transposes + 1 input
-// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout. When H % 16 == 0 (and
-// fused_step), each forward step is one launch: gru_forward_step does the recurrent product and
-// the pointwise update of its tile; when H % 32 == 0 each backward step too (gru_backward_step).
+// GEMM + T x (recurrent GEMM + pointwise) + 2, plus 2-3 for dropout. With fused steps (Gru::steps)
+// each step is one launch: in the CPU shape gru_forward_step does the recurrent product and the
+// pointwise update of its tile where H % 16 == 0, gru_backward_step the backward's where
+// H % 32 == 0; in the SIMT shape gru_forward_step_simt and gru_backward_step_simt, at any H.
 #pragma once
 
 #include "nn/layers/recurrent.hpp"
@@ -24,18 +25,21 @@ class Gru : public Recurrent {
   void backward(SeqView dout, const Buffer<float>* dh_n, Buffer<float>* dx, bool accumulate_dx,
                 Buffer<float>* dh0 = nullptr);
 
-  // One fused launch per forward step where H % 16 == 0 (kernels/gru.cl, gru_forward_step),
-  // and per backward step where H % 32 == 0 (gru_backward_step); false keeps the GEMM +
-  // pointwise pairs (tests compare the two; benchmarks measure both). Made from the context's
-  // fused_steps (a device's tuning may choose the pairs: lstm.steps, gru.steps).
-  bool fused_step = true;
+  // How the time steps run (Context::RecurrentSteps): Fused, the CPU shape's fused steps where
+  // H allows them (above), else the pairs; Simt, the SIMT shape's at any H; Gemm, the GEMM +
+  // pointwise pairs. Made from the context's recurrent_steps (the device's family, or its
+  // tuning's gru.steps); tests compare the three, benchmarks measure them.
+  Context::RecurrentSteps steps;
 
  private:
-  bool fused_backward() const { return fused_step && H_ % 32 == 0; }
+  bool simt() const { return steps == Context::RecurrentSteps::Simt; }
+  bool fused_forward() const { return simt() || (steps == Context::RecurrentSteps::Fused && H_ % 16 == 0); }
+  bool fused_backward() const { return simt() || (steps == Context::RecurrentSteps::Fused && H_ % 32 == 0); }
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
   Kernel forward_step_rows4_;  // gru_forward_step built for four rows a work-item (B < 8)
   Kernel forward_step_row_;    // and for one (B < 4)
   Kernel backward_step_;       // gru_backward_step (H % 32 == 0)
+  Kernel forward_step_simt_, backward_step_simt_;
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
   Buffer<float> hs_, hd_;           // (T+1, B, H) state slots: hidden state, its dropped copy
   Buffer<float> d_proj_, d_rec_, carry_, dhrec_;

@@ -4,14 +4,16 @@ namespace gesturecl::nn {
 
 Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_size, bool reverse)
     : Recurrent(ctx, prefix, input_size, hidden_size, 4, reverse),
-      forward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_pointwise", ctx.tile_option(Context::TileUser::Lstm)),
-      backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise", ctx.tile_option(Context::TileUser::Lstm)),
-      gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks", ctx.tile_option(Context::TileUser::Lstm)),
-      forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step", ctx.tile_option(Context::TileUser::Lstm)),
-      backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step", ctx.tile_option(Context::TileUser::Lstm)),
+      forward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_pointwise", step_options(ctx, Context::TileUser::Lstm)),
+      backward_pointwise_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_pointwise", step_options(ctx, Context::TileUser::Lstm)),
+      gate_blocks_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_gate_blocks", step_options(ctx, Context::TileUser::Lstm)),
+      forward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step", step_options(ctx, Context::TileUser::Lstm)),
+      backward_step_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step", step_options(ctx, Context::TileUser::Lstm)),
+      forward_step_simt_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_forward_step_simt", step_options(ctx, Context::TileUser::Lstm)),
+      backward_step_simt_(ctx, {"rnn.cl", "lstm.cl"}, "lstm_backward_step_simt", step_options(ctx, Context::TileUser::Lstm)),
       cs_(ctx, 1), hd_(ctx, 1), d_gates_(ctx, 1), dc_carry_(ctx, 1), dhrec_(ctx, 1), c_n_(ctx, 1),
       w_hh_panels_(ctx, static_cast<size_t>(4) * hidden_size * hidden_size) {
-  fused_step = ctx.fused_steps(Context::TileUser::Lstm);  // the tuning's lstm.steps, else fused
+  steps = ctx.recurrent_steps(Context::TileUser::Lstm);  // the tuning's lstm.steps, else the family's
   // The fused steps take two direction sets and a tail (kernels/lstm.cl): the host's set sizes
   // must be the kernel's, checked against CL_KERNEL_NUM_ARGS once, here.
   const auto check = [](const Kernel& k, cl_uint set, cl_uint tail) {
@@ -20,24 +22,28 @@ Lstm::Lstm(Context& ctx, const std::string& prefix, int input_size, int hidden_s
                          "expects two sets of " + std::to_string(set) + " and " + std::to_string(tail) + " more");
     }
   };
-  check(forward_step_, kForwardStepArgs, 4);
-  check(backward_step_, kBackwardStepArgs, 2);
+  for (const Kernel* k : {&forward_step_, &forward_step_simt_}) check(*k, kForwardStepArgs, 4);
+  for (const Kernel* k : {&backward_step_, &backward_step_simt_}) check(*k, kBackwardStepArgs, 2);
   // And by name: the order forward_step_args and backward_step_args bind them in.
   const auto named = [](const std::vector<std::string>& names, int set) {
     std::vector<std::string> out;
     for (const std::string& n : names) out.push_back(n + std::to_string(set));
     return out;
   };
-  const std::vector<std::string> fwd = {"Wb", "G", "g_off", "bias_hh", "cs", "c_prev_off", "c_off",
-                                        "hd", "hd_prev_off", "hd_off", "mask_h", "out_off"};
-  const std::vector<std::string> bwd = {"Wp", "dG", "next_off", "has_next", "g_off", "Gact", "cs", "c_prev_off",
-                                        "c_off", "dH", "dh_off", "ld_dh", "dh_extra", "dhrec", "mask_h", "dc_carry"};
-  for (int set = 0; set < 2; ++set) {
-    forward_step_.expect_arg_names(set * kForwardStepArgs, named(fwd, set));
-    backward_step_.expect_arg_names(set * kBackwardStepArgs, named(bwd, set));
+  std::vector<std::string> fwd = {"Wb", "G", "g_off", "bias_hh", "cs", "c_prev_off", "c_off",
+                                  "hd", "hd_prev_off", "hd_off", "mask_h", "out_off"};
+  std::vector<std::string> bwd = {"Wp", "dG", "next_off", "has_next", "g_off", "Gact", "cs", "c_prev_off",
+                                  "c_off", "dH", "dh_off", "ld_dh", "dh_extra", "dhrec", "mask_h", "dc_carry"};
+  for (Kernel* k : {&forward_step_, &forward_step_simt_}) {
+    fwd[0] = k == &forward_step_ ? "Wb" : "Wt";  // the SIMT step reads W_hh^T, not gate blocks
+    for (int set = 0; set < 2; ++set) k->expect_arg_names(set * kForwardStepArgs, named(fwd, set));
+    k->expect_arg_names(2 * kForwardStepArgs, {"out", "ld_out", "B", "H"});
   }
-  forward_step_.expect_arg_names(2 * kForwardStepArgs, {"out", "ld_out", "B", "H"});
-  backward_step_.expect_arg_names(2 * kBackwardStepArgs, {"B", "H"});
+  for (Kernel* k : {&backward_step_, &backward_step_simt_}) {
+    bwd[0] = k == &backward_step_ ? "Wp" : "Whh";  // and W_hh itself, not column panels
+    for (int set = 0; set < 2; ++set) k->expect_arg_names(set * kBackwardStepArgs, named(bwd, set));
+    k->expect_arg_names(2 * kBackwardStepArgs, {"B", "H"});
+  }
 }
 
 void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffer<float>* h0,
@@ -45,11 +51,12 @@ void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buff
   forward_begin(x, T, B, h0, c0, train, key);
   if (fused_forward()) {
     // One launch per step; set 1 is unused (dimension 2 has one item) but must hold buffers.
-    forward_step_args(forward_step_, 1, 0, out);
+    Kernel& k = forward_step_kernel();
+    const StepRange range = forward_step_range(1);
+    forward_step_args(k, 1, 0, out);
     for (int s = 0; s < T; ++s) {
-      forward_step_args(forward_step_, 0, s, out);
-      forward_step_.args_from(2 * kForwardStepArgs, *out.buffer, out.ld, B, H_)
-          .launch(step_items(8), Range(1, 1, 1));
+      forward_step_args(k, 0, s, out);
+      k.args_from(2 * kForwardStepArgs, *out.buffer, out.ld, B, H_).launch(range.global, range.local);
     }
   } else {
     for (int s = 0; s < T; ++s) forward_unfused_step(s, out);
@@ -59,8 +66,9 @@ void Lstm::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buff
 
 void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<float>* h0,
                          const Buffer<float>* c0, bool train, RngKey key) {
-  const bool fused = fused_forward();
-  begin_forward(x, T, B, train, key, !fused);
+  // The CPU shape's fused step reads W_hh in gate blocks, the SIMT shape's and the GEMM W_hh^T.
+  const bool gate_blocks = fused_forward() && !simt();
+  begin_forward(x, T, B, train, key, !gate_blocks);
   const int H = H_, BH = B * H;
   ensure_size(ctx_, cs_, size_t(T + 1) * BH);
   ensure_size(ctx_, hd_, size_t(T + 1) * BH);
@@ -68,13 +76,27 @@ void Lstm::forward_begin(const Buffer<float>& x, int T, int B, const Buffer<floa
   init_state_.args(nullptr, 0, hd_, initial_slot() * BH, cs_, initial_slot() * BH, h0, c0,
                    recurrent_mask(), BH)
       .launch(BH, 64);
-  if (fused && w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
+  if (gate_blocks && w_hh_t_layout_.remake(weight_hh.value, kGateBlocks)) {
     gate_blocks_.args(w_hh_t_, weight_hh.value, H).launch(Range(H, H, 4), Range(std::min(H, 64), 1, 1));
   }
 }
 
-Range Lstm::step_items(int units_per_item) const {
-  // One work-item per units_per_item units x 8 sequences, in work-groups of one: with groups of
+Lstm::StepRange Lstm::forward_step_range(int directions) const {
+  if (!simt()) return {step_items(8, directions), Range(1, 1, 1)};
+  const int rpi = simt_rows_per_item(Context::TileUser::Lstm, false);
+  const SimtGrid g = simt_grid(B_, H_, rpi, 2);  // three dimensions: the directions' sets
+  return {Range(g.global.size[0], g.global.size[1], std::size_t(directions)), g.local};
+}
+
+Lstm::StepRange Lstm::backward_step_range(int directions) const {
+  if (!simt()) return {step_items(32, directions), Range(1, 1, 1)};
+  const int rpi = simt_rows_per_item(Context::TileUser::Lstm, true);
+  const SimtGrid g = simt_grid(B_, H_, rpi, 2);
+  return {Range(g.global.size[0], g.global.size[1], std::size_t(directions)), g.local};
+}
+
+Range Lstm::step_items(int units_per_item, int directions) const {
+  // The CPU shape: one work-item per units_per_item units x 8 sequences, in work-groups of one: with groups of
   // 4 down the batch (as the GEMM's), the forward step took 320-430 us instead of 240-300
   // (B 64, H 256, PoCL, 2 cores; more, smaller tasks balance the two cores better).
   // The batch's groups are dimension 0, so the work-items that read the same panel of W_hh come
@@ -83,7 +105,8 @@ Range Lstm::step_items(int units_per_item) const {
   // sequences. Minima of five alternating runs (AVX2, T 100, H 256), units first -> batch first:
   // forward 33.5 -> 29.6 ms at B 32, 61.7 -> 54.6 at B 64; forward+backward 96.8 -> 83.5 and
   // 180 -> 157; the GRU's steps likewise (Gru::forward, Gru::backward).
-  return Range((static_cast<std::size_t>(B_) + 7) / 8, static_cast<std::size_t>(H_ / units_per_item), 1);
+  return Range((static_cast<std::size_t>(B_) + 7) / 8, static_cast<std::size_t>(H_ / units_per_item),
+               static_cast<std::size_t>(directions));
 }
 
 void Lstm::forward_step_args(Kernel& k, cl_uint set, int s, SeqView out) {
@@ -117,10 +140,12 @@ void Lstm::backward(SeqView dout, const Buffer<float>* dh_n, const Buffer<float>
   if (fused_backward()) {
     // One launch per step: the product through step t+1's recurrent weights and step t's
     // update (lstm_backward_step); set 1 unused, as in forward().
-    backward_step_args(backward_step_, 1, T - 1, dout, dh_n);
+    Kernel& k = backward_step_kernel();
+    const StepRange range = backward_step_range(1);
+    backward_step_args(k, 1, T - 1, dout, dh_n);
     for (int s = T - 1; s >= 0; --s) {
-      backward_step_args(backward_step_, 0, s, dout, dh_n);
-      backward_step_.args_from(2 * kBackwardStepArgs, B_, H_).launch(step_items(32), Range(1, 1, 1));
+      backward_step_args(k, 0, s, dout, dh_n);
+      k.args_from(2 * kBackwardStepArgs, B_, H_).launch(range.global, range.local);
     }
   } else {
     for (int s = T - 1; s >= 0; --s) backward_unfused_step(s, dout, dh_n);
@@ -136,7 +161,7 @@ void Lstm::backward_begin(const Buffer<float>* dc_n) {
   ensure_size(ctx_, dhrec_, size_t(BH));
   if (dc_n) ops_.copy_block(dc_carry_, 0, H, *dc_n, 0, H, B, H);
   else ops_.fill(dc_carry_, BH, 0.0f);
-  if (fused_backward()) {  // (4H, 32) panels
+  if (fused_backward() && !simt()) {  // (4H, 32) panels (the SIMT step reads W_hh itself)
     keep_panels(w_hh_panels_, w_hh_panels_layout_, weight_hh.value, {&weight_hh.value, 0, H}, G4, H);
   }
 }
@@ -146,7 +171,7 @@ void Lstm::backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const
   const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
   const bool first = s == T - 1;  // dhrec of the first step only when dh0 is wanted (backward_end)
   const int next_off = first ? 0 : time_of(s + 1) * B * G4;
-  k.args_from(set * kBackwardStepArgs, w_hh_panels_, d_gates_, next_off, first ? 0 : 1, t * B * G4,
+  k.args_from(set * kBackwardStepArgs, simt() ? weight_hh.value : w_hh_panels_, d_gates_, next_off, first ? 0 : 1, t * B * G4,
               proj_, cs_, prev * BH, slot * BH, dout.buffer, t * B * dout.ld + dout.col, dout.ld,
               first ? dh_n : nullptr, dhrec_, recurrent_mask(), dc_carry_);
 }
@@ -184,7 +209,7 @@ void BiLstm::forward(const Buffer<float>& x, int T, int B, Buffer<float>& out, b
   const int H = fwd_.hidden_size();
   const SeqView out_f{&out, 2 * H, 0}, out_r{&out, 2 * H, H};
   const RngKey key_r{key.seed, key.step, key.tensor + 2};
-  if (!paired_steps || !fwd_.fused_forward() || !rev_.fused_forward()) {
+  if (!paired_steps || fwd_.steps != rev_.steps || !fwd_.fused_forward() || !rev_.fused_forward()) {
     fwd_.forward(x, T, B, out_f, nullptr, nullptr, train, key);
     rev_.forward(x, T, B, out_r, nullptr, nullptr, train, key_r);
     return;
@@ -192,12 +217,11 @@ void BiLstm::forward(const Buffer<float>& x, int T, int B, Buffer<float>& out, b
   fwd_.forward_begin(x, T, B, nullptr, nullptr, train, key);
   rev_.forward_begin(x, T, B, nullptr, nullptr, train, key_r);
   Kernel& k = fwd_.forward_step_kernel();
-  Range items = fwd_.step_items(8);
-  items.size[2] = 2;
+  const Lstm::StepRange range = fwd_.forward_step_range(2);
   for (int s = 0; s < T; ++s) {
     fwd_.forward_step_args(k, 0, s, out_f);
     rev_.forward_step_args(k, 1, s, out_r);
-    k.args_from(2 * Lstm::kForwardStepArgs, out, 2 * H, B, H).launch(items, Range(1, 1, 1));
+    k.args_from(2 * Lstm::kForwardStepArgs, out, 2 * H, B, H).launch(range.global, range.local);
   }
   fwd_.forward_end(out_f);
   rev_.forward_end(out_r);
@@ -207,7 +231,7 @@ void BiLstm::backward(const Buffer<float>* dout, const Buffer<float>* dh_n_fwd,
                       const Buffer<float>* dh_n_rev, Buffer<float>* dx, bool accumulate_dx) {
   const int H = fwd_.hidden_size();
   const SeqView dout_f{dout, 2 * H, 0}, dout_r{dout, 2 * H, H};
-  if (!paired_steps || !fwd_.fused_backward() || !rev_.fused_backward()) {
+  if (!paired_steps || fwd_.steps != rev_.steps || !fwd_.fused_backward() || !rev_.fused_backward()) {
     fwd_.backward(dout_f, dh_n_fwd, nullptr, dx, accumulate_dx);
     rev_.backward(dout_r, dh_n_rev, nullptr, dx, dx != nullptr || accumulate_dx);
     return;
@@ -215,12 +239,11 @@ void BiLstm::backward(const Buffer<float>* dout, const Buffer<float>* dh_n_fwd,
   fwd_.backward_begin(nullptr);
   rev_.backward_begin(nullptr);
   Kernel& k = fwd_.backward_step_kernel();
-  Range items = fwd_.step_items(32);
-  items.size[2] = 2;
-  for (int s = fwd_.steps() - 1; s >= 0; --s) {
+  const Lstm::StepRange range = fwd_.backward_step_range(2);
+  for (int s = fwd_.time_steps() - 1; s >= 0; --s) {
     fwd_.backward_step_args(k, 0, s, dout_f, dh_n_fwd);
     rev_.backward_step_args(k, 1, s, dout_r, dh_n_rev);
-    k.args_from(2 * Lstm::kBackwardStepArgs, fwd_.batch(), H).launch(items, Range(1, 1, 1));
+    k.args_from(2 * Lstm::kBackwardStepArgs, fwd_.batch(), H).launch(range.global, range.local);
   }
   fwd_.backward_end(dx, accumulate_dx, nullptr, nullptr);
   rev_.backward_end(dx, dx != nullptr || accumulate_dx, nullptr, nullptr);

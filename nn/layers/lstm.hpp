@@ -2,8 +2,9 @@
 // PyTorch's gate order (i, f, g, o) and bias layout (bias_ih + bias_hh); Keras dropout
 // (nn/layers/recurrent.hpp). Launches per forward: 2 transposes + 1 input GEMM + T x (recurrent GEMM +
 // pointwise) + 3 (initial state, final-state copies), plus 2-3 for dropout; the host never waits
-// inside the time loop. When H % 8 == 0 (and fused_step), each step is one launch instead of
-// two: lstm_forward_step does the recurrent product and the pointwise update of its tile.
+// inside the time loop. With fused steps each step is one launch instead of two: the recurrent
+// product and the pointwise update of a tile in the CPU shape (lstm_forward_step, H % 8 == 0),
+// or of a work-item's sequence and unit in the SIMT shape (lstm_forward_step_simt; Lstm::steps).
 #pragma once
 
 #include "nn/layers/recurrent.hpp"
@@ -29,11 +30,13 @@ class Lstm : public Recurrent {
                 Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0 = nullptr,
                 Buffer<float>* dc0 = nullptr);
 
-  // One fused launch per forward step where H % 8 == 0 (kernels/lstm.cl, lstm_forward_step)
-  // and per backward step where H % 32 == 0 (lstm_backward_step); false keeps the GEMM +
-  // pointwise pairs (tests compare the two; benchmarks measure both). Made from the context's
-  // fused_steps (a device's tuning may choose the pairs: lstm.steps, gru.steps).
-  bool fused_step = true;
+  // How the time steps run (Context::RecurrentSteps): Fused, one launch per forward step where
+  // H % 8 == 0 (kernels/lstm.cl, lstm_forward_step) and per backward step where H % 32 == 0
+  // (lstm_backward_step), else the pairs; Simt, one launch per step at any H
+  // (lstm_forward_step_simt, lstm_backward_step_simt); Gemm, the GEMM + pointwise pairs. Made
+  // from the context's recurrent_steps (the device's family, or its tuning's lstm.steps); tests
+  // compare the three, benchmarks measure them.
+  Context::RecurrentSteps steps;
 
   // Whether one work-item of lstm_backward_step stays within kWorkItemLoopBudget at width H:
   // its product loops over K = 4H once in the wide form, four times in the passes form (four
@@ -53,13 +56,20 @@ class Lstm : public Recurrent {
   // a set, and a single LSTM uses set 0 alone. A caller runs begin, then per step the
   // step_args of each direction into one kernel and its tail, then end.
   static constexpr cl_uint kForwardStepArgs = 12, kBackwardStepArgs = 16;
-  Kernel& forward_step_kernel() { return forward_step_; }
-  Kernel& backward_step_kernel() { return backward_step_; }
-  int steps() const { return T_; }   // T of the last forward
-  int batch() const { return B_; }   // B of the last forward
-  bool fused_forward() const { return fused_step && H_ % 8 == 0; }
+  Kernel& forward_step_kernel() { return simt() ? forward_step_simt_ : forward_step_; }
+  Kernel& backward_step_kernel() { return simt() ? backward_step_simt_ : backward_step_; }
+  // The work-items of the fused steps for `directions` (1, or 2 for a BiLstm's pair).
+  struct StepRange {
+    Range global, local;
+  };
+  StepRange forward_step_range(int directions) const;
+  StepRange backward_step_range(int directions) const;
+  int time_steps() const { return T_; }  // T of the last forward
+  int batch() const { return B_; }       // B of the last forward
+  bool fused_forward() const { return simt() || (steps == Context::RecurrentSteps::Fused && H_ % 8 == 0); }
   bool fused_backward() const {
-    return fused_step && H_ % 32 == 0 && backward_step_fits(H_, ctx_.wide_tile(Context::TileUser::Lstm));
+    return simt() || (steps == Context::RecurrentSteps::Fused && H_ % 32 == 0 &&
+                      backward_step_fits(H_, ctx_.wide_tile(Context::TileUser::Lstm)));
   }
   // Everything before the time loop (transposes, masks, input projection, initial state, the
   // fused step's weight panels).
@@ -69,8 +79,6 @@ class Lstm : public Recurrent {
   // the pointwise kernel (unfused).
   void forward_step_args(Kernel& k, cl_uint set, int s, SeqView out);
   void forward_end(SeqView out);  // the final states
-  // (H / 8, row groups) or (H / 32, row groups) work-items of one direction's fused step.
-  Range step_items(int units_per_item) const;
   void backward_begin(const Buffer<float>* dc_n);
   void backward_step_args(Kernel& k, cl_uint set, int s, SeqView dout, const Buffer<float>* dh_n);
   void backward_end(Buffer<float>* dx, bool accumulate_dx, Buffer<float>* dh0, Buffer<float>* dc0);
@@ -79,7 +87,11 @@ class Lstm : public Recurrent {
   void forward_unfused_step(int s, SeqView out);
   void backward_unfused_step(int s, SeqView dout, const Buffer<float>* dh_n);
 
+  bool simt() const { return steps == Context::RecurrentSteps::Simt; }
+  // The CPU shape's work-items: (row groups, H / units_per_item, directions).
+  Range step_items(int units_per_item, int directions) const;
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_, backward_step_;
+  Kernel forward_step_simt_, backward_step_simt_;
   Buffer<float> cs_, hd_;           // (T+1, B, H) state slots: cell state, dropped hidden state
   Buffer<float> d_gates_, dc_carry_, dhrec_, c_n_;
   Buffer<float> w_hh_panels_;       // W_hh in Gemm::pack_panels' layout, for lstm_backward_step

@@ -8,6 +8,28 @@ std::string param_name(const std::string& prefix, const char* what, bool reverse
 }
 }  // namespace
 
+std::string Recurrent::step_options(const Context& ctx, Context::TileUser user) {
+  return ctx.tile_option(user) + (ctx.gemm_simt().local ? " -DRNN_SIMT_LOCAL=1" : " -DRNN_SIMT_LOCAL=0") +
+         " -DRNN_SIMT_FWD_RPI=" + std::to_string(simt_rows_per_item(user, false)) +
+         " -DRNN_SIMT_BWD_RPI=" + std::to_string(simt_rows_per_item(user, true));
+}
+
+int Recurrent::simt_rows_per_item(Context::TileUser user, bool backward) {
+  if (user == Context::TileUser::Lstm && !backward) return 2;
+  return 4;
+}
+
+Recurrent::SimtGrid Recurrent::simt_grid(int B, int H, int rpi, int directions) {
+  const std::size_t grid_rows = (static_cast<std::size_t>(B) + rpi - 1) / rpi;  // rpi sequences a work-item
+  std::size_t rows = 1;
+  while (rows < grid_rows && rows < 16) rows *= 2;
+  const std::size_t dims = directions > 1 ? 3 : 2;
+  const Range global = dims == 3 ? Range(std::size_t(H), grid_rows, std::size_t(directions)) : Range(std::size_t(H), grid_rows);
+  const Range local = dims == 3 ? Range(std::min<std::size_t>(64, 256 / rows), rows, 1)
+                                : Range(std::min<std::size_t>(64, 256 / rows), rows);
+  return {global, local};
+}
+
 Recurrent::Recurrent(Context& ctx, const std::string& prefix, int input_size, int hidden_size,
                      int gates, bool reverse)
     : weight_ih(ctx, param_name(prefix, "weight_ih", reverse), {gates * hidden_size, input_size}),

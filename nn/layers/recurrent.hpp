@@ -81,6 +81,24 @@ class Recurrent {
   // derived from, or is) changed since `layout` recorded it; grows `panels` when it is short.
   void keep_panels(Buffer<float>& panels, WeightLayout& layout, const Buffer<float>& weight,
                    MatView B, int K, int N);
+  // The build options of a layer's programs: its register tile (Context::tile_option) and
+  // whether the SIMT steps stage the product in local memory (RNN_SIMT_LOCAL, the GEMM's choice:
+  // Context::gemm_simt().local).
+  static std::string step_options(const Context& ctx, Context::TileUser user);
+  // Sequences per work-item of the SIMT steps (the kernels' RNN_SIMT_FWD_RPI, RNN_SIMT_BWD_RPI),
+  // by layer and pass: as many as the accumulators allow in AVX2's 16 registers (llvmpipe):
+  // R x Q accumulators and Q weights, so 2 for the LSTM's forward (Q = 4 gates), 4 elsewhere.
+  static int simt_rows_per_item(Context::TileUser user, bool backward);
+  // The SIMT steps' work-items (kernels/rnn.cl, RNN_SIMT_*): a grid of (H, ceil(B / rpi),
+  // directions), each work-item one unit of up to rpi sequences, in work-groups of units x rows:
+  // the grid's rows rounded up to a power of two and at most RNN_SIMT_ROWS (16) down the rows,
+  // and 256 work-items in all with at most RNN_SIMT_UNITS (64) along the units. Kernel::launch
+  // shrinks the work-group to the kernel's largest and rounds the grid up to it; the kernel
+  // derives its sequences per work-item from the grid it got (rnn_simt_rpi).
+  struct SimtGrid {
+    Range global, local;
+  };
+  static SimtGrid simt_grid(int B, int H, int rpi, int directions = 1);
   // Time of processing step s, and the state slots of time t (see kernels/rnn.cl).
   int time_of(int s) const { return reverse_ ? T_ - 1 - s : s; }
   int slot_of(int t) const { return reverse_ ? t : t + 1; }

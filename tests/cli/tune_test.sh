@@ -25,7 +25,7 @@ doc = json.load(open(sys.argv[1]))
 assert doc["gesturecl_tuning"] == 1, doc
 assert set(doc["parameters"]) <= {"gru.register_tile", "gru.steps"} and "gru.steps" in doc["parameters"], doc["parameters"]
 group = doc["tuned"]["groups"][0]
-assert group["group"] == "gru" and len(group["candidates"]) == 3, group
+assert group["group"] == "gru" and len(group["candidates"]) == 4, group  # CPU shape x 2 tiles, SIMT shape, GEMM steps
 assert sum(c["chosen"] for c in group["candidates"]) == 1 and any(c["default"] for c in group["candidates"])
 assert all(len(c["seconds"]) == len(group["cases"]) for c in group["candidates"] if c["pass"])
 PY

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every program the host builds (the kernel files as the layers concatenate them) compiles with
 # clang's -Wall -Wextra and no warning, in both register-tile forms, with and without fp64, fma
-# and mad, the SIMT GEMM staged and direct: a driver's build log then carries only news, and
+# and mad, the SIMT GEMM and the SIMT recurrent steps staged and direct: a driver's build log then carries only news, and
 # `gesturecl --verbose` shows it.
 # Skipped with a message where clang is missing.
 #   tests/drivers/kernel_warnings_test.sh KERNELS_DIR
@@ -16,8 +16,8 @@ bad=0
 checked=0
 for p in "${programs[@]}"; do
   (cd "$dir" && cat $p) > "$tmp/program.cl"
-  for options in "-DGESTURECL_WIDE_VECTORS=1 -DGESTURECL_FMA=fma -DGESTURECL_HAS_FP64=1 -DGESTURECL_DEVICE_CPU=1 -DGESTURECL_NATIVE_PREFETCH=1 -DGEMM_SIMT_LOCAL=1" \
-                 "-DGESTURECL_WIDE_VECTORS=0 -DGESTURECL_FMA=mad -DGESTURECL_HAS_FP64=0 -DGESTURECL_DEVICE_GPU=1 -DGESTURECL_NATIVE_PREFETCH=0 -DGEMM_SIMT_LOCAL=0 -DBN_PER_ITEM=1"; do
+  for options in "-DGESTURECL_WIDE_VECTORS=1 -DGESTURECL_FMA=fma -DGESTURECL_HAS_FP64=1 -DGESTURECL_DEVICE_CPU=1 -DGESTURECL_NATIVE_PREFETCH=1 -DGEMM_SIMT_LOCAL=1 -DRNN_SIMT_LOCAL=1 -DRNN_SIMT_FWD_RPI=2 -DRNN_SIMT_BWD_RPI=4" \
+                 "-DGESTURECL_WIDE_VECTORS=0 -DGESTURECL_FMA=mad -DGESTURECL_HAS_FP64=0 -DGESTURECL_DEVICE_GPU=1 -DGESTURECL_NATIVE_PREFETCH=0 -DGEMM_SIMT_LOCAL=0 -DBN_PER_ITEM=1 -DRNN_SIMT_LOCAL=0"; do
     # shellcheck disable=SC2086
     out=$(clang -x cl -cl-std=CL1.2 -Xclang -finclude-default-header -fsyntax-only -Wall -Wextra $options "$tmp/program.cl" 2>&1)
     checked=$((checked + 1))
