@@ -78,6 +78,17 @@ int run_devices(const GlobalOptions& global) {
       std::cout << "gemm family: " << Context::family_name(ctx.gemm_family()) << " (tuned: " << ctx.tuning().source
                 << ")\n";
     }
+    // Where the commands keep the programs they build (backend/program_cache.hpp), and whether
+    // this device's are stored there.
+    const ProgramCache& cache = ctx.program_cache();
+    const std::string device_key = ProgramCache::device_key(selected.platform_name, selected.platform_version,
+                                                            selected.device_name, selected.driver_version);
+    std::cout << "program cache: " << cache.describe();
+    if (!cache.empty() && cache.stores_refused(device_key)) {
+      std::cout << " (loaded from, not stored into, for this device: its binaries cost more than its builds, "
+                << cache.no_store_note(device_key).string() << ")";
+    }
+    std::cout << "\n";
   } catch (const std::exception& e) {
     std::cout << "kernel family: not known (" << e.what() << ")\n";
   }

@@ -13,6 +13,7 @@
 
 #include "app/command.hpp"
 #include "backend/error.hpp"
+#include "backend/program_cache.hpp"
 #include "backend/verbosity.hpp"
 #include "io/atomic_file.hpp"
 #include "io/text.hpp"
@@ -47,7 +48,11 @@ std::uint64_t seed_value(const std::string& checked_text) {
 
 Tuning device_tuning(const DeviceInfo& device, bool selected) {
   tune::TuningChoice choice = tune::find_tuning(device, selected);
-  if (verbosity() == Verbosity::Verbose) std::cerr << "[gesturecl] tuning: " << choice.why << "\n";
+  if (verbosity() == Verbosity::Verbose) {
+    std::cerr << "[gesturecl] tuning: " << choice.why << "\n";
+    // Every command that builds kernels comes through here: where its programs are cached.
+    if (selected) std::cerr << "[gesturecl] program cache: " << ProgramCache::from_env().describe() << "\n";
+  }
   return std::move(choice.tuning);
 }
 

@@ -8,6 +8,7 @@ add_library(gesturecl_backend STATIC
     kernel.cpp
     kernel_source.cpp
     profiling.cpp
+    program_cache.cpp
     tuning.cpp
     verbosity.cpp
     "${embedded_cpp}")

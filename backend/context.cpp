@@ -106,12 +106,92 @@ const cl::Program& Context::program(const std::vector<std::string>& files,
   auto key = std::make_pair(label, extra_options);
   auto it = programs_.find(key);
   if (it != programs_.end()) return *it->second;
-  std::string source;
-  for (const std::string& file : files) {
-    source += "// ---- " + file + "\n" + kernel_source(file) + "\n";
-  }
-  auto program = std::make_unique<cl::Program>(build_source(label, source, extra_options));
+  auto program = std::make_unique<cl::Program>(build_cached(label, program_source(files), extra_options));
   return *programs_.emplace(std::move(key), std::move(program)).first->second;
+}
+
+std::string Context::program_source(const std::vector<std::string>& files) {
+  std::string source;
+  for (const std::string& file : files) source += "// ---- " + file + "\n" + kernel_source(file) + "\n";
+  return source;
+}
+
+std::string Context::program_key(const std::vector<std::string>& files, const std::string& extra_options) const {
+  return source_key(program_source(files), extra_options);
+}
+
+std::string Context::source_key(const std::string& source, const std::string& extra_options) const {
+  const std::string options = base_options_ + (extra_options.empty() ? "" : " " + extra_options);
+  return ProgramCache::key(device_.platform_name, device_.platform_version, device_.device_name,
+                           device_.driver_version, options, source);
+}
+
+cl::Program Context::build_cached(const std::string& label, const std::string& source,
+                                  const std::string& extra_options) {
+  if (program_cache_.empty()) {
+    ++programs_built_;
+    return build_source(label, source, extra_options);
+  }
+  const std::string options = base_options_ + (extra_options.empty() ? "" : " " + extra_options);
+  const std::string key = source_key(source, extra_options);
+  const bool verbose = verbosity() == Verbosity::Verbose;
+  if (auto binary = program_cache_.load(key)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    cl_int err = CL_SUCCESS;
+    std::vector<cl_int> status;
+    cl::Program program(context_, std::vector<cl::Device>{device_.device}, cl::Program::Binaries{*binary}, &status,
+                        &err);
+    if (err == CL_SUCCESS && !status.empty() && status[0] == CL_SUCCESS) {
+      err = program.build(std::vector<cl::Device>{device_.device}, options.c_str());
+    }
+    if (err == CL_SUCCESS) {
+      ++programs_loaded_;
+      if (verbose) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cerr << "[gesturecl] loaded " << label << " from " << program_cache_.path_of(key).string() << " in "
+                  << static_cast<long>(seconds * 1000 + 0.5) << " ms\n";
+      }
+      return program;
+    }
+    if (verbose) {
+      std::cerr << "[gesturecl] " << program_cache_.path_of(key).string() << " did not load (" << cl_error_name(err)
+                << "): building " << label << " from source\n";
+    }
+  }
+  const auto t_build = std::chrono::steady_clock::now();
+  cl::Program program = build_source(label, source, extra_options);
+  ++programs_built_;
+  const std::string device_key = ProgramCache::device_key(device_.platform_name, device_.platform_version,
+                                                          device_.device_name, device_.driver_version);
+  if (stores_refused_ < 0) stores_refused_ = program_cache_.stores_refused(device_key) ? 1 : 0;
+  if (stores_refused_ == 1) return program;
+  const auto t_store = std::chrono::steady_clock::now();
+  std::vector<std::vector<unsigned char>> binaries;
+  if (program.getInfo(CL_PROGRAM_BINARIES, &binaries) == CL_SUCCESS && binaries.size() == 1) {
+    const bool stored = program_cache_.store(key, binaries[0]);
+    const auto t_end = std::chrono::steady_clock::now();
+    const long build_ms = static_cast<long>(std::chrono::duration<double>(t_store - t_build).count() * 1000 + 0.5);
+    const long store_ms = static_cast<long>(std::chrono::duration<double>(t_end - t_store).count() * 1000 + 0.5);
+    if (verbose) {
+      std::cerr << "[gesturecl] " << (stored ? "stored " : "could not store ") << label << " ("
+                << binaries[0].size() << " bytes, " << store_ms << " ms) " << (stored ? "in " : "to ")
+                << program_cache_.path_of(key).string() << "\n";
+    }
+    // The binary cost more than the build it saves (a driver that compiles every kernel to give
+    // it): no more stores for this device, in this process or any later one.
+    if (store_ms > build_ms) {
+      stores_refused_ = 1;
+      program_cache_.refuse_stores(device_key, "giving and writing the binary of " + label + " took " +
+                                                   std::to_string(store_ms) + " ms, building it from source " +
+                                                   std::to_string(build_ms) + " ms");
+      if (verbose) {
+        std::cerr << "[gesturecl] this device's binaries cost more than its builds (" << store_ms << " ms against "
+                  << build_ms << "): no more are stored (" << program_cache_.no_store_note(device_key).string()
+                  << ")\n";
+      }
+    }
+  }
+  return program;
 }
 
 Context::KernelFamily Context::kernel_family() {

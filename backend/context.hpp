@@ -23,6 +23,7 @@
 #include "backend/device.hpp"
 #include "backend/opencl.hpp"
 #include "backend/profiling.hpp"
+#include "backend/program_cache.hpp"
 #include "backend/tuning.hpp"
 
 namespace gesturecl {
@@ -113,10 +114,19 @@ class Context {
   int batchnorm_features_per_item();
 
   // The program made of the given kernel files (concatenated in order, so a file of shared
-  // helpers can come first), built with build_options() + " " + extra_options. Throws BuildError
-  // with the full log on failure.
+  // helpers can come first), built with build_options() + " " + extra_options: built once per
+  // context, and loaded from the program cache (backend/program_cache.hpp) where an earlier
+  // process stored it, else built from source and stored there. Throws BuildError with the full
+  // log on failure.
   const cl::Program& program(const std::vector<std::string>& files,
                              const std::string& extra_options = "");
+  // The on-disk cache program() uses (ProgramCache::from_env() when the context was made), and
+  // what it did in this context: programs loaded from it, and built from source (and stored).
+  const ProgramCache& program_cache() const { return program_cache_; }
+  int programs_loaded() const { return programs_loaded_; }
+  int programs_built() const { return programs_built_; }
+  // The cache's key of program(files, extra_options) on this device (ProgramCache::key).
+  std::string program_key(const std::vector<std::string>& files, const std::string& extra_options = "") const;
 
   // Builds a program from source text that is not a kernel file (tests, probes). Not cached.
   cl::Program build_source(const std::string& label, const std::string& source,
@@ -175,6 +185,14 @@ class Context {
   cl::CommandQueue queue_;
   std::string base_options_;
   Tuning tuning_;
+  ProgramCache program_cache_ = ProgramCache::from_env();
+  int programs_loaded_ = 0, programs_built_ = 0;
+  int stores_refused_ = -1;  // the cache's no-store note for this device: -1 not read yet
+  // program()'s build: from the cache's binary where it has one that loads, else from source
+  // (then stored).
+  cl::Program build_cached(const std::string& label, const std::string& source, const std::string& extra_options);
+  static std::string program_source(const std::vector<std::string>& files);
+  std::string source_key(const std::string& source, const std::string& extra_options) const;
   bool wide_vectors_ = false;
   bool wide_tiles_[3] = {false, false, false};
   GemmSimtShape gemm_simt_;

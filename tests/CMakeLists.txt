@@ -18,8 +18,10 @@ function(gesturecl_add_test name)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE gesturecl_test_support GTest::gtest_main
                                         gesturecl::warnings)
+  # The build's own cache folder (below), so that no test reads a developer's built programs.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                       PROPERTIES LABELS "${ARG_LABELS}")
+                       PROPERTIES LABELS "${ARG_LABELS}"
+                                  ENVIRONMENT "GESTURECL_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-cache")
 endfunction()
 
 # Test binaries re-run on the oclgrind simulator, which fails the run on any invalid access,
@@ -39,7 +41,7 @@ function(gesturecl_add_oclgrind_test name target filter)
 endfunction()
 
 gesturecl_add_test(backend_test
-    SOURCES backend_device_test.cpp backend_buffer_test.cpp backend_kernel_test.cpp
+    SOURCES backend_device_test.cpp backend_buffer_test.cpp backend_kernel_test.cpp program_cache_test.cpp
     LABELS backend)
 gesturecl_add_test(gemm_test SOURCES gemm_test.cpp LABELS kernels)
 gesturecl_add_test(dropout_test SOURCES dropout_test.cpp LABELS kernels)
@@ -319,9 +321,11 @@ else()
   message(STATUS "MPI or mpirun not found: the mpi tests are not registered")
 endif()
 
-# The commands read a tuning file from the user's cache (tune/tuning_file.hpp); the tests never
-# do: every test run through add_test gets a cache folder of the build's own, which no tune
-# writes into (the tests that tune set their own), so a developer's tuning cannot change them.
+# The commands read a tuning file and built programs from the user's cache
+# (tune/tuning_file.hpp, backend/program_cache.hpp); the tests never do: every test run through
+# add_test (and every GoogleTest case, gesturecl_add_test) gets a cache folder of the build's
+# own, which no tune writes into (the tests that tune set their own), so a developer's tuning
+# cannot change them; the programs the tests build are shared there.
 get_property(gesturecl_script_tests DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS gesturecl_script_tests)
   set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "GESTURECL_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-cache")

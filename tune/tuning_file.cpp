@@ -1,5 +1,7 @@
 #include "tune/tuning_file.hpp"
 
+#include "backend/program_cache.hpp"
+
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -46,14 +48,11 @@ std::string DeviceKey::slug() const {
 }
 
 fs::path tuning_dir() {
-  const auto env = [](const char* name) -> std::string {
-    const char* v = std::getenv(name);
-    return v != nullptr ? v : "";
-  };
-  if (const std::string d = env("GESTURECL_CACHE_DIR"); !d.empty()) return fs::path(d) / "tuning";
-  if (const std::string d = env("XDG_CACHE_HOME"); !d.empty()) return fs::path(d) / "gesturecl" / "tuning";
-  if (const std::string d = env("HOME"); !d.empty()) return fs::path(d) / ".cache" / "gesturecl" / "tuning";
-  throw TuningFileError("no folder for tuning files: none of GESTURECL_CACHE_DIR, XDG_CACHE_HOME and HOME is set");
+  const fs::path root = cache_root();  // backend/program_cache.hpp: the programs' cache lives beside
+  if (root.empty()) {
+    throw TuningFileError("no folder for tuning files: none of GESTURECL_CACHE_DIR, XDG_CACHE_HOME and HOME is set");
+  }
+  return root / "tuning";
 }
 
 fs::path default_tuning_path(const DeviceKey& key) { return tuning_dir() / (key.slug() + ".json"); }

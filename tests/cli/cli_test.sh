@@ -40,9 +40,36 @@ fam=$(GESTURECL_KERNEL_FAMILY=simt "$exe" devices | grep "^kernel family:")
 out=$("$exe" init -o "$dir/q.safetensors" -c "$dir/small.toml" --seed 3 --quiet 2>&1)
 [[ -z $out && -s "$dir/q.safetensors" ]] || fail "init --quiet printed '$out' or wrote nothing"
 cmp -s "$dir/q.safetensors" "$dir/a.safetensors" || fail "init --quiet wrote another checkpoint"
-out=$("$exe" smoke --verbose 2>&1)
+out=$(GESTURECL_PROGRAM_CACHE=off "$exe" smoke --verbose 2>&1)
 [[ $out == *"[gesturecl] built smoke.cl in "*" ms (-cl-std=CL1.2"* && $out == *"smoke: smoke_axpy"*"correct"* ]] ||
   fail "smoke --verbose: $out"
+
+# The program cache (backend/program_cache.hpp): devices and --verbose say where it is; a first
+# run leaves the program's entry (or, where this device's binaries cost more than its builds,
+# the note saying so), and a second run loads what the first stored.
+[[ $("$exe" devices | grep "^program cache:") == "program cache: $GESTURECL_CACHE_DIR/programs"* ]] ||
+  fail "devices' program cache line: $("$exe" devices | grep "^program cache:")"
+[[ $(GESTURECL_PROGRAM_CACHE=off "$exe" devices | grep "^program cache:") == "program cache: off (GESTURECL_PROGRAM_CACHE=off)" ]] ||
+  fail "devices with the cache off"
+cache="$dir/programs"
+out=$(GESTURECL_PROGRAM_CACHE="$cache" "$exe" smoke --verbose 2>&1)
+[[ $out == *"[gesturecl] program cache: $cache"* && $out == *"built smoke.cl in "* ]] || fail "a first smoke with a cache: $out"
+entries=$(find "$cache" -name '*.bin' | wc -l)
+notes=$(find "$cache" -name '*.no-store.txt' | wc -l)
+(( entries + notes >= 1 )) || fail "a first run stored nothing and left no note in $cache"
+out=$(GESTURECL_PROGRAM_CACHE="$cache" "$exe" smoke --verbose 2>&1)
+if (( entries > 0 )); then
+  [[ $out == *"[gesturecl] loaded smoke.cl from $cache/"*".bin in "* && $out != *"built smoke.cl"* ]] ||
+    fail "a second smoke did not load the first one's program: $out"
+  # A damaged entry is built again (and the run still correct).
+  for f in "$cache"/*.bin; do printf 'gesturecl program cache 1\nrubbish' > "$f"; done
+  out=$(GESTURECL_PROGRAM_CACHE="$cache" "$exe" smoke --verbose 2>&1)
+  [[ $out == *"built smoke.cl"* && $out == *"correct"* ]] || fail "a damaged entry: $out"
+else
+  [[ $("$exe" devices | grep "^program cache:") == *"program cache: "* ]] || fail "devices"
+  out=$(GESTURECL_PROGRAM_CACHE="$cache" "$exe" devices | grep "^program cache:")
+  [[ $out == *"its binaries cost more than its builds"* ]] || fail "devices does not say why nothing is stored: $out"
+fi
 out=$("$exe" smoke 2>&1)
 [[ $out != *"[gesturecl] built"* ]] || fail "a kernel build reported without --verbose: $out"
 
