@@ -1,6 +1,7 @@
 // `gesturecl inspect CHECKPOINT`: the metadata of a checkpoint, and per network its layers
-// (kind and sizes, read from the tensors' names and shapes) with their parameter counts. Needs
-// no OpenCL device.
+// (kind and sizes, read from the tensors' names and shapes) with their parameter counts, each
+// tensor whose stored shape is not its layer's marked (then exit status 1). Needs no OpenCL
+// device.
 #include <cstdio>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 
 #include "app/command.hpp"
 #include "config/model_skeleton.hpp"
+#include "io/text.hpp"
 #include "nn/checkpoint.hpp"
 
 namespace gesturecl::app {
@@ -70,6 +72,44 @@ std::string describe(const std::map<std::string, const io::Tensor*>& t) {
   }
   if (has("weight")) return unknown("weight");
   return "?";
+}
+
+// The shapes a layer's tensors must have, given the sizes its 1-D tensors fix (a bias's
+// length; a batch norm's features), against their stored shapes: each tensor stored with
+// another shape (a 2-D weight stored 1-D, a transposed one) as "weight_ih_l0 is stored as
+// [3072]; the GRU layer's is [48, 64]". Such a checkpoint does not load (nn/checkpoint.hpp
+// refuses it); inspect says so instead of describing it as if it were whole.
+std::vector<std::string> shape_problems(const std::map<std::string, const io::Tensor*>& t) {
+  std::vector<std::string> out;
+  auto expect = [&](const std::string& part, const std::vector<long>& want, const std::string& kind) {
+    const auto it = t.find(part);
+    if (it == t.end() || it->second->shape == want) return;
+    io::Tensor w;
+    w.shape = want;
+    out.push_back(part + " is stored as " + shape_text(*it->second) + "; the " + kind + " layer's is " + shape_text(w));
+  };
+  auto size = [&](const char* part) { return t.count(part) ? long(count(*t.at(part))) : 0L; };
+  if (t.count("weight_hh_l0") && t.count("bias_ih_l0")) {  // recurrent: GH = the bias's length
+    const long GH = size("bias_ih_l0");
+    if (GH <= 0) return out;
+    for (const char* suffix : {"", "_reverse"}) {
+      const std::string s(suffix);
+      if (!t.count("weight_ih_l0" + s)) continue;
+      expect("weight_ih_l0" + s, {GH, long(count(*t.at("weight_ih_l0" + s))) / GH}, "recurrent");
+      expect("weight_hh_l0" + s, {GH, long(count(*t.at("weight_hh_l0" + s))) / GH}, "recurrent");
+      expect("bias_ih_l0" + s, {GH}, "recurrent");
+      expect("bias_hh_l0" + s, {GH}, "recurrent");
+    }
+  } else if (t.count("running_mean")) {  // batch norm: four vectors of F
+    const long F = size("running_mean");
+    for (const char* part : {"weight", "bias", "running_mean", "running_var"}) expect(part, {F}, "batch-norm");
+  } else if (t.count("weight") && t.count("bias") && t.at("weight")->shape.size() != 3) {  // dense: (O, I), (O)
+    const long O = size("bias");
+    if (O <= 0) return out;
+    expect("weight", {O, size("weight") / O}, "Dense");
+    expect("bias", {O}, "Dense");
+  }
+  return out;
 }
 
 // "27 speech and 63 motion features (F0 mean 180.2 Hz, deviation 61.0)", or "(none)".
@@ -165,7 +205,7 @@ int run_inspect(const std::string& path, bool print_config) {
   for (const auto& [layer, t] : layers)
     if (!listed.count(layer)) order.push_back(layer);
 
-  std::size_t total = 0;
+  std::size_t total = 0, misshapen = 0;
   for (const std::string& net : info.networks) {
     std::size_t net_params = 0;
     std::vector<std::string> rows;
@@ -181,6 +221,10 @@ int run_inspect(const std::string& path, bool print_config) {
                     describe(layers.at(layer)).c_str(), with_commas(params).c_str(),
                     state ? ("  (+" + with_commas(state) + " running statistics)").c_str() : "");
       rows.push_back(row);
+      for (const std::string& problem : shape_problems(layers.at(layer))) {
+        rows.push_back("      ! " + problem);
+        ++misshapen;
+      }
     }
     std::cout << "\n  " << net << "  " << with_commas(net_params) << " parameters\n";
     for (const std::string& r : rows) std::cout << r << "\n";
@@ -188,6 +232,11 @@ int run_inspect(const std::string& path, bool print_config) {
   }
   std::cout << "\n  total " << with_commas(total) << " parameters in " << info.networks.size()
             << " networks\n";
+  if (misshapen > 0) {
+    std::cerr << "gesturecl: error: " << path << ": " << io::count(long(misshapen), "tensor")
+              << " stored with a shape other than its layer's (marked !): the checkpoint does not load\n";
+    return 1;
+  }
   return 0;
 }
 }  // namespace

@@ -5,6 +5,7 @@ add_library(gesturecl_backend STATIC
     context.cpp
     device.cpp
     error.cpp
+    fault.cpp
     kernel.cpp
     kernel_source.cpp
     profiling.cpp

@@ -7,6 +7,9 @@ namespace gesturecl {
 namespace {
 std::string cl_error_message(int code, const std::string& call, const std::string& detail) {
   std::string msg = call + ": " + cl_error_name(code) + " (" + std::to_string(code) + ")";
+  if (code == CL_MEM_OBJECT_ALLOCATION_FAILURE || code == CL_OUT_OF_RESOURCES || code == CL_OUT_OF_HOST_MEMORY) {
+    msg += ", the device or its driver ran out of memory or resources";
+  }
   if (!detail.empty()) msg += " [" + detail + "]";
   return msg;
 }

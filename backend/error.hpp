@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "backend/fault.hpp"
+
 namespace gesturecl {
 
 class BackendError : public std::runtime_error {
@@ -44,9 +46,11 @@ class BuildError : public BackendError {
 const char* cl_error_name(int code);
 
 // Throws ClError when code is not CL_SUCCESS. detail is appended to the message (a kernel name,
-// a buffer size) when it helps the reader find the failing place.
+// a buffer size) when it helps the reader find the failing place. Under GESTURECL_FAULT
+// (backend/fault.hpp) a call that succeeded may be made to fail here.
 inline void cl_check(int code, const char* call, const std::string& detail = "") {
   if (code != 0) throw ClError(code, call, detail);
+  if (fault::g_armed) fault::on_call(call, detail);
 }
 
 }  // namespace gesturecl

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 
 namespace gesturecl {
 
@@ -45,6 +46,7 @@ Kernel Kernel::from_program(Context& ctx, const cl::Program& program, const std:
   k.max_work_group_size_ = std::max<std::size_t>(k.max_work_group_size_, 1);
   cl_check(k.kernel_.getInfo(CL_KERNEL_NUM_ARGS, &k.num_args_), "clGetKernelInfo(CL_KERNEL_NUM_ARGS)", name);
   k.set_.assign(k.num_args_, false);
+  k.arg_mem_.assign(k.num_args_, nullptr);
   k.unset_ = k.num_args_;
   for (cl_uint i = 0; i < k.num_args_; ++i) {
     std::string arg;
@@ -146,6 +148,7 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
                                               nullptr, &event),
            "clEnqueueNDRangeKernel", name_);
   ctx_->count_launch();
+  if (fault::g_armed && fault::nan_due(name_)) poison_output();
   if (LaunchProfile* profile = ctx_->launch_profile()) profile->record(name_, rounded, event);
   // GESTURECL_TRACE_LAUNCHES=1: name every launch and wait for it, so that a driver crash or
   // hang points at its kernel.
@@ -159,6 +162,35 @@ cl::Event Kernel::launch(const Range& global, const Range& local) {
     cl_check(ctx_->queue().finish(), "clFinish", name_);
   }
   return event;
+}
+
+void Kernel::poison_output() {
+  cl_check(ctx_->queue().finish(), "clFinish", name_);
+  std::string spoiled;
+  for (cl_uint i = 0; i < num_args_; ++i) {
+    cl_kernel_arg_address_qualifier address = 0;
+    cl_kernel_arg_type_qualifier type = 0;
+    std::string type_name;
+    if (arg_mem_[i] == nullptr || kernel_.getArgInfo(i, CL_KERNEL_ARG_ADDRESS_QUALIFIER, &address) != CL_SUCCESS ||
+        kernel_.getArgInfo(i, CL_KERNEL_ARG_TYPE_QUALIFIER, &type) != CL_SUCCESS ||
+        kernel_.getArgInfo(i, CL_KERNEL_ARG_TYPE_NAME, &type_name) != CL_SUCCESS) {
+      continue;
+    }
+    if (address != CL_KERNEL_ARG_ADDRESS_GLOBAL || (type & CL_KERNEL_ARG_TYPE_CONST) != 0 ||
+        type_name.rfind("float*", 0) != 0) {
+      continue;
+    }
+    std::size_t bytes = 0;
+    cl_check(clGetMemObjectInfo(arg_mem_[i], CL_MEM_SIZE, sizeof(bytes), &bytes, nullptr), "clGetMemObjectInfo");
+    const std::vector<float> nan(bytes / sizeof(float), std::numeric_limits<float>::quiet_NaN());
+    cl_check(clEnqueueWriteBuffer(ctx_->queue()(), arg_mem_[i], CL_TRUE, 0, nan.size() * sizeof(float), nan.data(), 0,
+                                  nullptr, nullptr),
+             "clEnqueueWriteBuffer", name_ + " (GESTURECL_FAULT's NaN)");
+    spoiled += (spoiled.empty() ? "" : ", ") + describe_arg(i);
+  }
+  std::cerr << "[gesturecl] GESTURECL_FAULT: kernel " << name_ << " "
+            << (spoiled.empty() ? "has no writable float buffer; no NaN written" : "wrote NaN into its arguments " + spoiled)
+            << std::endl;
 }
 
 }  // namespace gesturecl

@@ -94,6 +94,8 @@ class Kernel {
 
  private:
   void check_count(cl_uint first, std::size_t count, bool all) const;
+  // GESTURECL_FAULT=nan:...: every writable __global float argument := NaN (backend/fault.hpp).
+  void poison_output();
   std::string describe_arg(cl_uint index) const;  // "5 (Wb1)", or "5" without names
   void mark_set(cl_uint index) {
     if (!set_[index]) {
@@ -106,12 +108,14 @@ class Kernel {
     cl_check(kernel_.setArg(index, buffer.cl()), "clSetKernelArg",
              name_ + " argument " + std::to_string(index));
     mark_set(index);
+    arg_mem_[index] = buffer.cl()();
   }
   // A null __global pointer (OpenCL 1.2 allows it); kernels test such pointers for 0.
   void set_arg(cl_uint index, std::nullptr_t) {
     cl_check(kernel_.setArg(index, sizeof(cl_mem), nullptr), "clSetKernelArg",
              name_ + " argument " + std::to_string(index) + " (null buffer)");
     mark_set(index);
+    arg_mem_[index] = nullptr;
   }
   // A buffer that may be absent: null when the pointer is null.
   template <typename T>
@@ -138,6 +142,7 @@ class Kernel {
   cl_uint num_args_ = 0;
   std::vector<std::string> arg_names_;
   std::vector<bool> set_;  // which arguments have been set since creation
+  std::vector<cl_mem> arg_mem_;  // the buffer of each argument (null for the others)
   cl_uint unset_ = 0;      // how many have not
 };
 

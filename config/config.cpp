@@ -89,7 +89,7 @@ class Keys {
         if (*text == name) { field = value; return; }
         list += (list.empty() ? "" : ", ") + name;
       }
-      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + *text + "'");
+      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + io::shortened(*text) + "'");
     };
     return *this;
   }
@@ -102,7 +102,7 @@ class Keys {
         if (*text == a) { field = *text; return; }
         list += (list.empty() ? "" : ", ") + a;
       }
-      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + *text + "'");
+      self.fail(v, std::string(key) + " must be one of " + list + ", got '" + io::shortened(*text) + "'");
     };
     return *this;
   }
@@ -168,7 +168,7 @@ class Keys {
     for (auto&& [k, v] : t) {
       auto it = setters_.find(std::string(k.str()));
       if (it == setters_.end()) {
-        throw ConfigError(where(source_, k.source()) + ": unknown key '" + std::string(k.str()) +
+        throw ConfigError(where(source_, k.source()) + ": unknown key '" + io::shortened(std::string(k.str())) +
                           "' in [" + table_ + "]");
       }
       it->second(*this, v);
@@ -180,7 +180,7 @@ class Keys {
     const auto name = e.value_exact<std::string>();
     if (!name) fail(e, std::string(key) + ": joints are given by name (strings)");
     const int j = config::model_joint(*name);
-    if (j < 0) fail(e, std::string(key) + ": '" + *name + "' is not one of the 21 model joints");
+    if (j < 0) fail(e, std::string(key) + ": '" + io::shortened(*name) + "' is not one of the 21 model joints");
     return j;
   }
   [[noreturn]] void fail(const toml::node& v, const std::string& what) const {
@@ -399,7 +399,7 @@ Config parse_config(const std::string& text, const std::string& source) {
         }
         auto sub = tables.find("train." + std::string(sk.str()));
         if (sub == tables.end()) {
-          throw ConfigError(where(source, sk.source()) + ": unknown table [train." + std::string(sk.str()) + "]");
+          throw ConfigError(where(source, sk.source()) + ": unknown table [train." + io::shortened(std::string(sk.str())) + "]");
         }
         sub->second.apply(*sv.as_table());
       }
@@ -408,10 +408,10 @@ Config parse_config(const std::string& text, const std::string& source) {
     }
     auto it = tables.find(std::string(k.str()));
     if (it == tables.end()) {
-      throw ConfigError(where(source, k.source()) + ": unknown table [" + std::string(k.str()) + "]");
+      throw ConfigError(where(source, k.source()) + ": unknown table [" + io::shortened(std::string(k.str())) + "]");
     }
     if (!v.is_table()) {
-      throw ConfigError(where(source, k.source()) + ": '" + std::string(k.str()) + "' must be a table");
+      throw ConfigError(where(source, k.source()) + ": '" + io::shortened(std::string(k.str())) + "' must be a table");
     }
     it->second.apply(*v.as_table());
   }
@@ -484,7 +484,7 @@ config::JointMap load_joint_map(const std::string& path) {
       map.hold_frames = static_cast<int>(*i);
     } else if (key == "joints" && v.is_table()) {
       for (auto&& [jk, jv] : *v.as_table()) {
-        const std::string joint(jk.str());
+        const std::string joint = io::shortened(std::string(jk.str()));
         int m = -1;
         for (int i = 0; i < config::kModelJoints; ++i)
           if (joint == names[size_t(i)]) m = i;
@@ -503,7 +503,7 @@ config::JointMap load_joint_map(const std::string& path) {
         seen[size_t(m)] = true;
       }
     } else {
-      throw ConfigError(where(path, k.source()) + ": unknown key '" + key + "' in the joint map");
+      throw ConfigError(where(path, k.source()) + ": unknown key '" + io::shortened(key) + "' in the joint map");
     }
   }
   if (map.name.empty()) throw ConfigError(path + ": the joint map has no name");

@@ -656,6 +656,12 @@ Report run(Context& ctx, bool quick, Context* peer, std::ostream* progress,
     FamilyResult again;
     run_family(f, ctx, quick, again);
     result.seconds = again.seconds;
+    // The second run is checked too: a device that fails only once it is warm fails.
+    if (!again.pass) {
+      if (result.pass) result.first_failure = again.first_failure + " (in the second, timed run)";
+      result.pass = false;
+      result.failed += again.failed;
+    }
     if (peer) {
       FamilyResult warm, on_peer;
       run_family(f, *peer, quick, warm);
@@ -687,7 +693,7 @@ std::string format_report(const Report& report) {
     std::snprintf(line, sizeof line, "%-11s %-5s %7d %12.3g %11.1f %11s %9s\n", f.family.c_str(),
                   f.pass ? "pass" : "FAIL", f.checks, f.worst_ratio, f.seconds * 1e3, peer_ms, speed);
     out << line;
-    if (!f.pass) out << "    first mismatch: " << f.first_failure << "\n";
+    if (!f.pass) out << "    first " << (f.first_failure.rfind("error: ", 0) == 0 ? "failure" : "mismatch") << ": " << f.first_failure << "\n";
   }
   int failed = 0;
   for (const FamilyResult& f : report.families) failed += f.pass ? 0 : 1;

@@ -77,7 +77,7 @@ std::vector<float> number_array(const json& z, const char* key, const std::strin
   for (const json& v : z[key]) {
     if (!v.is_number()) {
       throw data::DataError(source + ": the normalisation's " + key + "[" + std::to_string(out.size()) + "] is " +
-                            v.dump() + ", not a number");
+                            io::shortened(v.dump()) + ", not a number");
     }
     out.push_back(v.get<float>());
   }
@@ -105,8 +105,34 @@ int whole_number(const json& j, const char* key, const std::string& where, std::
     const long long x = v.get<long long>();
     ok = x >= std::numeric_limits<int>::min() && x <= std::numeric_limits<int>::max();
   }
-  if (!ok) throw data::DataError(where + ": '" + key + "' is " + v.dump() + ", not a whole number in int's range");
+  if (!ok) throw data::DataError(where + ": '" + key + "' is " + io::shortened(v.dump()) + ", not a whole number in int's range");
   return int(v.get<long long>());
+}
+
+// j[key] of the JSON kind `want` (an object, an array, a string, a number), or an error in
+// words naming the file's place and what is there instead: "dataset.json: takes[2]: 'name'
+// is a JSON number, where a string belongs" (never nlohmann's "cannot use at() with number").
+const json& field(const json& j, const char* key, json::value_t want, const std::string& where) {
+  if (!j.is_object()) {
+    throw data::DataError(where + ": a JSON " + std::string(j.type_name()) + ", where an object with '" + key +
+                          "' belongs");
+  }
+  if (!j.contains(key)) throw data::DataError(where + ": has no '" + key + "'");
+  const json& v = j[key];
+  const bool number = want == json::value_t::number_float;
+  const bool ok = number ? v.is_number() : v.type() == want;
+  if (!ok) {
+    const char* kind = want == json::value_t::object  ? "an object"
+                       : want == json::value_t::array ? "an array"
+                       : want == json::value_t::string ? "a string"
+                                                        : "a number";
+    throw data::DataError(where + ": '" + key + "' is a JSON " + std::string(v.type_name()) + ", where " + kind +
+                          " belongs");
+  }
+  return v;
+}
+std::string string_field(const json& j, const char* key, const std::string& where) {
+  return field(j, key, json::value_t::string, where).get<std::string>();
 }
 
 // A take's speech rows: 26 MFCC and F0 (data/dataset.hpp).
@@ -199,6 +225,9 @@ void write_cache(const std::string& dir, const DatasetCache& c) {
 }
 
 DatasetCache read_cache(const std::string& dir) {
+  // Shared while it reads: a `prepare` replacing this cache now is refused, and this read is
+  // refused while one runs (io/folder_lock.hpp).
+  const io::FolderLock lock(dir, io::FolderLock::Mode::Shared, "gesturecl reading a prepared dataset");
   const std::string path = (fs::path(dir) / "dataset.json").string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw data::DataError(path + ": no prepared dataset here (run gesturecl prepare)");
@@ -213,7 +242,9 @@ DatasetCache read_cache(const std::string& dir) {
     throw data::DataError(path + ": not a gesturecl dataset index (a JSON " + std::string(index.type_name()) +
                           ", where an object with format, takes, validation and normalisation belongs)");
   }
-  if (!index.contains("format") || !index["format"].is_string() || index["format"] != "gesturecl-dataset") throw data::DataError(path + ": not a gesturecl dataset");
+  if (!index.contains("format") || !index["format"].is_string() || index["format"] != "gesturecl-dataset") {
+    throw data::DataError(path + ": not a gesturecl dataset (its 'format' is not \"gesturecl-dataset\")");
+  }
   const int version = whole_number(index, "format_version", path, 0);
   if (version == 1) {
     throw data::DataError(path + ": a dataset of format version 1, prepared before speech rows were centred on their "
@@ -225,21 +256,27 @@ DatasetCache read_cache(const std::string& dir) {
   }
   DatasetCache c;
   try {
-    if (index.at("motion_unit") != "cm") throw data::DataError(path + ": motion_unit must be \"cm\"");
-    const auto& m = index.at("joint_map");
-    c.joint_map.name = m.at("name");
-    c.joint_map.source = m.at("source");
-    c.joint_map.scale = m.at("scale");
-    c.joint_map.hold_frames = whole_number(m, "hold_frames", path + ": joint_map");
+    if (string_field(index, "motion_unit", path) != "cm") throw data::DataError(path + ": motion_unit must be \"cm\"");
+    const json& m = field(index, "joint_map", json::value_t::object, path);
+    const std::string at_map = path + ": joint_map";
+    c.joint_map.name = string_field(m, "name", at_map);
+    c.joint_map.source = string_field(m, "source", at_map);
+    c.joint_map.scale = field(m, "scale", json::value_t::number_float, at_map).get<double>();
+    c.joint_map.hold_frames = whole_number(m, "hold_frames", at_map);
     std::map<std::string, int> by_name;
-    for (const auto& t : index.at("takes")) {
-      const std::string name = t.at("name");
+    const json& takes = field(index, "takes", json::value_t::array, path);
+    for (size_t k = 0; k < takes.size(); ++k) {
+      const std::string name = string_field(takes[k], "name", path + ": takes[" + std::to_string(k) + "]");
       by_name[name] = static_cast<int>(c.takes.size());
       c.takes.push_back(read_take((fs::path(dir) / "takes" / (name + ".safetensors")).string()));
     }
-    for (const auto& s : index.at("validation")) {
-      data::Segment seg{by_name.at(s.at("take")), whole_number(s, "start", path + ": a validation segment"),
-                        whole_number(s, "end", path + ": a validation segment")};
+    const json& validation = field(index, "validation", json::value_t::array, path);
+    for (size_t k = 0; k < validation.size(); ++k) {
+      const json& s = validation[k];
+      const std::string at = path + ": validation[" + std::to_string(k) + "]";
+      const std::string take = string_field(s, "take", at);
+      if (by_name.count(take) == 0) throw data::DataError(at + ": take '" + io::shortened(take) + "' is not listed in 'takes'");
+      data::Segment seg{by_name.at(take), whole_number(s, "start", at), whole_number(s, "end", at)};
       const int frames = c.takes[size_t(seg.take)].frames;
       if (seg.start < 0 || seg.end <= seg.start || seg.end > frames) {
         throw data::DataError(path + ": validation segment [" + std::to_string(seg.start) + ", " + std::to_string(seg.end) +
@@ -248,10 +285,17 @@ DatasetCache read_cache(const std::string& dir) {
       }
       c.validation.push_back(seg);
     }
-    c.normalisation = normalisation_from(index.at("normalisation"), path);
+    c.normalisation = normalisation_from(field(index, "normalisation", json::value_t::object, path), path);
     check_normalisation(c.normalisation, path);
-    c.skipped = index.at("skipped").get<std::vector<std::string>>();
-    c.config = index.value("config", "");
+    const json& skipped = field(index, "skipped", json::value_t::array, path);
+    for (size_t k = 0; k < skipped.size(); ++k) {
+      if (!skipped[k].is_string()) {
+        throw data::DataError(path + ": skipped[" + std::to_string(k) + "] is a JSON " + std::string(skipped[k].type_name()) +
+                              ", where a string belongs");
+      }
+      c.skipped.push_back(skipped[k].get<std::string>());
+    }
+    if (index.contains("config")) c.config = string_field(index, "config", path);
   } catch (const json::exception& e) {
     throw data::DataError(path + ": not the index prepare writes (" + io::untagged(e.what()) + ")");
   } catch (const std::out_of_range&) {
@@ -262,6 +306,8 @@ DatasetCache read_cache(const std::string& dir) {
 
 DatasetCache prepare_dataset(const std::string& data_dir, const std::string& cache_dir, const config::Config& config,
                              const config::JointMap& map, const std::function<void(const std::string&)>& report) {
+  // The source folder is read throughout (a synth writing it now is refused, and it is refused).
+  const io::FolderLock source_lock(data_dir, io::FolderLock::Mode::Shared, "gesturecl prepare reading a corpus");
   std::vector<std::string> unpaired;
   std::string layout;
   const std::vector<data::Take> takes = data::find_takes(data_dir, &unpaired, &layout);

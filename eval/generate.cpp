@@ -77,6 +77,16 @@ Generated generate_motion(Context& ctx, Model& model, const std::string& speech,
   if (f.frames < 1) throw data::DataError(speech + ": too short for one 20 fps frame");
   const int T = stream_frames(f.frames), V = model.generator->output_features();
   std::vector<float> y = std::move(generate_streams(ctx, *model.generator, model.normalisation, {&f.values}, model.config.speech_frames)[0]);
+  // A value that is not finite is a fault (of the device, the driver or the model's weights),
+  // never motion: nothing is written.
+  for (size_t i = 0; i < y.size(); ++i) {
+    if (!std::isfinite(y[i])) {
+      throw std::runtime_error(speech + ": the generator's output at 20 fps frame " + std::to_string(i / size_t(V)) +
+                               ", value " + std::to_string(i % size_t(V)) + " is " + std::to_string(y[i]) +
+                               ", not a finite number (a fault of the device or driver, or a damaged model, " +
+                               model.path + "); nothing written");
+    }
+  }
   out.fps = o.fps;
   out.positions = o.fps == 20 ? std::move(y) : data::interpolate_stream(y, T, V);
   out.frames = int(out.positions.size() / size_t(V));

@@ -2,6 +2,7 @@
 # numbers in messages. Needs only the standard library (and nlohmann-json, header-only).
 add_library(gesturecl_io STATIC
     atomic_file.cpp
+    folder_lock.cpp
     resources.cpp
     safetensors.cpp
     text.cpp)

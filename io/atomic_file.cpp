@@ -3,7 +3,9 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -50,6 +52,42 @@ extern "C" void remove_temporaries_and_die(int sig) {
   ::raise(sig);
 }
 
+// GESTURECL_FAULT's kill specs (the whole list: backend/fault.hpp): kill:N:before dies of
+// SIGKILL at the N-th commit of the process, its temporary file complete but not renamed;
+// kill:N:after just after the rename. "count" prints how many commits ran, at exit.
+struct KillSpec {
+  long n = 0;
+  bool after = false;
+  bool count = false;
+  std::atomic<long> commits{0};
+  KillSpec() {
+    const char* v = std::getenv("GESTURECL_FAULT");
+    std::string text = v ? v : "", item;
+    for (size_t at = 0; at <= text.size();) {
+      const size_t end = std::min(text.find(',', at), text.size());
+      item = text.substr(at, end - at);
+      at = end + 1;
+      if (item == "count") count = true;
+      if (item.rfind("kill:", 0) != 0) continue;
+      const size_t colon = item.find(':', 5);
+      char* stop = nullptr;
+      const std::string number = item.substr(5, colon == std::string::npos ? std::string::npos : colon - 5);
+      n = std::strtol(number.c_str(), &stop, 10);
+      const std::string when = colon == std::string::npos ? "" : item.substr(colon + 1);
+      if (number.empty() || *stop != '\0' || n < 1 || (when != "before" && when != "after")) {
+        std::fprintf(stderr, "gesturecl: error: GESTURECL_FAULT='%s': expected kill:N:before or kill:N:after\n",
+                     item.c_str());
+        std::exit(2);
+      }
+      after = when == "after";
+    }
+  }
+  ~KillSpec() {
+    if (count) std::fprintf(stderr, "[gesturecl] GESTURECL_FAULT commits=%ld\n", commits.load());
+  }
+};
+KillSpec g_kill;
+
 }  // namespace
 
 TempFile::TempFile(std::string path) : path_(std::move(path)), slot_(claim(path_)) {}
@@ -60,10 +98,13 @@ TempFile::~TempFile() {
 }
 
 void TempFile::commit(const std::string& target) {
+  const long k = ++g_kill.commits;
+  if (k == g_kill.n && !g_kill.after) ::raise(SIGKILL);
   std::error_code ec;
   fs::rename(path_, target, ec);
   if (ec) throw InputError(target + ": cannot rename " + path_ + " over it: " + ec.message());
   committed_ = true;
+  if (k == g_kill.n && g_kill.after) ::raise(SIGKILL);
 }
 
 void install_interrupt_cleanup() {
@@ -129,6 +170,7 @@ StagingDir::StagingDir(std::string dir, const std::function<bool(const std::stri
   if (dir_.empty() || d.filename() == "." || d.filename() == "..") {
     throw InputError("'" + dir_ + "': name a folder to write the " + what + " into");
   }
+  lock_.emplace(dir_, FolderLock::Mode::Exclusive, "gesturecl writing a " + what);
   std::error_code ec;
   if (fs::exists(d, ec)) {
     if (!fs::is_directory(d, ec)) throw InputError(dir_ + ": exists and is not a folder");

@@ -16,11 +16,17 @@
 //   folder or the new one. A staging folder not committed is removed; one left by a killed
 //   run is removed by the next run for the same DIR. An existing DIR is replaced only when
 //   `is_ours` says it is one of ours (or it is empty): a folder of the user's is never moved.
+//   The writer holds DIR's FolderLock (io/folder_lock.hpp) exclusively throughout, so a second
+//   process writing the same DIR is refused before it touches anything (it would otherwise
+//   remove the first one's staging folder as a killed run's leftover).
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+
+#include "io/folder_lock.hpp"
 
 namespace gesturecl::io {
 
@@ -60,6 +66,7 @@ class StagingDir {
   void commit();
 
  private:
+  std::optional<FolderLock> lock_;  // exclusive, from before the first look at DIR to the end
   std::string dir_, staging_;
   bool committed_ = false;
 };

@@ -32,4 +32,9 @@ std::string untagged(const std::string& what) {
   return what;
 }
 
+std::string shortened(const std::string& text, std::size_t max) {
+  if (text.size() <= max) return text;
+  return text.substr(0, 40) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 }  // namespace gesturecl::io

@@ -7,7 +7,7 @@ __kernel void activation_forward(__global float* y, const int n, const int kind)
   const int i = get_global_id(0);
   if (i >= n) return;
   const float v = y[i];
-  if (kind == 1) y[i] = fmax(v, 0.0f);
+  if (kind == 1) y[i] = v < 0.0f ? 0.0f : v;  // not fmax, which turns a NaN into 0: NaN stays NaN, as in PyTorch
   else if (kind == 2) y[i] = 1.0f / (1.0f + exp(-v));
   else if (kind == 3) y[i] = tanh(v);
 }

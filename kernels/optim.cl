@@ -1,13 +1,20 @@
 // optim.cl: optimizer steps and global-norm clipping, elementwise over one parameter tensor of
 // n values. (Gradients are zeroed with tensor.cl's fill_value.)
+//
+// A step that meets a gradient that is not finite (a NaN or an infinity: a fault, or a
+// diverged run) records the parameter's index `tag` in nonfinite[0], the least of them
+// (atomic_min), so the host can stop naming the tensor; the update itself is the same
+// arithmetic either way.
 
 // RMSprop with Keras semantics: v = rho v + (1 - rho) g^2; p -= lr g / (sqrt(v) + eps)
 // (eps outside the square root).
 __kernel void rmsprop_step(__global float* p, __global const float* g, __global float* v,
-                           const int n, const float lr, const float rho, const float eps) {
+                           const int n, const float lr, const float rho, const float eps,
+                           __global int* nonfinite, const int tag) {
   const int i = get_global_id(0);
   if (i >= n) return;
   const float gi = g[i];
+  if (!isfinite(gi)) atomic_min(nonfinite, tag);
   const float vi = rho * v[i] + (1.0f - rho) * gi * gi;
   v[i] = vi;
   p[i] -= lr * gi / (sqrt(vi) + eps);
@@ -18,10 +25,12 @@ __kernel void rmsprop_step(__global float* p, __global const float* g, __global 
 // host (t is the step number, counted from 1).
 __kernel void adam_step(__global float* p, __global const float* g, __global float* m,
                         __global float* v, const int n, const float lr, const float b1,
-                        const float b2, const float eps, const float bc1, const float bc2) {
+                        const float b2, const float eps, const float bc1, const float bc2,
+                        __global int* nonfinite, const int tag) {
   const int i = get_global_id(0);
   if (i >= n) return;
   const float gi = g[i];
+  if (!isfinite(gi)) atomic_min(nonfinite, tag);
   const float mi = b1 * m[i] + (1.0f - b1) * gi;
   const float vi = b2 * v[i] + (1.0f - b2) * gi * gi;
   m[i] = mi;

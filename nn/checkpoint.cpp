@@ -1,5 +1,7 @@
 #include "nn/checkpoint.hpp"
 
+#include <cmath>
+
 #include <set>
 #include <sstream>
 
@@ -85,6 +87,19 @@ CheckpointInfo checkpoint_info(const io::TensorFile& file, const std::string& pa
   return info;
 }
 
+namespace {
+// A checkpoint never holds a value that is not finite: a spoiled tensor (a fault, a diverged
+// run) stops the write, and the file already there stays.
+void require_finite(const std::string& path, const std::string& tensor, const std::vector<float>& v, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i])) {
+      throw std::runtime_error(path + ": not written: " + tensor + "[" + std::to_string(i) + "] is " +
+                               std::to_string(v[i]) + ", not a finite number (the file there before, if any, is kept)");
+    }
+  }
+}
+}  // namespace
+
 void save_checkpoint(const std::string& path, const std::vector<Network*>& networks,
                      const CheckpointInfo& info, const std::vector<StateTensor>& extra) {
   io::TensorFile file;
@@ -99,6 +114,7 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
       const std::vector<float> v = e.buffer->download();
       size_t n = 1;
       for (long d : e.shape) n *= size_t(d);
+      require_finite(path, e.name, v, n);
       file.tensors[e.name] = io::Tensor{e.shape, std::vector<double>(v.begin(), v.begin() + n), "F32"};
     }
   }
@@ -106,6 +122,7 @@ void save_checkpoint(const std::string& path, const std::vector<Network*>& netwo
     const std::vector<float> v = e.buffer->download();
     size_t n = 1;
     for (int d : e.shape) n *= size_t(d);
+    require_finite(path, e.name, v, n);
     file.tensors[e.name] = io::Tensor{{e.shape.begin(), e.shape.end()}, std::vector<double>(v.begin(), v.begin() + n), "F32"};
   }
   file.metadata = {{"format", kFormat},

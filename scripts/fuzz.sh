@@ -8,14 +8,20 @@
 #   scripts/fuzz.sh                       1,000,000 executions per target
 #   scripts/fuzz.sh --runs N              N executions per target
 #   scripts/fuzz.sh --seconds S           S seconds per target instead
+#   scripts/fuzz.sh --short               60 seconds per target (what .ci/run runs)
 #   scripts/fuzz.sh --targets "bvh ..."   a subset (audio motion phases safetensors config dataset)
+# Every run starts from the committed corpus, fuzz/corpus/TARGET/ (inputs earlier runs found
+# that reach new code, merged small with -merge=1), besides the generated seeds;
+# scripts/fuzz.sh --save-corpus merges what this run found back into it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-runs=1000000 seconds="" targets="audio motion phases safetensors config dataset" jobs=$(nproc)
+runs=1000000 seconds="" targets="audio motion phases safetensors config dataset" jobs=$(nproc) save=""
 while (($#)); do
   case $1 in
     --runs) runs=$2; shift 2 ;;
     --seconds) seconds=$2; shift 2 ;;
+    --short) seconds=60; shift ;;
+    --save-corpus) save=1; shift ;;
     --targets) targets=$2; shift 2 ;;
     *) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -81,12 +87,14 @@ export GESTURECL_FUZZ_TAKE=$PWD/$build/take/synth_001.safetensors
 run_one() {
   local t=$1 corpus=$build/corpus/$1 findings=$build/findings/$1 log=$build/fuzz_$1.log
   mkdir -p "$corpus" "$findings"
+  local committed=()
+  [ -d fuzz/corpus/"$t" ] && committed=(fuzz/corpus/"$t")
   local limit=(-runs="$runs")
   [ -n "$seconds" ] && limit=(-max_total_time="$seconds")
   local start result
   start=$(date +%s)
   if "$build/fuzz/fuzz_$t" "${limit[@]}" -timeout=20 -rss_limit_mb=4096 -malloc_limit_mb=2048 -max_len=65536 \
-       -artifact_prefix="$findings/" "$corpus" "$seeds/$t" >"$log" 2>&1; then
+       -artifact_prefix="$findings/" "$corpus" "$seeds/$t" "${committed[@]}" >"$log" 2>&1; then
     result="no finding"
   else
     result="FINDING (see $log and $findings/)"
@@ -108,4 +116,12 @@ for t in $targets; do
   cat "$build/fuzz_$t.result"
   if grep -q FINDING "$build/fuzz_$t.result"; then status=1; fi
 done
+if [ -n "$save" ]; then  # the committed corpus: the inputs of this run that add coverage, merged
+  for t in $targets; do
+    mkdir -p fuzz/corpus/"$t"
+    "$build/fuzz/fuzz_$t" -merge=1 -max_len=65536 -timeout=20 fuzz/corpus/"$t" "$build/corpus/$t" "$seeds/$t" \
+      >"$build/merge_$t.log" 2>&1 || echo "fuzz.sh: merging $t failed (see $build/merge_$t.log)"
+    echo "fuzz/corpus/$t: $(find fuzz/corpus/"$t" -type f | wc -l) inputs, $(du -sh fuzz/corpus/"$t" | cut -f1)"
+  done
+fi
 exit $status

@@ -42,6 +42,7 @@ endfunction()
 
 gesturecl_add_test(backend_test
     SOURCES backend_device_test.cpp backend_buffer_test.cpp backend_kernel_test.cpp program_cache_test.cpp
+            fault_test.cpp
     LABELS backend)
 gesturecl_add_test(gemm_test SOURCES gemm_test.cpp LABELS kernels)
 gesturecl_add_test(dropout_test SOURCES dropout_test.cpp LABELS kernels)
@@ -169,6 +170,22 @@ set_tests_properties(cli_tune PROPERTIES LABELS "app;kernels" TIMEOUT 300)
 add_test(NAME train_resume_after_kill
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/train/resume_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(train_resume_after_kill PROPERTIES LABELS "app;train" TIMEOUT 600)
+# Faults injected into the backend (GESTURECL_FAULT): OpenCL calls failing and NaN outputs at N
+# spread over a tiny train, generate and conformance --quick (tests/faults/fault_test.sh; its
+# second argument, the number of train faults, is 12 here: 60 sweeps further by hand).
+add_test(NAME fault_injection
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/faults/fault_test.sh" $<TARGET_FILE:gesturecl> 12)
+set_tests_properties(fault_injection PROPERTIES LABELS "app;faults" TIMEOUT 600)
+# The kill soak: SIGKILL at random moments and inside file commits, resumed each time, the files
+# byte-identical to an uninterrupted run's (12 kills here; the script's default is 30).
+add_test(NAME train_kill_soak
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_soak.sh" $<TARGET_FILE:gesturecl> 12)
+set_tests_properties(train_kill_soak PROPERTIES LABELS "app;faults" TIMEOUT 600)
+# One writer per folder: second writers refused naming the first, stale locks free, readers of a
+# running run see complete files only.
+add_test(NAME folder_locks
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/faults/folder_lock_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(folder_locks PROPERTIES LABELS "app;faults" TIMEOUT 600)
 # A GENEA-layout folder without phase annotations through the command: prepare, train without the
 # classifier and the phase discriminator, generate, eval, view.
 add_test(NAME train_without_phase_annotations

@@ -333,7 +333,7 @@ TEST_F(CacheIndex, ReversedOrOutsideValidationSegments) {
   expect_index_refused([](nlohmann::json& j) { std::swap(j["validation"][0]["start"], j["validation"][0]["end"]); },
                        "is not inside its");
   expect_index_refused([](nlohmann::json& j) { j["validation"][0]["end"] = 1 << 30; }, "is not inside its");
-  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["take"] = "nobody"; }, "names a take that is not listed");
+  expect_index_refused([](nlohmann::json& j) { j["validation"][0]["take"] = "nobody"; }, "validation[0]: take 'nobody' is not listed in 'takes'");
 }
 
 TEST_F(CacheIndex, AFailedPrepareLeavesThePreviousCacheWhole) {
@@ -377,6 +377,33 @@ TEST(JointMapFile, NonFiniteOrAbsurdScalesAreRefused) {
   }
 }
 
+// One writer per folder (io/folder_lock.hpp): the lock file beside the folder; a second
+// exclusive lock, or a shared one beside an exclusive one, refused naming the folder and the
+// holder; shared locks together; a released lock free again. (flock locks of two descriptors
+// exclude each other within one process too, so one process stands for two here.)
+TEST(FolderLock, ASecondWriterIsRefusedNamingTheFolderAndTheHolder) {
+  ScratchDir dir{"gesturecl_folder_lock"};
+  const std::string folder = dir.file("run");
+  EXPECT_EQ(io::FolderLock::lock_path(folder + "/"), dir.file(".run.lock"));
+  EXPECT_EQ(io::FolderLock::lock_path("a/b"), "a/.b.lock");
+  {
+    io::FolderLock first(folder, io::FolderLock::Mode::Exclusive, "gesturecl train");
+    EXPECT_TRUE(fs::exists(dir.file(".run.lock")));
+    expect_refusal<io::InputError>(
+        [&] { io::FolderLock second(folder, io::FolderLock::Mode::Exclusive, "gesturecl train"); },
+        {folder + ": in use by process " + std::to_string(::getpid()), "gesturecl train", "nothing was changed"});
+    expect_refusal<io::InputError>(
+        [&] { io::FolderLock reader(folder, io::FolderLock::Mode::Shared, "reading"); }, {folder + ": in use by"});
+  }
+  {
+    io::FolderLock a(folder, io::FolderLock::Mode::Shared, "reading");
+    io::FolderLock b(folder, io::FolderLock::Mode::Shared, "reading");  // readers together
+    expect_refusal<io::InputError>(
+        [&] { io::FolderLock writer(folder, io::FolderLock::Mode::Exclusive, "gesturecl prepare"); }, {"in use by"});
+  }
+  EXPECT_NO_THROW(io::FolderLock(folder, io::FolderLock::Mode::Exclusive, "gesturecl train")) << "released";
+}
+
 TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
   ScratchDir dir{"gesturecl_hostile_staging"};
   const std::string target = dir.file("out");
@@ -406,8 +433,10 @@ TEST(StagingDir, WhatAKilledRunLeftIsCleanedOrPutBack) {
   EXPECT_TRUE(fs::exists(target + "/new"));
   EXPECT_FALSE(fs::exists(target + "/marker"));
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(dir.path())) entries += e.path().filename() != "out.partial-mine";
-  EXPECT_EQ(entries, 1u) << "only the committed folder remains";
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    entries += e.path().filename() != "out.partial-mine" && e.path().filename() != ".out.lock";
+  EXPECT_EQ(entries, 1u) << "only the committed folder remains (and its lock file, io/folder_lock.hpp)";
+  EXPECT_TRUE(fs::exists(dir.file(".out.lock")));
 }
 
 TEST(TempFile, AFailedOrInterruptedWriteLeavesNoTmp) {

@@ -259,6 +259,35 @@ TEST_P(NetworkTest, SaveLoadGivesIdenticalOutputs) {
   std::remove(path.c_str());
 }
 
+// A checkpoint is never written with a value that is not finite (a fault, a diverged run): the
+// write stops naming the tensor and the element, and the file already there stays as it was.
+TEST(Checkpoint, AValueThatIsNotFiniteStopsTheWriteAndKeepsTheFileThere) {
+  Context& ctx = test_context();
+  const std::string path = temp_path("gesturecl_nonfinite_checkpoint");
+  auto read_file = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  nn::Networks a(ctx, tiny_config(kT));
+  a.init(1);
+  nn::save_checkpoint(path, {&a.generator}, checkpoint_info("[model]", "test", 1));
+  const std::string before = read_file(path);
+  nn::Param& p = *a.generator.params()[1];
+  std::vector<float> v = p.value.download();
+  v[2] = std::numeric_limits<float>::quiet_NaN();
+  p.value.upload(v);
+  try {
+    nn::save_checkpoint(path, {&a.generator}, checkpoint_info("[model]", "test", 2));
+    FAIL() << "a NaN was written";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path + ": not written: " + p.name + "[2] is nan"), std::string::npos) << m;
+  }
+  EXPECT_EQ(read_file(path), before);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::remove(path.c_str());
+}
+
 // 50 Adam steps (lr 0.01) on a tiny fixed problem, in training mode (dropout on, at the paper's
 // rates), with the hidden layers 16 wide (dropout of 0.5 on 5 units leaves little to learn
 // with): the mean loss of the last 5 steps is at most kFactor times the first step's.

@@ -45,6 +45,10 @@ void run_adversarial(TrainRun& run) {
   }
   std::array<nn::Optimizer*, kAdversaries> disc_opts{};
   for (int k = 0; k < kAdversaries; ++k) disc_opts[size_t(k)] = dopt[size_t(k)].get();
+  TrainRun::WatchedOptimizers optimizers = {{&gopt, "generator"}};
+  if (oopt) optimizers.push_back({oopt.get(), "generator (objective step)"});
+  for (int k = 0; k < kAdversaries; ++k)
+    if (dopt[size_t(k)]) optimizers.push_back({dopt[size_t(k)].get(), std::string(adversary_name(Adversary(k))) + " discriminator"});
   // Which discriminators sit this step out (their accuracy on the last step's batches was above
   // the ceiling); the resume checkpoint keeps it.
   std::array<bool, kAdversaries> held{};
@@ -70,7 +74,7 @@ void run_adversarial(TrainRun& run) {
   for (long s = first; s < c.steps; ++s) {
     run.load_batch(order, run.train_batches, s, b, n.phase_classifier.classes());
     const bool objective = run.steps.adversarial_step(n.generator, gopt, disc_opts, b, weights, s, oopt.get(), held);
-    const std::vector<float> v = run.read_checked(stage, s, watched);
+    const std::vector<float> v = run.read_checked(stage, s, watched, optimizers);
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"lr_g", gopt.lr}, {"lr_d", c.discriminator_learning_rate},
                            {"wall_s", progress.step_seconds(s)}};
     double g_loss = 0;

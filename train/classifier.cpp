@@ -52,7 +52,7 @@ void run_classifier(TrainRun& run) {
     for (int k = 0; k < C; ++k) w[size_t(k)] = count[size_t(k)] > 0 ? float(total / (C * count[size_t(k)])) : 1.0f;
   }
   Buffer<float> weights(run.ctx, w);
-  const std::string best_path = run.dir.file("classifier_best.safetensors");
+  const std::string best_path = run.dir.scratch(stage).at(0);
 
   nlohmann::json st;
   const std::vector<nn::StateTensor> extra = opt.state("optim.phase_classifier");
@@ -72,7 +72,7 @@ void run_classifier(TrainRun& run) {
     run.load_batch(order, run.classifier_batches, s, b, C);
     run.steps.classifier_step(opt, b, {run.config.seed, std::uint32_t(s), 100000u},
                               c.class_weights == "balanced" ? &weights : nullptr);
-    const std::vector<float> v = run.read_checked(stage, s, {{kClassifierLoss, "classifier cross-entropy"}});
+    const std::vector<float> v = run.read_checked(stage, s, {{kClassifierLoss, "classifier cross-entropy"}}, {{&opt, "phase classifier"}});
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"loss", v[kClassifierLoss]},
                            {"lr", opt.lr}, {"wall_s", progress.step_seconds(s)}};
     std::ostringstream nums;
@@ -98,8 +98,7 @@ void run_classifier(TrainRun& run) {
   } else {
     std::cout << "[" << stage << "] no validation windows: the last weights are kept (no model selection)\n";
   }
-  run.finish_stage(stage, {&cls}, c.steps);
-  run.remove(best_path);
+  run.finish_stage(stage, {&cls}, c.steps);  // removes best_path too
   if (!run.validation.empty()) {
     const Confusion conf = evaluate_classifier(run);
     std::cout << "[" << stage << "] validation (" << conf.total() << " annotated frames), Table 2's layout:\n"

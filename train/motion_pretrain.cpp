@@ -38,7 +38,8 @@ void run_motion_pretrain(TrainRun& run) {
     run.steps.generator_step(fresh, gopt, b, weights, key);
     const std::vector<float> v = run.read_checked(stage, s, {{kDiscLossReal + 2 * a, "motion discriminator's BCE (real)"},
                                                              {kDiscLossFake + 2 * a, "motion discriminator's BCE (generated)"},
-                                                             {kGenLossPer + a, "generator's BCE"}});
+                                                             {kGenLossPer + a, "generator's BCE"}},
+                                                  {{&dopt, "motion discriminator"}, {&gopt, "fresh generator"}});
     run.dir.log({{"stage", stage}, {"step", s + 1}, {"loss_real", v[size_t(kDiscLossReal + 2 * a)]},
                  {"loss_fake", v[size_t(kDiscLossFake + 2 * a)]}, {"acc_real", v[size_t(kDiscAccReal + 2 * a)]},
                  {"acc_fake", v[size_t(kDiscAccFake + 2 * a)]}, {"generator_loss", v[size_t(kGenLossPer + a)]},

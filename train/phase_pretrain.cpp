@@ -44,7 +44,8 @@ void run_phase_pretrain(TrainRun& run) {
     run.steps.generate(g, b, key, false);
     run.steps.discriminator_step(Adversary::Phase, opt, b, key);
     const std::vector<float> v = run.read_checked(stage, s, {{kDiscLossReal + 2 * a, "phase discriminator's BCE (real)"},
-                                                             {kDiscLossFake + 2 * a, "phase discriminator's BCE (generated)"}});
+                                                             {kDiscLossFake + 2 * a, "phase discriminator's BCE (generated)"}},
+                                                  {{&opt, "phase discriminator"}});
     const float acc_real = v[size_t(kDiscAccReal + 2 * a)], acc_fake = v[size_t(kDiscAccFake + 2 * a)];
     const double acc = 0.5 * (double(acc_real) + double(acc_fake));
     const int used = rule.index();

@@ -35,7 +35,7 @@ void run_pretrain(TrainRun& run) {
   for (long s = first; s < c.steps; ++s) {
     run.load_batch(order, run.train_batches, s, b, run.nets.phase_classifier.classes());
     run.steps.mse_step(g, opt, b, {run.config.seed, std::uint32_t(s), 200000u});
-    const std::vector<float> v = run.read_checked(stage, s, {{kMseLoss, "MSE"}});
+    const std::vector<float> v = run.read_checked(stage, s, {{kMseLoss, "MSE"}}, {{&opt, "generator"}});
     nlohmann::json line = {{"stage", stage}, {"step", s + 1}, {"mse", v[kMseLoss]}, {"lr", opt.lr}, {"wall_s", progress.step_seconds(s)}};
     std::string val;
     if (progress.due(s)) line["validation"] = run.validate(g, val);

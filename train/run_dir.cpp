@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 RunDir::RunDir(const std::string& path, bool writer) : path_(path), writer_(writer) {
   if (path.empty()) throw std::runtime_error("the run folder is empty ('')");
   if (!writer_) return;
+  lock_.emplace(path, io::FolderLock::Mode::Exclusive, "gesturecl train");
   std::error_code ec;
   fs::create_directories(fs::path(path) / "history", ec);
   if (ec) throw std::runtime_error(path + ": cannot create the run folder (" + ec.message() + ")");
@@ -32,6 +33,11 @@ RunDir::RunDir(const std::string& path, bool writer) : path_(path), writer_(writ
 std::string RunDir::file(const std::string& name) const { return (fs::path(path_) / name).string(); }
 
 std::string RunDir::stage_result(const std::string& stage) const { return file(stage + ".safetensors"); }
+
+std::vector<std::string> RunDir::scratch(const std::string& stage) const {
+  if (stage == "classifier") return {file("classifier_best.safetensors")};
+  return {};
+}
 
 std::string RunDir::history(int k) const {
   char name[64];

@@ -14,12 +14,19 @@
 //   metrics.jsonl               one JSON object per step: stage, step, losses, accuracies,
 //                               learning rates, wall time
 // Every file is written atomically (a temporary file, then a rename), so a kill at any moment
-// leaves each file either as it was or complete.
+// leaves each file either as it was or complete, and a reader of a running run (eval,
+// generate, inspect) sees only complete files. The writing process holds the folder's
+// FolderLock (io/folder_lock.hpp, .RUN_DIR.lock beside it) exclusively: a second `train` into
+// the same folder is refused naming the first.
 #pragma once
 
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "io/folder_lock.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +45,9 @@ class RunDir {
   std::string history(int k) const;                     // path/history/h_NNNN.safetensors
   int history_count() const;                            // h_0000 .. consecutive ones present
   std::string resume() const { return file("resume.safetensors"); }
+  // The files a stage keeps only while it runs (the classifier's best weights so far,
+  // classifier_best.safetensors); its end removes them with its checkpoint.
+  std::vector<std::string> scratch(const std::string& stage) const;
   std::string model() const { return file("model.safetensors"); }
 
   // Writes text to path/name atomically.
@@ -50,6 +60,7 @@ class RunDir {
   void truncate_log(const std::string& stage, long step);
 
  private:
+  std::optional<io::FolderLock> lock_;  // the writer's, for the run's lifetime
   std::string path_;
   bool writer_;
   std::ofstream log_;

@@ -107,8 +107,17 @@ nn::CheckpointInfo TrainRun::info(const std::string& stage, long step) const {
 }
 
 std::vector<float> TrainRun::read_checked(const std::string& stage, long step,
-                                          const std::vector<std::pair<int, std::string>>& watched) {
+                                          const std::vector<std::pair<int, std::string>>& watched,
+                                          const WatchedOptimizers& optimizers) {
   std::vector<float> v = steps.read_values();
+  for (const auto& [opt, network] : optimizers) {
+    const std::string tensor = opt->nonfinite_gradient();
+    if (!tensor.empty()) {
+      throw std::runtime_error("stage " + stage + ", step " + std::to_string(step + 1) + ": the gradient of the " +
+                               network + "'s " + tensor + " is not finite (NaN or infinite); stopped before saving "
+                               "this step (the last checkpoint, " + dir.resume() + " or the last stage result, is kept)");
+    }
+  }
   for (const auto& [slot, name] : watched) {
     if (!std::isfinite(v[size_t(slot)])) {
       throw std::runtime_error("stage " + stage + ", step " + std::to_string(step + 1) + ": the " + name +
@@ -160,6 +169,7 @@ void TrainRun::save_resume(const std::string& stage, long next_step, const std::
 void TrainRun::finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks, long steps) {
   save(dir.stage_result(stage), networks, info(stage, steps));
   remove(dir.resume());
+  for (const std::string& f : dir.scratch(stage)) remove(f);
 }
 
 bool has_phase_annotations(const data::DatasetCache& cache) {
@@ -188,6 +198,13 @@ void run_schedule(TrainRun& run) {
       continue;
     if (run.options.resume && run.stage_done(stage)) {
       std::cout << "[" << stage << "] done before (" << run.dir.stage_result(stage) << "), skipped\n";
+      // A kill between writing the stage's result and removing its last checkpoint and
+      // scratch files (finish_stage) left them: they go now, as they would have then.
+      if (fs::exists(run.dir.resume()) && nn::read_checkpoint_info(run.dir.resume()).stage == stage) {
+        run.remove(run.dir.resume());
+      }
+      for (const std::string& f : run.dir.scratch(stage))
+        if (fs::exists(f)) run.remove(f);
       continue;
     }
     if (stage == "classifier" && !run.options.active[size_t(Adversary::Phase)]) {
@@ -197,7 +214,14 @@ void run_schedule(TrainRun& run) {
     }
     if (stage == "phase_pretrain" && !run.options.active[size_t(Adversary::Phase)]) continue;
     if (stage == "motion_pretrain" && !run.options.active[size_t(Adversary::Motion)]) continue;
-    stage_fns[i](run);
+    try {
+      stage_fns[i](run);
+    } catch (const BackendError& e) {
+      // A failing OpenCL call (a driver fault, a device out of memory) names its call; this
+      // says where the run was and what is left.
+      throw BackendError("training stage " + stage + ": " + e.what() + "; stopped (the last checkpoint in " +
+                         run.dir.path() + " is kept: run again with --resume to go on)");
+    }
   }
   // The final model: the generator of the last generator stage and the frozen classifier.
   const bool final_adversarial = !run.options.mse_only && run.stage_done("adversarial") && selected(run.options, "adversarial");

@@ -83,9 +83,14 @@ struct TrainRun {
   nlohmann::json provenance;
   // Checkpoint metadata with this run's config, normalisation and provenance.
   nn::CheckpointInfo info(const std::string& stage, long step) const;
-  // Reads values(); throws naming the stage, step and loss when a listed slot is not finite.
+  // Reads values(); throws naming the stage, step and loss when a listed slot is not finite,
+  // or the stage, step, network and tensor when an optimizer of `optimizers` (with the name of
+  // the network it trains) met a gradient that is not finite in this step (nn::Optimizer::
+  // nonfinite_gradient). Either way the run stops before this step is saved.
+  using WatchedOptimizers = std::vector<std::pair<nn::Optimizer*, std::string>>;
   std::vector<float> read_checked(const std::string& stage, long step,
-                                  const std::vector<std::pair<int, std::string>>& watched);
+                                  const std::vector<std::pair<int, std::string>>& watched,
+                                  const WatchedOptimizers& optimizers);
   // Loads a stage's result into networks; a clear error when the stage has not run.
   void require(const std::string& stage, const std::vector<nn::Network*>& networks);
   // The resume checkpoint of `stage` when --resume and one exists: loads it and returns the
@@ -94,7 +99,7 @@ struct TrainRun {
                     const std::vector<nn::StateTensor>& extra, nlohmann::json* state);
   void save_resume(const std::string& stage, long next_step, const std::vector<nn::Network*>& networks,
                    const std::vector<nn::StateTensor>& extra, const nlohmann::json& state);
-  // The stage's result, recording the steps it ran.
+  // The stage's result, recording the steps it ran; then its checkpoint and scratch files go.
   void finish_stage(const std::string& stage, const std::vector<nn::Network*>& networks, long steps);
   bool stage_done(const std::string& stage) const;  // its result file exists
 };

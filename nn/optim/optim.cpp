@@ -1,6 +1,7 @@
 #include "nn/optim/optim.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace gesturecl::nn {
 
@@ -11,6 +12,15 @@ std::vector<Buffer<float>> zeros_like(Context& ctx, const std::vector<Param*>& p
   return state;
 }
 int as_int(std::size_t n) { return static_cast<int>(n); }
+constexpr int kAllFinite = std::numeric_limits<int>::max();
+
+// Reads and clears an optimizer's nonfinite flag (optim.cl); the parameter's name or "".
+std::string take_nonfinite(Buffer<int>& flag, const std::vector<Param*>& params) {
+  const int k = flag.download()[0];
+  if (k == kAllFinite) return "";
+  flag.fill(kAllFinite);
+  return k >= 0 && std::size_t(k) < params.size() ? params[std::size_t(k)]->name : "parameter " + std::to_string(k);
+}
 }  // namespace
 
 GradTools::GradTools(Context& ctx)
@@ -40,15 +50,21 @@ void GradTools::clip_global_norm(const std::vector<Param*>& params, float max_no
 
 RmsProp::RmsProp(Context& ctx, std::vector<Param*> params, float lr_, float rho, float eps)
     : Optimizer(lr_), params_(std::move(params)), rho_(rho), eps_(eps),
-      step_(ctx, {"optim.cl"}, "rmsprop_step"), v_(zeros_like(ctx, params_)) {}
+      step_(ctx, {"optim.cl"}, "rmsprop_step"), v_(zeros_like(ctx, params_)),
+      nonfinite_(ctx, std::vector<int>{kAllFinite}) {}
 
 void RmsProp::step() {
   for (std::size_t k = 0; k < params_.size(); ++k) {
     Param& p = *params_[k];
-    step_.args(p.value, p.grad, v_[k], as_int(p.count()), lr, rho_, eps_).launch(p.count(), 64);
+    step_.args(p.value, p.grad, v_[k], as_int(p.count()), lr, rho_, eps_, nonfinite_, as_int(k))
+        .launch(p.count(), 64);
     p.value.mark_written();
   }
 }
+
+std::string RmsProp::nonfinite_gradient() { return take_nonfinite(nonfinite_, params_); }
+
+std::string Adam::nonfinite_gradient() { return take_nonfinite(nonfinite_, params_); }
 
 std::vector<StateTensor> RmsProp::state(const std::string& prefix) {
   std::vector<StateTensor> out;
@@ -68,7 +84,8 @@ std::vector<StateTensor> Adam::state(const std::string& prefix) {
 
 Adam::Adam(Context& ctx, std::vector<Param*> params, float lr_, float beta1, float beta2, float eps)
     : Optimizer(lr_), params_(std::move(params)), b1_(beta1), b2_(beta2), eps_(eps),
-      step_(ctx, {"optim.cl"}, "adam_step"), m_(zeros_like(ctx, params_)), v_(zeros_like(ctx, params_)) {}
+      step_(ctx, {"optim.cl"}, "adam_step"), m_(zeros_like(ctx, params_)), v_(zeros_like(ctx, params_)),
+      nonfinite_(ctx, std::vector<int>{kAllFinite}) {}
 
 void Adam::step() {
   ++t_;
@@ -76,7 +93,7 @@ void Adam::step() {
   const float bc2 = static_cast<float>(1.0 - std::pow(double(b2_), t_));
   for (std::size_t k = 0; k < params_.size(); ++k) {
     Param& p = *params_[k];
-    step_.args(p.value, p.grad, m_[k], v_[k], as_int(p.count()), lr, b1_, b2_, eps_, bc1, bc2)
+    step_.args(p.value, p.grad, m_[k], v_[k], as_int(p.count()), lr, b1_, b2_, eps_, bc1, bc2, nonfinite_, as_int(k))
         .launch(p.count(), 64);
     p.value.mark_written();
   }

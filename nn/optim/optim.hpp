@@ -3,6 +3,7 @@
 // norm is a deterministic two-pass sum computed and applied on the device.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "backend/kernel.hpp"
@@ -38,6 +39,10 @@ class Optimizer {
   explicit Optimizer(float lr_) : lr(lr_) {}
   virtual ~Optimizer() = default;
   virtual void step() = 0;
+  // The name of the first parameter (in the optimizer's order) whose gradient was not finite
+  // (NaN or infinite) in a step since the last call, or "" when every one was; reads one int
+  // from the device and clears it. Optimizers that do not watch return "".
+  virtual std::string nonfinite_gradient() { return ""; }
   virtual std::vector<StateTensor> state(const std::string& prefix) = 0;
   virtual int steps() const { return 0; }
   virtual void set_steps(int) {}
@@ -50,6 +55,7 @@ class RmsProp : public Optimizer {
   RmsProp(Context& ctx, std::vector<Param*> params, float lr = 1e-3f, float rho = 0.9f,
           float eps = 1e-7f);
   void step() override;
+  std::string nonfinite_gradient() override;
   // The mean squares v, one tensor per parameter, named "<prefix>.<param>.v".
   std::vector<StateTensor> state(const std::string& prefix) override;
 
@@ -58,6 +64,7 @@ class RmsProp : public Optimizer {
   float rho_, eps_;
   Kernel step_;
   std::vector<Buffer<float>> v_;
+  Buffer<int> nonfinite_;  // the least parameter index with a non-finite gradient, or INT_MAX
 };
 
 // m = b1 m + (1 - b1) g; v = b2 v + (1 - b2) g^2; p -= lr m_hat / (sqrt(v_hat) + eps), with the
@@ -69,6 +76,7 @@ class Adam : public Optimizer {
   void step() override;
   int steps() const override { return t_; }
   void set_steps(int t) override { t_ = t; }  // on resume, with state()
+  std::string nonfinite_gradient() override;
   // The moments m and v, "<prefix>.<param>.m" / ".v".
   std::vector<StateTensor> state(const std::string& prefix) override;
 
@@ -78,6 +86,7 @@ class Adam : public Optimizer {
   int t_ = 0;
   Kernel step_;
   std::vector<Buffer<float>> m_, v_;
+  Buffer<int> nonfinite_;
 };
 
 }  // namespace gesturecl::nn

@@ -50,8 +50,30 @@ for name, shape in (('zero_dim', [0, 16]), ('zero_d', [])):
     t = json.dumps(out).encode(); t += b' ' * ((8 - len(t) % 8) % 8)
     open(name + '.safetensors', 'wb').write(struct.pack('<Q', len(t)) + t + b''.join(blobs))
 PY
+# The same checkpoint with a 2-D weight stored 1-D (its values and count unchanged).
+/usr/bin/python3 - model.safetensors <<'PY'
+import json, struct, sys
+b = open(sys.argv[1], 'rb').read()
+n = struct.unpack('<Q', b[:8])[0]
+h = json.loads(b[8:8 + n])
+w = h['generator.fc_in.weight']; w['shape'] = [w['shape'][0] * w['shape'][1]]
+t = json.dumps(h).encode(); t += b' ' * ((8 - len(t) % 8) % 8)
+open('flat.safetensors', 'wb').write(struct.pack('<Q', len(t)) + t + b[8 + n:])
+PY
 cp -r cache badcache
 mkdir arraycache && echo '[1, 2]' > arraycache/dataset.json
+# dataset.json fields of the wrong JSON kind, each named in words.
+for k in takes_item joint_map validation_take; do
+  cp -r cache "shape_$k"
+  /usr/bin/python3 -c "
+import json, sys; k = sys.argv[1]; p = 'shape_' + k + '/dataset.json'; j = json.load(open(p))
+if k == 'takes_item': j['takes'] = [5]
+if k == 'joint_map': j['joint_map'] = []
+if k == 'validation_take': j['validation'] = [{'take': 'nosuch', 'start': 0, 'end': 10}]
+json.dump(j, open(p, 'w'))" "$k"
+done
+# A config key of 100 kB: named, not echoed whole.
+/usr/bin/python3 -c "print('[train]'); print('k' * 100000 + ' = 1')" > longkey.toml
 cp -r cache typecache
 /usr/bin/python3 -c "
 import json; p='typecache/dataset.json'; j=json.load(open(p)); j['takes']='all'; json.dump(j,open(p,'w'))"
@@ -85,7 +107,12 @@ cases=(
   "1|no joint map 'nosuchmap'|prepare corpus -o c3 --joint-map nosuchmap"
   "1|empty/dataset.json: no prepared dataset|train empty -o run1"
   "1|arraycache/dataset.json: not a gesturecl dataset index (a JSON array|train arraycache -o run4"
-  "1|typecache/dataset.json: not the index prepare writes|train typecache -o run5"
+  "1|typecache/dataset.json: 'takes' is a JSON string, where an array belongs|train typecache -o run5"
+  "1|shape_takes_item/dataset.json: takes[0]: a JSON number, where an object with 'name' belongs|train shape_takes_item -o run6"
+  "1|shape_joint_map/dataset.json: 'joint_map' is a JSON array, where an object belongs|train shape_joint_map -o run7"
+  "1|shape_validation_take/dataset.json: validation[0]: take 'nosuch' is not listed in 'takes'|train shape_validation_take -o run8"
+  "1|longkey.toml:2:1: unknown key 'kkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkkk... (100000 characters)' in [train]|init -o x.safetensors -c longkey.toml"
+  "1|flat.safetensors: 1 tensor stored with a shape other than its layer's|inspect flat.safetensors"
   "1|dir_cache/dataset.json: not a regular file|train dir_cache -o run3"
   "1|dir_map.toml: not a regular file|prepare corpus -o c4 --joint-map dir_map.toml"
   "1|speech deviation 0 is 0|train badcache -o run2 -c small.toml"
@@ -126,6 +153,13 @@ done
 [[ $? == 2 ]] && grep -q -- "--seed: is empty" err.txt || fail "'synth --seed \'\'': $(cat err.txt)"
 echo "ok   -o '' and --seed '' refused"
 [[ -f mine/notes.txt ]] || fail "a refused prepare or synth touched the user's folder"
+# A long input is quoted shortened: no message of the table is longer than a screen's lines.
+"$exe" init -o x.safetensors -c longkey.toml 2>err.txt && fail "the 100 kB key was accepted"
+(($(wc -c <err.txt) < 400)) || fail "the 100 kB key is echoed: $(wc -c <err.txt) bytes of message"
+"$exe" inspect flat.safetensors >out.txt 2>&1
+grep -q "! weight is stored as \[" out.txt && grep -q "the Dense layer's is \[" out.txt ||
+  fail "inspect does not mark the 1-D weight: $(cat out.txt)"
+echo "ok   inspect flat.safetensors -> $(grep '!' out.txt | sed 's/^ *//')"
 # inspect on malformed tensors: described, never a crash.
 for f in zero_dim zero_d; do
   "$exe" inspect "$f.safetensors" >out.txt 2>&1
