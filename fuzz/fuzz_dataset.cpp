@@ -21,6 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   std::ofstream(cache + "/dataset.json", std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), std::streamsize(size));
-  gesturecl::fuzz::expect_clean([&] { data::read_cache(cache); });
+  gesturecl::fuzz::expect_clean([&] { gesturecl::data::read_cache(cache); });
   return 0;
 }

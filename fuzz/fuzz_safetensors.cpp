@@ -11,6 +11,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const gesturecl::io::TensorFile f = gesturecl::io::read_safetensors(path);
     gesturecl::nn::checkpoint_info(f, path);
   });
-  gesturecl::fuzz::expect_clean([&] { data::read_take(path); });
+  gesturecl::fuzz::expect_clean([&] { gesturecl::data::read_take(path); });
   return 0;
 }
