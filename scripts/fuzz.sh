@@ -11,7 +11,7 @@
 #   scripts/fuzz.sh --short               60 seconds per target (what .ci/run runs)
 #   scripts/fuzz.sh --targets "bvh ..."   a subset (audio motion phases safetensors config dataset)
 # Every run starts from the committed corpus, fuzz/corpus/TARGET/ (inputs earlier runs found
-# that reach new code, merged small with -merge=1), besides the generated seeds;
+# that reach new code, merged small with -merge=1, each at most 16 kB), besides the generated seeds;
 # scripts/fuzz.sh --save-corpus merges what this run found back into it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -121,6 +121,8 @@ if [ -n "$save" ]; then  # the committed corpus: the inputs of this run that add
     mkdir -p fuzz/corpus/"$t"
     "$build/fuzz/fuzz_$t" -merge=1 -max_len=65536 -timeout=20 fuzz/corpus/"$t" "$build/corpus/$t" "$seeds/$t" \
       >"$build/merge_$t.log" 2>&1 || echo "fuzz.sh: merging $t failed (see $build/merge_$t.log)"
+    # Kept small for the repository: inputs up to 16 kB (the generated seeds bring the large ones).
+    find fuzz/corpus/"$t" -type f -size +16k -delete
     echo "fuzz/corpus/$t: $(find fuzz/corpus/"$t" -type f | wc -l) inputs, $(du -sh fuzz/corpus/"$t" | cut -f1)"
   done
 fi
