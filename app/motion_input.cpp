@@ -46,6 +46,7 @@ std::vector<float> model_motion(const std::string& path, const std::string& map_
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".csv") return positions_motion(path, data::MotionFormat::Csv, fps, frames);
   if (ext == ".json") return positions_motion(path, data::MotionFormat::Json, fps, frames);
+  if (ext == ".jsonl") return positions_motion(path, data::MotionFormat::JsonLines, fps, frames);
   if (ext == ".npy") return positions_motion(path, data::MotionFormat::Npy, fps, frames);
   data::MotionClip clip = data::import_motion(path);
   bool model_named = true;

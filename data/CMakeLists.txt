@@ -9,6 +9,7 @@ find_package(Threads REQUIRED)
 
 add_library(gesturecl_data STATIC
     audio.cpp
+    audio_stream.cpp
     features.cpp
     joint_map.cpp
     bvh.cpp

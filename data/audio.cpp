@@ -4,6 +4,7 @@
 #include <samplerate.h>
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -77,29 +78,70 @@ Audio read_audio(const std::string& path) {
   return a;
 }
 
-Audio resample(const Audio& audio, int rate) {
-  if (audio.sample_rate == rate) return audio;
-  if (audio.sample_rate <= 0 || rate <= 0) throw DataError("resampling: sample rates must be positive");
-  const double ratio = double(rate) / audio.sample_rate;
-  // libsamplerate's own limit, checked before the output is allocated.
-  if (ratio > 256.0 || ratio < 1.0 / 256.0) {
-    throw DataError("resampling from " + std::to_string(audio.sample_rate) + " to " + std::to_string(rate) +
+Resampler::Resampler(int from, int to) {
+  if (from <= 0 || to <= 0) throw DataError("resampling: sample rates must be positive");
+  ratio_ = double(to) / from;
+  // libsamplerate's own limit, checked before any output is allocated.
+  if (ratio_ > 256.0 || ratio_ < 1.0 / 256.0) {
+    throw DataError("resampling from " + std::to_string(from) + " to " + std::to_string(to) +
                     " Hz: a ratio past 256 (libsamplerate's limit)");
   }
+  block_ = size_t(std::max(1, from / 100));
+  int err = 0;
+  state_ = src_new(SRC_SINC_BEST_QUALITY, 1, &err);
+  if (!state_) throw DataError(std::string("resampling: ") + src_strerror(err));
+}
+
+Resampler::~Resampler() { src_delete(static_cast<SRC_STATE*>(state_)); }
+
+void Resampler::process(const float* in, long n, bool last, std::vector<float>& out) {
+  float buffer[4096];
+  SRC_DATA d{};
+  d.data_in = in;
+  d.input_frames = n;
+  d.src_ratio = ratio_;
+  d.end_of_input = last ? 1 : 0;
+  // libsamplerate keeps what it cannot use yet; call until it has taken the block (and, at the
+  // end, until it gives nothing more).
+  for (;;) {
+    d.data_out = buffer;
+    d.output_frames = long(sizeof buffer / sizeof buffer[0]);
+    if (const int err = src_process(static_cast<SRC_STATE*>(state_), &d)) {
+      throw DataError(std::string("resampling failed: ") + src_strerror(err));
+    }
+    out.insert(out.end(), buffer, buffer + d.output_frames_gen);
+    d.data_in += d.input_frames_used;
+    d.input_frames -= d.input_frames_used;
+    if (d.input_frames == 0 && (!last || d.output_frames_gen == 0)) break;
+  }
+}
+
+void Resampler::push(const float* samples, size_t n, std::vector<float>& out) {
+  while (n > 0) {
+    const size_t take = std::min(n, block_ - pending_.size());
+    pending_.insert(pending_.end(), samples, samples + take);
+    samples += take;
+    n -= take;
+    if (pending_.size() == block_) {
+      process(pending_.data(), long(block_), false, out);
+      pending_.clear();
+    }
+  }
+}
+
+void Resampler::finish(std::vector<float>& out) {
+  process(pending_.data(), long(pending_.size()), true, out);
+  pending_.clear();
+}
+
+Audio resample(const Audio& audio, int rate) {
+  if (audio.sample_rate == rate) return audio;
+  Resampler r(audio.sample_rate, rate);
   Audio out;
   out.sample_rate = rate;
-  out.samples.resize(static_cast<size_t>(audio.samples.size() * ratio) + 16);
-  SRC_DATA d{};
-  d.data_in = audio.samples.data();
-  d.input_frames = static_cast<long>(audio.samples.size());
-  d.data_out = out.samples.data();
-  d.output_frames = static_cast<long>(out.samples.size());
-  d.src_ratio = ratio;
-  d.end_of_input = 1;
-  if (const int err = src_simple(&d, SRC_SINC_BEST_QUALITY, 1)) {
-    throw DataError(std::string("resampling failed: ") + src_strerror(err));
-  }
-  out.samples.resize(static_cast<size_t>(d.output_frames_gen));
+  out.samples.reserve(static_cast<size_t>(double(audio.samples.size()) * rate / audio.sample_rate) + 16);
+  r.push(audio.samples.data(), audio.samples.size(), out.samples);
+  r.finish(out.samples);
   return out;
 }
 

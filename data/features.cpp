@@ -50,121 +50,314 @@ void check(const config::FeatureConfig& c, const std::string& source) {
 
 int analysis_frames(long samples, const config::FeatureConfig& c) { return samples > 0 ? int(1 + (samples - 1) / c.hop) : 0; }
 
-std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& c, int& frames) {
-  const int N = static_cast<int>(samples.size());
-  frames = analysis_frames(N, c);
-  const int bins = c.fft_size / 2 + 1, M = c.mel_filters, K = c.coefficients;
-  const std::vector<double> fbank = mel_filterbank(c);
-  std::vector<double> window(size_t(c.window));
-  for (int n = 0; n < c.window; ++n) window[n] = 0.54 - 0.46 * std::cos(2 * kPi * n / (c.window - 1));
-  std::vector<double> dct(static_cast<size_t>(K) * M), lift(static_cast<size_t>(K));
-  for (int k = 0; k < K; ++k) {
-    const double scale = std::sqrt((k == 0 ? 1.0 : 2.0) / M);
-    for (int m = 0; m < M; ++m) dct[size_t(k) * M + m] = scale * std::cos(kPi * k * (m + 0.5) / M);
-    lift[k] = c.lifter > 0 ? 1.0 + 0.5 * c.lifter * std::sin(kPi * k / c.lifter) : 1.0;
-  }
-
-  float* in = fftwf_alloc_real(size_t(c.fft_size));
-  fftwf_complex* spec = fftwf_alloc_complex(size_t(bins));
-  fftwf_plan plan = fftwf_plan_dft_r2c_1d(c.fft_size, in, spec, FFTW_ESTIMATE);
-  std::vector<float> out(size_t(frames) * K);
-  std::vector<double> mel(static_cast<size_t>(M));
-  for (int t = 0; t < frames; ++t) {
-    const int start = t * c.hop - c.window / 2;  // centred on t * hop; zeros outside the signal
-    for (int n = 0; n < c.fft_size; ++n) {
-      if (n >= c.window) { in[n] = 0.0f; continue; }
-      const int i = start + n;
-      // Pre-emphasis over the signal (y[0] = x[0]); zeros outside it.
-      const double pre = (i < 0 || i >= N) ? 0.0 : samples[size_t(i)] - (i > 0 ? c.preemphasis * samples[size_t(i) - 1] : 0.0f);
-      in[n] = static_cast<float>(pre * window[n]);
+// One MFCC frame at a time (what mfcc() and FeatureStream share, so that both give the same
+// bits): the filterbank, window, DCT and lifter, and FFTW's plan and buffers.
+class MfccAnalysis {
+ public:
+  explicit MfccAnalysis(const config::FeatureConfig& c)
+      : c_(c), bins_(c.fft_size / 2 + 1), fbank_(mel_filterbank(c)), window_(size_t(c.window)),
+        dct_(size_t(c.coefficients) * c.mel_filters), lift_(size_t(c.coefficients)), mel_(size_t(c.mel_filters)) {
+    const int M = c.mel_filters, K = c.coefficients;
+    for (int n = 0; n < c.window; ++n) window_[n] = 0.54 - 0.46 * std::cos(2 * kPi * n / (c.window - 1));
+    for (int k = 0; k < K; ++k) {
+      const double scale = std::sqrt((k == 0 ? 1.0 : 2.0) / M);
+      for (int m = 0; m < M; ++m) dct_[size_t(k) * M + m] = scale * std::cos(kPi * k * (m + 0.5) / M);
+      lift_[k] = c.lifter > 0 ? 1.0 + 0.5 * c.lifter * std::sin(kPi * k / c.lifter) : 1.0;
     }
-    fftwf_execute(plan);
+    in_ = fftwf_alloc_real(size_t(c.fft_size));
+    spec_ = fftwf_alloc_complex(size_t(bins_));
+    plan_ = fftwf_plan_dft_r2c_1d(c.fft_size, in_, spec_, FFTW_ESTIMATE);
+  }
+  ~MfccAnalysis() {
+    fftwf_destroy_plan(plan_);
+    fftwf_free(spec_);
+    fftwf_free(in_);
+  }
+  MfccAnalysis(const MfccAnalysis&) = delete;
+  MfccAnalysis& operator=(const MfccAnalysis&) = delete;
+
+  // Frame t's `coefficients` values into out. sample(i) is signal sample i, for i in
+  // [t * hop - window / 2 - 1, t * hop - window / 2 + window) inside [0, N); N: the samples known.
+  template <class Sample>
+  void frame(int t, long N, const Sample& sample, float* out) {
+    const config::FeatureConfig& c = c_;
+    const int M = c.mel_filters, K = c.coefficients;
+    const long start = long(t) * c.hop - c.window / 2;  // centred on t * hop; zeros outside the signal
+    for (int n = 0; n < c.fft_size; ++n) {
+      if (n >= c.window) { in_[n] = 0.0f; continue; }
+      const long i = start + n;
+      // Pre-emphasis over the signal (y[0] = x[0]); zeros outside it.
+      const double pre = (i < 0 || i >= N) ? 0.0 : sample(i) - (i > 0 ? c.preemphasis * sample(i - 1) : 0.0f);
+      in_[n] = static_cast<float>(pre * window_[n]);
+    }
+    fftwf_execute(plan_);
     for (int m = 0; m < M; ++m) {
       double e = 0;
-      for (int k = 0; k < bins; ++k) {
-        const double w = fbank[size_t(m) * bins + k];
-        if (w != 0.0) e += w * (double(spec[k][0]) * spec[k][0] + double(spec[k][1]) * spec[k][1]);
+      for (int k = 0; k < bins_; ++k) {
+        const double w = fbank_[size_t(m) * bins_ + k];
+        if (w != 0.0) e += w * (double(spec_[k][0]) * spec_[k][0] + double(spec_[k][1]) * spec_[k][1]);
       }
-      mel[m] = std::log(e + 1e-6);
+      mel_[m] = std::log(e + 1e-6);
     }
     for (int k = 0; k < K; ++k) {
       double s = 0;
-      for (int m = 0; m < M; ++m) s += dct[size_t(k) * M + m] * mel[m];
-      out[size_t(t) * K + k] = static_cast<float>(s * lift[k]);
+      for (int m = 0; m < M; ++m) s += dct_[size_t(k) * M + m] * mel_[m];
+      out[k] = static_cast<float>(s * lift_[k]);
     }
   }
-  fftwf_destroy_plan(plan);
-  fftwf_free(spec);
-  fftwf_free(in);
+
+ private:
+  const config::FeatureConfig c_;
+  const int bins_;
+  const std::vector<double> fbank_;
+  std::vector<double> window_, dct_, lift_, mel_;
+  float* in_ = nullptr;
+  fftwf_complex* spec_ = nullptr;
+  fftwf_plan plan_ = nullptr;
+};
+
+// aubio's pitch detector fed one hop of samples a call. Call k sees the last pitch_buffer
+// samples before (k+1)*hop, and YIN's difference function compares the first half of that
+// buffer with its shifts, so its estimate belongs to about the buffer's first half: centre
+// (k+1)*hop - 3*buffer/4 (measured: with buffer/2 as the centre, a frequency step showed 1.5
+// frames early against RAPT). Prepending P zeros and dropping the first m results centres call
+// m + i on frame i's centre i*hop: P = (m+1)*hop - 3*buffer/4 >= 0. So call k reads signal
+// samples [k*hop - P, (k+1)*hop - P) and gives frame k - m.
+class PitchTracker {
+ public:
+  explicit PitchTracker(const config::FeatureConfig& c)
+      : c_(c),
+        det_(new_aubio_pitch(c.pitch_method.c_str(), uint_t(c.pitch_buffer), uint_t(c.hop), uint_t(c.sample_rate)),
+             del_aubio_pitch),
+        in_(new_fvec(uint_t(c.hop)), del_fvec),
+        out_(new_fvec(1), del_fvec) {
+    while ((m_ + 1) * c.hop - 3 * c.pitch_buffer / 4 < 0) ++m_;
+    P_ = (m_ + 1) * c.hop - 3 * c.pitch_buffer / 4;
+    if (!det_) throw DataError("aubio: cannot create the pitch detector '" + c.pitch_method + "'");
+    aubio_pitch_set_unit(det_.get(), "Hz");
+    aubio_pitch_set_silence(det_.get(), c.pitch_silence);
+    if (c.pitch_tolerance > 0) aubio_pitch_set_tolerance(det_.get(), c.pitch_tolerance);
+  }
+  int delay_calls() const { return m_; }
+  long first_sample(long k) const { return k * c_.hop - P_; }
+  // Call k (k = 0, 1, ... in order) on signal samples [first_sample(k), first_sample(k) + hop),
+  // zeros outside [0, N); returns frame k - m's F0 (0: unvoiced; before the voicing decision
+  // frames below 0 are dropped by the caller).
+  template <class Sample>
+  float call(long k, long N, const Sample& sample) {
+    for (int n = 0; n < c_.hop; ++n) {
+      const long i = first_sample(k) + n;
+      in_->data[n] = (i >= 0 && i < N) ? sample(i) : 0.0f;
+    }
+    aubio_pitch_do(det_.get(), in_.get(), out_.get());
+    const float hz = out_->data[0], confidence = aubio_pitch_get_confidence(det_.get());
+    return confidence >= c_.voicing_confidence && hz >= c_.f0_min && hz <= c_.f0_max ? hz : 0.0f;
+  }
+
+ private:
+  const config::FeatureConfig c_;
+  int m_ = 0, P_ = 0;
+  std::unique_ptr<aubio_pitch_t, void (*)(aubio_pitch_t*)> det_;
+  std::unique_ptr<fvec_t, void (*)(fvec_t*)> in_, out_;
+};
+
+// clean_pitch() one frame at a time: voiced runs shorter than min_voiced_frames become
+// unvoiced, and a frame more than octave_threshold octaves from the median of its run's raw
+// values within octave_window frames each side is halved or doubled when that brings it closer.
+// A frame is final once its run has reached min_voiced_frames and octave_window frames after it
+// are known (or the run has ended), so it needs at most max(octave_window, min_voiced_frames - 1)
+// frames of lookahead.
+class PitchCleaner {
+ public:
+  explicit PitchCleaner(const config::FeatureConfig& c)
+      : c_(c), min_run_(size_t(std::max(1, c.min_voiced_frames))), w_(size_t(std::max(0, c.octave_window))) {}
+  void push(float raw) {
+    if (raw > 0) {
+      run_.push_back(raw);
+      emit(false);
+      return;
+    }
+    end_run();
+    out_.push_back(raw);
+  }
+  void end_run() {
+    emit(true);
+    run_.clear();
+    done_ = 0;
+  }
+  std::vector<float>& out() { return out_; }
+
+ private:
+  void emit(bool ended) {
+    const size_t n = run_.size();
+    if (n < min_run_) {
+      if (ended) out_.insert(out_.end(), n, 0.0f);
+      return;
+    }
+    for (; done_ < n; ++done_) {
+      const size_t t = done_;
+      if (!ended && t + w_ + 1 > n) return;  // its window reaches past what is known
+      out_.push_back(corrected(t, n));
+    }
+  }
+  // The run's frame t, of the n known (all n when the run has ended, else at least t + w + 1).
+  float corrected(size_t t, size_t n) {
+    const float raw = run_[t];
+    if (c_.octave_window <= 0) return raw;
+    const size_t lo = t >= w_ ? t - w_ : 0, hi = std::min(n, t + w_ + 1);
+    window_.assign(run_.begin() + long(lo), run_.begin() + long(hi));
+    std::nth_element(window_.begin(), window_.begin() + long(window_.size() / 2), window_.end());
+    const double median = window_[window_.size() / 2];
+    const double off = std::log2(raw / median);
+    if (std::abs(off) <= c_.octave_threshold) return raw;
+    const double moved = off > 0 ? raw / 2.0 : raw * 2.0;
+    if (std::abs(std::log2(moved / median)) < std::abs(off) && moved >= c_.f0_min && moved <= c_.f0_max)
+      return static_cast<float>(moved);
+    return raw;
+  }
+  const config::FeatureConfig c_;
+  const size_t min_run_, w_;
+  std::vector<float> run_;  // the raw values of the voiced run going on
+  size_t done_ = 0;         // its frames already final
+  std::vector<float> out_, window_;
+};
+
+std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& c, int& frames) {
+  const long N = long(samples.size());
+  frames = analysis_frames(N, c);
+  MfccAnalysis analysis(c);
+  std::vector<float> out(size_t(frames) * c.coefficients);
+  const auto sample = [&](long i) { return samples[size_t(i)]; };
+  for (int t = 0; t < frames; ++t) analysis.frame(t, N, sample, &out[size_t(t) * c.coefficients]);
   return out;
 }
 
 std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& c, int frames) {
-  // aubio's call k sees the last pitch_buffer samples before (k+1)*hop, and YIN's difference
-  // function compares the first half of that buffer with its shifts, so its estimate belongs to
-  // about the buffer's first half: centre (k+1)*hop - 3*buffer/4 (measured: with buffer/2 as
-  // the centre, a frequency step showed 1.5 frames early against RAPT). Prepending P zeros and
-  // dropping the first m results centres call m + i on frame i's centre i*hop:
-  // P = (m+1)*hop - 3*buffer/4 >= 0.
-  int m = 0;
-  while ((m + 1) * c.hop - 3 * c.pitch_buffer / 4 < 0) ++m;
-  const int P = (m + 1) * c.hop - 3 * c.pitch_buffer / 4;
-  std::unique_ptr<aubio_pitch_t, void (*)(aubio_pitch_t*)> det(
-      new_aubio_pitch(c.pitch_method.c_str(), uint_t(c.pitch_buffer), uint_t(c.hop), uint_t(c.sample_rate)),
-      del_aubio_pitch);
-  if (!det) throw DataError("aubio: cannot create the pitch detector '" + c.pitch_method + "'");
-  aubio_pitch_set_unit(det.get(), "Hz");
-  aubio_pitch_set_silence(det.get(), c.pitch_silence);
-  if (c.pitch_tolerance > 0) aubio_pitch_set_tolerance(det.get(), c.pitch_tolerance);
-  std::unique_ptr<fvec_t, void (*)(fvec_t*)> in(new_fvec(uint_t(c.hop)), del_fvec), out(new_fvec(1), del_fvec);
+  PitchTracker tracker(c);
+  const long N = long(samples.size());
+  const auto sample = [&](long i) { return samples[size_t(i)]; };
   std::vector<float> f0(size_t(frames), 0.0f);
-  const long total = long(frames + m) * c.hop;
-  for (long k = 0; (k + 1) * c.hop <= total; ++k) {
-    for (int n = 0; n < c.hop; ++n) {
-      const long i = k * c.hop + n - P;
-      in->data[n] = (i >= 0 && i < long(samples.size())) ? samples[size_t(i)] : 0.0f;
-    }
-    aubio_pitch_do(det.get(), in.get(), out.get());
-    const long frame = k - m;
-    if (frame < 0 || frame >= frames) continue;
-    const float hz = out->data[0], confidence = aubio_pitch_get_confidence(det.get());
-    if (confidence >= c.voicing_confidence && hz >= c.f0_min && hz <= c.f0_max) f0[size_t(frame)] = hz;
+  const int m = tracker.delay_calls();
+  for (long k = 0; k < long(frames) + m; ++k) {
+    const float hz = tracker.call(k, N, sample);
+    if (k >= m) f0[size_t(k - m)] = hz;
   }
   return f0;
 }
 
 void clean_pitch(std::vector<float>& f0, const config::FeatureConfig& c) {
-  const size_t T = f0.size();
-  // Voiced runs [begin, end).
-  std::vector<std::pair<size_t, size_t>> runs;
-  for (size_t t = 0; t < T;) {
-    if (f0[t] <= 0) { ++t; continue; }
-    size_t e = t;
-    while (e < T && f0[e] > 0) ++e;
-    runs.emplace_back(t, e);
-    t = e;
+  PitchCleaner cleaner(c);
+  for (float v : f0) cleaner.push(v);
+  cleaner.end_run();
+  f0 = std::move(cleaner.out());
+}
+
+// ---- FeatureStream ----
+
+struct FeatureStream::Impl {
+  explicit Impl(const config::FeatureConfig& c) : c(c), mfcc(c), pitch(c), cleaner(c) {}
+  const config::FeatureConfig c;
+  MfccAnalysis mfcc;
+  PitchTracker pitch;
+  PitchCleaner cleaner;
+  std::vector<float> samples;  // signal samples [base, base + samples.size())
+  long base = 0;
+  bool finished = false;
+  int frames = -1;             // once finished: analysis_frames of the whole signal
+  int mfcc_done = 0;           // MFCC frames computed
+  long pitch_calls = 0;        // aubio calls made
+  int f0_done = 0;             // F0 frames cleaned and final
+  std::vector<float> cep;      // MFCC rows mfcc_done - cep.size() / K .. mfcc_done - 1 not yet paired
+  int taken = 0;               // frames handed out
+
+  long known() const { return base + long(samples.size()); }
+  float at(long i) const { return samples[size_t(i - base)]; }
+  void advance();
+};
+
+void FeatureStream::Impl::advance() {
+  const long N = known();
+  const int K = c.coefficients;
+  const auto sample = [this](long i) { return at(i); };
+  // MFCC frame t reads samples up to t * hop - window / 2 + window - 1.
+  float row[256];
+  std::vector<float> wide;
+  float* out = row;
+  if (K > 256) {
+    wide.resize(size_t(K));
+    out = wide.data();
   }
-  std::vector<float> window;
-  for (const auto& [b, e] : runs) {
-    if (e - b < size_t(std::max(1, c.min_voiced_frames))) {
-      std::fill(f0.begin() + long(b), f0.begin() + long(e), 0.0f);
-      continue;
-    }
-    if (c.octave_window <= 0) continue;
-    const std::vector<float> raw(f0.begin() + long(b), f0.begin() + long(e));  // medians of the uncorrected run
-    for (size_t t = b; t < e; ++t) {
-      const size_t lo = t >= b + size_t(c.octave_window) ? t - size_t(c.octave_window) : b;
-      const size_t hi = std::min(e, t + size_t(c.octave_window) + 1);
-      window.assign(raw.begin() + long(lo - b), raw.begin() + long(hi - b));
-      std::nth_element(window.begin(), window.begin() + long(window.size() / 2), window.end());
-      const double median = window[window.size() / 2];
-      const double off = std::log2(raw[t - b] / median);
-      if (std::abs(off) <= c.octave_threshold) continue;
-      const double moved = off > 0 ? raw[t - b] / 2.0 : raw[t - b] * 2.0;
-      if (std::abs(std::log2(moved / median)) < std::abs(off) && moved >= c.f0_min && moved <= c.f0_max)
-        f0[t] = static_cast<float>(moved);
-    }
+  while (finished ? mfcc_done < frames : long(mfcc_done) * c.hop - c.window / 2 + c.window <= N) {
+    mfcc.frame(mfcc_done++, N, sample, out);
+    cep.insert(cep.end(), out, out + K);
   }
+  // aubio call k reads samples up to first_sample(k) + hop - 1.
+  const int m = pitch.delay_calls();
+  while (finished ? pitch_calls < long(frames) + m : pitch.first_sample(pitch_calls) + c.hop <= N) {
+    const float hz = pitch.call(pitch_calls, N, sample);
+    if (pitch_calls++ >= m) cleaner.push(hz);
+  }
+  if (finished) cleaner.end_run();
+  // What no later frame reads: before the next MFCC frame's first sample's predecessor and the
+  // next aubio call's first sample.
+  const long keep = std::min(long(mfcc_done) * c.hop - c.window / 2 - 1, pitch.first_sample(pitch_calls));
+  if (keep - base > 65536) {
+    samples.erase(samples.begin(), samples.begin() + (keep - base));
+    base = keep;
+  }
+}
+
+FeatureStream::FeatureStream(const config::FeatureConfig& c, std::string source) : source_(std::move(source)) {
+  check(c, source_);
+  impl_ = std::make_unique<Impl>(c);
+}
+
+FeatureStream::~FeatureStream() = default;
+
+void FeatureStream::push(const float* samples, size_t n) {
+  if (impl_->finished) throw std::logic_error("FeatureStream::push after finish");
+  impl_->samples.insert(impl_->samples.end(), samples, samples + n);
+  impl_->advance();
+}
+
+void FeatureStream::finish() {
+  if (impl_->finished) return;
+  impl_->finished = true;
+  impl_->frames = analysis_frames(impl_->known(), impl_->c);
+  impl_->advance();
+}
+
+long FeatureStream::samples() const { return impl_->known(); }
+bool FeatureStream::finished() const { return impl_->finished; }
+
+int FeatureStream::take(std::vector<float>& out) {
+  Impl& s = *impl_;
+  const int K = s.c.coefficients;
+  std::vector<float>& f0 = s.cleaner.out();
+  const int ready = std::min(s.taken + int(f0.size()), s.mfcc_done) - s.taken;
+  for (int i = 0; i < ready; ++i) {
+    for (int k = 0; k < K; ++k) {
+      const float v = s.cep[size_t(i) * K + k];
+      if (!std::isfinite(v)) {
+        throw DataError(source_ + ": the MFCCs of frame " + std::to_string(s.taken + i) + " are not finite");
+      }
+      out.push_back(v);
+    }
+    out.push_back(f0[size_t(i)]);
+  }
+  s.cep.erase(s.cep.begin(), s.cep.begin() + long(size_t(ready) * K));
+  f0.erase(f0.begin(), f0.begin() + ready);
+  s.taken += ready;
+  return ready;
+}
+
+long FeatureStream::lookahead_samples(const config::FeatureConfig& c) {
+  // F0 frame t: aubio's call t + m reads up to sample (t + m + 1) hop - P - 1 = t hop + 3 buffer / 4 - 1,
+  // and the cleaning waits for max(octave_window, min_voiced_frames - 1) frames after it.
+  const long clean = std::max(std::max(0, c.octave_window), std::max(1, c.min_voiced_frames) - 1);
+  const long f0 = clean * c.hop + 3 * c.pitch_buffer / 4;
+  const long cep = c.window - c.window / 2;
+  return std::max(f0, cep);
 }
 
 SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig& c, const std::string& source) {
@@ -180,18 +373,10 @@ SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig&
     throw DataError(source + ": " + std::to_string(audio.samples.size()) +
                     " samples, shorter than one analysis window (" + std::to_string(c.window) + ")");
   }
-  const std::vector<float> cep = mfcc(audio.samples, c, f.frames);
-  std::vector<float> f0 = pitch(audio.samples, c, f.frames);
-  clean_pitch(f0, c);
-  for (size_t i = 0; i < cep.size(); ++i)
-    if (!std::isfinite(cep[i])) {
-      throw DataError(source + ": the MFCCs of frame " + std::to_string(i / size_t(f.mfcc)) + " are not finite");
-    }
-  f.values.resize(size_t(f.frames) * (f.mfcc + 1));
-  for (int t = 0; t < f.frames; ++t) {
-    for (int k = 0; k < f.mfcc; ++k) f.values[size_t(t) * (f.mfcc + 1) + k] = cep[size_t(t) * f.mfcc + k];
-    f.values[size_t(t) * (f.mfcc + 1) + f.mfcc] = f0[size_t(t)];
-  }
+  FeatureStream stream(c, source);
+  stream.push(audio.samples.data(), audio.samples.size());
+  stream.finish();
+  f.frames = stream.take(f.values);
   return f;
 }
 

@@ -20,6 +20,7 @@
 // octave errors. The defaults are measured against Praat and SPTK's RAPT (docs/data.md, "Pitch").
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,35 @@ SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig&
 // Frames of a signal of `samples` samples: frame t is centred on sample t * hop (time t * hop /
 // sample_rate, where motion frame t is), for every centre inside the signal.
 int analysis_frames(long samples, const config::FeatureConfig& config);
+
+// The same features computed as the signal arrives (generate --stream): push() samples (mono,
+// at config.sample_rate) in pieces of any size, finish() at the end of the signal, and take()
+// hands out the frames that no later sample can change, in order. Every frame has the bits
+// extract_features gives for the whole signal (which is this class fed at once): frame t is
+// final once the samples up to its centre plus lookahead_samples() have arrived, or at finish().
+class FeatureStream {
+ public:
+  // Throws on invalid settings, naming `source`.
+  explicit FeatureStream(const config::FeatureConfig& config, std::string source = "audio");
+  ~FeatureStream();
+  FeatureStream(const FeatureStream&) = delete;
+  FeatureStream& operator=(const FeatureStream&) = delete;
+  void push(const float* samples, size_t n);
+  void finish();
+  // Appends the frames final since the last call ((n, mfcc + 1) rows) to out; returns n.
+  int take(std::vector<float>& out);
+  long samples() const;  // pushed so far
+  bool finished() const;
+  // The most samples after a frame's centre that it waits for: the F0 cleaning's
+  // max(octave_window, min_voiced_frames - 1) frames plus aubio's 3/4 of its buffer (470 ms
+  // with the defaults), or half the MFCC window where that is longer.
+  static long lookahead_samples(const config::FeatureConfig& config);
+
+ private:
+  struct Impl;
+  std::string source_;
+  std::unique_ptr<Impl> impl_;
+};
 
 // The pieces, for tests. pitch() is the raw detector; clean_pitch() the post-processing above.
 std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& config, int& frames);

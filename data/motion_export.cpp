@@ -20,26 +20,11 @@ namespace gesturecl::data {
 
 namespace {
 
-std::string csv(const std::vector<std::string>& joints, const std::vector<float>& p, int frames, double fps,
-                const MotionMeta& meta) {
+std::string lines(MotionFormat format, const std::vector<std::string>& joints, const std::vector<float>& p, int frames,
+                  double fps, const MotionMeta& meta) {
   std::ostringstream o;
-  o << "# gesturecl motion: " << joints.size() << " joints, x y z positions in " << meta.unit << ", " << fps
-    << " fps, " << meta.up_axis << " up, the root (hips) locked at the origin\n";
-  if (!meta.parents.empty()) {
-    o << "# parents (-1: the root):";
-    for (size_t j = 0; j < joints.size(); ++j)
-      o << " " << joints[j] << "=" << (meta.parents[j] < 0 ? std::string("-1") : joints[size_t(meta.parents[j])]);
-    o << "\n";
-  }
-  o << "frame,time";
-  for (const std::string& j : joints) o << "," << j << "_x," << j << "_y," << j << "_z";
-  o << "\n" << std::setprecision(9);
-  const size_t J = joints.size();
-  for (int f = 0; f < frames; ++f) {
-    o << f << "," << f / fps;
-    for (size_t k = 0; k < J * 3; ++k) o << "," << p[size_t(f) * J * 3 + k];
-    o << "\n";
-  }
+  MotionLineWriter w(o, format, joints, fps, meta);
+  w.rows(p.data(), frames);
   return o.str();
 }
 
@@ -115,9 +100,10 @@ MotionFormat motion_format(const std::string& name, const std::string& path) {
   if (n == "points-bvh") return MotionFormat::PointsBvh;
   if (n == "csv") return MotionFormat::Csv;
   if (n == "json") return MotionFormat::Json;
+  if (n == "jsonl") return MotionFormat::JsonLines;
   if (n == "npy") return MotionFormat::Npy;
   if (n == "genea-npy") return MotionFormat::GeneaNpy;
-  throw DataError(path + ": unknown motion format '" + n + "' (bvh, points-bvh, csv, json, npy, genea-npy; --format or the extension)");
+  throw DataError(path + ": unknown motion format '" + n + "' (bvh, points-bvh, csv, json, jsonl, npy, genea-npy; --format or the extension)");
 }
 
 const char* motion_format_name(MotionFormat f) {
@@ -126,10 +112,61 @@ const char* motion_format_name(MotionFormat f) {
     case MotionFormat::PointsBvh: return "points-bvh";
     case MotionFormat::Csv: return "csv";
     case MotionFormat::Json: return "json";
+    case MotionFormat::JsonLines: return "jsonl";
     case MotionFormat::Npy: return "npy";
     case MotionFormat::GeneaNpy: return "genea-npy";
   }
   return "?";
+}
+
+MotionLineWriter::MotionLineWriter(std::ostream& out, MotionFormat format, const std::vector<std::string>& joints,
+                                   double fps, const MotionMeta& meta)
+    : out_(out), format_(format), values_(3 * joints.size()), fps_(fps) {
+  if (format != MotionFormat::Csv && format != MotionFormat::JsonLines) {
+    throw DataError(std::string("a motion stream is csv or jsonl, not ") + motion_format_name(format));
+  }
+  std::ostream& o = out_;
+  if (format == MotionFormat::Csv) {
+    o << "# gesturecl motion: " << joints.size() << " joints, x y z positions in " << meta.unit << ", " << fps
+      << " fps, " << meta.up_axis << " up, the root (hips) locked at the origin\n";
+    if (!meta.parents.empty()) {
+      o << "# parents (-1: the root):";
+      for (size_t j = 0; j < joints.size(); ++j)
+        o << " " << joints[j] << "=" << (meta.parents[j] < 0 ? std::string("-1") : joints[size_t(meta.parents[j])]);
+      o << "\n";
+    }
+    o << "frame,time";
+    for (const std::string& j : joints) o << "," << j << "_x," << j << "_y," << j << "_z";
+    o << "\n";
+  } else {
+    o << std::setprecision(9) << "{\"fps\": " << fps << ", \"unit\": \"" << meta.unit << "\", \"up_axis\": \""
+      << meta.up_axis << "\", \"joints\": [";
+    for (size_t j = 0; j < joints.size(); ++j) o << (j ? ", " : "") << "\"" << joints[j] << "\"";
+    o << "]";
+    if (!meta.parents.empty()) {
+      o << ", \"parents\": [";
+      for (size_t j = 0; j < joints.size(); ++j) o << (j ? ", " : "") << meta.parents[j];
+      o << "]";
+    }
+    o << "}\n";
+  }
+  o << std::setprecision(9);
+}
+
+void MotionLineWriter::rows(const float* positions, int frames) {
+  std::ostream& o = out_;
+  for (int i = 0; i < frames; ++i, ++frame_) {
+    const float* p = positions + size_t(i) * values_;
+    if (format_ == MotionFormat::Csv) {
+      o << frame_ << "," << frame_ / fps_;
+      for (size_t k = 0; k < values_; ++k) o << "," << p[k];
+    } else {
+      o << "{\"frame\": " << frame_ << ", \"time\": " << frame_ / fps_ << ", \"positions\": [";
+      for (size_t k = 0; k < values_; ++k) o << (k ? ", " : "") << p[k];
+      o << "]}";
+    }
+    o << "\n";
+  }
 }
 
 void write_motion(const std::string& path, MotionFormat format, const std::vector<std::string>& joints,
@@ -148,7 +185,8 @@ void write_motion(const std::string& path, MotionFormat format, const std::vecto
       write_bvh(path, positions_as_rotation_bvh(joints, meta.parents, positions, frames, fps, meta.bone_lengths));
       return;
     case MotionFormat::PointsBvh: write_bvh(path, positions_as_bvh(joints, positions, frames, fps)); return;
-    case MotionFormat::Csv: io::write_file_atomic(path, csv(joints, positions, frames, fps, meta)); return;
+    case MotionFormat::Csv:
+    case MotionFormat::JsonLines: io::write_file_atomic(path, lines(format, joints, positions, frames, fps, meta)); return;
     case MotionFormat::Json: io::write_file_atomic(path, json(joints, positions, frames, fps, meta)); return;
     case MotionFormat::Npy: io::write_file_atomic(path, npy(joints, positions, frames, fps)); return;
     case MotionFormat::GeneaNpy: io::write_file_atomic(path, genea_npy(joints, positions, frames)); return;
@@ -278,6 +316,56 @@ MotionFile read_json(const std::string& path) {
   return m;
 }
 
+// The first line's fps and joints, then a frame a line, numbered 0, 1, ... (a stream cut short
+// by an interrupted generate --stream ends at its last whole line).
+MotionFile read_jsonl(const std::string& path) {
+  std::istringstream in(io::read_small_file(path, "a motion JSON lines file", std::uintmax_t(1) << 31));
+  MotionFile m;
+  size_t want = 0;
+  int line_no = 0;
+  bool header = false;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const std::string where = std::to_string(line_no);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error& e) {
+      bad(path, where, std::string("not JSON: ") + e.what());
+    }
+    if (!j.is_object()) bad(path, where, "not a JSON object");
+    if (!header) {
+      if (!j.contains("fps") || !j["fps"].is_number() || !(j["fps"].get<double>() >= 1.0 && j["fps"].get<double>() <= 10000.0))
+        bad(path, where, "the first line's 'fps' must be a number from 1 to 10000");
+      m.fps = j["fps"].get<double>();
+      if (!j.contains("joints") || !j["joints"].is_array() || j["joints"].empty())
+        bad(path, where, "the first line's 'joints' must be a list of names");
+      for (size_t k = 0; k < j["joints"].size(); ++k) {
+        if (!j["joints"][k].is_string()) bad(path, where, "joints[" + std::to_string(k) + "] is not a name");
+        m.joints.push_back(j["joints"][k].get<std::string>());
+      }
+      want = 3 * m.joints.size();
+      header = true;
+      continue;
+    }
+    if (!j.contains("frame") || !j["frame"].is_number_integer() || j["frame"].get<long>() != long(m.frames))
+      bad(path, where, "'frame' must be " + std::to_string(m.frames) + " (frames in order from 0)");
+    if (!j.contains("positions") || !j["positions"].is_array() || j["positions"].size() != want)
+      bad(path, where, "'positions' is not a list of " + std::to_string(want) + " numbers");
+    for (size_t k = 0; k < want; ++k) {
+      const nlohmann::json& v = j["positions"][k];
+      if (!v.is_number()) bad(path, where, "positions[" + std::to_string(k) + "] is not a number");
+      m.positions.push_back(v.get<float>());
+    }
+    ++m.frames;
+  }
+  if (!header) bad(path, "", "no first line with 'fps' and 'joints'");
+  if (m.frames == 0) bad(path, "", "holds no frame");
+  return m;
+}
+
 MotionFile read_npy(const std::string& path) {
   const std::string bytes = io::read_small_file(path, "a motion NPY", std::uintmax_t(1) << 31);
   if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) bad(path, "", "not a NumPy file (no \\x93NUMPY magic)");
@@ -346,12 +434,13 @@ MotionFile read_motion(const std::string& path, MotionFormat format) {
   switch (format) {
     case MotionFormat::Csv: return read_csv(path);
     case MotionFormat::Json: return read_json(path);
+    case MotionFormat::JsonLines: return read_jsonl(path);
     case MotionFormat::Npy: return read_npy(path);
     case MotionFormat::Bvh:
     case MotionFormat::PointsBvh:
     case MotionFormat::GeneaNpy: break;
   }
-  throw DataError(path + ": read_motion reads CSV, JSON and NPY (with names); BVH goes through import_motion");
+  throw DataError(path + ": read_motion reads CSV, JSON, JSON lines and NPY (with names); BVH goes through import_motion");
 }
 
 }  // namespace gesturecl::data

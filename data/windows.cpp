@@ -217,26 +217,8 @@ std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V,
   }
   const int n = step * (T - 1) + 1;
   std::vector<float> out(size_t(n) * V);
-  // Stream frame k, for k in [-1, T]: the ends extended linearly (p[-1] = 2 p[0] - p[1]).
-  const auto at = [&](int k, int v) -> double {
-    if (T == 1) return y[size_t(v)];
-    if (k < 0) return 2.0 * y[size_t(v)] - y[size_t(V) + v];
-    if (k >= T) return 2.0 * y[size_t(T - 1) * V + v] - y[size_t(T - 2) * V + v];
-    return y[size_t(k) * V + v];
-  };
-  for (int i = 0; i < n; ++i) {
-    const int k = i / step, r = i % step;
-    if (r == 0) {
-      std::copy(y.begin() + long(size_t(k) * V), y.begin() + long(size_t(k + 1) * V), out.begin() + long(size_t(i) * V));
-      continue;
-    }
-    const double s = double(r) / step, s2 = s * s, s3 = s2 * s;
-    for (int v = 0; v < V; ++v) {
-      const double p0 = at(k - 1, v), p1 = at(k, v), p2 = at(k + 1, v), p3 = at(k + 2, v);
-      out[size_t(i) * V + v] = float(0.5 * (2 * p1 + (p2 - p0) * s + (2 * p0 - 5 * p1 + 4 * p2 - p3) * s2 +
-                                            (3 * p1 - p0 - 3 * p2 + p3) * s3));
-    }
-  }
+  const auto frame = [&](int k) { return &y[size_t(k) * V]; };
+  for (int i = 0; i < n; ++i) interpolate_frame(frame, T, V, step, i, &out[size_t(i) * V]);
   return out;
 }
 

@@ -103,4 +103,30 @@ Batch fill_batch(const std::vector<Window>& batch, const std::vector<PreparedTak
 // y (T, V) -> (step (T - 1) + 1, V); T = 1 gives the one frame.
 std::vector<float> interpolate_stream(const std::vector<float>& y, int T, int V, int step = 5);
 
+// Output frame i of interpolate_stream(y, T, V, step) into out (V values), where frame(k) gives
+// stream frame k's V values for k in [i / step - 1, i / step + 2] inside [0, T) (and frames 0,
+// 1, T - 2, T - 1 where the ends are extended): what interpolate_stream computes for each frame
+// and generate --stream as its frames arrive. T: the stream's frames, or any number above
+// i / step + 2 while the end is not known.
+template <class Frame>
+void interpolate_frame(const Frame& frame, int T, int V, int step, int i, float* out) {
+  const int k = i / step, r = i % step;
+  if (r == 0) {
+    const float* p = frame(k);
+    for (int v = 0; v < V; ++v) out[v] = p[v];
+    return;
+  }
+  // Stream frame k, for k in [-1, T]: the ends extended linearly (p[-1] = 2 p[0] - p[1]).
+  const auto at = [&](int j, int v) -> double {
+    if (j < 0) return 2.0 * frame(0)[v] - frame(1)[v];
+    if (j >= T) return 2.0 * frame(T - 1)[v] - frame(T - 2)[v];
+    return frame(j)[v];
+  };
+  const double s = double(r) / step, s2 = s * s, s3 = s2 * s;
+  for (int v = 0; v < V; ++v) {
+    const double p0 = at(k - 1, v), p1 = at(k, v), p2 = at(k + 1, v), p3 = at(k + 2, v);
+    out[v] = float(0.5 * (2 * p1 + (p2 - p0) * s + (2 * p0 - 5 * p1 + 4 * p2 - p3) * s2 + (3 * p1 - p0 - 3 * p2 + p3) * s3));
+  }
+}
+
 }  // namespace gesturecl::data

@@ -4,6 +4,7 @@ add_library(gesturecl_eval STATIC
     evaluate.cpp
     generate.cpp
     held_out.cpp
+    stream.cpp
     motion_metrics.cpp)
 add_library(gesturecl::eval ALIAS gesturecl_eval)
 target_compile_features(gesturecl_eval PUBLIC cxx_std_17)

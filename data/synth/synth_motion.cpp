@@ -29,7 +29,7 @@ M3 mul(const M3& a, const M3& b) {
   return c;
 }
 M3 transpose(const M3& a) { return {a[0], a[3], a[6], a[1], a[4], a[7], a[2], a[5], a[8]}; }
-V3 apply(const M3& m, V3 v) {
+V3 rotate(const M3& m, V3 v) {
   return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
           m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
 }
@@ -407,7 +407,7 @@ SynthMotion synthesize_motion(const Audio& speech16k, double seconds, std::mt199
         world_p[size_t(j)] = {0, 100, 0};
       } else {
         world_r[size_t(j)] = mul(world_r[size_t(p)], local[size_t(j)]);
-        world_p[size_t(j)] = world_p[size_t(p)] + apply(world_r[size_t(p)], off);
+        world_p[size_t(j)] = world_p[size_t(p)] + rotate(world_r[size_t(p)], off);
       }
     };
     for (int j : {L.hips, L.spine, L.spine1, L.spine2, L.neck, L.head}) fk(j);
@@ -435,9 +435,9 @@ SynthMotion synthesize_motion(const Audio& speech16k, double seconds, std::mt199
       const V3 W = S + d * u;
       const V3 rest_dir{x, 0, 0};
       const M3& parent = world_r[size_t(L.clavicle[s])];
-      local[size_t(L.arm[s])] = rot_between(rest_dir, unit(apply(transpose(parent), E - S)));
+      local[size_t(L.arm[s])] = rot_between(rest_dir, unit(rotate(transpose(parent), E - S)));
       const M3 arm_world = mul(parent, local[size_t(L.arm[s])]);
-      local[size_t(L.forearm[s])] = rot_between(rest_dir, unit(apply(transpose(arm_world), W - E)));
+      local[size_t(L.forearm[s])] = rot_between(rest_dir, unit(rotate(transpose(arm_world), W - E)));
       // Hand: a slight flex; fingers curl towards the palm (-y in the rest pose).
       local[size_t(L.hand[s])] = rot_z(-x * 0.15 * curl[s]);
       for (int fi = 0; fi < 5; ++fi) {

@@ -25,6 +25,11 @@ class Dense {
   // dy (N, O) -> weight.grad, bias.grad +=; dx (N, I) written (or added), when not null.
   void backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx = false);
 
+  // The product's path for NT (Gemm::nt_path): Auto picks by the rows, so a row's bits depend
+  // on how many rows run with it; one fixed path makes each row's result the same at any N
+  // (the generator's inference, so that generate --stream equals generate).
+  void set_nt_path(Gemm::NtPath path) { gemm_.nt_path = path; }
+
   Param weight, bias;
 
  private:

@@ -29,7 +29,8 @@ void Generator::set_stage(bool adversarial) {
                  config_.gru_recurrent_dropout};
 }
 
-void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey key, int warmup) {
+void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey key, int warmup,
+                        const Buffer<float>* h0) {
   T_ = T;
   B_ = B;
   P_ = warmup;
@@ -38,10 +39,17 @@ void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey
   ensure_size(ctx_, a2_, size_t(N) * D);
   ensure_size(ctx_, h_, size_t(N) * config_.gru);
   ensure_size(ctx_, y_, size_t(T) * B * J);
+  // Inference computes every frame the same way however many frames run together (a fixed
+  // product path for the dense layers; the GRU's input projection is row-invariant on both of
+  // its paths): generation over a whole recording and generate --stream over its pieces give
+  // the same bits. Training keeps the fastest path for its shape.
+  const Gemm::NtPath path = train ? Gemm::NtPath::Auto : Gemm::NtPath::Transpose;
+  fc_in.set_nt_path(path);
+  fc_out.set_nt_path(path);
   fc_in.forward(x, N, a1_);
   const Buffer<float>& a1d = drop.forward(a1_, N * D, train, site_key(key, 0));
   bn.forward(a1d, N, a2_, train);
-  gru.forward(a2_, S, B, {&h_, config_.gru, 0}, nullptr, train, site_key(key, 1));
+  gru.forward(a2_, S, B, {&h_, config_.gru, 0}, h0, train, site_key(key, 1));
   if (P_ == 0) {
     fc_out.forward(h_, N, y_);
     return;
@@ -49,6 +57,12 @@ void Generator::forward(const Buffer<float>& x, int T, int B, bool train, RngKey
   ensure_size(ctx_, y_all_, size_t(N) * J);
   fc_out.forward(h_, N, y_all_);
   ops_.copy_block(y_, 0, T * B * J, y_all_, P_ * B * J, N * J, 1, T * B * J);  // the window's frames
+}
+
+void Generator::final_state(Buffer<float>& h) {
+  const int BH = B_ * config_.gru;
+  ensure_size(ctx_, h, size_t(BH));
+  ops_.copy_block(h, 0, BH, h_, (P_ + T_ - 1) * BH, BH, 1, BH);
 }
 
 void Generator::backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx) {

@@ -28,7 +28,13 @@ class Generator : public Network {
   // the speech before the window, over which the GRU runs first, so that the window starts from
   // the state the speech before it leaves (as in generation over a whole recording) instead of
   // a zero state; output() is the last T frames, and the warm-up frames get no gradient.
-  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}, int warmup = 0);
+  // h0 (B, 256): the GRU's state before the first frame (null: zeros), as generate --stream
+  // carries it from one piece of speech to the next.
+  void forward(const Buffer<float>& x, int T, int B, bool train, RngKey key = {}, int warmup = 0,
+               const Buffer<float>* h0 = nullptr);
+  // The GRU's state after the last frame of the last forward (B, 256) into h: what the next
+  // piece's forward takes as h0.
+  void final_state(Buffer<float>& h);
   // dy (T, B, 63) -> parameter gradients +=; dx (T, B, 27) written (or added) when not null.
   void backward(const Buffer<float>& dy, Buffer<float>* dx, bool accumulate_dx = false);
   const Buffer<float>& output() const { return y_; }
