@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A CSV, JSON or NPY file of joint positions (what `generate` writes): its 21 model joints by
+// A CSV, JSON, JSON lines or NPY file of joint positions (what `generate` writes): its 21 model joints by
 // name, in the model's order.
 std::vector<float> positions_motion(const std::string& path, data::MotionFormat format, double& fps, int& frames) {
   const data::MotionFile m = data::read_motion(path, format);

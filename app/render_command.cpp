@@ -164,7 +164,7 @@ Command add_render_command(CLI::App& cli, const GlobalOptions& global) {
                                                "MP4 video (H.264) with the speech (AAC), encoded by ffmpeg, with a "
                                                "progress line");
   auto args = std::make_shared<RenderArgs>();
-  sub->add_option("motions", args->motions, "motion files, as view reads them (BVH, FBX; CSV, JSON, NPY as generate "
+  sub->add_option("motions", args->motions, "motion files, as view reads them (BVH, FBX; CSV, JSON, JSON lines, NPY as generate "
                                             "writes them)")->required()->check(CLI::ExistingFile);
   sub->add_option("--audio", args->audio, "the speech to put in the video (WAV, FLAC)")->check(CLI::ExistingFile);
   sub->add_option("--fps", args->fps, "frames a second of the video (default: the motions' lowest rate; at most that)");

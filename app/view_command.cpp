@@ -130,7 +130,7 @@ Command add_view_command(CLI::App& cli, const GlobalOptions&) {
       "view", "Write one self-contained HTML page that plays motions side by side as 3D skeletons (three.js, inlined), "
               "in sync with the speech, with play/pause, a timeline and the current phase label");
   auto args = std::make_shared<ViewArgs>();
-  sub->add_option("motions", args->motions, "motion files (BVH, FBX; CSV, JSON, NPY as generate writes them): generated "
+  sub->add_option("motions", args->motions, "motion files (BVH, FBX; CSV, JSON, JSON lines, NPY as generate writes them): generated "
                                             "ones as they are, others through the joint map")
       ->required()->check(CLI::ExistingFile);
   sub->add_option("--audio", args->audio, "the speech to play with them (WAV, FLAC)")->check(CLI::ExistingFile);

@@ -12,13 +12,14 @@ add_executable(gesturecl_bench
     gemm_bench.cpp
     generator_bench.cpp
     recurrent_bench.cpp
+    stream_bench.cpp
     tensor_ops_bench.cpp
     minibatch_bench.cpp
     training_step_bench.cpp
     onednn_peer.cpp)
 target_compile_features(gesturecl_bench PRIVATE cxx_std_17)
 target_include_directories(gesturecl_bench PRIVATE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(gesturecl_bench PRIVATE gesturecl::nn gesturecl::train gesturecl::tune benchmark::benchmark Eigen3::Eigen
+target_link_libraries(gesturecl_bench PRIVATE gesturecl::nn gesturecl::train gesturecl::eval gesturecl::tune benchmark::benchmark Eigen3::Eigen
                                               OpenMP::OpenMP_CXX gesturecl::warnings)
 if(dnnl_FOUND)
   target_link_libraries(gesturecl_bench PRIVATE DNNL::dnnl)

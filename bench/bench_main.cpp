@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
   gesturecl::bench::register_minibatch_benchmarks();
   gesturecl::bench::register_training_step_benchmarks();
   gesturecl::bench::register_generator_benchmarks();
+  gesturecl::bench::register_stream_benchmarks();
   try {
     benchmark::RunSpecifiedBenchmarks();
   } catch (const std::exception& e) {

@@ -77,5 +77,6 @@ void register_recurrent_benchmarks();
 void register_minibatch_benchmarks();
 void register_training_step_benchmarks();
 void register_generator_benchmarks();
+void register_stream_benchmarks();
 
 }  // namespace gesturecl::bench

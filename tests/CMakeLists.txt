@@ -162,6 +162,12 @@ add_test(NAME cli_checkpoint_commands
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh" $<TARGET_FILE:gesturecl>)
 set_tests_properties(cli_checkpoint_commands PROPERTIES LABELS "app;networks" TIMEOUT 300)
 
+# `gesturecl generate --stream` end to end: standard input, raw PCM and a slowly fed FIFO give
+# the bytes of the offline file; frames leave before the input ends; its refusals.
+add_test(NAME cli_generate_stream
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/stream_test.sh" $<TARGET_FILE:gesturecl>)
+set_tests_properties(cli_generate_stream PROPERTIES LABELS "app" TIMEOUT 300)
+
 # `gesturecl tune` end to end: the file, devices' line, the commands using it, bad files.
 add_test(NAME cli_tune
          COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/cli/tune_test.sh" $<TARGET_FILE:gesturecl>)
