@@ -280,16 +280,9 @@ void FeatureStream::Impl::advance() {
   const int K = c.coefficients;
   const auto sample = [this](long i) { return at(i); };
   // MFCC frame t reads samples up to t * hop - window / 2 + window - 1.
-  float row[256];
-  std::vector<float> wide;
-  float* out = row;
-  if (K > 256) {
-    wide.resize(size_t(K));
-    out = wide.data();
-  }
   while (finished ? mfcc_done < frames : long(mfcc_done) * c.hop - c.window / 2 + c.window <= N) {
-    mfcc.frame(mfcc_done++, N, sample, out);
-    cep.insert(cep.end(), out, out + K);
+    cep.resize(cep.size() + size_t(K));
+    mfcc.frame(mfcc_done++, N, sample, &cep[cep.size() - size_t(K)]);
   }
   // aubio call k reads samples up to first_sample(k) + hop - 1.
   const int m = pitch.delay_calls();
