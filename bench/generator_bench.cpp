@@ -3,7 +3,8 @@
 // 20 fps; at 100 fps it runs B = 5 offsets), at the paper's sizes. Beside it, the oneDNN floor:
 // oneDNN's lbr_gru forward_inference at the generator GRU's shape (T 12,000, B 1, I = H = 256),
 // measured in the same run; the two dense layers and batch norm are left out of the floor.
-// And the GRU layer alone at that shape, against the same oneDNN primitive (a twin).
+// And the GRU layer alone at that shape, against the same oneDNN primitive (a twin), with its
+// forward at many steps a launch (the default under B = 4) and at a launch a step.
 #include <random>
 #include <vector>
 
@@ -40,10 +41,11 @@ void generator_forward_case(benchmark::State& state) {
   run_device_case(state, flops, [&] { g.forward(x, T, B, false); }, floor);
 }
 
-void gru_forward_long_case(benchmark::State& state) {
+void gru_forward_long_case(benchmark::State& state, int max_steps_per_launch) {
   const int T = kFrames, B = int(state.range(0)), I = 256, H = 256;
   Context& ctx = bench_context();
   nn::Gru gru(ctx, "gru", I, H);
+  gru.max_steps_per_launch = max_steps_per_launch;
   for (nn::Param* p : gru.params()) p->value.upload(std::vector<float>(p->count(), 0.01f));
   Buffer<float> x(ctx, std::vector<float>(size_t(T) * B * I, 0.1f)), out(ctx, size_t(T) * B * H);
   const PeerCall peer = onednn_rnn_peer(RnnKind::Gru, false, T, B, I, H);
@@ -56,7 +58,12 @@ void register_generator_benchmarks() {
   benchmark::RegisterBenchmark("generator_forward/10min_20fps/paper", generator_forward_case)
       ->Arg(1)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(short_mode() ? 1 : 3);
   if (short_mode()) return;
-  benchmark::RegisterBenchmark("gru_forward/T12000_I256_H256", gru_forward_long_case)
+  // Many steps a launch (gru_forward_steps, the default under B = 4) and a launch a step
+  // (gru_forward_step, as before it), each beside the same oneDNN primitive.
+  benchmark::RegisterBenchmark("gru_forward/T12000_I256_H256", [](benchmark::State& s) { gru_forward_long_case(s, 0); })
+      ->Arg(1)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+  benchmark::RegisterBenchmark("gru_forward/T12000_I256_H256/launch_a_step",
+                               [](benchmark::State& s) { gru_forward_long_case(s, 1); })
       ->Arg(1)->ArgName("B")->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
 }
 

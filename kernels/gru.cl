@@ -138,6 +138,94 @@ RNN_INLINE GruTile gru_tile(__global const float* A, const int H, const int b0, 
 }
 #endif
 
+#if GRU_STEP_ROWS == 1
+// The one-row step (both forms): row b's sixteen units j0.. of time step at xp_off, its 48
+// gate columns as three float16 accumulators, one pass (6 ymm registers on AVX2), stored to
+// HR, then the update. What gru_forward_step and gru_forward_steps both run, so the two give the
+// same bits.
+RNN_INLINE void gru_row_step(__global const float* Wb, __global float* XP, const int xp_off,
+                             __global float* HR, __global const float* bias_hh,
+                             __global float* hs, __global float* hd, const int h_prev_off,
+                             const int h_off, __global const float* mask_h,
+                             __global float* out, const int out_off, const int ld_out,
+                             const int b, const int j0, const int H) {
+  const int G3 = 3 * H;
+  __global const float* a0 = hd + h_prev_off + b * H;
+  float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f;
+  __global const float* w = Wb + (j0 / 16) * 48 * H;
+  // Four k a trip (H % 16 == 0), each accumulated in order as one k a trip would: a quarter
+  // of the loop's trips, which llvmpipe counts against its loop budget (gru_forward_steps runs
+  // this loop (H / 16) x B times a step).
+  // Written out, not a loop: llvmpipe counts the trips the compiled code makes.
+  for (int k = 0; k < H; k += 4) {
+    __global const float* wk = w + k * 48;
+    float16 a = (float16)(a0[k]);
+    c0 = GESTURECL_FMA(a, vload16(0, wk), c0);
+    c1 = GESTURECL_FMA(a, vload16(0, wk + 16), c1);
+    c2 = GESTURECL_FMA(a, vload16(0, wk + 32), c2);
+    a = (float16)(a0[k + 1]);
+    c0 = GESTURECL_FMA(a, vload16(0, wk + 48), c0);
+    c1 = GESTURECL_FMA(a, vload16(0, wk + 64), c1);
+    c2 = GESTURECL_FMA(a, vload16(0, wk + 80), c2);
+    a = (float16)(a0[k + 2]);
+    c0 = GESTURECL_FMA(a, vload16(0, wk + 96), c0);
+    c1 = GESTURECL_FMA(a, vload16(0, wk + 112), c1);
+    c2 = GESTURECL_FMA(a, vload16(0, wk + 128), c2);
+    a = (float16)(a0[k + 3]);
+    c0 = GESTURECL_FMA(a, vload16(0, wk + 144), c0);
+    c1 = GESTURECL_FMA(a, vload16(0, wk + 160), c1);
+    c2 = GESTURECL_FMA(a, vload16(0, wk + 176), c2);
+  }
+  __global float* hr = HR + xp_off + b * G3 + j0;
+  vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
+  vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
+  vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
+  __global float* x = XP + xp_off + b * G3 + j0;
+  const float16 r = rnn_sigmoid16(vload16(0, x) + vload16(0, hr));
+  const float16 z = rnn_sigmoid16(vload16(0, x + H) + vload16(0, hr + H));
+  const float16 n = rnn_tanh16(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
+  vstore16(r, 0, x);
+  vstore16(z, 0, x + H);
+  vstore16(n, 0, x + 2 * H);
+  const int bj = b * H + j0;
+  const float16 h = (1.0f - z) * n + z * vload16(0, hs + h_prev_off + bj);
+  vstore16(h, 0, hs + h_off + bj);
+  vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
+  vstore16(h, 0, out + out_off + b * ld_out + j0);
+}
+
+// Several time steps in one launch, for batches under 4 in the CPU shape (generation runs B =
+// 1, where a launch a step cost more than the step: 12,000 launches for 10 minutes of speech,
+// about 20 us each on PoCL against about 10 us of work). One work-item runs `steps` steps from
+// time t0 (backwards for a reverse layer: t0, t0 - 1, ...), each step gru_row_step on every row
+// and every sixteen units in turn: the same tiles and so the same bits as gru_forward_step a
+// launch a step.
+// Why this is correct under OpenCL 1.2's memory model: a step reads hd's and hs's previous slot,
+// written in the step before by this same work-item, and OpenCL 1.2 (section 3.3.1) orders a
+// work-item's own loads and stores to one global address in program order; there is no other
+// work-item. (A work-group with a barrier between steps is correct as well, but on PoCL it ran a
+// step in 25-30 us against 10 us for this loop; work-groups cannot be ordered within a launch
+// at all in OpenCL 1.2, so a step cannot be spread over the cores without a launch.) The host
+// keeps steps x (B x H / 16 x (H / 4 + 1) + B + 1) loop trips within kWorkItemLoopBudget
+// (llvmpipe's limit): 62 steps a launch at H 256, B 1.
+__kernel void gru_forward_steps(__global const float* Wb, __global float* XP, __global float* HR,
+                                __global const float* bias_hh, __global float* hs, __global float* hd,
+                                __global const float* mask_h, __global float* out, const int out_col,
+                                const int ld_out, const int B, const int H, const int t0,
+                                const int steps, const int reverse) {
+  if (get_global_id(0) != 0 || get_global_id(1) != 0) return;
+  const int G3 = 3 * H, BH = B * H;
+  for (int s = 0; s < steps; ++s) {
+    const int t = reverse ? t0 - s : t0 + s;
+    const int slot = reverse ? t : t + 1, prev = reverse ? t + 1 : t;
+    for (int b = 0; b < B; ++b)
+      for (int j0 = 0; j0 < H; j0 += 16)
+        gru_row_step(Wb, XP, t * B * G3, HR, bias_hh, hs, hd, prev * BH, slot * BH, mask_h, out,
+                     t * B * ld_out + out_col, ld_out, b, j0, H);
+  }
+}
+#endif
+
 __kernel void gru_forward_step(__global const float* Wb, __global float* XP, const int xp_off,
                                __global float* HR, __global const float* bias_hh,
                                __global float* hs, __global float* hd, const int h_prev_off,
@@ -147,26 +235,11 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   const int j0 = get_global_id(1) * 16;
   const int b0 = get_global_id(0) * GRU_STEP_ROWS;
   if (j0 >= H || b0 >= B) return;
-  const int G3 = 3 * H;
 #if GRU_STEP_ROWS == 1
-  // One row (either form): its 48 gate columns as three float16 accumulators, one pass (6 ymm
-  // registers on AVX2).
-  __global const float* a0 = hd + h_prev_off + b0 * H;
-  float16 c0 = 0.0f, c1 = 0.0f, c2 = 0.0f;
-  __global const float* w = Wb + (j0 / 16) * 48 * H;
-  for (int k = 0; k < H; ++k) {
-    const float16 a = (float16)(a0[k]);
-    c0 = GESTURECL_FMA(a, vload16(0, w + k * 48), c0);
-    c1 = GESTURECL_FMA(a, vload16(0, w + k * 48 + 16), c1);
-    c2 = GESTURECL_FMA(a, vload16(0, w + k * 48 + 32), c2);
-  }
-  {
-    __global float* hr = HR + xp_off + b0 * G3 + j0;
-    vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
-    vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
-    vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
-  }
-#elif GESTURECL_WIDE_VECTORS
+  gru_row_step(Wb, XP, xp_off, HR, bias_hh, hs, hd, h_prev_off, h_off, mask_h, out, out_off, ld_out, b0, j0, H);
+#else
+  const int G3 = 3 * H;
+#if GESTURECL_WIDE_VECTORS
   // 4 or 8 rows in one pass (GruTile below): gate q (r, z, n) of row r, sixteen units each.
   const GruTile t = gru_tile(hd + h_prev_off, H, b0, B, Wb + (j0 / 16) * 48 * H, H);
   const float16 br = vload16(0, bias_hh + j0), bz = vload16(0, bias_hh + H + j0);
@@ -208,6 +281,7 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
     vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
     vstore16(h, 0, out + out_off + b * ld_out + j0);
   }
+#endif
 }
 
 // ---- The fused backward step (H % 32 == 0): one launch per time step instead of

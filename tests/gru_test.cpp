@@ -117,6 +117,51 @@ TEST_P(GruFusedStep, SimtStagedReverseBackwardMatchesReference) {
 }
 INSTANTIATE_TEST_SUITE_P(Shapes, GruFusedStep, ::testing::ValuesIn(fused_step_shapes()), case_name);
 
+// Under B = 4 the fused forward runs many steps a launch (gru_forward_steps, one work-item):
+// the same bits as gru_forward_step a launch a step, forward (out, h_n) and through the backward
+// (which reads the activations and products the forward stored), in both directions, with
+// dropout, chained over several launches; and a launch per max_steps_per_launch steps.
+TEST(Gru, ManyStepsALaunchGiveTheBitsOfOneStepALaunch) {
+  Context& ctx = test_context();
+  for (const RnnShape s : {RnnShape{150, 1, 7, 16}, RnnShape{40, 3, 9, 64}}) {
+    for (const bool reverse : {false, true}) {
+      SCOPED_TRACE("T " + std::to_string(s.T) + " B " + std::to_string(s.B) + " H " + std::to_string(s.H) +
+                   (reverse ? " reverse" : ""));
+      const reference::RnnParams p = random_rnn_params(s, 3, 61);
+      Buffer<float> x(ctx, to_float(random_values(size_t(s.T) * s.B * s.I, 62)));
+      Buffer<float> h0(ctx, to_float(random_values(size_t(s.B) * s.H, 63)));
+      Buffer<float> dout(ctx, to_float(random_values(size_t(s.T) * s.B * s.H, 64)));
+      std::vector<float> outs[2], dxs[2], grads[2];
+      std::uint64_t launches[2] = {0, 0};
+      for (const int per : {1, 7}) {
+        const int i = per == 7;
+        nn::Gru gru(ctx, "gru", s.I, s.H, reverse);
+        upload_params(gru, p);
+        gru.steps = Steps::Fused;
+        gru.max_steps_per_launch = per;
+        gru.dropout = {0.2f, 0.3f};
+        Buffer<float> out(ctx, size_t(s.T) * s.B * s.H), dx(ctx, x.size());
+        const std::uint64_t before = ctx.launch_count();
+        gru.forward(x, s.T, s.B, {&out, s.H, 0}, &h0, true, {5, 6, 7});
+        launches[i] = ctx.launch_count() - before;
+        gru.backward({&dout, s.H, 0}, nullptr, &dx, false);
+        outs[i] = out.download();
+        std::vector<float> h_n = gru.h_n().download();
+        outs[i].insert(outs[i].end(), h_n.begin(), h_n.begin() + long(s.B) * s.H);
+        dxs[i] = dx.download();
+        for (nn::Param* q : gru.params()) {
+          const std::vector<float> g = q->grad.download();
+          grads[i].insert(grads[i].end(), g.begin(), g.begin() + long(q->count()));
+        }
+      }
+      EXPECT_TRUE(outs[0] == outs[1]) << "out and h_n";
+      EXPECT_TRUE(dxs[0] == dxs[1]) << "dx";
+      EXPECT_TRUE(grads[0] == grads[1]) << "parameter gradients";
+      EXPECT_EQ(launches[0] - launches[1], std::uint64_t(s.T - (s.T + 6) / 7)) << "a launch per 7 steps";
+    }
+  }
+}
+
 // Where H % 32 == 0 the backward's time loop is one launch a step (gru_backward_step) instead
 // of the pointwise kernel and the product's GEMM (which the last step needs only for dh0): T - 1
 // launches fewer, with dh0 or without it.

@@ -11,6 +11,7 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
       forward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=8"),
       forward_step_rows4_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=4"),
       forward_step_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=1"),
+      forward_steps_row_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_steps", step_options(ctx, Context::TileUser::Gru) + " -DGRU_STEP_ROWS=1"),
       backward_step_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step", step_options(ctx, Context::TileUser::Gru)),
       forward_step_simt_(ctx, {"rnn.cl", "gru.cl"}, "gru_forward_step_simt", step_options(ctx, Context::TileUser::Gru)),
       backward_step_simt_(ctx, {"rnn.cl", "gru.cl"}, "gru_backward_step_simt", step_options(ctx, Context::TileUser::Gru)),
@@ -23,6 +24,8 @@ Gru::Gru(Context& ctx, const std::string& prefix, int input_size, int hidden_siz
     k->expect_arg_names(0, {k == &forward_step_simt_ ? "Wt" : "Wb", "XP", "xp_off", "HR", "bias_hh", "hs", "hd",
                             "h_prev_off", "h_off", "mask_h", "out", "out_off", "ld_out", "B", "H"});
   }
+  forward_steps_row_.expect_arg_names(0, {"Wb", "XP", "HR", "bias_hh", "hs", "hd", "mask_h", "out", "out_col", "ld_out",
+                                          "B", "H", "t0", "steps", "reverse"});
   for (Kernel* k : {&backward_step_, &backward_step_simt_}) {
     k->expect_arg_names(0, {k == &backward_step_simt_ ? "Whh" : "Wp", "dHR", "next_off", "has_next", "xp_off", "XP",
                             "HR", "hs", "h_prev_off", "dH", "dh_off", "ld_dh", "dhrec", "mask_h", "carry", "dXP",
@@ -65,7 +68,19 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
     const int rows = B < 4 ? 1 : B < 8 ? 4 : 8;
     Kernel& step = rows == 1 ? forward_step_row_ : rows == 4 ? forward_step_rows4_ : forward_step_;
     const Range step_items((static_cast<std::size_t>(B) + rows - 1) / rows, H / 16), step_local(1, 1);
-    for (int s = 0; s < T; ++s) {
+    // Under B = 4: many steps a launch, one work-item (gru_forward_steps; kernels/gru.cl says
+    // why it is correct), as many as llvmpipe's loop budget allows.
+    const int budget = int(kWorkItemLoopBudget / (long(B) * (H / 16) * (H / 4 + 1) + B + 1));
+    const int per_launch = max_steps_per_launch > 0 ? std::min(max_steps_per_launch, budget) : budget;
+    const bool many = rows == 1 && per_launch > 1;
+    for (int s0 = 0; many && s0 < T; s0 += per_launch) {
+      const int n = std::min(per_launch, T - s0);
+      forward_steps_row_
+          .args(w_hh_t_, proj_, hr_, bias_hh.value, hs_, hd_, mask_h, *out.buffer, out.col, out.ld, B, H, time_of(s0),
+                n, reverse_ ? 1 : 0)
+          .launch(Range(1), Range(1));
+    }
+    for (int s = 0; s < T && !many; ++s) {
       const int t = time_of(s), slot = slot_of(t), prev = prev_slot_of(t);
       step
           .args(w_hh_t_, proj_, t * B * G3, hr_, bias_hh.value, hs_, hd_, prev * BH, slot * BH,

@@ -30,6 +30,11 @@ class Gru : public Recurrent {
   // pointwise pairs. Made from the context's recurrent_steps (the device's family, or its
   // tuning's gru.steps); tests compare the three, benchmarks measure them.
   Context::RecurrentSteps steps;
+  // Under B = 4 in the CPU shape the forward runs many steps a launch (gru_forward_steps, one
+  // work-item; the same bits as a launch a step): at most this many (0: as many as llvmpipe's
+  // loop budget allows, 62 at H 256 and B 1; 1: gru_forward_step a launch a step, as tests and
+  // benchmarks compare).
+  int max_steps_per_launch = 0;
 
  private:
   bool simt() const { return steps == Context::RecurrentSteps::Simt; }
@@ -38,6 +43,7 @@ class Gru : public Recurrent {
   Kernel forward_pointwise_, backward_pointwise_, gate_blocks_, forward_step_;
   Kernel forward_step_rows4_;  // gru_forward_step built for four rows a work-item (B < 8)
   Kernel forward_step_row_;    // and for one (B < 4)
+  Kernel forward_steps_row_;   // gru_forward_steps: many one-row steps a launch, one work-item (B < 4)
   Kernel backward_step_;       // gru_backward_step (H % 32 == 0)
   Kernel forward_step_simt_, backward_step_simt_;
   Buffer<float> hr_;                // (T, B, 3H): W_hh h_{t-1} + b_hh per step
