@@ -206,8 +206,9 @@ RNN_INLINE void gru_row_step(__global const float* Wb, __global float* XP, const
 // work-item. (A work-group with a barrier between steps is correct as well, but on PoCL it ran a
 // step in 25-30 us against 10 us for this loop; work-groups cannot be ordered within a launch
 // at all in OpenCL 1.2, so a step cannot be spread over the cores without a launch.) The host
-// keeps steps x (B x H / 16 x (H / 4 + 1) + B + 1) loop trips within kWorkItemLoopBudget
-// (llvmpipe's limit): 62 steps a launch at H 256, B 1.
+// keeps steps x (B x H / 16 x (H / 4 + 1) + B + 1) loop trips within half kWorkItemLoopBudget
+// (llvmpipe's limit; its compiled code makes a few per cent more trips than that count): 31 steps
+// a launch at H 256, B 1.
 __kernel void gru_forward_steps(__global const float* Wb, __global float* XP, __global float* HR,
                                 __global const float* bias_hh, __global float* hs, __global float* hd,
                                 __global const float* mask_h, __global float* out, const int out_col,

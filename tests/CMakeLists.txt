@@ -120,11 +120,12 @@ set(oclgrind_rnn_cases "*T3_B3_I7_H3*:*T6_B7_I33_H33_dropout*")
 # with the sweep's cases, staged through local memory (barriers, races) at a fused-step shape
 # with batch and width tails of the work-groups.
 gesturecl_add_oclgrind_test(lstm_oclgrind lstm_test "${oclgrind_rnn_cases}:*SimtStaged*T4_B3_I33_H32_dropout*")
-# The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout), in the CPU shape
+# The GRU's fused forward and backward steps (H 32, B 5: a row tail, dropout; B 3: many forward
+# steps a launch, gru_forward_steps), in the CPU shape
 # and both SIMT forms (GruFusedStep holds all three). The LSTM's CPU-shaped fused
 # forward step stays out: oclgrind 21.10 reports the .hi half of its float16 accumulators as
 # uninitialised (row 0 too, whose values PoCL, rusticl and the references agree on).
-gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}:*GruFusedStep*T4_B5_I33_H32_dropout*")
+gesturecl_add_oclgrind_test(gru_oclgrind gru_test "${oclgrind_rnn_cases}:*GruFusedStep*T4_B5_I33_H32_dropout*:*GruFusedStep.BackwardMatchesReference*T4_B3_I9_H32*")
 gesturecl_add_oclgrind_test(bilstm_oclgrind bilstm_test "${oclgrind_rnn_cases}")
 gesturecl_add_oclgrind_test(dense_oclgrind dense_test "*N3_I7_O3_*:*N7_I3_O33_relu*:*N7_I3_O33_tanh*")
 gesturecl_add_oclgrind_test(batchnorm_oclgrind batchnorm_test "*R3_F7*:*R33_F3*")

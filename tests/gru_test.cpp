@@ -123,7 +123,10 @@ INSTANTIATE_TEST_SUITE_P(Shapes, GruFusedStep, ::testing::ValuesIn(fused_step_sh
 // dropout, chained over several launches; and a launch per max_steps_per_launch steps.
 TEST(Gru, ManyStepsALaunchGiveTheBitsOfOneStepALaunch) {
   Context& ctx = test_context();
-  for (const RnnShape s : {RnnShape{150, 1, 7, 16}, RnnShape{40, 3, 9, 64}}) {
+  // H 256: 31 steps a launch by default, half llvmpipe's loop budget (run_rusticl.sh runs this
+  // test there, where a trip past the budget ends the loop silently: this test found that 62
+  // steps a launch, the whole budget by the source's count of trips, went past it).
+  for (const RnnShape s : {RnnShape{150, 1, 7, 16}, RnnShape{40, 3, 9, 64}, RnnShape{130, 1, 8, 256}}) {
     for (const bool reverse : {false, true}) {
       SCOPED_TRACE("T " + std::to_string(s.T) + " B " + std::to_string(s.B) + " H " + std::to_string(s.H) +
                    (reverse ? " reverse" : ""));
@@ -131,10 +134,10 @@ TEST(Gru, ManyStepsALaunchGiveTheBitsOfOneStepALaunch) {
       Buffer<float> x(ctx, to_float(random_values(size_t(s.T) * s.B * s.I, 62)));
       Buffer<float> h0(ctx, to_float(random_values(size_t(s.B) * s.H, 63)));
       Buffer<float> dout(ctx, to_float(random_values(size_t(s.T) * s.B * s.H, 64)));
-      std::vector<float> outs[2], dxs[2], grads[2];
-      std::uint64_t launches[2] = {0, 0};
-      for (const int per : {1, 7}) {
-        const int i = per == 7;
+      const std::vector<int> pers = {1, 7, 0};  // a launch a step, 7 a launch, the default
+      std::vector<std::vector<float>> outs, dxs, grads;
+      std::vector<std::uint64_t> launches;
+      for (const int per : pers) {
         nn::Gru gru(ctx, "gru", s.I, s.H, reverse);
         upload_params(gru, p);
         gru.steps = Steps::Fused;
@@ -143,21 +146,28 @@ TEST(Gru, ManyStepsALaunchGiveTheBitsOfOneStepALaunch) {
         Buffer<float> out(ctx, size_t(s.T) * s.B * s.H), dx(ctx, x.size());
         const std::uint64_t before = ctx.launch_count();
         gru.forward(x, s.T, s.B, {&out, s.H, 0}, &h0, true, {5, 6, 7});
-        launches[i] = ctx.launch_count() - before;
+        launches.push_back(ctx.launch_count() - before);
         gru.backward({&dout, s.H, 0}, nullptr, &dx, false);
-        outs[i] = out.download();
+        outs.push_back(out.download());
         std::vector<float> h_n = gru.h_n().download();
-        outs[i].insert(outs[i].end(), h_n.begin(), h_n.begin() + long(s.B) * s.H);
-        dxs[i] = dx.download();
+        outs.back().insert(outs.back().end(), h_n.begin(), h_n.begin() + long(s.B) * s.H);
+        dxs.push_back(dx.download());
+        grads.emplace_back();
         for (nn::Param* q : gru.params()) {
           const std::vector<float> g = q->grad.download();
-          grads[i].insert(grads[i].end(), g.begin(), g.begin() + long(q->count()));
+          grads.back().insert(grads.back().end(), g.begin(), g.begin() + long(q->count()));
         }
       }
-      EXPECT_TRUE(outs[0] == outs[1]) << "out and h_n";
-      EXPECT_TRUE(dxs[0] == dxs[1]) << "dx";
-      EXPECT_TRUE(grads[0] == grads[1]) << "parameter gradients";
+      for (size_t i = 1; i < pers.size(); ++i) {
+        SCOPED_TRACE("at most " + std::to_string(pers[i]) + " steps a launch (0: the default)");
+        EXPECT_TRUE(outs[0] == outs[i]) << "out and h_n";
+        EXPECT_TRUE(dxs[0] == dxs[i]) << "dx";
+        EXPECT_TRUE(grads[0] == grads[i]) << "parameter gradients";
+      }
       EXPECT_EQ(launches[0] - launches[1], std::uint64_t(s.T - (s.T + 6) / 7)) << "a launch per 7 steps";
+      if (s.H == 256) {
+        EXPECT_EQ(launches[0] - launches[2], std::uint64_t(s.T - (s.T + 30) / 31)) << "31 a launch";
+      }
     }
   }
 }

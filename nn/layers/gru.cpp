@@ -69,8 +69,9 @@ void Gru::forward(const Buffer<float>& x, int T, int B, SeqView out, const Buffe
     Kernel& step = rows == 1 ? forward_step_row_ : rows == 4 ? forward_step_rows4_ : forward_step_;
     const Range step_items((static_cast<std::size_t>(B) + rows - 1) / rows, H / 16), step_local(1, 1);
     // Under B = 4: many steps a launch, one work-item (gru_forward_steps; kernels/gru.cl says
-    // why it is correct), as many as llvmpipe's loop budget allows.
-    const int budget = int(kWorkItemLoopBudget / (long(B) * (H / 16) * (H / 4 + 1) + B + 1));
+    // why it is correct), within half llvmpipe's loop budget by the source's count of trips: the
+    // compiled code makes more (at H 256, B 1, 62 steps a launch ended early there, 61 did not).
+    const int budget = int(kWorkItemLoopBudget / 2 / (long(B) * (H / 16) * (H / 4 + 1) + B + 1));
     const int per_launch = max_steps_per_launch > 0 ? std::min(max_steps_per_launch, budget) : budget;
     const bool many = rows == 1 && per_launch > 1;
     for (int s0 = 0; many && s0 < T; s0 += per_launch) {

@@ -32,7 +32,7 @@ class Gru : public Recurrent {
   Context::RecurrentSteps steps;
   // Under B = 4 in the CPU shape the forward runs many steps a launch (gru_forward_steps, one
   // work-item; the same bits as a launch a step): at most this many (0: as many as llvmpipe's
-  // loop budget allows, 62 at H 256 and B 1; 1: gru_forward_step a launch a step, as tests and
+  // loop budget allows with a margin, 31 at H 256 and B 1; 1: gru_forward_step a launch a step, as tests and
   // benchmarks compare).
   int max_steps_per_launch = 0;
 
