@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <thread>
 
 namespace gesturecl::data {
 
@@ -232,16 +233,31 @@ std::vector<float> mfcc(const std::vector<float>& samples, const config::Feature
   return out;
 }
 
-std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& c, int frames) {
-  PitchTracker tracker(c);
+std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& c, int frames, int threads) {
   const long N = long(samples.size());
   const auto sample = [&](long i) { return samples[size_t(i)]; };
   std::vector<float> f0(size_t(frames), 0.0f);
-  const int m = tracker.delay_calls();
-  for (long k = 0; k < long(frames) + m; ++k) {
-    const float hz = tracker.call(k, N, sample);
-    if (k >= m) f0[size_t(k - m)] = hz;
-  }
+  const int m = PitchTracker(c).delay_calls();
+  const long calls = long(frames) + m;
+  // aubio's YIN reads only the last pitch_buffer samples of each call (its sliding buffer), so
+  // a detector that starts `warm` calls before its range holds the same buffer at the range's
+  // first call as one that ran from the start: ranges run side by side give the same values.
+  const long warm = (c.pitch_buffer + c.hop - 1) / c.hop;
+  const long parts = std::max(1L, std::min<long>(threads, calls / 1000));
+  std::vector<std::unique_ptr<PitchTracker>> trackers;  // made here: aubio's set-up is not thread-safe
+  for (long p = 0; p < parts; ++p) trackers.push_back(std::make_unique<PitchTracker>(c));
+  const auto run = [&](long p) {
+    const long begin = calls * p / parts, end = calls * (p + 1) / parts;
+    PitchTracker& tracker = *trackers[size_t(p)];
+    for (long k = std::max(0L, begin - warm); k < end; ++k) {
+      const float hz = tracker.call(k, N, sample);
+      if (k >= begin && k >= m) f0[size_t(k - m)] = hz;
+    }
+  };
+  std::vector<std::thread> workers;
+  for (long p = 1; p < parts; ++p) workers.emplace_back(run, p);
+  run(0);
+  for (std::thread& w : workers) w.join();
   return f0;
 }
 
@@ -366,10 +382,20 @@ SpeechFeatures extract_features(const Audio& audio, const config::FeatureConfig&
     throw DataError(source + ": " + std::to_string(audio.samples.size()) +
                     " samples, shorter than one analysis window (" + std::to_string(c.window) + ")");
   }
-  FeatureStream stream(c, source);
-  stream.push(audio.samples.data(), audio.samples.size());
-  stream.finish();
-  f.frames = stream.take(f.values);
+  // The pieces FeatureStream runs a frame at a time, here over the whole signal, F0 on every
+  // core (the same values: pitch()); tests/stream_test.cpp checks both give the same bits.
+  const std::vector<float> cep = mfcc(audio.samples, c, f.frames);
+  std::vector<float> f0 = pitch(audio.samples, c, f.frames, int(std::max(1u, std::thread::hardware_concurrency())));
+  clean_pitch(f0, c);
+  for (size_t i = 0; i < cep.size(); ++i)
+    if (!std::isfinite(cep[i])) {
+      throw DataError(source + ": the MFCCs of frame " + std::to_string(i / size_t(f.mfcc)) + " are not finite");
+    }
+  f.values.resize(size_t(f.frames) * (f.mfcc + 1));
+  for (int t = 0; t < f.frames; ++t) {
+    for (int k = 0; k < f.mfcc; ++k) f.values[size_t(t) * (f.mfcc + 1) + k] = cep[size_t(t) * f.mfcc + k];
+    f.values[size_t(t) * (f.mfcc + 1) + f.mfcc] = f0[size_t(t)];
+  }
   return f;
 }
 

@@ -49,7 +49,7 @@ int analysis_frames(long samples, const config::FeatureConfig& config);
 // The same features computed as the signal arrives (generate --stream): push() samples (mono,
 // at config.sample_rate) in pieces of any size, finish() at the end of the signal, and take()
 // hands out the frames that no later sample can change, in order. Every frame has the bits
-// extract_features gives for the whole signal (which is this class fed at once): frame t is
+// extract_features gives for the whole signal (the same pieces over the whole signal): frame t is
 // final once the samples up to its centre plus lookahead_samples() have arrived, or at finish().
 class FeatureStream {
  public:
@@ -77,7 +77,10 @@ class FeatureStream {
 
 // The pieces, for tests. pitch() is the raw detector; clean_pitch() the post-processing above.
 std::vector<float> mfcc(const std::vector<float>& samples, const config::FeatureConfig& config, int& frames);
-std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& config, int frames);
+// pitch() runs on up to `threads` threads, ranges of frames side by side (aubio's YIN reads only
+// its sliding buffer, so each range warmed up on the buffer's length gives the sequential values).
+std::vector<float> pitch(const std::vector<float>& samples, const config::FeatureConfig& config, int frames,
+                         int threads = 1);
 void clean_pitch(std::vector<float>& f0, const config::FeatureConfig& config);
 
 }  // namespace gesturecl::data

@@ -38,12 +38,17 @@ const std::string kSpeech = "/usr/share/pocketsphinx/test/data/librivox/sense_an
 // Piece sizes: one sample, a prime, one hop, a second, and more than the whole.
 const std::vector<size_t> kPieces = {1, 997, 160, 16000, 10000000};
 
+// A voice-like tone gliding between 100 and 220 Hz, on for about two thirds of each 0.8 s,
+// over a little noise.
 std::vector<float> tone_and_noise(size_t n, int rate) {
   std::vector<float> x(n);
-  std::vector<double> noise = random_values(n, 11, -0.05, 0.05);
+  std::vector<double> noise = random_values(n, 11, -0.01, 0.01);
+  double phase = 0;
   for (size_t i = 0; i < n; ++i) {
-    const double t = double(i) / rate, f = 120 + 80 * std::sin(2 * M_PI * 0.7 * t);
-    x[i] = float(0.3 * std::sin(2 * M_PI * f * t) * (std::sin(2 * M_PI * 1.3 * t) > -0.3) + noise[i]);
+    const double t = double(i) / rate, f = 160 + 60 * std::sin(2 * M_PI * 0.7 * t);
+    phase += 2 * M_PI * f / rate;
+    const bool on = std::sin(2 * M_PI * 1.25 * t) > -0.5;
+    x[i] = float((on ? 0.3 * std::sin(phase) + 0.1 * std::sin(2 * phase) : 0.0) + noise[i]);
   }
   return x;
 }
@@ -78,6 +83,20 @@ TEST(FeatureStream, PiecesOfAnySizeGiveTheFeaturesOfTheWhole) {
       EXPECT_TRUE(got == whole.values) << "the streamed features differ from the whole signal's";
     }
   }
+}
+
+// Offline F0 runs ranges of frames on several threads, each warmed up on aubio's buffer: the
+// values of one detector over the whole signal, bit for bit (and so extract_features, which
+// uses every core, equals FeatureStream above).
+TEST(FeatureStream, PitchOnSeveralThreadsIsThePitchOnOne) {
+  config::FeatureConfig c;
+  const std::vector<float> x = tone_and_noise(16000 * 35 + 5, 16000);
+  const int frames = data::analysis_frames(long(x.size()), c);
+  const std::vector<float> one = data::pitch(x, c, frames, 1);
+  int voiced = 0;
+  for (float v : one) voiced += v > 0;
+  EXPECT_GT(voiced, frames / 3) << "the tone is voiced most of the time";
+  for (int threads : {2, 3}) EXPECT_TRUE(data::pitch(x, c, frames, threads) == one) << threads << " threads";
 }
 
 TEST(FeatureStream, LookaheadIsTheCleaningsAndAubiosWindow) {
