@@ -1,7 +1,8 @@
 // A kernel of a built program, with argument setting and a checked launch.
 //
-// The local size a caller passes to launch() is a preference, never an assumption: no kernel
-// uses local memory, barriers or its work-group's shape, so launch() fits the preference to the
+// The local size a caller passes to launch() is a preference, never an assumption: a kernel that
+// uses local memory and barriers (the SIMT GEMM and steps) takes its tile from the local size
+// fit_local() gives, and no other depends on its work-group's shape, so launch() fits the preference to the
 // limits (fit_local: the kernel's CL_KERNEL_WORK_GROUP_SIZE, the device's
 // CL_DEVICE_MAX_WORK_GROUP_SIZE and CL_DEVICE_MAX_WORK_ITEM_SIZES, and the optional cap
 // $GESTURECL_MAX_WORK_GROUP_SIZE, which lets the ordinary suite run with a small limit such as

@@ -111,7 +111,8 @@ resume_same_bits "$d" "nan:3:sum_rows"
 GESTURECL_FAULT=count "$exe" generate "$dir/whole" "$dir/corpus/synth_001.wav" -o "$dir/g.csv" >/dev/null 2>"$dir/gen.counts"
 for spec in "clEnqueueNDRangeKernel:$(( $(count_of clEnqueueNDRangeKernel "$dir/gen.counts") / 2 )):CL_OUT_OF_RESOURCES" \
             "clCreateBuffer:$(( $(count_of clCreateBuffer "$dir/gen.counts") - 1 )):CL_MEM_OBJECT_ALLOCATION_FAILURE" \
-            "clEnqueueReadBuffer:1:CL_OUT_OF_HOST_MEMORY" "clBuildProgram:2:CL_OUT_OF_HOST_MEMORY" "nan:100"; do
+            "clEnqueueReadBuffer:1:CL_OUT_OF_HOST_MEMORY" "clBuildProgram:2:CL_OUT_OF_HOST_MEMORY" \
+            "nan:$(( $(count_of clEnqueueNDRangeKernel "$dir/gen.counts") * 3 / 4 ))"; do
   echo "a file of the user's" > "$dir/out.csv"
   if GESTURECL_FAULT=$spec "$exe" generate "$dir/whole" "$dir/corpus/synth_001.wav" -o "$dir/out.csv" >/dev/null 2>"$dir/gen.err"; then
     fail "generate with $spec succeeded"
