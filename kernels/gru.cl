@@ -138,6 +138,29 @@ RNN_INLINE GruTile gru_tile(__global const float* A, const int H, const int b0, 
 }
 #endif
 
+// gru_forward_pointwise on row b's sixteen units j0.. of a step, from HR_t already stored: the
+// gates overwrite XP_t, h_t goes to hs, its dropped copy to hd, and to the output. Every fused
+// forward step's update (one row or several).
+RNN_INLINE void gru_update16(__global float* XP, const int xp_off, __global const float* HR,
+                             __global float* hs, __global float* hd, const int h_prev_off,
+                             const int h_off, __global const float* mask_h, __global float* out,
+                             const int out_off, const int ld_out, const int b, const int j0, const int H) {
+  const int G3 = 3 * H;
+  __global float* x = XP + xp_off + b * G3 + j0;
+  __global const float* hr = HR + xp_off + b * G3 + j0;
+  const float16 r = rnn_sigmoid16(vload16(0, x) + vload16(0, hr));
+  const float16 z = rnn_sigmoid16(vload16(0, x + H) + vload16(0, hr + H));
+  const float16 n = rnn_tanh16(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
+  vstore16(r, 0, x);
+  vstore16(z, 0, x + H);
+  vstore16(n, 0, x + 2 * H);
+  const int bj = b * H + j0;
+  const float16 h = (1.0f - z) * n + z * vload16(0, hs + h_prev_off + bj);
+  vstore16(h, 0, hs + h_off + bj);
+  vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
+  vstore16(h, 0, out + out_off + b * ld_out + j0);
+}
+
 #if GRU_STEP_ROWS == 1
 // The one-row step (both forms): row b's sixteen units j0.. of time step at xp_off, its 48
 // gate columns as three float16 accumulators, one pass (6 ymm registers on AVX2), stored to
@@ -180,18 +203,7 @@ RNN_INLINE void gru_row_step(__global const float* Wb, __global float* XP, const
   vstore16(c0 + vload16(0, bias_hh + j0), 0, hr);
   vstore16(c1 + vload16(0, bias_hh + H + j0), 0, hr + H);
   vstore16(c2 + vload16(0, bias_hh + 2 * H + j0), 0, hr + 2 * H);
-  __global float* x = XP + xp_off + b * G3 + j0;
-  const float16 r = rnn_sigmoid16(vload16(0, x) + vload16(0, hr));
-  const float16 z = rnn_sigmoid16(vload16(0, x + H) + vload16(0, hr + H));
-  const float16 n = rnn_tanh16(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
-  vstore16(r, 0, x);
-  vstore16(z, 0, x + H);
-  vstore16(n, 0, x + 2 * H);
-  const int bj = b * H + j0;
-  const float16 h = (1.0f - z) * n + z * vload16(0, hs + h_prev_off + bj);
-  vstore16(h, 0, hs + h_off + bj);
-  vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
-  vstore16(h, 0, out + out_off + b * ld_out + j0);
+  gru_update16(XP, xp_off, HR, hs, hd, h_prev_off, h_off, mask_h, out, out_off, ld_out, b, j0, H);
 }
 
 // Several time steps in one launch, for batches under 4 in the CPU shape (generation runs B =
@@ -268,19 +280,7 @@ __kernel void gru_forward_step(__global const float* Wb, __global float* XP, con
   }
 #endif
   for (int b = b0; b < min(b0 + GRU_STEP_ROWS, B); ++b) {
-    __global float* x = XP + xp_off + b * G3 + j0;
-    __global const float* hr = HR + xp_off + b * G3 + j0;
-    const float16 r = rnn_sigmoid16(vload16(0, x) + vload16(0, hr));
-    const float16 z = rnn_sigmoid16(vload16(0, x + H) + vload16(0, hr + H));
-    const float16 n = rnn_tanh16(vload16(0, x + 2 * H) + r * vload16(0, hr + 2 * H));
-    vstore16(r, 0, x);
-    vstore16(z, 0, x + H);
-    vstore16(n, 0, x + 2 * H);
-    const int bj = b * H + j0;
-    const float16 h = (1.0f - z) * n + z * vload16(0, hs + h_prev_off + bj);
-    vstore16(h, 0, hs + h_off + bj);
-    vstore16(mask_h ? h * vload16(0, mask_h + bj) : h, 0, hd + h_off + bj);
-    vstore16(h, 0, out + out_off + b * ld_out + j0);
+    gru_update16(XP, xp_off, HR, hs, hd, h_prev_off, h_off, mask_h, out, out_off, ld_out, b, j0, H);
   }
 #endif
 }

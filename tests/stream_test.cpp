@@ -53,6 +53,18 @@ std::vector<float> tone_and_noise(size_t n, int rate) {
   return x;
 }
 
+// 16-bit PCM WAV of interleaved samples.
+void write_wav(const std::string& path, const std::vector<float>& interleaved, int channels, int rate) {
+  SF_INFO info{};
+  info.channels = channels;
+  info.samplerate = rate;
+  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+  SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+  ASSERT_NE(f, nullptr) << path << ": " << sf_strerror(nullptr);
+  sf_writef_float(f, interleaved.data(), sf_count_t(interleaved.size() / size_t(channels)));
+  sf_close(f);
+}
+
 TEST(FeatureStream, PiecesOfAnySizeGiveTheFeaturesOfTheWhole) {
   config::FeatureConfig c;
   std::vector<std::vector<float>> signals = {tone_and_noise(16000 * 3 + 77, 16000), tone_and_noise(400, 16000)};
@@ -132,21 +144,12 @@ TEST(AudioStream, AStreamGivesTheFilesSamples) {
   ScratchDir dir("gesturecl_stream");
   const std::vector<float> x = tone_and_noise(22050 * 2, 22050);
   const std::string wav = dir.file("x.wav");
-  {
-    SF_INFO info{};
-    info.channels = 2;
-    info.samplerate = 22050;
-    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-    SNDFILE* f = sf_open(wav.c_str(), SFM_WRITE, &info);
-    ASSERT_NE(f, nullptr);
-    std::vector<float> stereo;
-    for (size_t i = 0; i < x.size(); ++i) {
-      stereo.push_back(x[i]);
-      stereo.push_back(0.5f * x[(i * 7) % x.size()]);
-    }
-    sf_writef_float(f, stereo.data(), sf_count_t(x.size()));
-    sf_close(f);
+  std::vector<float> stereo;
+  for (size_t i = 0; i < x.size(); ++i) {
+    stereo.push_back(x[i]);
+    stereo.push_back(0.5f * x[(i * 7) % x.size()]);
   }
+  write_wav(wav, stereo, 2, 22050);
   const std::vector<float> whole = data::load_speech(wav, 16000).samples;
   for (size_t piece : {size_t(1), size_t(441), size_t(100000)}) {
     data::AudioStream s(wav, std::nullopt, 16000);
@@ -202,17 +205,7 @@ TEST_F(StreamGeneration, PiecesGiveTheFramesOfOfflineGeneration) {
   // dense layers' products take another path past 256 rows, which inference must not let
   // change a frame's bits).
   const std::string tone = dir.file("tone.wav");
-  {
-    SF_INFO info{};
-    info.channels = 1;
-    info.samplerate = 22050;
-    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-    SNDFILE* f = sf_open(tone.c_str(), SFM_WRITE, &info);
-    ASSERT_NE(f, nullptr);
-    const std::vector<float> x = tone_and_noise(22050 * 14, 22050);
-    sf_writef_float(f, x.data(), sf_count_t(x.size()));
-    sf_close(f);
-  }
+  write_wav(tone, tone_and_noise(22050 * 14, 22050), 1, 22050);
   for (const std::string& file : {kSpeech, tone}) {
     const std::vector<float> speech = data::load_speech(file, 16000).samples;
     for (int fps : {100, 20}) {
