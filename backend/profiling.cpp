@@ -77,6 +77,7 @@ LaunchProfile::Summary LaunchProfile::summary() {
     return s;
   }
   std::map<std::string, Kernel> by_name;
+  std::map<std::string, std::vector<double>> durations;
   cl_ulong first = ~cl_ulong{0}, last = 0;
   for (const auto& [name, event] : launches_) {
     cl_ulong start = 0, end = 0;
@@ -86,10 +87,15 @@ LaunchProfile::Summary LaunchProfile::summary() {
     k.name = name;
     ++k.launches;
     k.seconds += static_cast<double>(end - start) * 1e-9;
+    durations[name].push_back(static_cast<double>(end - start) * 1e-9);
     first = std::min(first, start);
     last = std::max(last, end);
   }
   for (auto& [name, k] : by_name) {
+    std::vector<double>& d = durations[name];
+    std::sort(d.begin(), d.end());
+    k.min_seconds = d.front();
+    k.median_seconds = d.size() % 2 ? d[d.size() / 2] : 0.5 * (d[d.size() / 2 - 1] + d[d.size() / 2]);
     s.launches += k.launches;
     s.kernel_seconds += k.seconds;
     s.kernels.push_back(k);
@@ -115,7 +121,8 @@ std::string format_launch_profile(const LaunchProfile::Summary& s, std::size_t m
     std::snprintf(line, sizeof line, "  total: %llu launches\n", static_cast<unsigned long long>(s.launches));
     return out + line;
   }
-  std::snprintf(line, sizeof line, "  %-34s %9s %10s %7s %10s\n", "kernel", "launches", "ms", "share", "us/launch");
+  std::snprintf(line, sizeof line, "  %-34s %9s %10s %7s %10s %10s %10s\n", "kernel", "launches", "ms", "share",
+                "us/launch", "median us", "min us");
   out += line;
   std::size_t shown = 0;
   for (const auto& k : s.kernels) {
@@ -124,10 +131,11 @@ std::string format_launch_profile(const LaunchProfile::Summary& s, std::size_t m
       out += line;
       break;
     }
-    std::snprintf(line, sizeof line, "  %-34s %9llu %10.3f %6.1f%% %10.1f\n", k.name.c_str(),
+    std::snprintf(line, sizeof line, "  %-34s %9llu %10.3f %6.1f%% %10.1f %10.1f %10.1f\n", k.name.c_str(),
                   static_cast<unsigned long long>(k.launches), k.seconds * 1e3,
                   s.kernel_seconds > 0 ? 100.0 * k.seconds / s.kernel_seconds : 0.0,
-                  k.launches ? k.seconds * 1e6 / double(k.launches) : 0.0);
+                  k.launches ? k.seconds * 1e6 / double(k.launches) : 0.0, k.median_seconds * 1e6,
+                  k.min_seconds * 1e6);
     out += line;
   }
   const double between = std::max(0.0, s.span_seconds - s.kernel_seconds);

@@ -42,7 +42,8 @@ double measure_seconds(Context& ctx, const std::function<void()>& work);
 // Where the device time of some enqueued work goes, kernel by kernel. While a LaunchProfile
 // records (between its constructor and summary()), every Kernel::launch on its context keeps
 // the kernel's name and event. summary() waits for the queue and sums, per kernel name, the
-// launches and their device time (CL_PROFILING_COMMAND_START to _END); `span` is the first
+// launches and their device time (CL_PROFILING_COMMAND_START to _END; the sum, and the median and
+// the minimum of one launch); `span` is the first
 // launch's start to the last one's end, and span - the sum of kernel times is the time the
 // device sat between launches (the cost of launching, on an in-order queue). One recording at a
 // time per context; it only reads events, so the work runs as it would otherwise.
@@ -52,6 +53,8 @@ class LaunchProfile {
     std::string name;
     std::uint64_t launches = 0;
     double seconds = 0.0;
+    double median_seconds = 0.0;  // of one launch: on a shared machine, steadier than the mean
+    double min_seconds = 0.0;     // the fastest launch
   };
   struct Summary {
     std::vector<Kernel> kernels;  // by device time, largest first

@@ -113,6 +113,23 @@ typedef struct {
   int out_off;
 } LstmForwardDir;
 
+// The update of lstm_forward_pointwise for row b's eight units j0.., from its activated gates:
+// the gates into G_t (g: that row's gates), the cell, the output and the recurrent-dropout copy.
+RNN_INLINE void lstm_forward_update(const LstmForwardDir d, __global float* g, __global float* out, const int ld_out,
+                                    const int H, const int b, const int j0, const float8 i_g, const float8 f_g,
+                                    const float8 g_g, const float8 o_g) {
+  vstore8(i_g, 0, g);
+  vstore8(f_g, 0, g + H);
+  vstore8(g_g, 0, g + 2 * H);
+  vstore8(o_g, 0, g + 3 * H);
+  const int bj = b * H + j0;
+  const float8 c = f_g * vload8(0, d.cs + d.c_prev_off + bj) + i_g * g_g;
+  vstore8(c, 0, d.cs + d.c_off + bj);
+  const float8 h = o_g * rnn_tanh8(c);
+  vstore8(h, 0, out + d.out_off + b * ld_out + j0);
+  vstore8(d.mask_h ? h * vload8(0, d.mask_h + bj) : h, 0, d.hd + d.hd_off + bj);
+}
+
 RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, const int ld_out, const int B,
                               const int H, const int b0, const int jb) {
   const int G4 = 4 * H, j0 = jb * 8;
@@ -129,7 +146,7 @@ RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, c
   const float8 bi = vload8(0, d.bias_hh + j0), bf = vload8(0, d.bias_hh + H + j0);
   const float8 bg = vload8(0, d.bias_hh + 2 * H + j0), bo = vload8(0, d.bias_hh + 3 * H + j0);
   // Pre-activations into G_t first (the accumulators die here), then the update of
-  // lstm_forward_pointwise from G_t, on float8 vectors.
+  // lstm_forward_pointwise from G_t, sixteen lanes (two gates) an operation.
 #pragma unroll
   for (int r = 0; r < 8; ++r) {
     if (b0 + r < B) {
@@ -139,6 +156,18 @@ RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, c
       vstore8(t.hi[r].lo + vload8(0, g + 2 * H) + bg, 0, g + 2 * H);
       vstore8(t.hi[r].hi + vload8(0, g + 3 * H) + bo, 0, g + 3 * H);
     }
+  }
+  // tanh(x) = 2 sigmoid(2x) - 1, rnn_tanh's own form (the same bits): with the g lanes of g | o
+  // doubled, one sigmoid16 activates both gates. Eight lanes at a time, as the passes below, the
+  // activations were about 30 % of the step (B 32, H 256, AVX-512 EPYC; performance log,
+  // 2026-12-25). The loop over rows stays rolled: unrolled, its activations spilled registers.
+  const float16 two_one = (float16)((float8)2.0f, (float8)1.0f);
+  for (int b = b0; b < min(b0 + 8, B); ++b) {
+    __global float* g = d.G + d.g_off + b * G4 + j0;
+    const float16 s_if = rnn_sigmoid16((float16)(vload8(0, g), vload8(0, g + H)));
+    const float16 x_go = (float16)(vload8(0, g + 2 * H), vload8(0, g + 3 * H)) * two_one;
+    const float16 s_go = rnn_sigmoid16(x_go);
+    lstm_forward_update(d, g, out, ld_out, H, b, j0, s_if.lo, s_if.hi, 2.0f * s_go.lo - 1.0f, s_go.hi);
   }
 #else
   // The product in passes of 4 rows x 16 columns (rnn.cl): columns 0-15 of the panel are
@@ -159,24 +188,15 @@ RNN_INLINE void lstm_forward_tile(const LstmForwardDir d, __global float* out, c
       }
     }
   }
-#endif
   for (int b = b0; b < min(b0 + 8, B); ++b) {
     __global float* g = d.G + d.g_off + b * G4 + j0;
     const float8 i_g = rnn_sigmoid8(vload8(0, g));
     const float8 f_g = rnn_sigmoid8(vload8(0, g + H));
     const float8 g_g = rnn_tanh8(vload8(0, g + 2 * H));
     const float8 o_g = rnn_sigmoid8(vload8(0, g + 3 * H));
-    vstore8(i_g, 0, g);
-    vstore8(f_g, 0, g + H);
-    vstore8(g_g, 0, g + 2 * H);
-    vstore8(o_g, 0, g + 3 * H);
-    const int bj = b * H + j0;
-    const float8 c = f_g * vload8(0, d.cs + d.c_prev_off + bj) + i_g * g_g;
-    vstore8(c, 0, d.cs + d.c_off + bj);
-    const float8 h = o_g * rnn_tanh8(c);
-    vstore8(h, 0, out + d.out_off + b * ld_out + j0);
-    vstore8(d.mask_h ? h * vload8(0, d.mask_h + bj) : h, 0, d.hd + d.hd_off + bj);
+    lstm_forward_update(d, g, out, ld_out, H, b, j0, i_g, f_g, g_g, o_g);
   }
+#endif
 }
 
 // The kernel's parameters: each direction's in LstmForwardDir's order (set n), then the shared.

@@ -338,6 +338,13 @@ TEST(LaunchProfile, CountsTheLaunchesItRecordsPerKernelAndRange) {
   if (by_name.timed) {
     EXPECT_GT(by_name.kernel_seconds, 0.0);
     EXPECT_LE(by_name.kernel_seconds, by_name.span_seconds * (1 + 1e-9));
+    // Of four launches d0 <= .. <= d3, the median (d1 + d2) / 2 is at least d0 and at most the
+    // mean of d1 .. d3 (taking the slowest or the sum would break the second).
+    const LaunchProfile::Kernel& k = by_name.kernels[0];
+    EXPECT_GT(k.min_seconds, 0.0);
+    EXPECT_LE(k.min_seconds, k.median_seconds);
+    EXPECT_LE(k.median_seconds * 3, (k.seconds - k.min_seconds) * (1 + 1e-9));
+    EXPECT_NE(format_launch_profile(by_name).find("median us"), std::string::npos);
   } else {
     EXPECT_EQ(by_name.kernel_seconds, 0.0);
     EXPECT_NE(format_launch_profile(by_name).find("unusable"), std::string::npos);
