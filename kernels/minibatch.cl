@@ -3,7 +3,10 @@
 //   forward:  o[i,k] = sum_{j != i} exp(-sum_c |M[i,k,c] - M[j,k,c]|)
 //   backward: dM[i,k,c] = -sum_{j != i} (g[i,k] + g[j,k]) exp(-d[i,j,k]) sign(M[i,k,c] - M[j,k,c])
 // where g = dL/do. The self term j == i is excluded (it would add the constant exp(0) = 1).
-// Sums over j run in index order: the same bits on every run.
+// Sums over j run in index order: the same bits on every run. exp is rnn.cl's rnn_exp (the
+// program is rnn.cl + minibatch.cl), scalar or sixteen lanes with the same operations on each
+// lane, so the row kernels and the pair kernels below give the same bits (PoCL's own exp on a
+// float16 differed from its scalar exp in the last bit).
 // M (and g) hold all N rows of the batch; a launch computes the rows row0 .. row0 + rows - 1 of
 // them (out and dM hold those rows only). One process: row0 = 0, rows = N. In data-parallel
 // training (nn/layers/replicas.hpp) M is every replica's rows in replica order and a replica computes
@@ -38,7 +41,7 @@ __kernel void minibatch_forward(__global float* out, const int out_off, const in
   for (int p = 0; p < P; ++p) {
     const int first = mbd_group_row(i, p, S, G);
     for (int j = first; j < first + S; ++j) {
-      if (j != i) o += exp(-mbd_distance(M, i, j, k, C, KC));
+      if (j != i) o += rnn_exp(-mbd_distance(M, i, j, k, C, KC));
     }
   }
   out[r * ld_out + out_off + k] = o;
@@ -67,9 +70,117 @@ __kernel void minibatch_backward(__global float* dM, __global const float* M,
     const int first = mbd_group_row(i, p, S, G);
     for (int j = first; j < first + S; ++j) {
       if (j == i) continue;
-      const float w = (gi + dout[j * ld_dout + dout_off + k]) * exp(-mbd_distance(M, i, j, k, C, KC));
+      const float w = (gi + dout[j * ld_dout + dout_off + k]) * rnn_exp(-mbd_distance(M, i, j, k, C, KC));
       __global const float* mj = M + j * KC + k * C;
       for (int c = 0; c < C; ++c) dm[c] -= w * sign(mi[c] - mj[c]);
+    }
+  }
+}
+
+// ---- The same sums with each pair's distance and exp computed once, sixteen kernels a
+// work-item (one process, groups of at most MBD_PAIR_MAX_GROUP rows and kernels of at most
+// MBD_PAIR_MAX_DIMS dimensions: MinibatchDiscrimination::use_pairs). Work-item (q, g): kernels
+// 16q .. 16q + 15 (the lanes of float16 vectors; lanes past K repeat kernel K - 1 and store
+// nothing) of group g, rows g * S .. g * S + S - 1 (G groups of S, one block). The group's M
+// values are gathered once into private vectors (m[row * C + c], lane l: kernel 16q + l).
+// d(a,b) and d(b,a) are the same bits (|x - y| = |y - x|, the same c order), and so are exp(-d),
+// g_a + g_b and the weight w; the outer loop over a adds pair (a, b > a) to row a's sum and to
+// row b's, so row b receives its terms a < b in increasing a (as the outer loop reaches them) and
+// then its own terms b' > b in order: every row's sum takes the same additions in the same order
+// as minibatch_forward's and minibatch_backward's, lane by lane: the same bits
+// (tests/minibatch_test.cpp).
+// Why: the per-frame minibatch discriminator (groups of B frames, one per time step) spent most
+// of an adversarial step in the row kernels above, which compute S (S - 1) distances and exps
+// per group and kernel (half of them twice) one work-item per row and kernel, in scalar code.
+#define MBD_PAIR_MAX_GROUP 64
+#define MBD_PAIR_MAX_DIMS 8
+
+// Lane l of the result: M[row, min(k0 + l, K - 1), c].
+inline float16 mbd_gather16(__global const float* M, const int row, const int k0, const int c,
+                            const int K, const int C) {
+  __global const float* p = M + row * K * C + c;
+  float v[16];
+  for (int l = 0; l < 16; ++l) v[l] = p[min(k0 + l, K - 1) * C];
+  return vload16(0, v);
+}
+
+// The group's M values, m[r * C + c] = row first + r, dimension c, kernels k0 .. k0 + 15.
+inline void mbd_load_group(float16* m, __global const float* M, const int first, const int S,
+                           const int k0, const int K, const int C) {
+  for (int r = 0; r < S; ++r)
+    for (int c = 0; c < C; ++c) m[r * C + c] = mbd_gather16(M, first + r, k0, c, K, C);
+}
+
+inline float16 mbd_distance16(const float16* m, const int a, const int b, const int C) {
+  float16 d = 0.0f;
+  for (int c = 0; c < C; ++c) d += fabs(m[a * C + c] - m[b * C + c]);
+  return d;
+}
+
+__kernel void minibatch_forward_pairs(__global float* out, const int out_off, const int ld_out,
+                                      __global const float* M, const int S, const int G, const int K,
+                                      const int C) {
+  const int k0 = get_global_id(0) * 16;
+  const int grp = get_global_id(1);
+  if (k0 >= K || grp >= G) return;
+  const int first = grp * S;
+  float16 m[MBD_PAIR_MAX_GROUP * MBD_PAIR_MAX_DIMS];
+  float16 o[MBD_PAIR_MAX_GROUP];
+  mbd_load_group(m, M, first, S, k0, K, C);
+  for (int r = 0; r < S; ++r) o[r] = 0.0f;
+  for (int a = 0; a < S; ++a) {
+    float16 oa = o[a];  // its terms b < a, added by the earlier rounds
+    for (int b = a + 1; b < S; ++b) {
+      const float16 e = rnn_exp16(-mbd_distance16(m, a, b, C));
+      oa += e;
+      o[b] += e;
+    }
+    o[a] = oa;
+  }
+  for (int r = 0; r < S; ++r) {
+    float v[16];
+    vstore16(o[r], 0, v);
+    __global float* dst = out + (first + r) * ld_out + out_off;
+    for (int l = 0; l < 16 && k0 + l < K; ++l) dst[k0 + l] = v[l];
+  }
+}
+
+// minibatch_backward's sums, pair by pair as above: w = (g_a + g_b) exp(-d(a,b)) once, then each
+// row's C partial sums (private vectors, stored to dM at the end) take -w sign(m_row - m_other)
+// in the other row's index order.
+__kernel void minibatch_backward_pairs(__global float* dM, __global const float* M,
+                                       __global const float* dout, const int dout_off,
+                                       const int ld_dout, const int S, const int G, const int K,
+                                       const int C) {
+  const int k0 = get_global_id(0) * 16;
+  const int grp = get_global_id(1);
+  if (k0 >= K || grp >= G) return;
+  const int first = grp * S;
+  float16 m[MBD_PAIR_MAX_GROUP * MBD_PAIR_MAX_DIMS];
+  float16 dm[MBD_PAIR_MAX_GROUP * MBD_PAIR_MAX_DIMS];
+  float16 g[MBD_PAIR_MAX_GROUP];
+  mbd_load_group(m, M, first, S, k0, K, C);
+  for (int r = 0; r < S; ++r) {
+    float v[16];
+    for (int l = 0; l < 16; ++l) v[l] = dout[(first + r) * ld_dout + dout_off + min(k0 + l, K - 1)];
+    g[r] = vload16(0, v);
+    for (int c = 0; c < C; ++c) dm[r * C + c] = 0.0f;
+  }
+  for (int a = 0; a < S; ++a) {
+    for (int b = a + 1; b < S; ++b) {
+      const float16 w = (g[a] + g[b]) * rnn_exp16(-mbd_distance16(m, a, b, C));
+      for (int c = 0; c < C; ++c) {
+        dm[a * C + c] -= w * sign(m[a * C + c] - m[b * C + c]);
+        dm[b * C + c] -= w * sign(m[b * C + c] - m[a * C + c]);
+      }
+    }
+  }
+  for (int r = 0; r < S; ++r) {
+    for (int c = 0; c < C; ++c) {
+      float v[16];
+      vstore16(dm[r * C + c], 0, v);
+      __global float* dst = dM + (first + r) * K * C + c;
+      for (int l = 0; l < 16 && k0 + l < K; ++l) dst[(k0 + l) * C] = v[l];
     }
   }
 }

@@ -64,10 +64,11 @@ TEST(MinibatchDiscrimination, GroupsAreSeparateBatches) {
 
 class MbdSweep : public ::testing::TestWithParam<MbdCase> {};
 
-void check_mbd(const MinibatchShape& s, bool backward) {
+void check_mbd(const MinibatchShape& s, bool backward, bool pairs = true) {
   Context& ctx = test_context();
   const auto W = mbd_weight(s, 12), x = reference::minibatch_inputs(s, W, 11);
   nn::MinibatchDiscrimination mbd(ctx, "minibatch", s.A, s.K, s.C);
+  mbd.pairs = pairs;
   EXPECT_EQ(mbd.weight.name, "minibatch.weight");
   mbd.weight.value.upload(to_float(W));
   GuardedBuffer x_dev(ctx, x), out(ctx, size_t(s.N) * (s.A + s.K));
@@ -99,8 +100,45 @@ void check_mbd(const MinibatchShape& s, bool backward) {
 
 TEST_P(MbdSweep, ForwardMatchesReference) { check_mbd(GetParam().shape, false); }
 TEST_P(MbdSweep, BackwardMatchesReference) { check_mbd(GetParam().shape, true); }
+// The row-by-row kernels (minibatch_forward, minibatch_backward: data-parallel training and
+// groups above kMaxPairGroup take them) against the same reference.
+TEST_P(MbdSweep, RowKernelsBackwardMatchesReference) { check_mbd(GetParam().shape, true, false); }
 INSTANTIATE_TEST_SUITE_P(Shapes, MbdSweep, ::testing::ValuesIn(mbd_cases()),
                          [](const auto& info) { return info.param.name; });
+
+// The pair kernels (each pair's distance and exp once) add the same terms in the same order as
+// the row kernels: the same bits, forward and backward, with and without groups, at groups of
+// one row (nothing to compare), of 3, of the paper's batch of 32 and of kMaxPairGroup, with
+// K a multiple of 16 and not (the last work-item's spare lanes), C of 1, 5 and kMaxPairDims;
+// past the limits the layer takes the row kernels.
+TEST(MinibatchDiscrimination, PairKernelsGiveTheBitsOfTheRowKernels) {
+  Context& ctx = test_context();
+  const int max = nn::MinibatchDiscrimination::kMaxPairGroup;
+  const int dims = nn::MinibatchDiscrimination::kMaxPairDims;
+  for (const MinibatchShape s : {MinibatchShape{33, 5, 3, 2, 33}, MinibatchShape{21, 7, 19, 5, 7},
+                                 MinibatchShape{32, 40, 300, 5}, MinibatchShape{640, 63, 32, 5, 20},
+                                 MinibatchShape{max, 9, 17, 1}, MinibatchShape{2 * max, 9, 5, dims, 2}}) {
+    SCOPED_TRACE("N " + std::to_string(s.N) + ", groups " + std::to_string(s.groups));
+    const auto W = mbd_weight(s, 22), x = reference::minibatch_inputs(s, W, 21);
+    const auto dout = random_values(size_t(s.N) * (s.A + s.K), 23);
+    std::vector<float> got[2][3];
+    for (int pairs = 0; pairs < 2; ++pairs) {
+      nn::MinibatchDiscrimination mbd(ctx, "minibatch", s.A, s.K, s.C);
+      mbd.pairs = pairs == 1;
+      mbd.weight.value.upload(to_float(W));
+      GuardedBuffer x_dev(ctx, x), out(ctx, size_t(s.N) * (s.A + s.K)), dout_dev(ctx, dout),
+          dx(ctx, size_t(s.N) * s.A);
+      mbd.forward(*x_dev, s.N, *out, s.groups);
+      mbd.backward(*dout_dev, dx.get());
+      got[pairs][0] = out.download();
+      got[pairs][1] = dx.download();
+      got[pairs][2] = mbd.weight.grad.download();
+    }
+    EXPECT_EQ(got[1][0], got[0][0]) << "out";
+    EXPECT_EQ(got[1][1], got[0][1]) << "dx";
+    EXPECT_EQ(got[1][2], got[0][2]) << "dW";
+  }
+}
 
 }  // namespace
 }  // namespace gesturecl

@@ -8,8 +8,10 @@ MinibatchDiscrimination::MinibatchDiscrimination(Context& ctx, const std::string
       ctx_(ctx),
       gemm_(ctx),
       ops_(ctx),
-      forward_(ctx, {"minibatch.cl"}, "minibatch_forward"),
-      backward_(ctx, {"minibatch.cl"}, "minibatch_backward"),
+      forward_(ctx, {"rnn.cl", "minibatch.cl"}, "minibatch_forward"),
+      backward_(ctx, {"rnn.cl", "minibatch.cl"}, "minibatch_backward"),
+      forward_pairs_(ctx, {"rnn.cl", "minibatch.cl"}, "minibatch_forward_pairs"),
+      backward_pairs_(ctx, {"rnn.cl", "minibatch.cl"}, "minibatch_backward_pairs"),
       A_(in_features),
       K_(kernels),
       C_(dims),
@@ -43,6 +45,12 @@ void MinibatchDiscrimination::forward(const Buffer<float>& x, int N, Buffer<floa
         .launch(Range(K_, N), Range(std::min(K_, 64), 1));
     return;
   }
+  if (use_pairs(S)) {
+    // A work-item per 16 kernels and group, in work-groups of one: one group of samples (the
+    // flattened window's whole batch) is ceil(K / 16) work-items for the cores to share.
+    forward_pairs_.args(out, A_, W, m_, S, G_, K_, C_).launch(Range((K_ + 15) / 16, G_), Range(1, 1));
+    return;
+  }
   forward_.args(out, A_, W, m_, S, G_, 1, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
 }
 
@@ -60,6 +68,8 @@ void MinibatchDiscrimination::backward(const Buffer<float>& dout, Buffer<float>*
     replicas_->gather(g_, size_t(N) * K_, g_all_);
     backward_.args(dm_, m_all_, g_all_, 0, K_, S, G_, P, K_, C_, replicas_->index() * N, N)
         .launch(Range(K_, N), Range(std::min(K_, 64), 1));
+  } else if (use_pairs(S)) {
+    backward_pairs_.args(dm_, m_, dout, A_, W, S, G_, K_, C_).launch(Range((K_ + 15) / 16, G_), Range(1, 1));
   } else {
     backward_.args(dm_, m_, dout, A_, W, S, G_, 1, K_, C_, 0, N).launch(Range(K_, N), Range(std::min(K_, 64), 1));
   }

@@ -35,12 +35,24 @@ class MinibatchDiscrimination {
   void backward(const Buffer<float>& dout, Buffer<float>* dx, bool accumulate_dx = false);
 
   Param weight;
+  // Each pair's distance and exp once, sixteen kernels a work-item (minibatch_*_pairs: the same
+  // bits) on the CPU family's devices, where one process compares groups of at most
+  // kMaxPairGroup rows and a kernel has at most kMaxPairDims dimensions (a work-item holds its
+  // group's values, up to 64 KB, in private memory, which a GPU's lanes do not have: there the
+  // row kernels' many work-items stay); false forces the row kernels (tests).
+  bool pairs = true;
+  static constexpr int kMaxPairGroup = 64;  // MBD_PAIR_MAX_GROUP in minibatch.cl
+  static constexpr int kMaxPairDims = 8;    // MBD_PAIR_MAX_DIMS
 
  private:
+  bool use_pairs(int S) const {
+    return pairs && !distributed(replicas_) && S <= kMaxPairGroup && C_ <= kMaxPairDims &&
+           ctx_.kernel_family() == Context::KernelFamily::Cpu;
+  }
   Context& ctx_;
   Gemm gemm_;
   TensorOps ops_;
-  Kernel forward_, backward_;
+  Kernel forward_, backward_, forward_pairs_, backward_pairs_;
   int A_, K_, C_;
   int N_ = 0, G_ = 1;
   const Buffer<float>* x_ = nullptr;

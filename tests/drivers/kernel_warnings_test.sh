@@ -8,7 +8,7 @@
 set -uo pipefail
 dir=$1
 command -v clang >/dev/null || { echo "SKIP: clang is not installed"; exit 0; }
-programs=("batchnorm.cl" "dense.cl" "gemm.cl" "gemm_simt.cl" "loss.cl" "minibatch.cl" "optim.cl" "philox.cl dropout.cl"
+programs=("batchnorm.cl" "dense.cl" "gemm.cl" "gemm_simt.cl" "loss.cl" "rnn.cl minibatch.cl" "optim.cl" "philox.cl dropout.cl"
           "reduce.cl" "rnn.cl gru.cl" "rnn.cl lstm.cl" "rnn.cl" "sequence.cl" "softmax.cl" "tensor.cl" "smoke.cl")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
