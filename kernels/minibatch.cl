@@ -95,20 +95,25 @@ __kernel void minibatch_backward(__global float* dM, __global const float* M,
 #define MBD_PAIR_MAX_GROUP 64
 #define MBD_PAIR_MAX_DIMS 8
 
-// Lane l of the result: M[row, min(k0 + l, K - 1), c].
-inline float16 mbd_gather16(__global const float* M, const int row, const int k0, const int c,
-                            const int K, const int C) {
-  __global const float* p = M + row * K * C + c;
+// Lane l: p[min(k0 + l, K - 1) * stride], kernel k0 + l's value (lanes past K repeat K - 1's).
+inline float16 mbd_lanes_load(__global const float* p, const int stride, const int k0, const int K) {
   float v[16];
-  for (int l = 0; l < 16; ++l) v[l] = p[min(k0 + l, K - 1) * C];
+  for (int l = 0; l < 16; ++l) v[l] = p[min(k0 + l, K - 1) * stride];
   return vload16(0, v);
+}
+
+// p[(k0 + l) * stride] = lane l of x for the lanes of kernels below K.
+inline void mbd_lanes_store(__global float* p, const int stride, const int k0, const int K, const float16 x) {
+  float v[16];
+  vstore16(x, 0, v);
+  for (int l = 0; l < 16 && k0 + l < K; ++l) p[(k0 + l) * stride] = v[l];
 }
 
 // The group's M values, m[r * C + c] = row first + r, dimension c, kernels k0 .. k0 + 15.
 inline void mbd_load_group(float16* m, __global const float* M, const int first, const int S,
                            const int k0, const int K, const int C) {
   for (int r = 0; r < S; ++r)
-    for (int c = 0; c < C; ++c) m[r * C + c] = mbd_gather16(M, first + r, k0, c, K, C);
+    for (int c = 0; c < C; ++c) m[r * C + c] = mbd_lanes_load(M + (first + r) * K * C + c, C, k0, K);
 }
 
 inline float16 mbd_distance16(const float16* m, const int a, const int b, const int C) {
@@ -137,12 +142,7 @@ __kernel void minibatch_forward_pairs(__global float* out, const int out_off, co
     }
     o[a] = oa;
   }
-  for (int r = 0; r < S; ++r) {
-    float v[16];
-    vstore16(o[r], 0, v);
-    __global float* dst = out + (first + r) * ld_out + out_off;
-    for (int l = 0; l < 16 && k0 + l < K; ++l) dst[k0 + l] = v[l];
-  }
+  for (int r = 0; r < S; ++r) mbd_lanes_store(out + (first + r) * ld_out + out_off, 1, k0, K, o[r]);
 }
 
 // minibatch_backward's sums, pair by pair as above: w = (g_a + g_b) exp(-d(a,b)) once, then each
@@ -161,9 +161,7 @@ __kernel void minibatch_backward_pairs(__global float* dM, __global const float*
   float16 g[MBD_PAIR_MAX_GROUP];
   mbd_load_group(m, M, first, S, k0, K, C);
   for (int r = 0; r < S; ++r) {
-    float v[16];
-    for (int l = 0; l < 16; ++l) v[l] = dout[(first + r) * ld_dout + dout_off + min(k0 + l, K - 1)];
-    g[r] = vload16(0, v);
+    g[r] = mbd_lanes_load(dout + (first + r) * ld_dout + dout_off, 1, k0, K);
     for (int c = 0; c < C; ++c) dm[r * C + c] = 0.0f;
   }
   for (int a = 0; a < S; ++a) {
@@ -175,12 +173,6 @@ __kernel void minibatch_backward_pairs(__global float* dM, __global const float*
       }
     }
   }
-  for (int r = 0; r < S; ++r) {
-    for (int c = 0; c < C; ++c) {
-      float v[16];
-      vstore16(dm[r * C + c], 0, v);
-      __global float* dst = dM + (first + r) * K * C + c;
-      for (int l = 0; l < 16 && k0 + l < K; ++l) dst[(k0 + l) * C] = v[l];
-    }
-  }
+  for (int r = 0; r < S; ++r)
+    for (int c = 0; c < C; ++c) mbd_lanes_store(dM + (first + r) * K * C + c, C, k0, K, dm[r * C + c]);
 }
